@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(rockdem VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with optimisation unless the developer asks for something else.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(ROCKDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROCKDEM_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+if(ROCKDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(ROCKDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian ships no CMake package for cpp-httplib, only a pkg-config file.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+# Provenance baked into the binary: the version, and the git commit when the tree is a checkout.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKDEM_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ROCKDEM_GIT_COMMIT)
+  set(ROCKDEM_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(service)
+
+if(ROCKDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,95 @@
+#pragma once
+// Plain parameter structs with the defaults of shared/physics.md §10/§13. The engine never
+// parses JSON: service/config maps a run configuration onto these and validates it once.
+// Units: lengths in R_min, density in ρ, moduli in E_b, time in τ0 (physics.md §0).
+#include <cstdint>
+#include <string>
+
+namespace rockdem {
+
+/// Deposition (physics.md §2.2).
+struct DepositionParams {
+    double friction = 0.5;          ///< μ_dep, Coulomb friction in deposition contacts
+    double rolling_friction = 0.0;  ///< μ_r, rolling resistance during deposition (0 = none)
+    double gravity = 1e-6;          ///< g_dep in E_b/(ρ R_min)
+    double drag = 1e-3;             ///< γ_g global viscous drag in 1/τ0
+    int batch = 400;                ///< particles inserted per batch
+    std::string method = "dynamic"; ///< "dynamic" (particles fall and collide) or "geometric"
+};
+
+/// The specimen (physics.md §1, §2).
+struct SampleParams {
+    int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
+    double radius_ratio = 20;       ///< R_max/R_min
+    double radius_mode = 5;         ///< R̄, mode of the seed's p(R)
+    double radius_sigma = 0.56;     ///< σ_R
+    double density = 1;             ///< ρ
+    DepositionParams deposition;
+    std::string file;               ///< particles `id x y z r` to load instead of preparing
+    std::string beams_file;         ///< beams `i j` to load with `file`
+
+    static constexpr double kPaperDiameter = 438.57;  ///< D0 at N = 20000 [S]
+    static constexpr double kPaperHeight = 1008.71;   ///< H0 at N = 20000 [S]
+    /// s = (N/20000)^(1/3) (§2.5).
+    double scale() const;
+    double diameter() const { return kPaperDiameter * scale(); }
+    double height() const { return kPaperHeight * scale(); }
+};
+
+enum class BeamNetwork { contact, delaunay, regular };
+enum class BeamTheory { euler_bernoulli, timoshenko };
+
+/// Beams (physics.md §2.3, §3).
+struct BeamParams {
+    BeamNetwork network = BeamNetwork::contact;
+    double gap_tolerance = 1e-3;    ///< g_tol / min(R_i, R_j)
+    double radius_factor = 1;       ///< λ: r_b = λ min(R_i, R_j)
+    double youngs_modulus = 1;      ///< E_b
+    double poisson = 0.3;           ///< ν_b
+    BeamTheory theory = BeamTheory::euler_bernoulli;
+    double eps_th = 0.003;          ///< ε_th
+    double theta_th_deg = 2.0;      ///< Θ_th in degrees (converted to radians once)
+    bool tension_only = false;      ///< ε_eff = max(ε, 0)
+    bool theta_includes_twist = false;
+    double damping = 0.1;           ///< β in τ0 (§3.6)
+};
+
+/// Hertz–Mindlin contacts between unbonded particles (physics.md §4).
+struct ContactParams {
+    double youngs_modulus = 1;      ///< E_p
+    double poisson = 0.3;           ///< ν_p
+    double damping = 10;            ///< A in τ0 (Brilliantov viscoelastic constant)
+    double friction = 0.5;          ///< μ
+};
+
+enum class TimeMode { literal, physical };
+
+/// Strain-controlled uniaxial compression (physics.md §5, §6).
+struct LoadingParams {
+    double dt = 0.1;                    ///< Δt in τ0
+    bool dt_auto = false;               ///< pick the largest safe Δt (§5.4)
+    double strain_rate_per_step = 1.8e-7;  ///< ε̇Δt
+    double clamp_thickness = 15;        ///< h_cl in R_min
+    int64_t ramp_steps = -1;            ///< platen ramp; -1 = measured 2H_s/c_L, 0 = none
+    double stop_stress_fraction = 0.01; ///< stop when σ < this · σ_c after the peak
+    double max_strain = 0.05;           ///< safety cap
+    TimeMode time_mode = TimeMode::literal;
+    int curve_interval = 20;            ///< steps between curve points
+};
+
+struct AnalysisParams {
+    double tc = 25;                 ///< correlation time in steps (§7.2)
+};
+
+/// Everything one run needs. `threads` = 0 means all hardware threads.
+struct RunConfig {
+    uint64_t seed = 1;
+    int threads = 0;
+    SampleParams sample;
+    BeamParams beams;
+    ContactParams contacts;
+    LoadingParams loading;
+    AnalysisParams analysis;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,25 @@
+#include "rockdem/version.hpp"
+
+#include <cmath>
+
+#include "rockdem/events.hpp"
+#include "rockdem/params.hpp"
+
+namespace rockdem {
+
+const char* version() { return ROCKDEM_VERSION; }
+const char* git_commit() { return ROCKDEM_GIT_COMMIT; }
+
+const char* phase_name(Phase p) {
+    switch (p) {
+        case Phase::preparing: return "preparing";
+        case Phase::bonding: return "bonding";
+        case Phase::loading: return "loading";
+        case Phase::done: return "done";
+    }
+    return "unknown";
+}
+
+double SampleParams::scale() const { return std::cbrt(static_cast<double>(particles) / 20000.0); }
+
+}  // namespace rockdem

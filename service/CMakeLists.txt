@@ -1,0 +1,29 @@
+# The service side: configuration, the SQLite store, the projections, the HTTP API and jobs,
+# and the `rockdem` command line. Each folder is one library with one set of dependencies.
+
+# A folder with sources becomes a static library; an empty one an interface library, so a
+# layer can be laid out before its first source lands.
+function(rockdem_service_library name folder)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+rockdem_service_library(rockdem_config   config   rockdem_engine nlohmann_json::nlohmann_json)
+rockdem_service_library(rockdem_store    store    rockdem_engine SQLite::SQLite3 nlohmann_json::nlohmann_json)
+rockdem_service_library(rockdem_analysis analysis rockdem_store Eigen3::Eigen nlohmann_json::nlohmann_json)
+rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis)
+rockdem_service_library(rockdem_http     http     rockdem_jobs PkgConfig::HTTPLIB)
+
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(rockdem ${CLI_SOURCES})
+target_link_libraries(rockdem PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
+                                      rockdem_analysis rockdem_engine)
+target_compile_definitions(rockdem PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

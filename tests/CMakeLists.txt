@@ -1,0 +1,32 @@
+# One Catch2 (v2) executable per layer, mirroring the source tree; every TEST_CASE is
+# registered with ctest by catch_discover_tests.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(rockdem_catch_main OBJECT catch_main.cpp)
+target_link_libraries(rockdem_catch_main PUBLIC Catch2::Catch2)
+
+function(rockdem_test_suite name folder)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs} $<TARGET_OBJECTS:rockdem_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine/src)
+  target_compile_definitions(${name} PRIVATE
+    ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ROCKDEM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    ROCKDEM_BINARY="$<TARGET_FILE:rockdem>"
+    ROCKDEM_TEST_VERSION="${PROJECT_VERSION}")
+  add_dependencies(${name} rockdem)
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       PROPERTIES TIMEOUT 900)
+endfunction()
+
+rockdem_test_suite(test_engine   engine   rockdem_engine)
+rockdem_test_suite(test_config   config   rockdem_config)
+rockdem_test_suite(test_store    store    rockdem_store)
+rockdem_test_suite(test_analysis analysis rockdem_analysis)
+rockdem_test_suite(test_service  service  rockdem_http rockdem_jobs)
+rockdem_test_suite(test_cli      cli      rockdem_engine)

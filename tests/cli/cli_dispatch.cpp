@@ -1,0 +1,45 @@
+// The `rockdem` dispatcher through its real interface: the built binary, its output and exit codes.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+struct Result {
+    int code;
+    std::string out;
+};
+
+Result run(const std::string& args) {
+    std::string cmd = std::string(ROCKDEM_BINARY) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+}  // namespace
+
+TEST_CASE("rockdem --help lists usage and exits 0", "[cli]") {
+    auto r = run("--help");
+    CHECK(r.code == 0);
+    CHECK(r.out.find("usage: rockdem COMMAND") != std::string::npos);
+}
+
+TEST_CASE("rockdem --version prints the project version", "[cli]") {
+    auto r = run("--version");
+    CHECK(r.code == 0);
+    CHECK(r.out.find(std::string("rockdem ") + ROCKDEM_TEST_VERSION) != std::string::npos);
+}
+
+TEST_CASE("rockdem without a command or with an unknown one exits 2 with a message", "[cli]") {
+    auto none = run("");
+    CHECK(none.code == 2);
+    auto bad = run("frobnicate");
+    CHECK(bad.code == 2);
+    CHECK(bad.out.find("unknown command 'frobnicate'") != std::string::npos);
+}
