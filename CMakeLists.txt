@@ -47,3 +47,15 @@ if(ROCKDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Benchmarks: each bench/*.cpp is one executable `bench_<name>` that prints its figures.
+# They are built with the project but never run by ctest.
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(bench_${stem} ${src})
+  target_include_directories(bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+  target_link_libraries(bench_${stem} PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
+                                              rockdem_analysis rockdem_engine)
+  target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+endforeach()

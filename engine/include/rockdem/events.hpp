@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 
 #include "rockdem/vec3.hpp"
@@ -71,5 +72,10 @@ public:
 
 /// Polled between steps; setting it ends the run cleanly at the next step boundary.
 using CancelFlag = std::atomic<bool>;
+
+/// Thrown by long engine work (preparation, loading) when its CancelFlag was set.
+struct Cancelled : std::runtime_error {
+    Cancelled() : std::runtime_error("cancelled") {}
+};
 
 }  // namespace rockdem
