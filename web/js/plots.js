@@ -1,0 +1,259 @@
+// The run's figures, drawn with uPlot (served by rockdem at /vendor/uplot, see web/README.md):
+// σ(ε) with burst sizes as bars at their strain (seed Fig. 2), log-log densities with the fits
+// (Fig. 3), and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Each builder fills one container, records how many
+// data points it drew in data-points (the browser test reads it), and follows the container's width.
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { logTick, num } from './format.js';
+
+export const COLORS = {
+  stress: '#1b1b1b',
+  burst: '#c62828',
+  average: '#1565c0',
+  broken: '#7b7b7b',
+  pre: '#1f5fa8',
+  post: '#d9822b',
+  peak: '#6a1b9a',
+};
+
+const FONT = '12px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
+const LABEL_FONT = '13px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
+
+function axis(extra) {
+  return {
+    stroke: '#333',
+    font: FONT,
+    labelFont: LABEL_FONT,
+    grid: { stroke: '#ececec', width: 1 },
+    ticks: { stroke: '#c8c8c8', width: 1, size: 5 },
+    ...extra,
+  };
+}
+
+// Label powers of ten only, unless the axis spans less than two of them.
+function logValues(u, splits) {
+  const powers = splits.filter((v) => logTick(v) !== '');
+  if (powers.length >= 2) return splits.map(logTick);
+  return splits.map((v) => num(v, 2));
+}
+
+function linValues(digits) {
+  return (u, splits) => splits.map((v) => (v === null ? '' : num(v, digits)));
+}
+
+// Vertical bars from the bottom of the scale up to each value: burst sizes at their strain.
+function sticks(u, seriesIdx, idx0, idx1) {
+  const s = u.series[seriesIdx];
+  const xs = u.data[0];
+  const ys = u.data[seriesIdx];
+  const scale = u.scales[s.scale];
+  const base = u.valToPos(scale.min, s.scale, true);
+  const stroke = new Path2D();
+  for (let i = idx0; i <= idx1; i++) {
+    const v = ys[i];
+    if (v === null || v === undefined) continue;
+    const x = Math.round(u.valToPos(xs[i], 'x', true)) + 0.5;
+    stroke.moveTo(x, base);
+    stroke.lineTo(x, u.valToPos(v, s.scale, true));
+  }
+  return { stroke, fill: null, clip: null, band: null, gaps: null, flags: 0 };
+}
+
+const noPath = () => null;
+
+function pointsSeries(label, color, size = 6) {
+  return { label, stroke: color, fill: color, width: 0, paths: noPath, points: { show: true, size, fill: color, stroke: color, width: 1 } };
+}
+
+function lineSeries(label, color, { dash, width = 2 } = {}) {
+  return { label, stroke: color, width, dash, spanGaps: true, points: { show: false } };
+}
+
+// Keeps a plot as wide as its container, and drops the old instance on redraw.
+function mount(container, opts, data, pointCount) {
+  container.__uplot?.destroy();
+  container.__resize?.disconnect();
+  container.replaceChildren();
+  const width = Math.max(320, container.clientWidth || 640);
+  const u = new uPlot({ ...opts, width }, data, container);
+  container.__uplot = u;
+  container.dataset.points = String(pointCount);
+  container.dataset.state = 'drawn';
+  const ro = new ResizeObserver(() => {
+    const w = Math.max(320, container.clientWidth);
+    if (Math.abs(w - u.width) > 4) u.setSize({ width: w, height: u.height });
+  });
+  ro.observe(container);
+  container.__resize = ro;
+  return u;
+}
+
+export function emptyPlot(container, message) {
+  container.__uplot?.destroy();
+  container.__resize?.disconnect();
+  container.__uplot = null;
+  container.dataset.points = '0';
+  container.dataset.state = 'empty';
+  container.replaceChildren();
+  const note = document.createElement('div');
+  note.className = 'plot-empty';
+  note.textContent = message;
+  container.append(note);
+}
+
+// Moving average of the burst sizes over `window` consecutive bursts (the seed's blue line).
+function movingAverage(values, window) {
+  const out = new Array(values.length).fill(null);
+  let sum = 0;
+  for (let i = 0; i < values.length; i++) {
+    sum += values[i];
+    if (i >= window) sum -= values[i - window];
+    if (i >= window - 1) out[i] = sum / window;
+  }
+  return out;
+}
+
+// Seed Fig. 2. curve: {strain, stress, broken}; bursts: [{strain, size}]; peakStrain marks ε_c.
+export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logSizes = false, averageWindow = 50 } = {}) {
+  const burstRows = bursts
+    .map((b) => [Number(b.strain), Number(b.size)])
+    .filter(([e, s]) => Number.isFinite(e) && s > 0)
+    .sort((a, b) => a[0] - b[0]);
+  if (!curve.strain.length && !burstRows.length) {
+    emptyPlot(container, 'No curve points and no bursts stored for this run yet.');
+    return;
+  }
+  const sizes = burstRows.map((r) => r[1]);
+  const avg = movingAverage(sizes, Math.min(averageWindow, Math.max(1, sizes.length)));
+  const joined = uPlot.join([
+    [curve.strain, curve.stress],
+    [burstRows.map((r) => r[0]), sizes, avg],
+  ]);
+  const maxSize = sizes.length ? Math.max(...sizes) : 1;
+  const opts = {
+    height: 380,
+    title: '',
+    cursor: { drag: { x: true, y: false }, points: { size: 6 } },
+    scales: {
+      x: { time: false },
+      stress: { auto: true, range: (u, min, max) => [Math.min(0, min), max > 0 ? max * 1.05 : 1] },
+      size: logSizes
+        ? { distr: 3, log: 10, range: () => [0.8, Math.max(10, maxSize * 1.5)] }
+        : { range: () => [0, Math.max(1, maxSize) * 1.05] },
+    },
+    axes: [
+      axis({ label: 'axial strain ε', values: linValues(3) }),
+      axis({ scale: 'stress', label: 'axial stress σ [E_b]', values: linValues(3), size: 60 }),
+      axis({ scale: 'size', side: 1, label: 'burst size Δ [broken beams]', grid: { show: false },
+        values: logSizes ? logValues : linValues(3), size: 55 }),
+    ],
+    series: [
+      { label: 'ε', value: (u, v) => (v === null ? '—' : num(v, 4)) },
+      { ...lineSeries('σ', COLORS.stress, { width: 1.75 }), scale: 'stress', value: (u, v) => (v === null ? '—' : num(v, 4)) },
+      { label: 'Δ (burst)', scale: 'size', stroke: COLORS.burst, width: 1, paths: sticks, points: { show: false },
+        value: (u, v) => (v === null ? '—' : String(v)) },
+      { ...lineSeries(`⟨Δ⟩ over ${Math.min(averageWindow, sizes.length)} bursts`, COLORS.average, { width: 1.5 }), scale: 'size',
+        value: (u, v) => (v === null ? '—' : num(v, 3)) },
+    ],
+    hooks: {
+      draw: [
+        (u) => {
+          if (!Number.isFinite(peakStrain)) return;
+          const x = u.valToPos(peakStrain, 'x', true);
+          if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) return;
+          const ctx = u.ctx;
+          ctx.save();
+          ctx.strokeStyle = COLORS.peak;
+          ctx.setLineDash([5, 4]);
+          ctx.lineWidth = 1;
+          ctx.beginPath();
+          ctx.moveTo(x, u.bbox.top);
+          ctx.lineTo(x, u.bbox.top + u.bbox.height);
+          ctx.stroke();
+          ctx.fillStyle = COLORS.peak;
+          ctx.font = FONT.replace('12px', `${Math.round(12 * devicePixelRatio)}px`);
+          ctx.fillText(' ε_c', x, u.bbox.top + 14 * devicePixelRatio);
+          ctx.restore();
+        },
+      ],
+    },
+  };
+  mount(container, opts, joined, curve.strain.length + burstRows.length);
+}
+
+// Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel}].
+// time: durations and waiting times, labelled in steps below and in t_c above.
+export function drawDensity(container, { symbol, unit, series, time = false, tc }) {
+  const shown = series.filter((s) => s.bins.length);
+  if (!shown.length) {
+    emptyPlot(container, `No ${symbol} values to bin for this run.`);
+    return;
+  }
+  const tables = [];
+  const uSeries = [{ label: symbol, value: (u, v) => (v === null ? '—' : num(v, 3)) }];
+  for (const s of shown) {
+    tables.push([s.bins.map((b) => b.x), s.bins.map((b) => b.p)]);
+    uSeries.push({ ...pointsSeries(s.label, s.color), value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    if (s.fitPoints.length) {
+      tables.push([s.fitPoints.map((p) => p[0]), s.fitPoints.map((p) => p[1])]);
+      uSeries.push({ ...lineSeries(s.fitLabel, s.fitColor ?? s.color, { dash: s.dash }), value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    }
+  }
+  const data = uPlot.join(tables);
+  const xLabel = time ? `${symbol} [steps Δt]` : unit ? `${symbol} [${unit}]` : symbol;
+  const axes = [
+    axis({ label: xLabel, values: logValues, space: 40 }),
+    axis({ label: `p(${symbol})`, values: logValues, size: 60, space: 30 }),
+  ];
+  if (time && Number.isFinite(tc) && tc > 0) {
+    axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} Δt)`, grid: { show: false },
+      values: (u, splits) => splits.map((v) => (logTick(v) === '' ? '' : num(v / tc, 2))), space: 40 }));
+  }
+  const opts = {
+    height: 300,
+    legend: { live: false },
+    cursor: { drag: { x: true, y: true, uni: 20 }, points: { size: 7 } },
+    scales: { x: { time: false, distr: 3, log: 10 }, y: { distr: 3, log: 10 } },
+    axes,
+    series: uSeries,
+  };
+  mount(container, opts, data, shown.reduce((n, s) => n + s.bins.length, 0));
+}
+
+// Seed Fig. 4a: ⟨E⟩(Δ) on the left axis, ⟨T⟩(Δ) on the right, log-log, with the fitted lines.
+// series: [{label, color, axis: 'E'|'T', points: [{x, y}], line: [[x, y]], lineLabel, dash}]
+export function drawScaling(container, { series, tc }) {
+  const shown = series.filter((s) => s.points.length);
+  if (!shown.length) {
+    emptyPlot(container, 'No conditional averages ⟨E⟩(Δ), ⟨T⟩(Δ) for this run.');
+    return;
+  }
+  const tables = [];
+  const uSeries = [{ label: 'Δ', value: (u, v) => (v === null ? '—' : num(v, 3)) }];
+  for (const s of shown) {
+    tables.push([s.points.map((p) => p.x), s.points.map((p) => p.y)]);
+    uSeries.push({ ...pointsSeries(s.label, s.color, s.axis === 'T' ? 7 : 6), scale: s.axis,
+      points: { show: true, size: 7, fill: s.axis === 'T' ? '#fff' : s.color, stroke: s.color, width: 1.5 },
+      value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    if (s.line.length) {
+      tables.push([s.line.map((p) => p[0]), s.line.map((p) => p[1])]);
+      uSeries.push({ ...lineSeries(s.lineLabel, s.color, { dash: s.dash, width: 1.5 }), scale: s.axis,
+        value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    }
+  }
+  const data = uPlot.join(tables);
+  const tcNote = Number.isFinite(tc) ? ` (t_c = ${num(tc, 3)} Δt)` : '';
+  const opts = {
+    height: 320,
+    legend: { live: false },
+    cursor: { points: { size: 7 } },
+    scales: { x: { time: false, distr: 3, log: 10 }, E: { distr: 3, log: 10 }, T: { distr: 3, log: 10 } },
+    axes: [
+      axis({ label: 'burst size Δ [broken beams]', values: logValues, space: 40 }),
+      axis({ scale: 'E', label: '⟨E⟩ [E_b R_min³]  ●', values: logValues, size: 60, space: 30 }),
+      axis({ scale: 'T', side: 1, label: `⟨T⟩ [steps Δt]${tcNote}  ○`, values: logValues, size: 60, space: 30,
+        grid: { show: false } }),
+    ],
+    series: uSeries,
+  };
+  mount(container, opts, data, shown.reduce((n, s) => n + s.points.length, 0));
+}

@@ -1,0 +1,274 @@
+// #/runs/<id>[?tc=T] — one run: its summary, σ(ε) with the bursts (seed Fig. 2), the four
+// log-log densities with their fits (Fig. 3) and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Every section
+// loads on its own, so one failing endpoint shows its error without hiding the others.
+import { allBursts, api } from './api.js';
+import { el, errorBox, int, num, pct, withError } from './format.js';
+import { fittedDensity, scalingLine } from './fitcurve.js';
+import {
+  ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
+  powerLawOf, runFields, scalingOf, statsQuantity,
+} from './model.js';
+import { COLORS, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot } from './plots.js';
+import { poll } from './poller.js';
+import { jobProgress, stateBadge } from './progress.js';
+
+const PHASES = [
+  { key: 'pre', label: 'pre-peak', color: COLORS.pre, dash: undefined },
+  { key: 'post', label: 'post-peak', color: COLORS.post, dash: [6, 4] },
+];
+
+function figure(id, title, caption, ...extra) {
+  const plot = el('div', { class: 'plot', id: `plot-${id}`, dataset: { state: 'loading' } }, el('div', { class: 'plot-empty' }, 'Loading…'));
+  const node = el('figure', { class: 'fig', id: `fig-${id}` }, el('figcaption', {}, el('strong', {}, title), caption ? ` — ${caption}` : ''),
+    ...extra, plot);
+  return { node, plot };
+}
+
+function summaryItem(label, value, title) {
+  return el('div', { class: 'summary-item', title }, el('div', { class: 'summary-label' }, label), el('div', { class: 'summary-value' }, value));
+}
+
+function fitTable(q, perPhase) {
+  const rows = perPhase.map(({ phase, fit, pl, nTotal }) => el('tr', {},
+    el('th', { scope: 'row' }, el('span', { class: 'swatch', style: `background:${phase.color}` }), phase.label),
+    el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—'),
+    el('td', { class: 'num' }, fit ? withError(fit.cutoff, fit.cutoffErr) : '—'),
+    el('td', { class: 'num' }, fit ? withError(fit.shape, fit.shapeErr) : '—'),
+    el('td', { class: 'num' }, fit ? num(fit.xmin, 3) : '—'),
+    el('td', { class: 'num' }, fit ? `${int(fit.n)}${nTotal ? ` / ${int(nTotal)}` : ''}` : nTotal ? `— / ${int(nTotal)}` : '—'),
+    el('td', { class: 'num' }, pl ? `${withError(pl.alpha, pl.sigma)}${Number.isFinite(pl.D) ? ` (D = ${num(pl.D, 2)})` : ''}` : '—')));
+  return el('table', { class: 'fit-table' },
+    el('thead', {}, el('tr', {}, el('th', {}, 'phase'), el('th', { class: 'num' }, q.exponent), el('th', { class: 'num' }, q.cutoff),
+      el('th', { class: 'num' }, q.shape), el('th', { class: 'num' }, 'x_min'), el('th', { class: 'num', title: 'fitted (x ≥ x_min) / all' }, 'n fitted'),
+      el('th', { class: 'num', title: 'pure power law, as the Python powerlaw package: alpha ± sigma, KS distance D' }, 'pure power law α'))),
+    el('tbody', {}, ...rows));
+}
+
+export function mountRunDetail(view, { id, params }) {
+  const tcParam = params.get('tc');
+  const state = { run: null, job: null, stopped: false };
+  let lastCurveDraw = 0;
+
+  const header = el('div', { class: 'panel-head' }, el('h1', {}, `Run #${id}`));
+  const headerErr = el('div');
+  const progressSlot = el('div', { class: 'detail-progress' });
+  const summary = el('div', { class: 'summary' });
+  const configBox = el('details', { class: 'config' }, el('summary', {}, 'Configuration (as stored)'), el('pre', {}, '…'));
+  const tcInput = el('input', { type: 'number', min: '1', step: '1', id: 'tc-input', value: tcParam ?? '', placeholder: 'run’s t_c', 'aria-label': 't_c in steps' });
+  const tcForm = el('form', { class: 'tc-form', onsubmit: (ev) => {
+    ev.preventDefault();
+    const v = tcInput.value.trim();
+    location.hash = `#/runs/${encodeURIComponent(id)}${v ? `?tc=${encodeURIComponent(v)}` : ''}`;
+  } }, el('label', { for: 'tc-input' }, 'Correlation time t_c [steps] '), tcInput, el('button', { type: 'submit' }, 'Recompute bursts'),
+  el('span', { class: 'muted' }, ' bursts and statistics are projections of the break events, recomputed for any t_c'));
+
+  const logToggle = el('input', { type: 'checkbox', id: 'log-sizes' });
+  const fig2 = figure('curve', 'Constitutive curve σ(ε) and burst sizes Δ', 'red bars: size of each burst at the strain of its first break; blue: moving average over 50 consecutive bursts; dashed: peak ε_c (cf. seed Fig. 2)',
+    el('label', { class: 'toggle' }, logToggle, ' logarithmic Δ axis'));
+  const fig2note = el('div', { class: 'fig-note' });
+  fig2.node.append(fig2note);
+  const fig3 = QUANTITIES.map((q) => {
+    const f = figure(q.key, `p(${q.symbol}) — ${q.title.toLowerCase()}`, null);
+    const table = el('div', { class: 'fit-slot' });
+    f.node.append(table);
+    return { q, ...f, table };
+  });
+  const fig4 = figure('scaling', '⟨E⟩ and ⟨T⟩ against burst size Δ', 'binned means with the fitted power laws ⟨E⟩ ∝ Δ^ν_E, ⟨T⟩ ∝ Δ^ν_T (cf. seed Fig. 4a)');
+  const fig4table = el('div', { class: 'fit-slot' });
+  fig4.node.append(fig4table);
+  const rawLinks = el('p', { class: 'raw-links muted' }, 'JSON: ',
+    ...[['run', `runs/${id}`], ['curve', `runs/${id}/curve`], ['bursts', `runs/${id}/bursts${tcParam ? `?tc=${tcParam}` : ''}`],
+      ['stats', `runs/${id}/stats${tcParam ? `?tc=${tcParam}` : ''}`]].flatMap(([t, href], i) => [i ? ' · ' : '', el('a', { href }, t)]));
+
+  view.replaceChildren(
+    el('p', { class: 'crumbs' }, el('a', { href: '#/runs' }, '← all runs')),
+    el('section', { class: 'panel' }, header, headerErr, progressSlot, summary, configBox, tcForm, rawLinks),
+    el('section', { class: 'panel' }, fig2.node),
+    el('section', { class: 'panel' }, el('h2', {}, 'Burst statistics'),
+      el('p', { class: 'muted' }, 'Log-binned probability densities before and after the stress peak, with maximum-likelihood fits of p(x) ∝ x^−a exp[−(x/x*)^c] on x ≥ x_min (cf. seed Fig. 3). Durations and waiting times in steps (bottom axis) and in units of t_c (top axis).'),
+      el('div', { class: 'grid2' }, ...fig3.map((f) => f.node))),
+    el('section', { class: 'panel' }, fig4.node),
+  );
+
+  let curve = null;
+  let bursts = null;
+  let burstsError = null;
+  let curveError = null;
+
+  function tcValue() {
+    const fromParam = Number(tcParam);
+    if (tcParam && Number.isFinite(fromParam)) return fromParam;
+    return state.run ? runFields.tc(state.run) : undefined;
+  }
+
+  function renderSummary() {
+    const r = state.run;
+    if (!r) return;
+    header.replaceChildren(el('h1', {}, `Run #${id}`), el('span', { class: 'kind' }, runFields.kind(r) ?? ''),
+      stateBadge(state.job && ACTIVE_STATES.has(jobFields.state(state.job)) ? jobFields.state(state.job) : runFields.status(r)));
+    const showJob = state.job && (ACTIVE_STATES.has(jobFields.state(state.job)) || jobFields.state(state.job) === 'failed');
+    progressSlot.replaceChildren(showJob ? jobProgress(state.job, { onCancel: cancel }) : '');
+    const items = [
+      summaryItem('particles N', int(runFields.particles(r))),
+      summaryItem('beams', int(runFields.beams(r))),
+      summaryItem('porosity', num(runFields.porosity(r), 3)),
+      summaryItem('mean contacts', num(runFields.meanContacts(r), 3)),
+      summaryItem('peak stress σ_c', num(runFields.peakStress(r), 4), 'in units of the beam Young modulus E_b'),
+      summaryItem('peak strain ε_c', num(runFields.peakStrain(r), 4)),
+      summaryItem('break events', int(runFields.breaks(r))),
+      summaryItem('bursts', int(runFields.bursts(r)), 'at the run’s stored t_c'),
+      summaryItem('t_c [steps]', num(tcValue(), 3)),
+    ];
+    if (bursts && bursts.length) {
+      const post = bursts.filter((b) => b.phase === 'post');
+      const broken = bursts.reduce((s, b) => s + (Number(b.size) || 0), 0);
+      const brokenPost = post.reduce((s, b) => s + (Number(b.size) || 0), 0);
+      if (bursts.some((b) => b.phase)) {
+        items.push(summaryItem('post-peak share', `${pct(post.length / bursts.length)} of bursts, ${pct(broken ? brokenPost / broken : NaN)} of breaks`,
+          'the seed: ≈3 % of bursts, ≈12 % of broken beams'));
+      }
+    }
+    summary.replaceChildren(...items);
+    const cfg = runFields.config(r);
+    configBox.querySelector('pre').textContent = cfg === undefined ? '(not in the answer)' : JSON.stringify(cfg, null, 2);
+    if (!tcInput.value && Number.isFinite(runFields.tc(r))) tcInput.placeholder = String(runFields.tc(r));
+  }
+
+  function drawFig2() {
+    if (curveError && burstsError) {
+      emptyPlot(fig2.plot, 'Neither the curve nor the bursts could be read.');
+    } else if (curve || bursts) {
+      drawCurveWithBursts(fig2.plot, curve ?? curveColumns([]), bursts ?? [], {
+        peakStrain: runFields.peakStrain(state.run ?? {}), logSizes: logToggle.checked,
+      });
+    }
+    fig2note.replaceChildren(...[curveError && errorBox(curveError, 'Curve'), burstsError && errorBox(burstsError, 'Bursts')].filter(Boolean),
+      curve && bursts ? el('span', { class: 'muted' }, `${int(curve.strain.length)} curve points, ${int(bursts.length)} bursts`) : '');
+  }
+  logToggle.addEventListener('change', drawFig2);
+
+  async function loadCurveAndBursts() {
+    const tc = tcValue();
+    const [c, b] = await Promise.allSettled([api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
+    if (c.status === 'fulfilled') { curve = curveColumns(c.value); curveError = null; } else curveError = c.reason;
+    if (b.status === 'fulfilled') { bursts = b.value; burstsError = null; } else burstsError = b.reason;
+    lastCurveDraw = Date.now();
+    drawFig2();
+    renderSummary();
+  }
+
+  async function loadStats() {
+    const imported = runFields.kind(state.run ?? {}) === 'imported';
+    const phases = imported ? [{ key: 'all', label: 'all bursts', color: COLORS.pre }] : PHASES;
+    const tc = tcParam ? tcValue() : undefined;
+    const answers = await Promise.allSettled(phases.map((p) => api.stats(id, { tc, phase: p.key })));
+    const failures = answers.filter((a) => a.status === 'rejected').map((a) => a.reason);
+    const statsTc = tcValue();
+    let peakFromStats;
+    for (const f of fig3) {
+      const perPhase = [];
+      const series = [];
+      phases.forEach((phase, i) => {
+        if (answers[i].status !== 'fulfilled') return;
+        const stats = answers[i].value;
+        peakFromStats ??= peakStrainOf(stats);
+        const quantity = statsQuantity(stats, phase.key, f.q);
+        const b = bins(quantity);
+        const fit = fitOf(quantity);
+        const nTotal = b.reduce((s, x) => s + (x.count ?? 0), 0) || undefined;
+        perPhase.push({ phase, fit, pl: powerLawOf(quantity), nTotal });
+        series.push({
+          label: `${phase.label} (${int(nTotal)})`, color: phase.color, bins: b,
+          fitPoints: fittedDensity(fit, b), fitColor: phase.color, dash: phase.dash,
+          fitLabel: fit ? `fit ${phase.label}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : '',
+        });
+      });
+      if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');
+      else drawDensity(f.plot, { symbol: f.q.symbol, unit: f.q.key === 'size' ? 'broken beams' : f.q.key === 'energy' ? 'E_b R_min³' : '',
+        series, time: f.q.time, tc: statsTc });
+      f.table.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')), perPhase.length ? fitTable(f.q, perPhase) : '');
+    }
+    // Fig. 4a
+    const series = [];
+    const rows = [];
+    phases.forEach((phase, i) => {
+      if (answers[i].status !== 'fulfilled') return;
+      for (const s of SCALINGS) {
+        const sc = scalingOf(answers[i].value, phase.key, s);
+        if (!sc) continue;
+        const isT = s.key === 'duration_vs_size';
+        series.push({ label: `${s.symbol} ${phase.label}`, color: isT ? shade(phase.color) : phase.color, axis: isT ? 'T' : 'E',
+          points: sc.points, line: scalingLine(sc), dash: phase.dash,
+          lineLabel: `${s.exponent} = ${withError(sc.exponent, sc.exponentErr)} (${phase.label})` });
+        rows.push(el('tr', {}, el('th', { scope: 'row' }, `${s.symbol}(Δ)`), el('td', {}, phase.label),
+          el('td', { class: 'num exponent' }, `${s.exponent} = ${withError(sc.exponent, sc.exponentErr)}`),
+          el('td', { class: 'num' }, Number.isFinite(sc.xmin) || Number.isFinite(sc.xmax) ? `${num(sc.xmin, 3)} … ${num(sc.xmax, 3)}` : '—')));
+      }
+    });
+    drawScaling(fig4.plot, { series, tc: statsTc });
+    fig4table.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')), rows.length
+      ? el('table', { class: 'fit-table' }, el('thead', {}, el('tr', {}, el('th', {}, 'relation'), el('th', {}, 'phase'),
+        el('th', { class: 'num' }, 'exponent'), el('th', { class: 'num' }, 'fit range Δ'))), el('tbody', {}, ...rows))
+      : '');
+    if (Number.isFinite(peakFromStats) && state.run && !Number.isFinite(runFields.peakStrain(state.run))) {
+      state.run = { ...state.run, peak_strain: peakFromStats };
+      drawFig2();
+    }
+  }
+
+  async function cancel(job) {
+    try {
+      await api.cancelJob(jobFields.id(job));
+    } catch (e) {
+      headerErr.replaceChildren(errorBox(e, 'Cancel'));
+    }
+    await refreshJob();
+  }
+
+  async function refreshJob() {
+    try {
+      const jobs = await api.jobs();
+      state.job = latestJobByRun(jobs).get(String(id)) ?? null;
+    } catch (e) {
+      headerErr.replaceChildren(errorBox(e, 'Jobs'));
+    }
+    renderSummary();
+  }
+
+  async function loadAll() {
+    try {
+      state.run = await api.run(id);
+      headerErr.replaceChildren();
+    } catch (e) {
+      headerErr.replaceChildren(errorBox(e, `Run ${id}`));
+      for (const p of [fig2.plot, fig4.plot, ...fig3.map((f) => f.plot)]) emptyPlot(p, 'The run could not be read.');
+      return;
+    }
+    await refreshJob();
+    renderSummary();
+    await Promise.all([loadCurveAndBursts(), loadStats()]);
+  }
+
+  const isActive = () => state.job && ACTIVE_STATES.has(jobFields.state(state.job));
+  // While the run's job is active: its progress every 1.5 s, the curve so far every 6 s, and
+  // everything once more when it ends.
+  const poller = poll(async () => {
+    const wasActive = isActive();
+    await refreshJob();
+    if (state.stopped) return;
+    if (wasActive && !isActive()) await loadAll();
+    else if (Date.now() - lastCurveDraw > 6000) {
+      try { state.run = await api.run(id); } catch { /* the header keeps the last good summary */ }
+      await loadCurveAndBursts();
+    }
+  }, { interval: 1500, wanted: isActive });
+  loadAll().then(() => { if (isActive()) poller.start(); });
+  return () => { state.stopped = true; poller.stop(); };
+}
+
+// The ⟨T⟩ series use a darker tone of the phase colour, so the two relations stay apart.
+function shade(hex) {
+  const n = parseInt(hex.slice(1), 16);
+  const f = (v) => Math.round(v * 0.6).toString(16).padStart(2, '0');
+  return `#${f((n >> 16) & 255)}${f((n >> 8) & 255)}${f(n & 255)}`;
+}
