@@ -26,3 +26,27 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 echo "setup: system packages present" >&2
+
+# The web page (web/) and its browser test: Debian's Chromium, Node.js, and the npm packages
+# pinned in web/package-lock.json (uPlot, served by rockdem at /vendor/uplot; playwright-core).
+# `npm ci` only when web/node_modules is missing or the lock file changed since the last one.
+web_packages=(chromium nodejs)
+web_missing=()
+for p in "${web_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || web_missing+=("$p")
+done
+if [ ${#web_missing[@]} -gt 0 ]; then
+  echo "setup: installing ${web_missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  "${SUDO[@]}" apt-get update -qq
+  "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${web_missing[@]}" >/dev/null
+fi
+web_dir="$(cd "$(dirname "$0")/.." && pwd)/web"
+web_stamp="$web_dir/node_modules/.rockdem-lock.sha256"
+web_lock_sum="$(sha256sum "$web_dir/package-lock.json" | cut -d' ' -f1)"
+if [ ! -f "$web_stamp" ] || [ "$(cat "$web_stamp")" != "$web_lock_sum" ]; then
+  echo "setup: npm ci in web/" >&2
+  (cd "$web_dir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  echo "$web_lock_sum" > "$web_stamp"
+fi
+echo "setup: web packages present" >&2

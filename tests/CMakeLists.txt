@@ -30,3 +30,15 @@ rockdem_test_suite(test_store    store    rockdem_store)
 rockdem_test_suite(test_analysis analysis rockdem_analysis)
 rockdem_test_suite(test_service  service  rockdem_http rockdem_jobs)
 rockdem_test_suite(test_cli      cli      rockdem_engine)
+
+# The page's browser test (tests/web): headless Chromium, driven by node and playwright-core from
+# web/node_modules, against a real `rockdem serve` with a small finished run. Registered only once
+# the HTTP layer has sources, so the tree tests green before the service lands.
+file(GLOB_RECURSE ROCKDEM_HTTP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/service/http/*.cpp)
+if(ROCKDEM_HTTP_SOURCES)
+  find_program(NODE_EXECUTABLE node REQUIRED)
+  add_test(NAME web_browser
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser.test.mjs
+            --binary $<TARGET_FILE:rockdem> --source ${CMAKE_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/web)
+  set_tests_properties(web_browser PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

@@ -3,17 +3,11 @@
 // (Fig. 3), and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Each builder fills one container, records how many
 // data points it drew in data-points (the browser test reads it), and follows the container's width.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { COLORS } from './colors.js';
 import { logTick, num } from './format.js';
 
-export const COLORS = {
-  stress: '#1b1b1b',
-  burst: '#c62828',
-  average: '#1565c0',
-  broken: '#7b7b7b',
-  pre: '#1f5fa8',
-  post: '#d9822b',
-  peak: '#6a1b9a',
-};
+export { COLORS };
+
 
 const FONT = '12px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 const LABEL_FONT = '13px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
@@ -29,11 +23,19 @@ function axis(extra) {
   };
 }
 
-// Label powers of ten only, unless the axis spans less than two of them.
-function logValues(u, splits) {
+// Label powers of ten only (every k-th when the axis is short for them all), unless the axis
+// spans less than two of them.
+function logValues(u, splits, axisIdx) {
   const powers = splits.filter((v) => logTick(v) !== '');
-  if (powers.length >= 2) return splits.map(logTick);
-  return splits.map((v) => num(v, 2));
+  if (powers.length < 2) return splits.map((v) => num(v, 2));
+  const vertical = u.axes[axisIdx].side % 2 === 1;
+  const px = (vertical ? u.bbox.height : u.bbox.width) / devicePixelRatio;
+  const room = Math.max(2, Math.floor(px / (vertical ? 22 : 45)));
+  const stride = Math.max(1, Math.ceil(powers.length / room));
+  return splits.map((v) => {
+    const label = logTick(v);
+    return label && Math.round(Math.log10(v)) % stride === 0 ? label : '';
+  });
 }
 
 function linValues(digits) {
@@ -100,16 +102,23 @@ export function emptyPlot(container, message) {
   container.append(note);
 }
 
-// Moving average of the burst sizes over `window` consecutive bursts (the seed's blue line).
+// Centred moving average of the burst sizes over `window` consecutive bursts (the seed's blue
+// line, 50 bursts of ≈2000); null where the window does not fit.
 function movingAverage(values, window) {
   const out = new Array(values.length).fill(null);
+  const half = Math.floor(window / 2);
   let sum = 0;
   for (let i = 0; i < values.length; i++) {
     sum += values[i];
     if (i >= window) sum -= values[i - window];
-    if (i >= window - 1) out[i] = sum / window;
+    if (i >= window - 1) out[i - window + 1 + half] = sum / window;
   }
   return out;
+}
+
+// The seed's window, shortened for small runs so the line still shows their trend.
+function averageWindowFor(n, seedWindow) {
+  return Math.max(1, Math.min(seedWindow, Math.max(5, Math.floor(n / 5)), n));
 }
 
 // Seed Fig. 2. curve: {strain, stress, broken}; bursts: [{strain, size}]; peakStrain marks ε_c.
@@ -123,7 +132,8 @@ export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logS
     return;
   }
   const sizes = burstRows.map((r) => r[1]);
-  const avg = movingAverage(sizes, Math.min(averageWindow, Math.max(1, sizes.length)));
+  const avgWindow = averageWindowFor(sizes.length, averageWindow);
+  const avg = movingAverage(sizes, avgWindow);
   const joined = uPlot.join([
     [curve.strain, curve.stress],
     [burstRows.map((r) => r[0]), sizes, avg],
@@ -151,7 +161,7 @@ export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logS
       { ...lineSeries('σ', COLORS.stress, { width: 1.75 }), scale: 'stress', value: (u, v) => (v === null ? '—' : num(v, 4)) },
       { label: 'Δ (burst)', scale: 'size', stroke: COLORS.burst, width: 1, paths: sticks, points: { show: false },
         value: (u, v) => (v === null ? '—' : String(v)) },
-      { ...lineSeries(`⟨Δ⟩ over ${Math.min(averageWindow, sizes.length)} bursts`, COLORS.average, { width: 1.5 }), scale: 'size',
+      { ...lineSeries(`⟨Δ⟩ over ${avgWindow} bursts`, COLORS.average, { width: 1.5 }), scale: 'size',
         value: (u, v) => (v === null ? '—' : num(v, 3)) },
     ],
     hooks: {

@@ -8,11 +8,11 @@ export function stateBadge(state) {
   return el('span', { class: `badge state-${String(s).replace(/[^a-z]/gi, '')}` }, s);
 }
 
-export function jobProgress(job, { onCancel } = {}) {
+export function jobProgress(job, { onCancel, badge = true } = {}) {
   const state = jobFields.state(job);
   const fraction = jobFields.fraction(job);
   const wrap = el('div', { class: 'progress-wrap', dataset: { job: jobFields.id(job), state } });
-  wrap.append(stateBadge(state));
+  if (badge) wrap.append(stateBadge(state));
   if (ACTIVE_STATES.has(state)) {
     const f = Number.isFinite(fraction) ? Math.max(0, Math.min(1, fraction)) : null;
     const bar = el('div', { class: `progress${f === null ? ' indeterminate' : ''}`, role: 'progressbar',

@@ -63,7 +63,7 @@ export function mountRunDetail(view, { id, params }) {
   el('span', { class: 'muted' }, ' bursts and statistics are projections of the break events, recomputed for any t_c'));
 
   const logToggle = el('input', { type: 'checkbox', id: 'log-sizes' });
-  const fig2 = figure('curve', 'Constitutive curve σ(ε) and burst sizes Δ', 'red bars: size of each burst at the strain of its first break; blue: moving average over 50 consecutive bursts; dashed: peak ε_c (cf. seed Fig. 2)',
+  const fig2 = figure('curve', 'Constitutive curve σ(ε) and burst sizes Δ', 'red bars: size of each burst at the strain of its first break; blue: centred moving average over 50 consecutive bursts (fewer for small runs); dashed: peak ε_c (cf. seed Fig. 2)',
     el('label', { class: 'toggle' }, logToggle, ' logarithmic Δ axis'));
   const fig2note = el('div', { class: 'fig-note' });
   fig2.node.append(fig2note);
@@ -75,6 +75,7 @@ export function mountRunDetail(view, { id, params }) {
   });
   const fig4 = figure('scaling', '⟨E⟩ and ⟨T⟩ against burst size Δ', 'binned means with the fitted power laws ⟨E⟩ ∝ Δ^ν_E, ⟨T⟩ ∝ Δ^ν_T (cf. seed Fig. 4a)');
   const fig4table = el('div', { class: 'fit-slot' });
+  const statsErrors = el('div');
   fig4.node.append(fig4table);
   const rawLinks = el('p', { class: 'raw-links muted' }, 'JSON: ',
     ...[['run', `runs/${id}`], ['curve', `runs/${id}/curve`], ['bursts', `runs/${id}/bursts${tcParam ? `?tc=${tcParam}` : ''}`],
@@ -86,6 +87,7 @@ export function mountRunDetail(view, { id, params }) {
     el('section', { class: 'panel' }, fig2.node),
     el('section', { class: 'panel' }, el('h2', {}, 'Burst statistics'),
       el('p', { class: 'muted' }, 'Log-binned probability densities before and after the stress peak, with maximum-likelihood fits of p(x) ∝ x^−a exp[−(x/x*)^c] on x ≥ x_min (cf. seed Fig. 3). Durations and waiting times in steps (bottom axis) and in units of t_c (top axis).'),
+      statsErrors,
       el('div', { class: 'grid2' }, ...fig3.map((f) => f.node))),
     el('section', { class: 'panel' }, fig4.node),
   );
@@ -107,7 +109,7 @@ export function mountRunDetail(view, { id, params }) {
     header.replaceChildren(el('h1', {}, `Run #${id}`), el('span', { class: 'kind' }, runFields.kind(r) ?? ''),
       stateBadge(state.job && ACTIVE_STATES.has(jobFields.state(state.job)) ? jobFields.state(state.job) : runFields.status(r)));
     const showJob = state.job && (ACTIVE_STATES.has(jobFields.state(state.job)) || jobFields.state(state.job) === 'failed');
-    progressSlot.replaceChildren(showJob ? jobProgress(state.job, { onCancel: cancel }) : '');
+    progressSlot.replaceChildren(showJob ? jobProgress(state.job, { onCancel: cancel, badge: false }) : '');
     const items = [
       summaryItem('particles N', int(runFields.particles(r))),
       summaryItem('beams', int(runFields.beams(r))),
@@ -186,7 +188,7 @@ export function mountRunDetail(view, { id, params }) {
       if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');
       else drawDensity(f.plot, { symbol: f.q.symbol, unit: f.q.key === 'size' ? 'broken beams' : f.q.key === 'energy' ? 'E_b R_min³' : '',
         series, time: f.q.time, tc: statsTc });
-      f.table.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')), perPhase.length ? fitTable(f.q, perPhase) : '');
+      f.table.replaceChildren(perPhase.length ? fitTable(f.q, perPhase) : '');
     }
     // Fig. 4a
     const series = [];
@@ -206,7 +208,8 @@ export function mountRunDetail(view, { id, params }) {
       }
     });
     drawScaling(fig4.plot, { series, tc: statsTc });
-    fig4table.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')), rows.length
+    statsErrors.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')));
+    fig4table.replaceChildren(rows.length
       ? el('table', { class: 'fit-table' }, el('thead', {}, el('tr', {}, el('th', {}, 'relation'), el('th', {}, 'phase'),
         el('th', { class: 'num' }, 'exponent'), el('th', { class: 'num' }, 'fit range Δ'))), el('tbody', {}, ...rows))
       : '');

@@ -1,0 +1,259 @@
+// Browser test of the page at / against the real service: starts `rockdem serve` on a fresh
+// store and a free loopback port, runs one small simulation through POST /jobs to the end, then
+// drives Debian's headless Chromium (playwright-core) over the runs list, the run's detail and
+// the job form, saving a screenshot of each. No mock: every answer comes from the service.
+//
+//   node tests/web/browser.test.mjs --binary build/service/rockdem --source . --out build/tests/web
+//
+// Environment: ROCKDEM_WEB_TEST_CONFIG (JSON) replaces the small run's configuration;
+// CHROMIUM (default /usr/bin/chromium) names the browser.
+import assert from 'node:assert/strict';
+import { spawn, spawnSync } from 'node:child_process';
+import { createWriteStream, existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { after, before, test } from 'node:test';
+import { pathToFileURL } from 'node:url';
+
+function argument(name, fallback) {
+  const i = process.argv.indexOf(`--${name}`);
+  return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : fallback;
+}
+
+const SOURCE = resolve(argument('source', new URL('../..', import.meta.url).pathname));
+const BINARY = resolve(argument('binary', join(SOURCE, 'build/service/rockdem')));
+const OUT = resolve(argument('out', join(SOURCE, 'build/tests/web')));
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+// N ≈ 300 prepares in seconds; the faster loading keeps the run short while it still fails by
+// the stress drop like a full-size sample.
+const SMALL_RUN = process.env.ROCKDEM_WEB_TEST_CONFIG
+  ? JSON.parse(process.env.ROCKDEM_WEB_TEST_CONFIG)
+  : { seed: 1, sample: { particles: 300 }, loading: { strain_rate_per_step: 1e-6 }, analysis: { tc: 25 } };
+const RUN_TIMEOUT_MS = 300_000;
+
+// The page's own readers and formatters, so the test compares what the page shows with what
+// the service answered, through the same field names.
+const model = await import(pathToFileURL(join(SOURCE, 'web/js/model.js')));
+const format = await import(pathToFileURL(join(SOURCE, 'web/js/format.js')));
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+function freePort() {
+  return new Promise((res, rej) => {
+    const srv = createServer();
+    srv.once('error', rej);
+    srv.listen(0, '127.0.0.1', () => {
+      const { port } = srv.address();
+      srv.close(() => res(port));
+    });
+  });
+}
+
+const ctx = { server: null, exited: null, base: '', browser: null, page: null, job: null, runId: null, tmp: '', pageErrors: [] };
+
+async function api(method, path, body) {
+  const r = await fetch(`${ctx.base}${path}`, {
+    method, headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  const text = await r.text();
+  let json = null;
+  try { json = text ? JSON.parse(text) : null; } catch { json = text; }
+  return { status: r.status, headers: r.headers, json };
+}
+
+async function waitFor(what, check, timeoutMs, intervalMs = 500) {
+  const t0 = Date.now();
+  let last;
+  while (Date.now() - t0 < timeoutMs) {
+    if (ctx.exited) throw new Error(`rockdem serve exited (${ctx.exited}) while waiting for ${what}; see ${join(OUT, 'serve.log')}`);
+    try {
+      last = await check();
+      if (last) return last;
+    } catch (e) {
+      last = e;
+    }
+    await sleep(intervalMs);
+  }
+  throw new Error(`timed out after ${timeoutMs / 1000} s waiting for ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
+}
+
+before(async () => {
+  mkdirSync(OUT, { recursive: true });
+  assert.ok(existsSync(BINARY), `no rockdem binary at ${BINARY}`);
+  const help = spawnSync(BINARY, ['--help'], { encoding: 'utf8' });
+  assert.match(`${help.stdout}${help.stderr}`, /^\s+serve\s/m, `${BINARY} has no serve command`);
+  assert.ok(existsSync(CHROMIUM), `no Chromium at ${CHROMIUM} (deploy/setup.sh installs Debian's chromium)`);
+
+  ctx.tmp = mkdtempSync(join(tmpdir(), 'rockdem-web-'));
+  const port = await freePort();
+  ctx.base = `http://127.0.0.1:${port}`;
+  const log = createWriteStream(join(OUT, 'serve.log'));
+  ctx.server = spawn(BINARY, ['serve', '--db', join(ctx.tmp, 'rockdem.sqlite'), '--host', '127.0.0.1', '--port', String(port), '--workers', '1'],
+    { cwd: ctx.tmp, stdio: ['ignore', 'pipe', 'pipe'] });
+  ctx.server.stdout.pipe(log);
+  ctx.server.stderr.pipe(log);
+  ctx.server.on('exit', (code, signal) => { ctx.exited = signal ?? `code ${code}`; });
+  await waitFor('GET /healthz → 200', async () => (await fetch(`${ctx.base}/healthz`)).status === 200, 30_000, 200);
+
+  const require = createRequire(join(SOURCE, 'web/package.json'));
+  const { chromium } = require('playwright-core');
+  // Headless Chromium in this sandbox: no sandbox, no GPU, no traffic to anything but loopback,
+  // and a fresh profile every time.
+  ctx.browser = await chromium.launchPersistentContext(join(ctx.tmp, 'chromium-profile'), {
+    executablePath: CHROMIUM, headless: true, viewport: { width: 1360, height: 900 },
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--disable-sync', '--no-first-run', '--disable-quic'],
+  });
+  ctx.page = await ctx.browser.newPage();
+  ctx.page.on('pageerror', (e) => ctx.pageErrors.push(e.message));
+});
+
+after(async () => {
+  await ctx.browser?.close().catch(() => {});
+  if (ctx.server && !ctx.exited) {
+    ctx.server.kill('SIGTERM');
+    for (let i = 0; i < 50 && !ctx.exited; i++) await sleep(100);
+    if (!ctx.exited) ctx.server.kill('SIGKILL');
+  }
+  if (ctx.tmp) rmSync(ctx.tmp, { recursive: true, force: true });
+});
+
+test('the service serves the page and uPlot from web/', async () => {
+  const index = await fetch(`${ctx.base}/`);
+  assert.equal(index.status, 200, 'GET /');
+  assert.match(await index.text(), /<main id="view"/, 'GET / is web/index.html');
+  const uplot = await fetch(`${ctx.base}/vendor/uplot/uPlot.esm.js`);
+  assert.equal(uplot.status, 200, 'GET /vendor/uplot/uPlot.esm.js (web/node_modules/uplot/dist)');
+  assert.match(uplot.headers.get('content-type') ?? '', /javascript/, 'ES modules need a JavaScript content type');
+});
+
+test('a small run submitted through POST /jobs succeeds', async () => {
+  const answer = await api('POST', '/jobs', SMALL_RUN);
+  assert.equal(answer.status, 202, `POST /jobs: ${JSON.stringify(answer.json)}`);
+  ctx.job = model.jobFields.id(answer.json);
+  ctx.runId = model.jobFields.runId(answer.json);
+  assert.ok(ctx.job !== undefined && ctx.runId !== undefined, `POST /jobs answer: ${JSON.stringify(answer.json)}`);
+  const final = await waitFor(`job ${ctx.job} to finish`, async () => {
+    const j = (await api('GET', `/jobs/${ctx.job}`)).json;
+    return ['succeeded', 'failed', 'cancelled'].includes(model.jobFields.state(j)) ? j : null;
+  }, RUN_TIMEOUT_MS, 1000);
+  assert.equal(model.jobFields.state(final), 'succeeded', `job ${ctx.job}: ${JSON.stringify(final)}`);
+});
+
+test('the runs list shows the run with its figures, linked to its detail', async () => {
+  const { page } = ctx;
+  const run = (await api('GET', `/runs/${ctx.runId}`)).json;
+  await page.goto(`${ctx.base}/#/runs`);
+  const row = page.locator(`#runs-table tr[data-run="${ctx.runId}"]`);
+  await row.waitFor({ timeout: 15_000 });
+  const cells = await row.locator('td').allTextContents();
+  assert.equal(cells[0], `#${ctx.runId}`);
+  assert.equal(cells[1], model.runFields.kind(run));
+  assert.equal(cells[3], format.int(model.runFields.particles(run)), 'particles N as GET /runs/<id> says');
+  assert.equal(cells[9], format.int(model.runFields.breaks(run)), 'break events as GET /runs/<id> says');
+  assert.equal(cells[10], format.int(model.runFields.bursts(run)), 'bursts as GET /runs/<id> says');
+  assert.ok(model.runFields.breaks(run) > 0, `the small run broke no beam: ${JSON.stringify(run)}`);
+  assert.equal(await page.locator('.error-box').count(), 0, await page.locator('.error-box').allTextContents().then(String));
+  // Sorting by particle count flips its direction on a second click.
+  const th = page.locator('th:has(button[data-sort="particles"])');
+  await th.locator('button').click();
+  assert.equal(await th.getAttribute('aria-sort'), 'descending');
+  await th.locator('button').click();
+  assert.equal(await th.getAttribute('aria-sort'), 'ascending');
+  await page.screenshot({ path: join(OUT, 'runs-list.png'), fullPage: true });
+  await row.locator('a.run-link').click();
+  await page.waitForURL(new RegExp(`#/runs/${ctx.runId}$`));
+});
+
+// Pixels of one colour inside a plot's drawing area (uPlot's bbox, axes and labels excluded):
+// the series really was drawn, not just the frame.
+async function pixelsOfColour(page, plotId, hex) {
+  return page.evaluate(([id, colour]) => {
+    const container = document.getElementById(id);
+    const u = container?.__uplot;
+    const canvas = container?.querySelector('canvas');
+    if (!u || !canvas) return -1;
+    const want = [1, 3, 5].map((k) => parseInt(colour.slice(k, k + 2), 16));
+    const { left, top, width, height } = u.bbox;
+    const { data } = canvas.getContext('2d').getImageData(Math.round(left), Math.round(top), Math.round(width), Math.round(height));
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i + 3] > 200 && Math.abs(data[i] - want[0]) < 40 && Math.abs(data[i + 1] - want[1]) < 40 && Math.abs(data[i + 2] - want[2]) < 40) n++;
+    }
+    return n;
+  }, [plotId, hex]);
+}
+
+test('the run detail draws σ(ε) with the bursts, the densities with their fits, and ⟨E⟩, ⟨T⟩ against Δ', async () => {
+  const { page } = ctx;
+  const { COLORS: colours } = await import(pathToFileURL(join(SOURCE, 'web/js/colors.js')));
+  const plots = ['curve', 'size', 'energy', 'duration', 'waiting', 'scaling'];
+  await page.waitForFunction((ids) => ids.every((id) => ['drawn', 'empty'].includes(document.getElementById(`plot-${id}`)?.dataset.state)),
+    plots, { timeout: 30_000 });
+  await page.waitForTimeout(300);  // the fit tables fill in the same pass; let layout settle for the screenshot
+  await page.screenshot({ path: join(OUT, 'run-detail.png'), fullPage: true });
+  const errors = await page.locator('.error-box').allTextContents();
+  assert.deepEqual(errors, [], 'no endpoint of the run failed');
+
+  const states = await page.evaluate((ids) => Object.fromEntries(ids.map((id) => {
+    const p = document.getElementById(`plot-${id}`);
+    return [id, { state: p.dataset.state, points: Number(p.dataset.points) }];
+  })), plots);
+  const curve = (await api('GET', `/runs/${ctx.runId}/curve`)).json;
+  const curvePoints = Array.isArray(curve) ? curve.length : (curve.points ?? []).length;
+  assert.ok(curvePoints > 0, 'GET /runs/<id>/curve has points');
+  assert.equal(states.curve.state, 'drawn', JSON.stringify(states));
+  assert.ok(states.curve.points >= curvePoints, `σ(ε) drew ${states.curve.points} points, the curve has ${curvePoints}`);
+  assert.ok(await pixelsOfColour(page, 'plot-curve', colours.stress) > 200, 'the σ(ε) line is on the canvas');
+  assert.ok(await pixelsOfColour(page, 'plot-curve', colours.burst) > 5, 'burst bars are on the canvas');
+  assert.equal(states.size.state, 'drawn', JSON.stringify(states));
+  assert.ok(await pixelsOfColour(page, 'plot-size', colours.pre) > 20, 'p(Δ) pre-peak points are on the canvas');
+  for (const id of plots) assert.ok(states[id].state === 'drawn' || states[id].state === 'empty', `${id}: ${states[id].state}`);
+  assert.ok(plots.filter((id) => states[id].state === 'drawn').length >= 4, `most figures drawn: ${JSON.stringify(states)}`);
+
+  // The exponents beside the fits are the service's.
+  const pre = (await api('GET', `/runs/${ctx.runId}/stats?phase=pre`)).json;
+  const sizeFit = model.fitOf(model.statsQuantity(pre, 'pre', model.QUANTITIES[0]));
+  if (sizeFit) {
+    const shown = await page.locator('#fig-size table.fit-table tbody tr').first().locator('td.exponent').textContent();
+    assert.equal(shown, format.withError(sizeFit.exponent, sizeFit.exponentErr), 'τ shown as GET /stats?phase=pre says');
+  }
+  assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
+});
+
+test('the job form shows the service’s validation error beside the field, then submits', async () => {
+  const { page } = ctx;
+  await page.goto(`${ctx.base}/#/new`);
+  await page.fill('#f-sample-particles', '-300');
+  await page.click('#job-submit');
+  const fieldError = page.locator('#f-sample-particles-error');
+  await page.waitForFunction(() => document.querySelector('#f-sample-particles-error')?.textContent.trim() !== '', null, { timeout: 10_000 });
+  assert.ok((await fieldError.textContent()).trim().length > 0);
+  assert.equal(await page.getAttribute('#f-sample-particles', 'aria-invalid'), 'true');
+  assert.match(await page.locator('#form-errors').textContent(), /422/);
+  await page.screenshot({ path: join(OUT, 'job-form-error.png'), fullPage: true });
+
+  await page.fill('#f-sample-particles', String(SMALL_RUN.sample?.particles ?? 300));
+  await page.fill('#f-loading-strain_rate_per_step', String(SMALL_RUN.loading?.strain_rate_per_step ?? 1e-6));
+  await page.click('#job-submit');
+  await page.waitForURL(/#\/runs\/[^/]+$/, { timeout: 10_000 });
+  const newRun = decodeURIComponent(new URL(page.url()).hash.split('/').pop());
+  assert.notEqual(newRun, String(ctx.runId), 'a new run');
+  const all = (await api('GET', '/jobs')).json;
+  const list = Array.isArray(all) ? all : all.jobs ?? all.items ?? [];
+  const job = model.latestJobByRun(list).get(newRun);
+  assert.ok(job, `GET /jobs lists a job for run ${newRun}`);
+  await page.locator('.panel-head .badge').first().waitFor({ timeout: 10_000 });
+  await page.screenshot({ path: join(OUT, 'job-submitted.png'), fullPage: true });
+  // The second run is not needed: cancel it from the page while it is queued or running.
+  const cancel = page.locator('.detail-progress button.link-button');
+  if (await cancel.isVisible()) {
+    await cancel.click();
+    await waitFor(`job ${model.jobFields.id(job)} to stop`, async () =>
+      ['cancelled', 'succeeded', 'failed'].includes(model.jobFields.state((await api('GET', `/jobs/${model.jobFields.id(job)}`)).json)), 30_000);
+    assert.notEqual(model.jobFields.state((await api('GET', `/jobs/${model.jobFields.id(job)}`)).json), 'failed', 'cancel does not fail the job');
+  }
+});
