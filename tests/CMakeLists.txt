@@ -31,12 +31,19 @@ rockdem_test_suite(test_analysis analysis rockdem_analysis)
 rockdem_test_suite(test_service  service  rockdem_http rockdem_jobs)
 rockdem_test_suite(test_cli      cli      rockdem_engine)
 
-# The page's browser test (tests/web): headless Chromium, driven by node and playwright-core from
-# web/node_modules, against a real `rockdem serve` with a small finished run. Registered only once
-# the HTTP layer has sources, so the tree tests green before the service lands.
+# The page (web/) under node: its arithmetic (tests/web/units.test.mjs), and its browser test
+# (tests/web/browser.test.mjs): headless Chromium, driven by playwright-core from web/node_modules,
+# against a real `rockdem serve` with a small finished run. The browser test is registered only
+# once the HTTP layer has sources, so the tree tests green before the service lands.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  add_test(NAME web_units COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/units.test.mjs)
+endif()
 file(GLOB_RECURSE ROCKDEM_HTTP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/service/http/*.cpp)
 if(ROCKDEM_HTTP_SOURCES)
-  find_program(NODE_EXECUTABLE node REQUIRED)
+  if(NOT NODE_EXECUTABLE)
+    message(FATAL_ERROR "the web_browser test needs node (deploy/setup.sh installs nodejs)")
+  endif()
   add_test(NAME web_browser
     COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser.test.mjs
             --binary $<TARGET_FILE:rockdem> --source ${CMAKE_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/web)

@@ -3,8 +3,8 @@
 // page can say exactly what went wrong instead of showing an empty plot.
 
 export class ApiError extends Error {
-  constructor(method, url, status, body) {
-    super(describe(method, url, status, body));
+  constructor(method, url, status, body, statusText = '') {
+    super(describe(method, url, status, body, statusText));
     this.method = method;
     this.url = url;
     this.status = status;
@@ -18,13 +18,15 @@ export class ApiError extends Error {
   }
 }
 
-function describe(method, url, status, body) {
-  const head = `${method} /${String(url).replace(/^\//, '')} → ${status === 0 ? 'no answer' : status}`;
+function describe(method, url, status, body, statusText) {
+  const code = status === 0 ? 'no answer' : `${status}${statusText ? ` ${statusText}` : ''}`;
+  const head = `${method} /${String(url).replace(/^\//, '')} → ${code}`;
   if (body && typeof body === 'object') {
     const parts = [body.title, body.detail].filter(Boolean);
     return parts.length ? `${head}: ${parts.join(' — ')}` : head;
   }
-  if (typeof body === 'string' && body.trim()) return `${head}: ${body.trim().slice(0, 300)}`;
+  // An HTML error page says nothing a researcher needs; plain text is shown, shortened.
+  if (typeof body === 'string' && body.trim() && !body.trim().startsWith('<')) return `${head}: ${body.trim().slice(0, 300)}`;
   return head;
 }
 
@@ -46,7 +48,7 @@ async function request(method, url, { body, contentType } = {}) {
       parsed = text;
     }
   }
-  if (!response.ok) throw new ApiError(method, url, response.status, parsed);
+  if (!response.ok) throw new ApiError(method, url, response.status, parsed, response.statusText);
   return { status: response.status, headers: response.headers, body: parsed };
 }
 
@@ -88,17 +90,20 @@ export const api = {
   stats: (id, params) => getJson(`runs/${encodeURIComponent(id)}/stats${query(params)}`),
 };
 
-// The whole burst catalogue, read in pages (`limit`, `offset`) so no single answer is huge.
-// Bounded: a catalogue beyond maxPages·pageSize is reported, not silently cut.
-export async function allBursts(id, { tc, phase = 'all', pageSize = 5000, maxPages = 200 } = {}) {
+// The whole burst catalogue, read in pages (`limit`, `offset`) so no single answer is huge. It
+// reads on until a page comes back empty (or `total` is reached, when the answer states it), so
+// a service that caps `limit` below ours still yields every burst. Bounded: a catalogue beyond
+// maxPages pages is reported, not silently cut.
+export async function allBursts(id, { tc, phase = 'all', pageSize = 5000, maxPages = 400 } = {}) {
   const out = [];
+  const url = `/runs/${id}/bursts`;
   for (let page = 0; page < maxPages; page++) {
-    const url = `/runs/${id}/bursts`;
-    const body = await api.burstsPage(id, { tc, phase, limit: pageSize, offset: page * pageSize });
+    const body = await api.burstsPage(id, { tc, phase, limit: pageSize, offset: out.length });
     const rows = listOf(body, 'bursts', url);
+    const total = body && !Array.isArray(body) ? Number(body.total ?? body.count) : NaN;
+    if (rows.length === 0) return out;
     out.push(...rows);
-    const total = body && !Array.isArray(body) ? (body.total ?? body.count) : undefined;
-    if (rows.length < pageSize || (Number.isFinite(total) && out.length >= total)) return out;
+    if (Number.isFinite(total) && out.length >= total) return out;
   }
-  throw new Error(`/runs/${id}/bursts: more than ${maxPages * pageSize} bursts; not all were read`);
+  throw new Error(`${url}: more than ${maxPages} pages of bursts; not all were read`);
 }

@@ -16,7 +16,7 @@ function hasCutoff(fit) {
 }
 
 // ∫_xmin^∞ f(x) dx by Simpson's rule in u = ln x, out to where the cutoff has killed f.
-function continuousNorm(fit, xmin) {
+export function continuousNorm(fit, xmin) {
   if (!hasCutoff(fit)) return fit.exponent > 1 ? Math.pow(xmin, 1 - fit.exponent) / (fit.exponent - 1) : NaN;
   const c = Number.isFinite(fit.shape) && fit.shape > 0 ? fit.shape : 1;
   const xEnd = Math.max(xmin * 10, fit.cutoff * Math.pow(60, 1 / c));
@@ -34,7 +34,7 @@ function continuousNorm(fit, xmin) {
 }
 
 // Σ_{k ≥ xmin} f(k), summed term by term, with the tail beyond K taken as an integral.
-function discreteNorm(fit, xmin) {
+export function discreteNorm(fit, xmin) {
   const k0 = Math.max(1, Math.ceil(xmin));
   const K = Math.max(k0 + 1000, 200000);
   let s = 0;

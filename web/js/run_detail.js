@@ -54,7 +54,7 @@ export function mountRunDetail(view, { id, params }) {
   const progressSlot = el('div', { class: 'detail-progress' });
   const summary = el('div', { class: 'summary' });
   const configBox = el('details', { class: 'config' }, el('summary', {}, 'Configuration (as stored)'), el('pre', {}, '…'));
-  const tcInput = el('input', { type: 'number', min: '1', step: '1', id: 'tc-input', value: tcParam ?? '', placeholder: 'run’s t_c', 'aria-label': 't_c in steps' });
+  const tcInput = el('input', { type: 'number', min: '1', step: '1', id: 'tc-input', value: tcParam ?? '', placeholder: '', 'aria-label': 't_c in steps' });
   const tcForm = el('form', { class: 'tc-form', onsubmit: (ev) => {
     ev.preventDefault();
     const v = tcInput.value.trim();
@@ -118,7 +118,9 @@ export function mountRunDetail(view, { id, params }) {
       summaryItem('peak stress σ_c', num(runFields.peakStress(r), 4), 'in units of the beam Young modulus E_b'),
       summaryItem('peak strain ε_c', num(runFields.peakStrain(r), 4)),
       summaryItem('break events', int(runFields.breaks(r))),
-      summaryItem('bursts', int(runFields.bursts(r)), 'at the run’s stored t_c'),
+      bursts && !burstsError
+        ? summaryItem(tcParam ? `bursts at t_c = ${num(tcValue(), 3)}` : 'bursts', int(bursts.length), 'the catalogue drawn below')
+        : summaryItem('bursts', int(runFields.bursts(r)), 'at the run’s stored t_c'),
       summaryItem('t_c [steps]', num(tcValue(), 3)),
     ];
     if (bursts && bursts.length) {

@@ -1,0 +1,85 @@
+// The page's own arithmetic, under node (no browser, no service): the normalisation that draws
+// the server's fits over the binned densities, checked against closed-form integrals and sums;
+// the scaling line; the reading of stats answers and 422 field names; the number formats.
+//
+//   node tests/web/units.test.mjs
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { continuousNorm, discreteNorm, fittedDensity, scalingLine } from '../../web/js/fitcurve.js';
+import { withError } from '../../web/js/format.js';
+import { normaliseField } from '../../web/js/job_form.js';
+import { QUANTITIES, bins, fitOf, scalingOf, statsQuantity } from '../../web/js/model.js';
+
+const close = (actual, expected, rel, what) =>
+  assert.ok(Math.abs(actual - expected) <= rel * Math.abs(expected), `${what}: ${actual} vs ${expected}`);
+
+test('continuous normalisation: ∫ x^-a from xmin is xmin^(1-a)/(a-1) when the cutoff is far away', () => {
+  close(continuousNorm({ exponent: 2.5, cutoff: 1e12, shape: 1 }, 3), Math.pow(3, -1.5) / 1.5, 1e-4, 'a = 2.5');
+});
+
+test('continuous normalisation: ∫ exp(-x/x*) from xmin is x* exp(-xmin/x*)', () => {
+  close(continuousNorm({ exponent: 0, cutoff: 10, shape: 1 }, 2), 10 * Math.exp(-0.2), 1e-6, 'a = 0, c = 1');
+});
+
+test('continuous normalisation: ∫ exp(-(x/s)²) from ~0 is s√π/2', () => {
+  close(continuousNorm({ exponent: 0, cutoff: 7, shape: 2 }, 1e-9), (7 * Math.sqrt(Math.PI)) / 2, 1e-6, 'a = 0, c = 2');
+});
+
+test('discrete normalisation: Σ k^-2 from 1 is π²/6', () => {
+  close(discreteNorm({ exponent: 2 }, 1), (Math.PI * Math.PI) / 6, 1e-9, 'ζ(2)');
+});
+
+test('discrete normalisation: Σ exp(-k/x*) from 1 is a geometric series', () => {
+  const q = Math.exp(-1 / 5);
+  close(discreteNorm({ exponent: 0, cutoff: 5, shape: 1 }, 1), q / (1 - q), 1e-9, 'geometric');
+});
+
+test('the fitted density carries the fitted share n/N: p(xmin) = (n/N)(a-1)/xmin for a pure power law', () => {
+  const b = [{ x: 2, p: 0.1, count: 60 }, { x: 20, p: 0.001, count: 40 }];
+  const pts = fittedDensity({ exponent: 2.5, xmin: 2, n: 40 }, b);
+  assert.equal(pts[0][0], 2);
+  close(pts[0][1], (0.4 * 1.5) / 2, 1e-9, 'p(xmin)');
+  // and falls as x^-a along the way
+  const [x1, p1] = pts[pts.length - 1];
+  close(p1, pts[0][1] * Math.pow(x1 / 2, -2.5), 1e-9, 'slope');
+});
+
+test('no fitted curve for a pure power law that cannot be normalised (a ≤ 1)', () => {
+  assert.deepEqual(fittedDensity({ exponent: 0.9, xmin: 1, n: 5 }, [{ x: 1, p: 1, count: 5 }]), []);
+});
+
+test('the scaling line takes its intercept from the means when the service gives no prefactor', () => {
+  const points = [1, 2, 4, 8, 16].map((x) => ({ x, y: 3 * Math.pow(x, 0.8), count: 10 }));
+  const line = scalingLine({ points, exponent: 0.8 });
+  close(line[0][1], 3, 1e-12, 'at Δ = 1');
+  close(line[1][1], 3 * Math.pow(16, 0.8), 1e-12, 'at Δ = 16');
+  const given = scalingLine({ points, exponent: 0.8, prefactor: 5, xmin: 2, xmax: 8 });
+  assert.deepEqual(given.map((p) => p[0]), [2, 8]);
+  close(given[0][1], 5 * Math.pow(2, 0.8), 1e-12, 'prefactor');
+});
+
+test('a quantity is found at the top of a stats answer, under the phase, or under distributions', () => {
+  const size = QUANTITIES[0];
+  const q = { bins: [{ x: 1, p: 0.5, count: 10 }, { x: 0, p: 1, count: 1 }], fit: { exponent: 2.2, exponent_sigma: 0.1, xmin: 1, n: 10 } };
+  for (const answer of [{ size: q }, { pre: { size: q } }, { phases: { pre: { size: q } } }, { distributions: { size: q } }]) {
+    assert.equal(statsQuantity(answer, 'pre', size), q, JSON.stringify(answer));
+  }
+  assert.equal(statsQuantity({ energy: q }, 'pre', size), undefined);
+  assert.deepEqual(bins(q), [{ x: 1, p: 0.5, count: 10 }], 'x = 0 cannot sit on a log axis');
+  assert.equal(fitOf(q).exponentErr, 0.1);
+  const sc = scalingOf({ post: { energy_vs_size: { bins: [{ x: 2, mean: 3, count: 4 }], fit: { exponent: 1.1 } } } }, 'post', { aliases: ['energy_vs_size'] });
+  assert.deepEqual(sc.points, [{ x: 2, y: 3, count: 4 }]);
+  assert.equal(sc.exponent, 1.1);
+});
+
+test('422 field names in any common spelling name the same input', () => {
+  for (const f of ['sample.particles', '/sample/particles', '$.sample.particles', 'sample/particles']) {
+    assert.equal(normaliseField(f), 'sample.particles', f);
+  }
+});
+
+test('an exponent is shown with two significant digits of its uncertainty', () => {
+  assert.equal(withError(2.2234, 0.047), '2.223 ± 0.047');
+  assert.equal(withError(2.2234, 0.47), '2.22 ± 0.47');
+  assert.equal(withError(1200, 310), '1200 ± 310');
+});
