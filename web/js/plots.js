@@ -72,8 +72,7 @@ function lineSeries(label, color, { dash, width = 2 } = {}) {
 
 // Keeps a plot as wide as its container, and drops the old instance on redraw.
 function mount(container, opts, data, pointCount) {
-  container.__uplot?.destroy();
-  container.__resize?.disconnect();
+  disposePlot(container);
   container.replaceChildren();
   const width = Math.max(320, container.clientWidth || 640);
   const u = new uPlot({ ...opts, width }, data, container);
@@ -89,10 +88,16 @@ function mount(container, opts, data, pointCount) {
   return u;
 }
 
-export function emptyPlot(container, message) {
+// Releases a plot's uPlot instance (its window listeners) and its resize observer.
+export function disposePlot(container) {
   container.__uplot?.destroy();
   container.__resize?.disconnect();
   container.__uplot = null;
+  container.__resize = null;
+}
+
+export function emptyPlot(container, message) {
+  disposePlot(container);
   container.dataset.points = '0';
   container.dataset.state = 'empty';
   container.replaceChildren();
@@ -190,6 +195,30 @@ export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logS
   mount(container, opts, joined, curve.strain.length + burstRows.length);
 }
 
+// Writes each label beside its point (data coordinates) in its colour: the exponents beside
+// the fitted curves, as the seed's figures carry them.
+function annotate(labels) {
+  return (u) => {
+    const ctx = u.ctx;
+    ctx.save();
+    ctx.font = `600 ${Math.round(12 * devicePixelRatio)}px system-ui, sans-serif`;
+    ctx.textBaseline = 'bottom';
+    for (const { x, y, text, color, scale = 'y' } of labels) {
+      const px = u.valToPos(x, 'x', true);
+      const py = u.valToPos(y, scale, true);
+      if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
+      const w = ctx.measureText(text).width;
+      const left = Math.min(Math.max(px + 6 * devicePixelRatio, u.bbox.left + 2), u.bbox.left + u.bbox.width - w - 2);
+      const top = Math.min(Math.max(py - 4 * devicePixelRatio, u.bbox.top + 14 * devicePixelRatio), u.bbox.top + u.bbox.height - 2);
+      ctx.fillStyle = 'rgba(255,255,255,0.6)';
+      ctx.fillRect(left - 2, top - 14 * devicePixelRatio, w + 4, 15 * devicePixelRatio);
+      ctx.fillStyle = color;
+      ctx.fillText(text, left, top);
+    }
+    ctx.restore();
+  };
+}
+
 // Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel}].
 // time: durations and waiting times, labelled in steps below and in t_c above.
 export function drawDensity(container, { symbol, unit, series, time = false, tc }) {
@@ -218,9 +247,14 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc 
     axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} Δt)`, grid: { show: false },
       values: (u, splits) => splits.map((v) => (logTick(v) === '' ? '' : num(v / tc, 2))), space: 40 }));
   }
+  const labels = shown.filter((s) => s.fitPoints.length && s.fitText).map((s, k) => {
+    const at = s.fitPoints[Math.floor(s.fitPoints.length * (0.3 + 0.25 * k))] ?? s.fitPoints[0];
+    return { x: at[0], y: at[1], text: s.fitText, color: s.fitColor ?? s.color };
+  });
   const opts = {
     height: 300,
     legend: { live: false },
+    hooks: { draw: [annotate(labels)] },
     cursor: { drag: { x: true, y: true, uni: 20 }, points: { size: 7 } },
     scales: { x: { time: false, distr: 3, log: 10 }, y: { distr: 3, log: 10 } },
     axes,
@@ -252,9 +286,13 @@ export function drawScaling(container, { series, tc }) {
   }
   const data = uPlot.join(tables);
   const tcNote = Number.isFinite(tc) ? ` (t_c = ${num(tc, 3)} Δt)` : '';
+  const labels = shown.filter((s) => s.line.length && s.lineText).map((s) => ({
+    x: s.line[1][0], y: s.line[1][1], text: s.lineText, color: s.color, scale: s.axis,
+  }));
   const opts = {
     height: 320,
     legend: { live: false },
+    hooks: { draw: [annotate(labels)] },
     cursor: { points: { size: 7 } },
     scales: { x: { time: false, distr: 3, log: 10 }, E: { distr: 3, log: 10 }, T: { distr: 3, log: 10 } },
     axes: [

@@ -8,7 +8,7 @@ import {
   ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
   powerLawOf, runFields, scalingOf, statsQuantity,
 } from './model.js';
-import { COLORS, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot } from './plots.js';
+import { COLORS, disposePlot, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot } from './plots.js';
 import { poll } from './poller.js';
 import { jobProgress, stateBadge } from './progress.js';
 
@@ -36,11 +36,11 @@ function fitTable(q, perPhase) {
     el('td', { class: 'num' }, fit ? withError(fit.shape, fit.shapeErr) : '—'),
     el('td', { class: 'num' }, fit ? num(fit.xmin, 3) : '—'),
     el('td', { class: 'num' }, fit ? `${int(fit.n)}${nTotal ? ` / ${int(nTotal)}` : ''}` : nTotal ? `— / ${int(nTotal)}` : '—'),
-    el('td', { class: 'num' }, pl ? `${withError(pl.alpha, pl.sigma)}${Number.isFinite(pl.D) ? ` (D = ${num(pl.D, 2)})` : ''}` : '—')));
+    el('td', { class: 'num', title: pl ? `x_min = ${num(pl.xmin, 3)}, KS distance D = ${num(pl.D, 3)}` : null }, pl ? withError(pl.alpha, pl.sigma) : '—')));
   return el('table', { class: 'fit-table' },
     el('thead', {}, el('tr', {}, el('th', {}, 'phase'), el('th', { class: 'num' }, q.exponent), el('th', { class: 'num' }, q.cutoff),
       el('th', { class: 'num' }, q.shape), el('th', { class: 'num' }, 'x_min'), el('th', { class: 'num', title: 'fitted (x ≥ x_min) / all' }, 'n fitted'),
-      el('th', { class: 'num', title: 'pure power law, as the Python powerlaw package: alpha ± sigma, KS distance D' }, 'pure power law α'))),
+      el('th', { class: 'num', title: 'pure power law, as the Python powerlaw package: alpha ± sigma, KS distance D' }, 'pure PL α'))),
     el('tbody', {}, ...rows));
 }
 
@@ -54,7 +54,7 @@ export function mountRunDetail(view, { id, params }) {
   const progressSlot = el('div', { class: 'detail-progress' });
   const summary = el('div', { class: 'summary' });
   const configBox = el('details', { class: 'config' }, el('summary', {}, 'Configuration (as stored)'), el('pre', {}, '…'));
-  const tcInput = el('input', { type: 'number', min: '1', step: '1', id: 'tc-input', value: tcParam ?? '', placeholder: '', 'aria-label': 't_c in steps' });
+  const tcInput = el('input', { type: 'number', min: '0', step: 'any', id: 'tc-input', value: tcParam ?? '', placeholder: '', 'aria-label': 't_c in steps' });
   const tcForm = el('form', { class: 'tc-form', onsubmit: (ev) => {
     ev.preventDefault();
     const v = tcInput.value.trim();
@@ -185,6 +185,7 @@ export function mountRunDetail(view, { id, params }) {
           label: `${phase.label} (${int(nTotal)})`, color: phase.color, bins: b,
           fitPoints: fittedDensity(fit, b), fitColor: phase.color, dash: phase.dash,
           fitLabel: fit ? `fit ${phase.label}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : '',
+          fitText: fit ? `${f.q.exponent} = ${num(fit.exponent, 3)}` : '',
         });
       });
       if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');
@@ -203,7 +204,8 @@ export function mountRunDetail(view, { id, params }) {
         const isT = s.key === 'duration_vs_size';
         series.push({ label: `${s.symbol} ${phase.label}`, color: isT ? shade(phase.color) : phase.color, axis: isT ? 'T' : 'E',
           points: sc.points, line: scalingLine(sc), dash: phase.dash,
-          lineLabel: `${s.exponent} = ${withError(sc.exponent, sc.exponentErr)} (${phase.label})` });
+          lineLabel: `${s.exponent} = ${withError(sc.exponent, sc.exponentErr)} (${phase.label})`,
+          lineText: Number.isFinite(sc.exponent) ? `${s.exponent} = ${num(sc.exponent, 3)}` : '' });
         rows.push(el('tr', {}, el('th', { scope: 'row' }, `${s.symbol}(Δ)`), el('td', {}, phase.label),
           el('td', { class: 'num exponent' }, `${s.exponent} = ${withError(sc.exponent, sc.exponentErr)}`),
           el('td', { class: 'num' }, Number.isFinite(sc.xmin) || Number.isFinite(sc.xmax) ? `${num(sc.xmin, 3)} … ${num(sc.xmax, 3)}` : '—')));
@@ -268,7 +270,11 @@ export function mountRunDetail(view, { id, params }) {
     }
   }, { interval: 1500, wanted: isActive });
   loadAll().then(() => { if (isActive()) poller.start(); });
-  return () => { state.stopped = true; poller.stop(); };
+  return () => {
+    state.stopped = true;
+    poller.stop();
+    for (const p of [fig2.plot, fig4.plot, ...fig3.map((f) => f.plot)]) disposePlot(p);
+  };
 }
 
 // The ⟨T⟩ series use a darker tone of the phase colour, so the two relations stay apart.
