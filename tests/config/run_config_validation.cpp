@@ -1,0 +1,110 @@
+// The run configuration through its real interface: JSON text in, RunConfig or field errors out.
+#include <catch2/catch.hpp>
+
+#include "config/run_config.hpp"
+
+using namespace rockdem;
+using namespace rockdem::config;
+
+namespace {
+std::vector<FieldError> errors_of(const std::string& text, const Limits& limits = {}) {
+    try {
+        parse_run_config_text(text, limits);
+    } catch (const ValidationError& e) {
+        return e.errors;
+    }
+    return {};
+}
+
+bool has_error(const std::vector<FieldError>& errs, const std::string& field, const std::string& fragment) {
+    for (const auto& e : errs)
+        if (e.field == field && e.message.find(fragment) != std::string::npos) return true;
+    return false;
+}
+}  // namespace
+
+TEST_CASE("an empty configuration gives the seed paper's defaults", "[config]") {
+    RunConfig c = parse_run_config_text("{}");
+    CHECK(c.seed == 1);
+    CHECK(c.sample.particles == 20000);
+    CHECK(c.sample.radius_sigma == Approx(0.56));
+    CHECK(c.beams.eps_th == Approx(0.003));
+    CHECK(c.beams.theta_th_deg == Approx(2.0));
+    CHECK(c.beams.network == BeamNetwork::contact);
+    CHECK(c.loading.strain_rate_per_step == Approx(1.8e-7));
+    CHECK(c.analysis.tc == Approx(25));
+}
+
+TEST_CASE("the contract's example configuration is read field by field", "[config]") {
+    RunConfig c = parse_run_config_text(R"({"seed": 7, "sample": {"particles": 2000},
+        "loading": {"strain_rate_per_step": 3.6e-7, "dt": "auto"}, "analysis": {"tc": 30},
+        "beams": {"network": "delaunay", "theory": "timoshenko", "tension_only": true}})");
+    CHECK(c.seed == 7);
+    CHECK(c.sample.particles == 2000);
+    CHECK(c.loading.strain_rate_per_step == Approx(3.6e-7));
+    CHECK(c.loading.dt_auto);
+    CHECK(c.analysis.tc == Approx(30));
+    CHECK(c.beams.network == BeamNetwork::delaunay);
+    CHECK(c.beams.theory == BeamTheory::timoshenko);
+    CHECK(c.beams.tension_only);
+}
+
+TEST_CASE("to_json writes every field so that parsing it back gives the same configuration", "[config]") {
+    RunConfig c = parse_run_config_text(R"({"seed": 3, "sample": {"particles": 500, "deposition": {"batch": 50}},
+        "loading": {"ramp_steps": 100, "dt": 0.2}, "contacts": {"friction": 0.3}})");
+    auto doc = to_json(c);
+    RunConfig back = parse_run_config(doc);
+    CHECK(to_json(back) == doc);
+    CHECK(doc["sample"]["deposition"]["batch"] == 50);
+    CHECK(doc["loading"]["ramp_steps"] == 100);
+    CHECK(doc["loading"]["dt"] == 0.2);
+    CHECK(to_json(parse_run_config_text("{}"))["loading"]["ramp_steps"] == "auto");
+}
+
+TEST_CASE("invalid fields are all reported with their dotted path", "[config]") {
+    auto errs = errors_of(R"({"sedd": 1, "sample": {"particles": "many", "radius_sigma": -1,
+        "deposition": {"frcition": 0.1}}, "beams": {"network": "grid", "eps_th": 0},
+        "loading": {"dt": "soon"}, "analysis": []})");
+    CHECK(has_error(errs, "sedd", "unknown field"));
+    CHECK(has_error(errs, "sample.particles", "must be an integer"));
+    CHECK(has_error(errs, "sample.radius_sigma", "must be in (0, 5]"));
+    CHECK(has_error(errs, "sample.deposition.frcition", "unknown field"));
+    CHECK(has_error(errs, "beams.network", "must be one of"));
+    CHECK(has_error(errs, "beams.eps_th", "must be in (0, 1]"));
+    CHECK(has_error(errs, "loading.dt", "must be a number"));
+    CHECK(has_error(errs, "analysis", "must be an object"));
+    CHECK(errs.size() == 8);
+}
+
+TEST_CASE("the particle bound is configurable and integers must be integral", "[config]") {
+    Limits small;
+    small.max_particles = 1000;
+    CHECK(has_error(errors_of(R"({"sample": {"particles": 5000}})", small), "sample.particles", "[20, 1000]"));
+    CHECK(errors_of(R"({"sample": {"particles": 1000}})", small).empty());
+    CHECK(has_error(errors_of(R"({"sample": {"particles": 2000.5}})"), "sample.particles", "integer"));
+    CHECK(has_error(errors_of(R"({"seed": -1})"), "seed", "must be in"));
+    CHECK(has_error(errors_of(R"({"seed": 18446744073709551615})"), "seed", "must be in"));
+}
+
+TEST_CASE("sample files can be refused and must come in pairs", "[config]") {
+    Limits untrusted;
+    untrusted.allow_sample_files = false;
+    CHECK(has_error(errors_of(R"({"sample": {"file": "/etc/passwd", "beams_file": "b"}})", untrusted),
+                    "sample.file", "not allowed"));
+    CHECK(has_error(errors_of(R"({"sample": {"file": "p.txt"}})"), "sample.beams_file", "go together"));
+}
+
+TEST_CASE("text that is not JSON, or JSON that is not an object, is rejected", "[config]") {
+    CHECK_THROWS_AS(parse_run_config_text("{\"seed\": "), SyntaxError);
+    CHECK(has_error(errors_of("[1, 2]"), "", "must be a JSON object"));
+}
+
+TEST_CASE("the sample key changes with what shapes the sample and only with that", "[config]") {
+    auto key = [](const char* text) { return sample_key(parse_run_config_text(text)); };
+    const auto base = key(R"({"seed": 1, "sample": {"particles": 2000}})");
+    CHECK(base == key(R"({"seed": 1, "sample": {"particles": 2000}, "loading": {"dt": 0.2}, "analysis": {"tc": 30}})"));
+    CHECK(base == key(R"({"seed": 1, "sample": {"particles": 2000}, "beams": {"eps_th": 0.004}})"));
+    CHECK(base != key(R"({"seed": 2, "sample": {"particles": 2000}})"));
+    CHECK(base != key(R"({"seed": 1, "sample": {"particles": 2001}})"));
+    CHECK(base != key(R"({"seed": 1, "sample": {"particles": 2000}, "beams": {"gap_tolerance": 0.01}})"));
+}
