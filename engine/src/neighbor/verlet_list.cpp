@@ -1,0 +1,58 @@
+#include "neighbor/verlet_list.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace rockdem {
+
+VerletList::VerletList(std::unique_ptr<PairSearch> search, double skin) : search_(std::move(search)), skin_(skin) {
+    if (!search_) throw std::invalid_argument("VerletList: no pair search given");
+    if (!(skin >= 0)) throw std::invalid_argument("VerletList: skin " + std::to_string(skin) + " must be >= 0");
+}
+
+void VerletList::set_excluded(ExcludedPairs excluded) {
+    excluded_ = std::move(excluded);
+    valid_ = false;
+}
+
+void VerletList::allow(int32_t i, int32_t j) {
+    if (excluded_.erase(i, j)) pending_.push_back({std::min(i, j), std::max(i, j)});
+}
+
+bool VerletList::needs_rebuild(std::span<const Vec3> x) const {
+    if (!valid_ || x.size() != x_at_build_.size()) return true;
+    const double limit2 = 0.25 * skin_ * skin_;
+    const std::size_t n = x.size();
+    for (std::size_t i = 0; i < n; ++i)
+        if (norm2(x[i] - x_at_build_[i]) > limit2) return true;
+    return false;
+}
+
+bool VerletList::update(std::span<const Vec3> x, std::span<const double> radius) {
+    if (x.size() != radius.size())
+        throw std::invalid_argument("VerletList: " + std::to_string(x.size()) + " positions but " +
+                                    std::to_string(radius.size()) + " radii");
+    if (needs_rebuild(x)) {
+        previous_.swap(pairs_);
+        search_->find(x, radius, skin_, excluded_, pairs_);
+        x_at_build_.assign(x.begin(), x.end());
+        pending_.clear();
+        valid_ = true;
+        ++builds_;
+        return true;
+    }
+    if (pending_.empty()) return false;
+    // A formerly excluded pair (a broken beam) sits at contact distance: list it now rather than
+    // pay a rebuild. Merge keeps pairs_ sorted.
+    std::sort(pending_.begin(), pending_.end());
+    previous_ = pairs_;
+    std::vector<CandidatePair> merged;
+    merged.reserve(pairs_.size() + pending_.size());
+    std::merge(pairs_.begin(), pairs_.end(), pending_.begin(), pending_.end(), std::back_inserter(merged));
+    merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+    pairs_.swap(merged);
+    pending_.clear();
+    return true;
+}
+
+}  // namespace rockdem

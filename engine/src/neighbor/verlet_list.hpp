@@ -1,0 +1,72 @@
+#pragma once
+// Verlet neighbour list with skin (physics.md §4.5) over any PairSearch.
+//
+// API
+//   VerletList list(std::make_unique<HierarchicalGrid>(), skin);
+//   list.set_excluded(ExcludedPairs{bonds});      // pairs never listed (bonded pairs)
+//   bool changed = list.update(x, R);             // each step: rebuilds when some particle moved
+//                                                 // more than skin/2 since the last build, or when
+//                                                 // pairs were allowed, or on the first call
+//   list.pairs()                                  // sorted (i < j) candidates: every pair that can
+//                                                 // touch before the next rebuild is in it
+//   list.allow(i, j)                              // un-exclude a pair (its beam broke): it enters
+//                                                 // the list at the next update() without a rebuild
+//   list.carry(history)                           // after update() returned true: re-aligns a
+//                                                 // per-pair array (tangential springs, …) to the
+//                                                 // new pairs; new pairs get T{}
+//   list.invalidate()                             // force a rebuild (particles added or removed)
+//
+// The list guarantees completeness because a pair can close its gap by at most skin (each
+// member moved at most skin/2) before the next rebuild. Not thread-safe; update() may use
+// OpenMP inside the search. Output is independent of the thread count.
+#include <algorithm>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "neighbor/pair_search.hpp"
+
+namespace rockdem {
+
+class VerletList {
+public:
+    VerletList(std::unique_ptr<PairSearch> search, double skin);
+
+    void set_excluded(ExcludedPairs excluded);
+    const ExcludedPairs& excluded() const { return excluded_; }
+
+    /// Returns true when pairs() changed (then call carry() for every per-pair array).
+    bool update(std::span<const Vec3> x, std::span<const double> radius);
+    void invalidate() { valid_ = false; }
+    void allow(int32_t i, int32_t j);
+
+    std::span<const CandidatePair> pairs() const { return pairs_; }
+    double skin() const { return skin_; }
+    int64_t builds() const { return builds_; }
+
+    /// Re-aligns `values` (parallel to the previous pairs()) to the current pairs().
+    template <class T>
+    void carry(std::vector<T>& values) const {
+        std::vector<T> next(pairs_.size(), T{});
+        std::size_t a = 0;
+        const std::size_t n_old = std::min(previous_.size(), values.size());
+        for (std::size_t b = 0; b < pairs_.size() && a < n_old; ++b) {
+            while (a < n_old && previous_[a] < pairs_[b]) ++a;
+            if (a < n_old && previous_[a] == pairs_[b]) next[b] = values[a];
+        }
+        values.swap(next);
+    }
+
+private:
+    bool needs_rebuild(std::span<const Vec3> x) const;
+
+    std::unique_ptr<PairSearch> search_;
+    double skin_;
+    ExcludedPairs excluded_;
+    std::vector<CandidatePair> pairs_, previous_, pending_;
+    std::vector<Vec3> x_at_build_;
+    bool valid_ = false;
+    int64_t builds_ = 0;
+};
+
+}  // namespace rockdem
