@@ -1,0 +1,135 @@
+#pragma once
+// The event store: one SQLite file (schema/README.md). A Store is one connection guarded by a
+// mutex, so one Store may be shared by threads; for throughput give each thread its own.
+// Streaming a run's events goes through StoreWriter (store_writer.hpp), which has its own
+// connection and thread. Every failure is a StoreError naming the file and SQLite's message.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "store/records.hpp"
+#include "store/store_error.hpp"
+
+namespace rockdem::store {
+
+struct OpenOptions {
+    int busy_timeout_ms = 5000;     ///< how long a statement waits for another writer's lock
+};
+
+/// Paging for the list functions: `limit` rows after skipping `offset`, newest first.
+struct Page {
+    int64_t limit = 100;
+    int64_t offset = 0;
+};
+
+class Store {
+public:
+    /// Opens (creating if absent) read-write: verifies the file is a rockdem store of a schema
+    /// version this build knows (before changing anything), enables WAL and verifies it, sets
+    /// synchronous=NORMAL, busy_timeout and foreign keys, applies pending migrations (each in
+    /// its own transaction) and recovers runs and jobs left 'running' by dead processes.
+    static Store open(const std::filesystem::path& path, OpenOptions options = {});
+    /// Opens an existing store for queries only (SQLITE_OPEN_READONLY, query_only); never
+    /// migrates or recovers; refuses a file that is not an up-to-date rockdem store.
+    static Store open_readonly(const std::filesystem::path& path, OpenOptions options = {});
+
+    Store(Store&&) noexcept;
+    Store& operator=(Store&&) noexcept;
+    ~Store();
+
+    const std::filesystem::path& path() const;
+    bool read_only() const;
+    /// PRAGMA user_version of the file.
+    int schema_version() const;
+    /// The number of migrations this build carries (= the version open() migrates to).
+    static int latest_schema_version();
+    /// What open() repaired; empty for read-only stores.
+    const RecoveryReport& recovery() const;
+    /// Runs recovery again (open() already did): for a long-lived service that wants to sweep.
+    RecoveryReport recover();
+
+    // --- samples -------------------------------------------------------------------------
+    /// The stored sample with this key (canonical seed + sample configuration), if any.
+    std::optional<SampleRecord> find_sample(const std::string& key) const;
+    std::optional<SampleRecord> get_sample(int64_t sample_id) const;
+    /// Particles, beams, container and figures of a stored sample, exactly as saved.
+    Sample load_sample(int64_t sample_id) const;
+    /// Stores a prepared sample in one transaction and returns its id. When a sample with the
+    /// same key is already stored (another process prepared it meanwhile) nothing is written
+    /// and the existing id is returned.
+    int64_t save_sample(const std::string& key, int64_t seed, const std::string& config_json,
+                        const Sample& sample);
+
+    // --- runs ----------------------------------------------------------------------------
+    /// Inserts a run with status 'running', stamped with this process (pid, host, token) and
+    /// the provenance (version, git commit, host, threads). Returns its id.
+    int64_t begin_run(const NewRun& run);
+    /// Ends a 'running' run: status, reason, timings and summary (see RunFinish). Throws
+    /// StoreError when the run is unknown or no longer running.
+    void finish_run(int64_t run_id, const RunFinish& finish);
+    std::optional<RunRecord> get_run(int64_t run_id) const;
+    std::vector<RunRecord> list_runs(Page page = {}) const;
+    int64_t count_runs() const;
+
+    // --- break events --------------------------------------------------------------------
+    /// Events with seq > after_seq in seq order, at most `limit` (negative = all).
+    std::vector<StoredBreak> load_events(int64_t run_id, int64_t after_seq = 0,
+                                         int64_t limit = -1) const;
+    int64_t count_events(int64_t run_id) const;
+    /// Appends an external catalogue's events to a run of kind 'imported' in one transaction,
+    /// sorted stably by t, seq continuing after the stored ones. Rejects non-finite values
+    /// (naming the row) and writes nothing then.
+    void import_events(int64_t run_id, std::span<const ImportedEvent> rows);
+    /// begin_run(kind imported) + import_events + finish_run(succeeded) in one transaction:
+    /// either the whole catalogue is a run or nothing is stored. Returns the run id.
+    int64_t create_imported_run(const NewRun& run, std::span<const ImportedEvent> rows);
+
+    // --- curve ---------------------------------------------------------------------------
+    std::vector<CurveRow> load_curve(int64_t run_id) const;
+
+    // --- bursts (projection cache per run and tc) ----------------------------------------
+    /// Replaces the cached bursts of (run_id, tc) in one transaction (zero rows is a valid
+    /// cache entry: "this tc gives no bursts").
+    void replace_bursts(int64_t run_id, double tc, std::span<const BurstRow> rows);
+    /// The cached bursts in idx order, or nullopt when (run_id, tc) is not cached.
+    std::optional<std::vector<BurstRow>> load_bursts(int64_t run_id, double tc) const;
+    /// The number of cached bursts, or nullopt when (run_id, tc) is not cached.
+    std::optional<int64_t> count_bursts(int64_t run_id, double tc) const;
+
+    // --- jobs (the HTTP service's persistent queue) --------------------------------------
+    struct Enqueued {
+        JobRecord job;
+        bool created = false;       ///< false: the idempotency key was known, `job` is that job
+    };
+    /// Adds a 'queued' job. With an idempotency key already used, returns that job unchanged.
+    Enqueued enqueue_job(const std::string& config_json,
+                         const std::optional<std::string>& idempotency_key = std::nullopt);
+    /// Atomically takes the oldest queued job: state 'running', started_at, worker = this
+    /// process, attempts + 1. nullopt when the queue is empty.
+    std::optional<JobRecord> claim_job();
+    void attach_job_run(int64_t job_id, int64_t run_id);
+    void update_job_progress(int64_t job_id, const Progress& progress);
+    /// Ends a job: state succeeded, failed or cancelled (error recorded when given). Returns
+    /// false (and changes nothing) if the job was already in a final state.
+    bool finish_job(int64_t job_id, JobState state,
+                    const std::optional<std::string>& error = std::nullopt);
+    /// A queued job becomes 'cancelled' at once; a running one gets cancel_requested = 1 for
+    /// its worker to see (get_job / cancel_requested) and finish as 'cancelled'; a finished
+    /// one is unchanged. nullopt for an unknown id.
+    std::optional<JobRecord> request_cancel(int64_t job_id);
+    bool cancel_requested(int64_t job_id) const;
+    std::optional<JobRecord> get_job(int64_t job_id) const;
+    std::vector<JobRecord> list_jobs(Page page = {}) const;
+    int64_t count_jobs() const;
+
+private:
+    struct Impl;
+    explicit Store(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rockdem::store

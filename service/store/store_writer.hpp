@@ -1,0 +1,64 @@
+#pragma once
+// StoreWriter: the engine's EventSink that streams one run into the store.
+//
+// The stepping thread only copies events into a bounded in-memory queue (one mutex hold per
+// call, no SQLite); one writer thread, with its own connection, commits what is queued in
+// batched transactions of prepared statements. A batch is committed when `batch_events` are
+// pending or `max_latency` has passed, so a SIGKILL loses at most the uncommitted tail and the
+// stored events stay a gap-free prefix seq 1..n of the run. When the queue is full the
+// stepping thread waits (back-pressure, never loss). A writer failure (disk full, ...) is
+// rethrown as StoreError from the next on_* call, flush() or close() — never swallowed.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+
+#include "rockdem/events.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::store {
+
+struct WriterOptions {
+    std::size_t queue_capacity = 1 << 18;       ///< events queued before on_breaks waits
+    std::size_t batch_events = 1 << 14;         ///< commit as soon as this many are pending
+    std::chrono::milliseconds max_latency{200}; ///< longest an event waits to be committed
+    std::optional<int64_t> job_id;              ///< mirror on_progress into this job's row
+    OpenOptions open;
+};
+
+class StoreWriter final : public EventSink {
+public:
+    /// Opens its own read-write connection to `path` (which Store::open must have migrated)
+    /// and starts the writer thread. The run must exist and be 'running'; seq continues after
+    /// the events already stored for it.
+    StoreWriter(const std::filesystem::path& path, int64_t run_id, WriterOptions options = {});
+    /// Calls close(); an error at that point is discarded, so call close() to see it.
+    ~StoreWriter() override;
+
+    StoreWriter(const StoreWriter&) = delete;
+    StoreWriter& operator=(const StoreWriter&) = delete;
+
+    void on_breaks(std::span<const BreakEvent> events) override;
+    void on_curve(const CurvePoint& point) override;
+    /// Keeps only the latest progress; it is written (runs.steps, and the job's progress
+    /// when WriterOptions::job_id is set) with the next batch.
+    void on_progress(const Progress& progress) override;
+
+    /// Blocks until everything handed over so far is committed.
+    void flush();
+    /// flush(), then stops the thread and closes the connection. Idempotent.
+    void close();
+
+    int64_t run_id() const;
+    int64_t events_committed() const;   ///< break events durably in the store
+    int64_t batches_committed() const;  ///< transactions committed so far
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rockdem::store
