@@ -18,6 +18,16 @@ endfunction()
 
 rockdem_service_library(rockdem_config   config   rockdem_engine nlohmann_json::nlohmann_json)
 rockdem_service_library(rockdem_store    store    rockdem_engine SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# The store carries its migrations: schema/NNN_name.sql are compiled into rockdem_store at
+# build time (schema/embed_migrations.cmake), so an installed binary needs no source tree.
+file(GLOB ROCKDEM_MIGRATIONS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/schema/*.sql)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp
+  COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${CMAKE_SOURCE_DIR}/schema
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp
+          -P ${CMAKE_SOURCE_DIR}/schema/embed_migrations.cmake
+  DEPENDS ${ROCKDEM_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schema/embed_migrations.cmake
+  COMMENT "Embedding schema/*.sql migrations" VERBATIM)
+target_sources(rockdem_store PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp)
 rockdem_service_library(rockdem_analysis analysis rockdem_store Eigen3::Eigen nlohmann_json::nlohmann_json)
 rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis)
 rockdem_service_library(rockdem_http     http     rockdem_jobs PkgConfig::HTTPLIB)

@@ -1,0 +1,32 @@
+#pragma once
+// Store's private state, shared by the store_*.cpp files that implement its parts.
+#include <memory>
+#include <mutex>
+
+#include "store/db.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::store {
+
+struct Store::Impl {
+    std::filesystem::path path;
+    std::unique_ptr<Db> db;
+    bool read_only = false;
+    RecoveryReport recovery;
+    /// One connection serves one statement sequence at a time: every public call holds it.
+    mutable std::mutex mutex;
+
+    /// Throws StoreError when the store is read-only (for functions that write).
+    void require_writable(const char* what) const {
+        if (read_only)
+            throw StoreError(path, std::string(what) + " needs a read-write store; this one was opened read-only");
+    }
+};
+
+/// The SQL expression for "now" as the store writes timestamps.
+inline constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+
+/// Runs recovery on a writer connection (recovery.cpp).
+RecoveryReport recover_dead_writers(Db& db);
+
+}  // namespace rockdem::store

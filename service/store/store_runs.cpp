@@ -1,0 +1,309 @@
+// Runs, their break events and their curve (schema/README.md "runs", "break_events",
+// "curve_points"). Simulated runs' events arrive through StoreWriter; imported ones here.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "rockdem/version.hpp"
+#include "store/store_impl.hpp"
+
+namespace rockdem::store {
+
+namespace {
+
+constexpr const char* kRunColumns =
+    "id, sample_id, kind, config, tc, time_unit, status, reason, created_at, finished_at, sample_reused, "
+    "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
+    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps";
+
+RunRecord read_run(const Stmt& s) {
+    RunRecord r;
+    r.id = s.int64(0);
+    r.sample_id = s.opt_int64(1);
+    r.kind = parse_run_kind(s.text(2));
+    r.config_json = s.text(3);
+    r.tc = s.real(4);
+    r.time_unit = s.text(5);
+    r.status = parse_run_status(s.text(6));
+    r.reason = s.opt_text(7);
+    r.created_at = s.text(8);
+    r.finished_at = s.opt_text(9);
+    r.sample_reused = s.int64(10) != 0;
+    r.source = s.opt_text(11).value_or("");
+    r.provenance = {s.text(12), s.text(13), s.text(14), s.int64(15), static_cast<int>(s.int64(17))};
+    r.writer = {s.int64(15), s.text(14), s.text(16)};
+    r.dt = s.opt_real(18);
+    r.prepare_seconds = s.opt_real(19);
+    r.load_seconds = s.opt_real(20);
+    r.wall_seconds = s.opt_real(21);
+    r.peak_stress = s.opt_real(22);
+    r.peak_strain = s.opt_real(23);
+    r.peak_step = s.opt_int64(24);
+    r.first_break_strain = s.opt_real(25);
+    r.final_strain = s.opt_real(26);
+    r.breaks = s.int64(27);
+    r.steps = s.int64(28);
+    return r;
+}
+
+constexpr const char* kEventColumns =
+    "run_id, seq, t, x, y, z, energy, beam_id, i, j, energy_axial, energy_bend, energy_torsion, axial_strain, "
+    "theta_i, theta_j, psi, stretch_term, bend_term, mode, clamped, strain";
+
+StoredBreak read_event(const Stmt& s) {
+    StoredBreak e;
+    e.run_id = s.int64(0);
+    e.seq = s.int64(1);
+    e.t = s.real(2);
+    e.x = s.real(3);
+    e.y = s.real(4);
+    e.z = s.real(5);
+    e.energy = s.real(6);
+    auto opt_i32 = [&](int c) {
+        auto v = s.opt_int64(c);
+        return v ? std::optional<int32_t>(static_cast<int32_t>(*v)) : std::nullopt;
+    };
+    e.beam_id = opt_i32(7);
+    e.i = opt_i32(8);
+    e.j = opt_i32(9);
+    e.energy_axial = s.opt_real(10);
+    e.energy_bend = s.opt_real(11);
+    e.energy_torsion = s.opt_real(12);
+    e.axial_strain = s.opt_real(13);
+    e.theta_i = s.opt_real(14);
+    e.theta_j = s.opt_real(15);
+    e.psi = s.opt_real(16);
+    e.stretch_term = s.opt_real(17);
+    e.bend_term = s.opt_real(18);
+    if (auto m = s.opt_text(19)) e.mode = *m == "bend" ? BreakMode::bend : BreakMode::stretch;
+    if (auto c = s.opt_int64(20)) e.clamped = *c != 0;
+    e.strain = s.opt_real(21);
+    return e;
+}
+
+void check_new_run(const std::filesystem::path& path, const NewRun& run) {
+    if (!(run.tc > 0) || !std::isfinite(run.tc))
+        throw StoreError(path, "begin_run: tc must be a finite number > 0, got " + std::to_string(run.tc));
+    if (run.kind == RunKind::simulated && !run.sample_id)
+        throw StoreError(path, "begin_run: a simulated run needs a sample_id");
+    if (run.kind == RunKind::imported && run.sample_id)
+        throw StoreError(path, "begin_run: an imported run has no sample_id");
+}
+
+int64_t insert_run(Db& db, const NewRun& run, RunStatus status) {
+    auto me = current_process();
+    Stmt s(db,
+           "INSERT INTO runs (sample_id, kind, config, tc, time_unit, status, sample_reused, source, version, "
+           "git_commit, host, pid, process_token, threads, dt) "
+           "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)");
+    s.bind(1, run.sample_id)
+        .bind(2, name(run.kind))
+        .bind(3, run.config_json)
+        .bind(4, run.tc)
+        .bind(5, run.time_unit)
+        .bind(6, name(status))
+        .bind(7, int64_t{run.sample_reused})
+        .bind(8, run.source.empty() ? std::optional<std::string>() : run.source)
+        .bind(9, version())
+        .bind(10, git_commit())
+        .bind(11, me.host)
+        .bind(12, me.pid)
+        .bind(13, me.token)
+        .bind(14, run.threads)
+        .bind(15, run.dt);
+    s.run();
+    return sqlite3_last_insert_rowid(db.handle());
+}
+
+/// Appends rows (already validated) after the run's last seq, in stable t order.
+void insert_imported(Db& db, int64_t run_id, std::span<const ImportedEvent> rows) {
+    std::vector<std::size_t> order(rows.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return rows[a].t < rows[b].t; });
+    Stmt last(db, "SELECT coalesce(max(seq), 0) FROM break_events WHERE run_id = ?1");
+    last.bind(1, run_id);
+    last.step();
+    int64_t seq = last.int64(0);
+    Stmt ins(db, "INSERT INTO break_events (run_id, seq, t, x, y, z, energy) VALUES (?1,?2,?3,?4,?5,?6,?7)");
+    for (auto k : order) {
+        const auto& r = rows[k];
+        ins.bind(1, run_id).bind(2, ++seq).bind(3, r.t).bind(4, r.x).bind(5, r.y).bind(6, r.z).bind(7, r.energy).run();
+    }
+    Stmt count(db, "UPDATE runs SET breaks = ?2 WHERE id = ?1");
+    count.bind(1, run_id).bind(2, seq).run();
+}
+
+void check_imported(const std::filesystem::path& path, std::span<const ImportedEvent> rows) {
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        const auto& r = rows[k];
+        const double v[] = {r.t, r.x, r.y, r.z, r.energy};
+        const char* names[] = {"t", "x", "y", "z", "energy"};
+        for (int c = 0; c < 5; ++c)
+            if (!std::isfinite(v[c]))
+                throw StoreError(path, "import: row " + std::to_string(k + 1) + ": " + names[c] +
+                                           " is not a finite number");
+        if (r.energy < 0)
+            throw StoreError(path, "import: row " + std::to_string(k + 1) + ": energy " + std::to_string(r.energy) +
+                                       " is negative");
+    }
+}
+
+RunStatus status_of(Db& db, const std::filesystem::path& path, int64_t run_id, std::string& kind) {
+    Stmt s(db, "SELECT status, kind FROM runs WHERE id = ?1");
+    s.bind(1, run_id);
+    if (!s.step()) throw StoreError(path, "no run with id " + std::to_string(run_id));
+    kind = s.text(1);
+    return parse_run_status(s.text(0));
+}
+
+}  // namespace
+
+int64_t Store::begin_run(const NewRun& run) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("begin_run");
+    check_new_run(impl_->path, run);
+    Tx tx(*impl_->db);
+    auto id = insert_run(*impl_->db, run, RunStatus::running);
+    tx.commit();
+    return id;
+}
+
+void Store::finish_run(int64_t run_id, const RunFinish& f) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("finish_run");
+    if (f.status == RunStatus::running)
+        throw StoreError(impl_->path, "finish_run: the final status cannot be 'running'");
+    Db& db = *impl_->db;
+    Tx tx(db);
+    std::string kind;
+    auto status = status_of(db, impl_->path, run_id, kind);
+    if (status != RunStatus::running)
+        throw StoreError(impl_->path, "finish_run: run " + std::to_string(run_id) + " is '" + name(status) +
+                                          "', not 'running'");
+    // The peak is the curve point of highest stress (ties: the earliest); explicit values win.
+    std::optional<double> peak_stress = f.peak_stress, peak_strain = f.peak_strain;
+    std::optional<int64_t> peak_step = f.peak_step;
+    if (!peak_stress) {
+        Stmt p(db, "SELECT stress, strain, step FROM curve_points WHERE run_id = ?1 ORDER BY stress DESC, step LIMIT 1");
+        p.bind(1, run_id);
+        if (p.step()) {
+            peak_stress = p.real(0);
+            if (!peak_strain) peak_strain = p.real(1);
+            if (!peak_step) peak_step = p.int64(2);
+        }
+    }
+    Stmt u(db,
+           "UPDATE runs SET status = ?2, reason = ?3, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
+           "steps = coalesce(?4, (SELECT max(step) FROM curve_points WHERE run_id = ?1), steps), "
+           "peak_stress = ?5, peak_strain = ?6, peak_step = ?7, "
+           "final_strain = coalesce(?8, (SELECT strain FROM curve_points WHERE run_id = ?1 ORDER BY step DESC LIMIT 1)), "
+           "prepare_seconds = ?9, load_seconds = ?10, wall_seconds = ?11, "
+           "breaks = (SELECT count(*) FROM break_events WHERE run_id = ?1), "
+           "first_break_strain = (SELECT strain FROM break_events WHERE run_id = ?1 ORDER BY seq LIMIT 1) "
+           "WHERE id = ?1");
+    u.bind(1, run_id)
+        .bind(2, name(f.status))
+        .bind(3, f.reason.empty() ? std::optional<std::string>() : f.reason)
+        .bind(4, f.steps)
+        .bind(5, peak_stress)
+        .bind(6, peak_strain)
+        .bind(7, peak_step)
+        .bind(8, f.final_strain)
+        .bind(9, f.prepare_seconds)
+        .bind(10, f.load_seconds)
+        .bind(11, f.wall_seconds)
+        .run();
+    tx.commit();
+}
+
+std::optional<RunRecord> Store::get_run(int64_t run_id) const {
+    std::lock_guard lock(impl_->mutex);
+    std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs WHERE id = ?1";
+    Stmt s(*impl_->db, sql.c_str());
+    s.bind(1, run_id);
+    if (!s.step()) return std::nullopt;
+    return read_run(s);
+}
+
+std::vector<RunRecord> Store::list_runs(Page page) const {
+    std::lock_guard lock(impl_->mutex);
+    std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs ORDER BY id DESC LIMIT ?1 OFFSET ?2";
+    Stmt s(*impl_->db, sql.c_str());
+    s.bind(1, page.limit).bind(2, page.offset);
+    std::vector<RunRecord> out;
+    while (s.step()) out.push_back(read_run(s));
+    return out;
+}
+
+int64_t Store::count_runs() const {
+    std::lock_guard lock(impl_->mutex);
+    return impl_->db->query_int("SELECT count(*) FROM runs", "counting runs");
+}
+
+std::vector<StoredBreak> Store::load_events(int64_t run_id, int64_t after_seq, int64_t limit) const {
+    std::lock_guard lock(impl_->mutex);
+    std::string sql = std::string("SELECT ") + kEventColumns +
+                      " FROM break_events WHERE run_id = ?1 AND seq > ?2 ORDER BY seq LIMIT ?3";
+    Stmt s(*impl_->db, sql.c_str());
+    s.bind(1, run_id).bind(2, after_seq).bind(3, limit);
+    std::vector<StoredBreak> out;
+    while (s.step()) out.push_back(read_event(s));
+    return out;
+}
+
+int64_t Store::count_events(int64_t run_id) const {
+    std::lock_guard lock(impl_->mutex);
+    Stmt s(*impl_->db, "SELECT count(*) FROM break_events WHERE run_id = ?1");
+    s.bind(1, run_id);
+    s.step();
+    return s.int64(0);
+}
+
+void Store::import_events(int64_t run_id, std::span<const ImportedEvent> rows) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("import_events");
+    check_imported(impl_->path, rows);
+    Db& db = *impl_->db;
+    Tx tx(db);
+    std::string kind;
+    auto status = status_of(db, impl_->path, run_id, kind);
+    if (kind != "imported")
+        throw StoreError(impl_->path, "import_events: run " + std::to_string(run_id) + " is '" + kind +
+                                          "', not 'imported'");
+    if (status != RunStatus::running)
+        throw StoreError(impl_->path, "import_events: run " + std::to_string(run_id) + " is '" + name(status) +
+                                          "', not 'running'");
+    insert_imported(db, run_id, rows);
+    tx.commit();
+}
+
+int64_t Store::create_imported_run(const NewRun& run, std::span<const ImportedEvent> rows) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("create_imported_run");
+    if (run.kind != RunKind::imported)
+        throw StoreError(impl_->path, "create_imported_run: NewRun.kind must be 'imported'");
+    check_new_run(impl_->path, run);
+    check_imported(impl_->path, rows);
+    Db& db = *impl_->db;
+    Tx tx(db);
+    auto id = insert_run(db, run, RunStatus::succeeded);
+    insert_imported(db, id, rows);
+    Stmt done(db, "UPDATE runs SET finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?1");
+    done.bind(1, id).run();
+    tx.commit();
+    return id;
+}
+
+std::vector<CurveRow> Store::load_curve(int64_t run_id) const {
+    std::lock_guard lock(impl_->mutex);
+    Stmt s(*impl_->db,
+           "SELECT step, strain, stress, stress_top, stress_bottom, broken, kinetic_energy, beam_energy "
+           "FROM curve_points WHERE run_id = ?1 ORDER BY step");
+    s.bind(1, run_id);
+    std::vector<CurveRow> out;
+    while (s.step())
+        out.push_back({s.int64(0), s.real(1), s.real(2), s.real(3), s.real(4), s.int64(5), s.real(6), s.real(7)});
+    return out;
+}
+
+}  // namespace rockdem::store

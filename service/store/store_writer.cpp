@@ -1,0 +1,321 @@
+// StoreWriter: bounded hand-off from the stepping thread to one writer thread that owns a
+// connection and commits batches. See store_writer.hpp for the contract.
+#include "store/store_writer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "store/connection.hpp"
+#include "store/db.hpp"
+
+namespace rockdem::store {
+
+namespace {
+
+/// What the writer takes out of the queue in one go and commits in one transaction.
+struct Batch {
+    std::vector<BreakEvent> events;
+    std::vector<CurvePoint> curve;
+    std::optional<Progress> progress;
+    bool empty() const { return events.empty() && curve.empty() && !progress; }
+    void clear() {
+        events.clear();
+        curve.clear();
+        progress.reset();
+    }
+};
+
+/// The writer thread's prepared statements, bound without per-call checks: a failed bind can
+/// only be SQLITE_RANGE (a programming error caught by the tests); sqlite3_step reports any
+/// real failure (constraint, I/O, full disk) and is checked.
+class BatchCommitter {
+public:
+    BatchCommitter(Db& db, int64_t run_id, std::optional<int64_t> job_id)
+        : db_(db),
+          run_id_(run_id),
+          job_id_(job_id),
+          event_(db,
+                 "INSERT INTO break_events (run_id, seq, t, beam_id, i, j, x, y, z, energy, energy_axial, "
+                 "energy_bend, energy_torsion, axial_strain, theta_i, theta_j, psi, stretch_term, bend_term, mode, "
+                 "clamped, strain) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,?20,"
+                 "?21,?22)"),
+          curve_(db,
+                 "INSERT INTO curve_points (run_id, step, strain, stress, stress_top, stress_bottom, broken, "
+                 "kinetic_energy, beam_energy) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)"),
+          run_(db, "UPDATE runs SET breaks = ?2, steps = max(steps, ?3) WHERE id = ?1"),
+          job_(db,
+               "UPDATE jobs SET progress_phase = ?2, progress_step = ?3, progress_strain = ?4, "
+               "progress_fraction = ?5 WHERE id = ?1") {
+        Stmt check(db, "SELECT status, (SELECT coalesce(max(seq), 0) FROM break_events WHERE run_id = ?1), steps "
+                       "FROM runs WHERE id = ?1");
+        check.bind(1, run_id);
+        if (!check.step()) throw StoreError(db.path(), "StoreWriter: no run with id " + std::to_string(run_id));
+        if (check.text(0) != "running")
+            throw StoreError(db.path(), "StoreWriter: run " + std::to_string(run_id) + " is '" + check.text(0) +
+                                            "', not 'running'");
+        last_seq_ = check.int64(1);
+        last_step_ = check.int64(2);
+    }
+
+    /// One transaction; on failure it rolls back and the store keeps the previous prefix.
+    void commit(const Batch& b) {
+        Tx tx(db_);
+        int64_t seq = last_seq_, step = last_step_;
+        for (const auto& e : b.events) {
+            insert_event(e, ++seq);
+            step = std::max(step, e.step);
+        }
+        for (const auto& c : b.curve) {
+            insert_curve(c);
+            step = std::max(step, c.step);
+        }
+        if (b.progress) step = std::max(step, b.progress->step);
+        run_.bind(1, run_id_).bind(2, seq).bind(3, step).run();
+        if (b.progress && job_id_)
+            job_.bind(1, *job_id_)
+                .bind(2, phase_name(b.progress->phase))
+                .bind(3, b.progress->step)
+                .bind(4, b.progress->strain)
+                .bind(5, b.progress->fraction)
+                .run();
+        tx.commit();
+        last_seq_ = seq;
+        last_step_ = step;
+    }
+
+    int64_t last_seq() const { return last_seq_; }
+
+private:
+    void step_and_reset(const Stmt& s, const char* what) {
+        sqlite3_stmt* raw = s.raw();
+        int rc = sqlite3_step(raw);
+        if (rc != SQLITE_DONE) {
+            StoreError e(db_.path(), what, sqlite3_errmsg(db_.handle()), sqlite3_extended_errcode(db_.handle()));
+            sqlite3_reset(raw);
+            throw e;
+        }
+        sqlite3_reset(raw);
+    }
+
+    void insert_event(const BreakEvent& e, int64_t seq) {
+        sqlite3_stmt* s = event_.raw();
+        sqlite3_bind_int64(s, 1, run_id_);
+        sqlite3_bind_int64(s, 2, seq);
+        sqlite3_bind_double(s, 3, static_cast<double>(e.step));
+        sqlite3_bind_int(s, 4, e.beam_id);
+        sqlite3_bind_int(s, 5, e.i);
+        sqlite3_bind_int(s, 6, e.j);
+        sqlite3_bind_double(s, 7, e.midpoint.x);
+        sqlite3_bind_double(s, 8, e.midpoint.y);
+        sqlite3_bind_double(s, 9, e.midpoint.z);
+        sqlite3_bind_double(s, 10, e.energy);
+        sqlite3_bind_double(s, 11, e.energy_axial);
+        sqlite3_bind_double(s, 12, e.energy_bend);
+        sqlite3_bind_double(s, 13, e.energy_torsion);
+        sqlite3_bind_double(s, 14, e.axial_strain);
+        sqlite3_bind_double(s, 15, e.theta_i);
+        sqlite3_bind_double(s, 16, e.theta_j);
+        sqlite3_bind_double(s, 17, e.psi);
+        sqlite3_bind_double(s, 18, e.stretch_term);
+        sqlite3_bind_double(s, 19, e.bend_term);
+        sqlite3_bind_text(s, 20, e.mode == BreakMode::bend ? "bend" : "stretch", -1, SQLITE_STATIC);
+        sqlite3_bind_int(s, 21, e.clamped ? 1 : 0);
+        sqlite3_bind_double(s, 22, e.strain);
+        step_and_reset(event_, "inserting a break event");
+    }
+
+    void insert_curve(const CurvePoint& c) {
+        sqlite3_stmt* s = curve_.raw();
+        sqlite3_bind_int64(s, 1, run_id_);
+        sqlite3_bind_int64(s, 2, c.step);
+        sqlite3_bind_double(s, 3, c.strain);
+        sqlite3_bind_double(s, 4, c.stress);
+        sqlite3_bind_double(s, 5, c.stress_top);
+        sqlite3_bind_double(s, 6, c.stress_bottom);
+        sqlite3_bind_int64(s, 7, c.broken);
+        sqlite3_bind_double(s, 8, c.kinetic_energy);
+        sqlite3_bind_double(s, 9, c.beam_energy);
+        step_and_reset(curve_, "inserting a curve point");
+    }
+
+    Db& db_;
+    int64_t run_id_;
+    std::optional<int64_t> job_id_;
+    Stmt event_, curve_, run_, job_;
+    int64_t last_seq_ = 0, last_step_ = 0;
+};
+
+}  // namespace
+
+struct StoreWriter::Impl {
+    std::filesystem::path path;
+    int64_t run_id = 0;
+    WriterOptions options;
+    std::unique_ptr<Db> db;
+    std::unique_ptr<BatchCommitter> committer;
+
+    std::mutex mutex;
+    std::condition_variable work;   ///< the writer waits here for something to commit
+    std::condition_variable space;  ///< producers and flush() wait here
+    Batch pending;
+    uint64_t submitted = 0;         ///< hand-overs so far (on_* calls with content)
+    uint64_t committed = 0;         ///< hand-overs durably committed
+    int flush_waiters = 0;
+    bool stop = false;
+    bool closed = false;
+    std::optional<std::string> error;  ///< the writer thread's failure, once it happened
+    std::atomic<bool> failed{false};
+    std::atomic<int64_t> events_committed{0};
+    std::atomic<int64_t> batches_committed{0};
+    std::thread thread;
+
+    [[noreturn]] void throw_error() const {
+        throw StoreError(path, "the store writer of run " + std::to_string(run_id) + " stopped", *error);
+    }
+
+    bool commit_due() const {
+        return stop || flush_waiters > 0 || pending.events.size() >= options.batch_events;
+    }
+
+    void loop() {
+        Batch taken;
+        std::unique_lock lock(mutex);
+        for (;;) {
+            work.wait(lock, [&] { return stop || !pending.empty(); });
+            if (pending.empty()) return;  // stop requested and nothing left
+            // Let a batch build up for at most max_latency unless it is due earlier.
+            auto deadline = std::chrono::steady_clock::now() + options.max_latency;
+            work.wait_until(lock, deadline, [&] { return commit_due(); });
+            std::swap(taken, pending);
+            uint64_t generation = submitted;
+            lock.unlock();
+            space.notify_all();
+            try {
+                committer->commit(taken);
+            } catch (const std::exception& e) {
+                lock.lock();
+                error = e.what();
+                failed = true;
+                space.notify_all();
+                return;
+            }
+            events_committed += static_cast<int64_t>(taken.events.size());
+            ++batches_committed;
+            taken.clear();
+            lock.lock();
+            committed = generation;
+            space.notify_all();
+        }
+    }
+
+    /// Waits (outside any lock) for room in the queue; the caller then appends under `lock`.
+    void wait_for_room(std::unique_lock<std::mutex>& lock, std::size_t incoming) {
+        space.wait(lock, [&] {
+            return failed || pending.events.empty() ||
+                   pending.events.size() + incoming <= options.queue_capacity;
+        });
+        if (failed) throw_error();
+    }
+
+    /// Called with the lock held after appending: wakes the writer when it has to act.
+    void handed_over(std::unique_lock<std::mutex>& lock, bool was_empty, std::size_t events_before) {
+        ++submitted;
+        bool crossed = events_before < options.batch_events && pending.events.size() >= options.batch_events;
+        lock.unlock();
+        if (was_empty || crossed) work.notify_one();
+    }
+};
+
+StoreWriter::StoreWriter(const std::filesystem::path& path, int64_t run_id, WriterOptions options)
+    : impl_(std::make_unique<Impl>()) {
+    if (options.batch_events == 0 || options.queue_capacity == 0)
+        throw StoreError(path, "StoreWriter: batch_events and queue_capacity must be at least 1");
+    impl_->path = path;
+    impl_->run_id = run_id;
+    impl_->options = options;
+    impl_->db = open_writer_connection(path, options.open);
+    impl_->committer = std::make_unique<BatchCommitter>(*impl_->db, run_id, options.job_id);
+    impl_->pending.events.reserve(std::min<std::size_t>(options.queue_capacity, 1 << 16));
+    impl_->thread = std::thread([impl = impl_.get()] { impl->loop(); });
+}
+
+StoreWriter::~StoreWriter() {
+    try {
+        close();
+    } catch (...) {
+        // Documented: the destructor cannot report; close() does.
+    }
+}
+
+void StoreWriter::on_breaks(std::span<const BreakEvent> events) {
+    if (impl_->failed) {
+        std::lock_guard lock(impl_->mutex);
+        impl_->throw_error();
+    }
+    if (events.empty()) return;
+    std::unique_lock lock(impl_->mutex);
+    if (impl_->closed) throw StoreError(impl_->path, "StoreWriter: on_breaks after close()");
+    impl_->wait_for_room(lock, events.size());
+    bool was_empty = impl_->pending.empty();
+    std::size_t before = impl_->pending.events.size();
+    impl_->pending.events.insert(impl_->pending.events.end(), events.begin(), events.end());
+    impl_->handed_over(lock, was_empty, before);
+}
+
+void StoreWriter::on_curve(const CurvePoint& point) {
+    std::unique_lock lock(impl_->mutex);
+    if (impl_->failed) impl_->throw_error();
+    if (impl_->closed) throw StoreError(impl_->path, "StoreWriter: on_curve after close()");
+    bool was_empty = impl_->pending.empty();
+    std::size_t before = impl_->pending.events.size();
+    impl_->pending.curve.push_back(point);
+    impl_->handed_over(lock, was_empty, before);
+}
+
+void StoreWriter::on_progress(const Progress& progress) {
+    std::unique_lock lock(impl_->mutex);
+    if (impl_->failed) impl_->throw_error();
+    if (impl_->closed) throw StoreError(impl_->path, "StoreWriter: on_progress after close()");
+    bool was_empty = impl_->pending.empty();
+    std::size_t before = impl_->pending.events.size();
+    impl_->pending.progress = progress;
+    impl_->handed_over(lock, was_empty, before);
+}
+
+void StoreWriter::flush() {
+    std::unique_lock lock(impl_->mutex);
+    if (impl_->closed) {
+        if (impl_->error) impl_->throw_error();
+        return;
+    }
+    uint64_t target = impl_->submitted;
+    ++impl_->flush_waiters;
+    impl_->work.notify_one();
+    impl_->space.wait(lock, [&] { return impl_->failed || impl_->committed >= target; });
+    --impl_->flush_waiters;
+    if (impl_->failed) impl_->throw_error();
+}
+
+void StoreWriter::close() {
+    {
+        std::unique_lock lock(impl_->mutex);
+        if (impl_->closed) return;
+        impl_->closed = true;
+        impl_->stop = true;
+    }
+    impl_->work.notify_one();
+    if (impl_->thread.joinable()) impl_->thread.join();
+    impl_->committer.reset();
+    impl_->db.reset();
+    if (impl_->error) impl_->throw_error();
+}
+
+int64_t StoreWriter::run_id() const { return impl_->run_id; }
+int64_t StoreWriter::events_committed() const { return impl_->events_committed; }
+int64_t StoreWriter::batches_committed() const { return impl_->batches_committed; }
+
+}  // namespace rockdem::store
