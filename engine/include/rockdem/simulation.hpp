@@ -1,0 +1,70 @@
+#pragma once
+// The loading phase (physics.md §3–§6): strain-controlled uniaxial compression of a bonded
+// sample between two clamped particle layers until it fails. Everything that happens leaves
+// through the EventSink (breaks sorted by beam id per step, curve points, progress); the
+// result summarises the run. Deterministic for a given sample, configuration and thread count.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "rockdem/events.hpp"
+#include "rockdem/params.hpp"
+#include "rockdem/sample.hpp"
+
+namespace rockdem {
+
+/// Wall time per stage of the time step, seconds. `integrate` = both half-kicks, the drift
+/// and the clamp kinematics; `boundary` = force reduction and platen-force accumulation;
+/// `events` = break removal, event assembly and sink calls.
+struct StageTimes {
+    double integrate = 0, neighbors = 0, beams = 0, contacts = 0, boundary = 0, events = 0;
+};
+
+struct LoadingResult {
+    int64_t steps = 0;              ///< loading steps taken
+    double dt = 0;                  ///< Δt in τ0
+    int64_t ramp_steps = 0;         ///< platen velocity ramp actually used (§6.2)
+    double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
+    double peak_strain = 0;         ///< ε_c
+    int64_t peak_step = 0;
+    double first_break_strain = 0;  ///< sample strain at the first break (0 if none)
+    int64_t first_break_step = -1;
+    int64_t breaks = 0;             ///< beams broken during the run
+    int64_t beams = 0;              ///< beams of the sample
+    std::string stop_reason;        ///< "stress_dropped", "three_peak_strain" or "max_strain"
+    double wall_seconds = 0;
+    StageTimes stages;
+    int threads = 1;
+};
+
+/// A non-finite position or velocity: the run is unstable (Δt too large or bad input).
+struct NonFiniteError : std::runtime_error {
+    NonFiniteError(int64_t step_, int64_t particle_, const std::string& what)
+        : std::runtime_error(what), step(step_), particle(particle_) {}
+    int64_t step;      ///< the loading step at which it was detected
+    int64_t particle;  ///< the smallest particle id with a non-finite state
+};
+
+/// Runs strain-controlled compression of `sample` to failure. Throws Cancelled, NonFiniteError,
+/// std::invalid_argument.
+LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink,
+                          const CancelFlag* cancel = nullptr);
+
+struct BenchResult {
+    int64_t particles = 0, beams = 0, steps = 0;
+    int threads = 1;
+    double seconds = 0, particle_steps_per_second = 0;
+    StageTimes stages;
+};
+
+/// Times `steps` loading steps (breaking on, from the intact sample).
+BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps);
+
+/// The stable Δt bound of §5.4 for this sample (C = 0.3).
+double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);
+
+/// Upper-bound (affine) estimate of the P-wave speed c_L of the bonded sample in R_min/τ0,
+/// used for the platen ramp T_ramp = 2 H_s / c_L (§6.2) and the physical time mode (§6.5).
+double estimated_wave_speed(const Sample& sample, const BeamParams& beams, double density);
+
+}  // namespace rockdem

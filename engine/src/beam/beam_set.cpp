@@ -1,0 +1,109 @@
+#include "beam/beam_set.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace rockdem {
+
+namespace {
+std::string bond_name(std::size_t b, const Bond& bond) {
+    return "sample.bonds[" + std::to_string(b) + "] (" + std::to_string(bond.i) + ", " +
+           std::to_string(bond.j) + ")";
+}
+}  // namespace
+
+BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams& params) {
+    const std::size_t n = p.size();
+    const std::size_t nb = sample.bonds.size();
+    const bool timoshenko = params.theory == BeamTheory::timoshenko;
+    slot_of_bond_.assign(nb, kPassive);
+    xi0_.assign(nb, 0.0);
+    beams_.reserve(nb);
+    std::vector<int32_t> degree(n + 1, 0);
+    for (std::size_t b = 0; b < nb; ++b) {
+        const Bond& bond = sample.bonds[b];
+        int32_t i = bond.i, j = bond.j;
+        if (i > j) std::swap(i, j);
+        if (i < 0 || static_cast<std::size_t>(j) >= n || i == j)
+            throw std::invalid_argument(bond_name(b, bond) + ": particle ids must be distinct and in [0, " +
+                                        std::to_string(n) + ")");
+        const double dist = norm(p.x[j] - p.x[i]);
+        const double L0 = bond.rest_length > 0 ? bond.rest_length : dist;
+        if (!(L0 > 0)) throw std::invalid_argument(bond_name(b, bond) + ": rest length must be > 0");
+        const double r_b = bond.radius > 0 ? bond.radius
+                                           : params.radius_factor * std::min(p.radius[i], p.radius[j]);
+        xi0_[b] = std::max(0.0, p.radius[i] + p.radius[j] - L0);
+        ++degree[i];
+        ++degree[j];
+        if (p.clamped(i) && p.clamped(j)) continue;  // never deforms (§6.1)
+        BeamRecord r;
+        r.i = i;
+        r.j = j;
+        r.bond = static_cast<int32_t>(b);
+        r.clamped_end = p.clamped(i) || p.clamped(j);
+        r.L0 = L0;
+        r.k = beam_stiffness(r_b, L0, params.youngs_modulus, params.poisson, timoshenko);
+        r.frame = beam_frame(p.x[i], p.x[j], p.rot[i], p.rot[j]);
+        beams_.push_back(r);
+    }
+    // Sorted by first particle: consecutive beams then read nearby particle data.
+    std::sort(beams_.begin(), beams_.end(), [](const BeamRecord& a, const BeamRecord& b) {
+        return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    for (std::size_t s = 0; s < beams_.size(); ++s) slot_of_bond_[beams_[s].bond] = static_cast<int32_t>(s);
+
+    partner_offset_.assign(n + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) partner_offset_[q + 1] = partner_offset_[q] + degree[q];
+    partner_.resize(partner_offset_[n]);
+    partner_bond_.resize(partner_offset_[n]);
+    std::vector<int32_t> fill(partner_offset_.begin(), partner_offset_.end() - 1);
+    for (std::size_t b = 0; b < nb; ++b) {
+        const int32_t i = sample.bonds[b].i, j = sample.bonds[b].j;
+        partner_[fill[i]] = j;
+        partner_bond_[fill[i]++] = static_cast<int32_t>(b);
+        partner_[fill[j]] = i;
+        partner_bond_[fill[j]++] = static_cast<int32_t>(b);
+    }
+}
+
+BondStatus BeamSet::status(int32_t i, int32_t j, int32_t* bond) const {
+    for (int32_t k = partner_offset_[i]; k < partner_offset_[i + 1]; ++k)
+        if (partner_[k] == j) {
+            const int32_t b = partner_bond_[k];
+            if (bond) *bond = b;
+            if (slot_of_bond_[b] != kBroken) return BondStatus::intact;
+            // Duplicate bonds of one pair: any intact one keeps the pair bonded.
+            bool any_intact = false;
+            for (int32_t m = k + 1; m < partner_offset_[i + 1]; ++m)
+                if (partner_[m] == j && slot_of_bond_[partner_bond_[m]] != kBroken) any_intact = true;
+            return any_intact ? BondStatus::intact : BondStatus::broken;
+        }
+    return BondStatus::none;
+}
+
+std::vector<std::pair<int32_t, int32_t>> BeamSet::intact_pairs() const {
+    std::vector<std::pair<int32_t, int32_t>> out;
+    for (std::size_t q = 0; q + 1 < partner_offset_.size(); ++q)
+        for (int32_t k = partner_offset_[q]; k < partner_offset_[q + 1]; ++k)
+            if (static_cast<int32_t>(q) < partner_[k] && slot_of_bond_[partner_bond_[k]] != kBroken)
+                out.emplace_back(static_cast<int32_t>(q), partner_[k]);
+    return out;
+}
+
+void BeamSet::remove(std::span<int32_t> slots) {
+    // Highest slot first, so a swapped-in beam is never one that is still to be removed.
+    std::sort(slots.begin(), slots.end(), std::greater<>());
+    for (const int32_t s : slots) {
+        slot_of_bond_[beams_[s].bond] = kBroken;
+        const int32_t last = static_cast<int32_t>(beams_.size()) - 1;
+        if (s != last) {
+            beams_[s] = beams_[last];
+            slot_of_bond_[beams_[s].bond] = s;
+        }
+        beams_.pop_back();
+        ++broken_;
+    }
+}
+
+}  // namespace rockdem

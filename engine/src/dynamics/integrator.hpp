@@ -1,0 +1,23 @@
+#pragma once
+// Velocity Verlet with the exponential-map quaternion update (physics.md §5.3). Only free
+// particles are integrated; clamped ones follow the clamp kinematics (§6.1). Loops are split
+// over `lanes` threads with static chunks; each particle is touched by one thread only, so
+// the result does not depend on the thread count.
+#include <cstdint>
+
+#include "dynamics/particle_state.hpp"
+
+namespace rockdem {
+
+/// Steps 1–2 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T, x += Δt v, q ← exp(ωΔt) ⊗ q (renormalised),
+/// and R(q) refreshed for the force loop.
+void half_kick_and_drift(ParticleState& s, double dt, int lanes);
+
+/// Step 5 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T. Returns the smallest particle id whose
+/// position, velocity or angular velocity is not finite afterwards, or −1.
+int64_t second_half_kick(ParticleState& s, double dt, int lanes);
+
+/// ½ Σ (m v² + I ω²) over all particles, summed in id order.
+double kinetic_energy(const ParticleState& s);
+
+}  // namespace rockdem

@@ -1,0 +1,33 @@
+#pragma once
+// Per-particle state as separate contiguous arrays (physics.md §1.3, §5). Indices are the
+// sample's dense ids 0..N−1. Clamped particles (§6.1) carry their kind so the integrator
+// leaves them to the clamp kinematics.
+#include <cstdint>
+#include <vector>
+
+#include "dynamics/quaternion.hpp"
+#include "rockdem/sample.hpp"
+#include "rockdem/vec3.hpp"
+
+namespace rockdem {
+
+enum class ParticleKind : uint8_t { free = 0, bottom_clamp = 1, top_clamp = 2 };
+
+struct ParticleState {
+    std::vector<Vec3> x, v, w;      ///< position [R_min], velocity, angular velocity (lab)
+    std::vector<Vec3> f, t;         ///< force, torque of the current step
+    std::vector<Quat> q;            ///< orientation, body → lab
+    std::vector<Mat3> rot;          ///< R(q), refreshed after every drift
+    std::vector<double> radius;     ///< R_i
+    std::vector<double> mass, inertia;          ///< m = 4/3 π ρ R³, I = 2/5 m R²
+    std::vector<double> inv_mass, inv_inertia;
+    std::vector<ParticleKind> kind;
+
+    std::size_t size() const { return x.size(); }
+    bool clamped(std::size_t p) const { return kind[p] != ParticleKind::free; }
+};
+
+/// Particles of `sample` at rest, identity orientations (the bonding instant, §2.3).
+ParticleState make_particle_state(const Sample& sample, double density);
+
+}  // namespace rockdem

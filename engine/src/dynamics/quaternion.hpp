@@ -1,0 +1,73 @@
+#pragma once
+// Unit quaternions (body → lab) and 3×3 rotation matrices for the particle orientations of
+// physics.md §5.2/§5.3. The hot loops never touch a quaternion directly: the integrator turns
+// each particle's q into its rotation matrix once per step and the beam kernel multiplies the
+// frozen body-frame vectors by it (9 mul + 6 add instead of two quaternion products).
+#include <cmath>
+
+#include "rockdem/vec3.hpp"
+
+namespace rockdem {
+
+struct Quat {
+    double w = 1, x = 0, y = 0, z = 0;
+};
+
+/// Hamilton product a ⊗ b (apply b first, then a).
+constexpr Quat operator*(const Quat& a, const Quat& b) {
+    return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+            a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+            a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+            a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+inline Quat normalized(const Quat& q) {
+    const double s = 1.0 / std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    return {q.w * s, q.x * s, q.y * s, q.z * s};
+}
+
+/// exp(θ) = (cos(|θ|/2), sin(|θ|/2) θ/|θ|): the rotation by the rotation vector θ (§5.3).
+inline Quat exp_map(const Vec3& theta) {
+    const double a = norm(theta);
+    if (a < 1e-300) return {};
+    const double h = 0.5 * a;
+    const double s = std::sin(h) / a;
+    return {std::cos(h), theta.x * s, theta.y * s, theta.z * s};
+}
+
+/// Row-major rotation matrix R(q), body → lab. 72 bytes.
+struct Mat3 {
+    double m[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+};
+
+inline Mat3 rotation_matrix(const Quat& q) {
+    const double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
+    const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+    const double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+    return {{1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+             2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
+             2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)}};
+}
+
+/// R v (body → lab).
+inline Vec3 apply(const Mat3& r, const Vec3& v) {
+    const double* m = r.m;
+    return {m[0] * v.x + m[1] * v.y + m[2] * v.z,
+            m[3] * v.x + m[4] * v.y + m[5] * v.z,
+            m[6] * v.x + m[7] * v.y + m[8] * v.z};
+}
+
+/// Rᵀ v (lab → body).
+inline Vec3 apply_transpose(const Mat3& r, const Vec3& v) {
+    const double* m = r.m;
+    return {m[0] * v.x + m[3] * v.y + m[6] * v.z,
+            m[1] * v.x + m[4] * v.y + m[7] * v.z,
+            m[2] * v.x + m[5] * v.y + m[8] * v.z};
+}
+
+/// Rotates v by the rotation vector θ (Rodrigues), for tests and setup code.
+inline Vec3 rotate(const Vec3& theta, const Vec3& v) {
+    return apply(rotation_matrix(exp_map(theta)), v);
+}
+
+}  // namespace rockdem

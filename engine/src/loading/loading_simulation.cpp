@@ -1,0 +1,270 @@
+#include "loading/loading_simulation.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "dynamics/integrator.hpp"
+
+namespace rockdem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void require(bool ok, const std::string& field, double value, const std::string& range) {
+    if (!ok) throw std::invalid_argument(field + " = " + std::to_string(value) + " is out of range (" + range + ")");
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// D0 of the sample: the container diameter, or twice the largest lateral extent if unset.
+double sample_diameter(const Sample& s) {
+    if (s.diameter > 0) return s.diameter;
+    double r = 0;
+    for (std::size_t p = 0; p < s.size(); ++p)
+        r = std::max(r, std::hypot(s.position[p].x, s.position[p].y) + s.radius[p]);
+    return 2 * r;
+}
+
+ParticleState clamped_particles(const Sample& sample, const RunConfig& config, ClampLayers& clamps) {
+    ParticleState p = make_particle_state(sample, config.sample.density);
+    clamps = select_clamp_layers(p, config.loading.clamp_thickness);
+    return p;
+}
+}  // namespace
+
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
+    const LoadingParams& l = config.loading;
+    require(l.strain_rate_per_step > 0 && l.strain_rate_per_step < 1e-2, "loading.strain_rate_per_step",
+            l.strain_rate_per_step, "0 < x < 1e-2");
+    require(l.max_strain > 0 && l.max_strain < 1, "loading.max_strain", l.max_strain, "0 < x < 1");
+    require(l.stop_stress_fraction >= 0 && l.stop_stress_fraction < 1, "loading.stop_stress_fraction",
+            l.stop_stress_fraction, "0 <= x < 1");
+    require(l.curve_interval >= 1, "loading.curve_interval", l.curve_interval, ">= 1");
+    require(l.ramp_steps >= -1, "loading.ramp_steps", static_cast<double>(l.ramp_steps), ">= -1");
+    require(config.threads >= 0 && config.threads <= 256, "threads", config.threads, "0..256");
+    require(config.beams.damping >= 0, "beams.damping", config.beams.damping, ">= 0");
+    require(config.beams.eps_th > 0, "beams.eps_th", config.beams.eps_th, "> 0");
+    require(config.beams.theta_th_deg > 0, "beams.theta_th_deg", config.beams.theta_th_deg, "> 0");
+    if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
+
+    LoadingSetup s;
+    s.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) : l.dt;
+    require(s.dt > 0 && std::isfinite(s.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", s.dt, "> 0");
+    const double c_l = estimated_wave_speed(sample, config.beams, config.sample.density);
+    double z_lo = 1e300, z_hi = -1e300;
+    for (std::size_t p = 0; p < sample.size(); ++p) {
+        z_lo = std::min(z_lo, sample.position[p].z - sample.radius[p]);
+        z_hi = std::max(z_hi, sample.position[p].z + sample.radius[p]);
+    }
+    const double height = z_hi - z_lo;
+    s.strain_per_step = l.strain_rate_per_step;
+    if (l.time_mode == TimeMode::physical) {
+        // ε̇ = 4.5e-6 / T_r with T_r = (D0/2)/c_L (§6.5).
+        s.strain_per_step = 4.5e-6 * s.dt * c_l / (0.5 * sample_diameter(sample));
+    }
+    s.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps
+                                     : static_cast<int64_t>(std::ceil(2 * height / c_l / s.dt));  // T_ramp = 2H_s/c_L
+    s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    s.curve_interval = l.curve_interval;
+    s.expected_end_strain = l.max_strain;
+    return s;
+}
+
+LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& config, const LoadingSetup& setup)
+    : setup_(setup),
+      particles_(clamped_particles(sample, config, clamps_)),
+      beams_(sample, particles_, config.beams),
+      contacts_(particles_, beams_, config.contacts, setup.dt),
+      buffers_(setup.lanes, particles_.size()),
+      lane_out_(setup.lanes) {
+    platen_.strain_per_step = setup.strain_per_step;
+    platen_.ramp_steps = setup.ramp_steps;
+    platen_.height = clamps_.height();
+    beam_settings_.rule.eps_th = config.beams.eps_th;
+    beam_settings_.rule.theta_th = config.beams.theta_th_deg * kPi / 180.0;
+    beam_settings_.rule.tension_only = config.beams.tension_only;
+    beam_settings_.rule.theta_includes_twist = config.beams.theta_includes_twist;
+    beam_settings_.beta = config.beams.damping;
+    beam_settings_.breaking = setup.breaking;
+    const double d0 = sample_diameter(sample);
+    area_ = kPi * d0 * d0 / 4;
+    for (auto& o : lane_out_) o.breaks.reserve(256);
+    step_breaks_.reserve(1024);
+    removed_slots_.reserve(1024);
+}
+
+void LoadingSimulation::step(EventSink& sink) {
+    ++step_;
+    const bool curve_step = step_ % setup_.curve_interval == 0;
+    integrate_first_half();
+    apply_clamp_kinematics();
+    update_neighbors();
+    clear_forces();
+    compute_beam_forces(curve_step);
+    compute_contact_forces();
+    reduce_and_measure_boundary();
+    integrate_second_half();
+    emit_events(sink, curve_step);
+}
+
+void LoadingSimulation::integrate_first_half() {
+    const auto t0 = Clock::now();
+    half_kick_and_drift(particles_, setup_.dt, setup_.lanes);
+    times_.integrate += seconds_since(t0);
+}
+
+void LoadingSimulation::apply_clamp_kinematics() {
+    const auto t0 = Clock::now();
+    impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+    times_.integrate += seconds_since(t0);
+}
+
+void LoadingSimulation::update_neighbors() {
+    if (!setup_.contacts) return;
+    const auto t0 = Clock::now();
+    contacts_.update_neighbors(particles_);
+    times_.neighbors += seconds_since(t0);
+}
+
+void LoadingSimulation::clear_forces() {
+    const auto t0 = Clock::now();
+    const int lanes = setup_.lanes;
+#pragma omp parallel for num_threads(lanes) schedule(static, 1)
+    for (int lane = 0; lane < lanes; ++lane) buffers_.clear(particles_, lane);
+    times_.beams += seconds_since(t0);
+}
+
+void LoadingSimulation::compute_beam_forces(bool want_energy) {
+    const auto t0 = Clock::now();
+    beam_settings_.want_energy = want_energy;
+    beam_forces(beams_, particles_, buffers_, beam_settings_, lane_out_);
+    times_.beams += seconds_since(t0);
+}
+
+void LoadingSimulation::compute_contact_forces() {
+    if (!setup_.contacts) return;
+    const auto t0 = Clock::now();
+    contacts_.forces(particles_, buffers_);
+    times_.contacts += seconds_since(t0);
+}
+
+void LoadingSimulation::reduce_and_measure_boundary() {
+    const auto t0 = Clock::now();
+    const int lanes = setup_.lanes;
+    if (lanes > 1) {
+        const std::size_t n = particles_.size();
+#pragma omp parallel for num_threads(lanes) schedule(static, 1)
+        for (int lane = 0; lane < lanes; ++lane) {
+            const LaneRange r = lane_range(n, lanes, lane);
+            buffers_.reduce(particles_, r.begin, r.end);
+        }
+    }
+    // Forces exerted by the free particles on each clamp layer (clamp–clamp beams are not
+    // evaluated and intra-layer contacts cancel), σ compression-positive (§6.3).
+    double f_top = 0, f_bottom = 0;
+    for (const int32_t q : clamps_.top) f_top += particles_.f[q].z;
+    for (const int32_t q : clamps_.bottom) f_bottom += particles_.f[q].z;
+    stress_top_ = f_top / area_;
+    stress_bottom_ = -f_bottom / area_;
+    times_.boundary += seconds_since(t0);
+}
+
+void LoadingSimulation::integrate_second_half() {
+    const auto t0 = Clock::now();
+    const int64_t bad = second_half_kick(particles_, setup_.dt, setup_.lanes);
+    times_.integrate += seconds_since(t0);
+    if (bad >= 0)
+        throw NonFiniteError(step_, bad,
+                             "non-finite state at loading step " + std::to_string(step_) + ", particle " +
+                                 std::to_string(bad) + " (Δt = " + std::to_string(setup_.dt) + " τ0 too large?)");
+}
+
+void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
+    const auto t0 = Clock::now();
+    step_breaks_.clear();
+    removed_slots_.clear();
+    double energy = 0;
+    for (auto& o : lane_out_) {
+        energy += o.energy;
+        for (auto& b : o.breaks) {
+            removed_slots_.push_back(b.slot);
+            step_breaks_.push_back(b.event);
+        }
+    }
+    if (!step_breaks_.empty()) {
+        const double eps = strain();
+        std::sort(step_breaks_.begin(), step_breaks_.end(),
+                  [](const BreakEvent& a, const BreakEvent& b) { return a.beam_id < b.beam_id; });
+        for (auto& e : step_breaks_) {
+            e.step = step_;
+            e.strain = eps;
+            if (setup_.contacts) contacts_.allow(e.i, e.j);
+        }
+        beams_.remove(removed_slots_);
+        if (first_break_step_ < 0) {
+            first_break_step_ = step_;
+            first_break_strain_ = eps;
+        }
+        sink.on_breaks(step_breaks_);
+    }
+    if (curve_step) {
+        CurvePoint c;
+        c.step = step_;
+        c.strain = strain();
+        c.stress = stress();
+        c.stress_top = stress_top_;
+        c.stress_bottom = stress_bottom_;
+        c.broken = beams_.broken_count();
+        c.kinetic_energy = kinetic_energy(particles_);
+        c.beam_energy = energy;
+        sink.on_curve(c);
+    }
+    if (step_ % setup_.progress_interval == 0) {
+        Progress pr;
+        pr.phase = Phase::loading;
+        pr.step = step_;
+        pr.strain = strain();
+        pr.fraction = std::min(1.0, strain() / setup_.expected_end_strain);
+        sink.on_progress(pr);
+    }
+    times_.events += seconds_since(t0);
+}
+
+double LoadingSimulation::beam_energy() const {
+    double e = 0;
+    for (const BeamRecord& r : beams_.active()) {
+        const BeamDeformation d = beam_deformation(particles_.x[r.i], particles_.x[r.j], particles_.rot[r.i],
+                                                   particles_.rot[r.j], r.frame, r.L0);
+        e += rockdem::beam_energy(r.k, d, r.L0).total();
+    }
+    return e;
+}
+
+uint64_t LoadingSimulation::state_hash() const {
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](const void* data, std::size_t bytes) {
+        const auto* c = static_cast<const unsigned char*>(data);
+        for (std::size_t k = 0; k < bytes; ++k) {
+            h ^= c[k];
+            h *= 1099511628211ull;
+        }
+    };
+    mix(particles_.x.data(), particles_.x.size() * sizeof(Vec3));
+    mix(particles_.v.data(), particles_.v.size() * sizeof(Vec3));
+    mix(particles_.w.data(), particles_.w.size() * sizeof(Vec3));
+    mix(particles_.q.data(), particles_.q.size() * sizeof(Quat));
+    std::vector<int32_t> ids;
+    for (const BeamRecord& r : beams_.active()) ids.push_back(r.bond);
+    std::sort(ids.begin(), ids.end());
+    mix(ids.data(), ids.size() * sizeof(int32_t));
+    return h;
+}
+
+}  // namespace rockdem

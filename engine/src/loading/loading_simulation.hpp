@@ -1,0 +1,106 @@
+#pragma once
+// One strain-controlled compression (physics.md §5.3, §6) as an object that advances one time
+// step at a time. `step()` reads as the stages of the step, in order:
+//   1 half-kick + drift        (§5.3 steps 1–2)
+//   2 clamp kinematics         (§6.1/§6.2: top layer displaced, bottom fixed)
+//   3 neighbour update         (§4.5, only when the skin is used up)
+//   4 clear forces             (per-lane buffers)
+//   5 beams                    (§3.8: forces, breaking test, breaks flagged)
+//   6 contacts                 (§4: unbonded and formerly bonded pairs)
+//   7 boundary                 (lane reduction; F_top, F_bot → σ, §6.3)
+//   8 second half-kick         (§5.3 step 5) + finiteness check
+//   9 events                   (remove broken beams; breaks, curve point, progress → sink)
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "beam/beam_set.hpp"
+#include "beam/beam_stage.hpp"
+#include "dynamics/force_buffers.hpp"
+#include "dynamics/particle_state.hpp"
+#include "loading/clamp_layers.hpp"
+#include "loading/contact_stage.hpp"
+#include "loading/platen_schedule.hpp"
+#include "rockdem/events.hpp"
+#include "rockdem/params.hpp"
+#include "rockdem/sample.hpp"
+#include "rockdem/simulation.hpp"
+
+namespace rockdem {
+
+/// Everything the loading loop needs to know, resolved from a RunConfig once (Δt, ramp,
+/// strain per step, thread count) so tests can also set them directly.
+struct LoadingSetup {
+    double dt = 0.1;
+    double strain_per_step = 1.8e-7;
+    int64_t ramp_steps = 0;
+    int lanes = 1;
+    int curve_interval = 20;
+    int progress_interval = 1000;
+    double expected_end_strain = 0.05;  ///< for Progress::fraction
+    bool breaking = true;
+    bool contacts = true;
+};
+
+/// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5) and
+/// the threads; throws std::invalid_argument naming the offending field.
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config);
+
+class LoadingSimulation {
+public:
+    LoadingSimulation(const Sample& sample, const RunConfig& config, const LoadingSetup& setup);
+
+    /// Advances one time step and emits its events. Throws NonFiniteError.
+    void step(EventSink& sink);
+
+    int64_t steps() const { return step_; }
+    double strain() const { return platen_.strain(step_); }
+    double stress() const { return 0.5 * (stress_top_ + stress_bottom_); }
+    double stress_top() const { return stress_top_; }
+    double stress_bottom() const { return stress_bottom_; }
+    int64_t broken() const { return beams_.broken_count(); }
+    int64_t first_break_step() const { return first_break_step_; }
+    double first_break_strain() const { return first_break_strain_; }
+    const StageTimes& stage_times() const { return times_; }
+    const ParticleState& particles() const { return particles_; }
+    const BeamSet& beams() const { return beams_; }
+    const ClampLayers& clamps() const { return clamps_; }
+    const LoadingSetup& setup() const { return setup_; }
+    /// Σ U of intact beams at the current configuration (recomputed, not cached).
+    double beam_energy() const;
+    /// FNV-1a hash of positions, velocities, orientations and the intact-beam set: equal hashes
+    /// mean bit-identical states (determinism tests).
+    uint64_t state_hash() const;
+
+private:
+    void integrate_first_half();
+    void apply_clamp_kinematics();
+    void update_neighbors();
+    void clear_forces();
+    void compute_beam_forces(bool want_energy);
+    void compute_contact_forces();
+    void reduce_and_measure_boundary();
+    void integrate_second_half();
+    void emit_events(EventSink& sink, bool curve_step);
+
+    LoadingSetup setup_;
+    ParticleState particles_;
+    ClampLayers clamps_;
+    BeamSet beams_;
+    ContactStage contacts_;
+    ForceBuffers buffers_;
+    PlatenSchedule platen_;
+    BeamStageSettings beam_settings_;
+    std::vector<BeamLaneOutput> lane_out_;
+    std::vector<BreakEvent> step_breaks_;
+    std::vector<int32_t> removed_slots_;
+    double area_ = 1;  ///< A0 = π D0²/4
+    int64_t step_ = 0;
+    double stress_top_ = 0, stress_bottom_ = 0;
+    int64_t first_break_step_ = -1;
+    double first_break_strain_ = 0;
+    StageTimes times_;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,70 @@
+// run_loading and bench_loading: the loop around LoadingSimulation — cancellation between
+// steps, the stress monitor's stop rule (§6.4), the result summary.
+#include <chrono>
+
+#include "loading/loading_simulation.hpp"
+#include "loading/stress_monitor.hpp"
+#include "rockdem/simulation.hpp"
+
+namespace rockdem {
+
+namespace {
+constexpr int kStressWindow = 1000;  ///< moving-average window and "consecutive steps" of §6.3/§6.4
+}
+
+LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const LoadingSetup setup = resolve_setup(sample, config);
+    LoadingSimulation sim(sample, config, setup);
+    StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
+                          setup.ramp_steps);
+    std::string reason;
+    while (reason.empty()) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+        sim.step(sink);
+        reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
+    }
+    Progress done;
+    done.phase = Phase::loading;
+    done.step = sim.steps();
+    done.strain = sim.strain();
+    done.fraction = 1;
+    sink.on_progress(done);
+
+    LoadingResult r;
+    r.steps = sim.steps();
+    r.dt = setup.dt;
+    r.ramp_steps = setup.ramp_steps;
+    r.peak_stress = monitor.peak_stress();
+    r.peak_strain = monitor.peak_strain();
+    r.peak_step = monitor.peak_step();
+    r.first_break_strain = sim.first_break_strain();
+    r.first_break_step = sim.first_break_step();
+    r.breaks = sim.broken();
+    r.beams = static_cast<int64_t>(sample.bonds.size());
+    r.stop_reason = reason;
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.stages = sim.stage_times();
+    r.threads = setup.lanes;
+    return r;
+}
+
+BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps) {
+    if (steps < 1) throw std::invalid_argument("bench steps = " + std::to_string(steps) + " must be >= 1");
+    const LoadingSetup setup = resolve_setup(sample, config);
+    LoadingSimulation sim(sample, config, setup);
+    NullSink sink;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int64_t k = 0; k < steps; ++k) sim.step(sink);
+    BenchResult b;
+    b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    b.particles = static_cast<int64_t>(sample.size());
+    b.beams = static_cast<int64_t>(sample.bonds.size());
+    b.steps = steps;
+    b.threads = setup.lanes;
+    b.particle_steps_per_second = static_cast<double>(b.particles) * static_cast<double>(steps) / b.seconds;
+    b.stages = sim.stage_times();
+    return b;
+}
+
+}  // namespace rockdem
