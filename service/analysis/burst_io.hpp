@@ -1,0 +1,19 @@
+#pragma once
+// The burst catalogue as the contract spells it: JSON objects and CSV rows with the fields
+// index, first_t, last_t, size, energy, duration, wait_before, wait_after, x, y, z, strain, phase.
+// Missing values (first/last waits, strain and phase of imported runs) are null / empty.
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <span>
+
+#include "analysis/bursts.hpp"
+
+namespace rockdem::analysis {
+
+nlohmann::json burst_to_json(const Burst& b);
+nlohmann::json bursts_to_json(std::span<const Burst> bursts);
+
+/// Header line plus one row per burst; doubles with 17 significant digits (round-trip exact).
+void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts);
+
+}  // namespace rockdem::analysis

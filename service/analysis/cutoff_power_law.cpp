@@ -1,0 +1,197 @@
+#include "analysis/cutoff_power_law.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "analysis/nelder_mead.hpp"
+
+namespace rockdem::analysis {
+
+namespace {
+
+// 8-point Gauss–Legendre nodes and weights on [−1, 1].
+constexpr std::array<double, 8> kGLx = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                        -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                        0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGLw = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                        0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                        0.2223810344533745, 0.1012285362903763};
+constexpr int kMaxPanels = 600;
+
+// ln ∫_0^∞ e^{φ(s)} ds with φ(s) = b s − e^{q + c s}, by Gauss–Legendre panels marched in s
+// and summed with a running maximum (log-sum-exp). A panel's width keeps both factors smooth
+// on it: ≤ 1, ≤ 3/|b| for the power part, and small enough that t = e^{q+cs} grows by at most
+// 2 across it (h = ln(1 + 2/t)/c), so the steep cutoff region gets ~t_end/2 panels for any c.
+double log_integral(double b, double q, double c) {
+    // Beyond t = e^{q+cs} = 60 (plus the power part's possible growth) the integrand is
+    // negligible; for b < 0 the power part alone makes it negligible after s = 46/|b|.
+    double s_end = std::max(0.0, (std::log(60.0) - q) / c);
+    if (b > 0) s_end = std::max(0.0, (std::log(106.0 + b * s_end) - q) / c);
+    if (b < 0) s_end = std::min(s_end, 46.0 / -b);
+    if (s_end <= 0) s_end = 1e-300;
+    const double h_power = b != 0 ? std::min(1.0, 3.0 / std::abs(b)) : 1.0;
+
+    double best = -std::numeric_limits<double>::infinity(), acc = 0;
+    auto add = [&](double log_term) {
+        if (log_term > best) {
+            acc = acc * std::exp(best - log_term) + 1;
+            best = log_term;
+        } else {
+            acc += std::exp(log_term - best);
+        }
+    };
+    double s = 0;
+    for (int panel = 0; s < s_end && panel < kMaxPanels; ++panel) {
+        const double t = std::exp(q + c * s);
+        double w = std::min({h_power, std::log1p(2.0 / t) / c, s_end - s});
+        if (panel == kMaxPanels - 1) w = s_end - s;
+        const double mid = s + 0.5 * w;
+        for (int k = 0; k < 8; ++k) {
+            const double x = mid + 0.5 * w * kGLx[k];
+            add(std::log(0.5 * w * kGLw[k]) + b * x - std::exp(q + c * x));
+        }
+        s += w;
+    }
+    return best + std::log(acc);
+}
+
+// ln ∫_A^∞ x^-a e^{−(x/x*)^c} dx = (1 − a) ln A + ln ∫_0^∞ e^{(1−a)s − e^{c(ln A − ln x*) + cs}} ds.
+double log_tail_integral(const CutoffModel& m, double log_a) {
+    const double b = 1 - m.exponent;
+    return b * log_a + log_integral(b, m.shape * (log_a - m.log_cutoff), m.shape);
+}
+
+constexpr int kExplicitTerms = 64;
+
+double log_sum_exp2(double a, double b) {
+    double hi = std::max(a, b);
+    return hi + std::log(std::exp(a - hi) + std::exp(b - hi));
+}
+
+}  // namespace
+
+double cutoff_log_normaliser(const CutoffModel& m, double xmin, bool discrete) {
+    if (!(xmin > 0)) throw std::invalid_argument("cutoff_log_normaliser: xmin = " + std::to_string(xmin));
+    if (!discrete) return log_tail_integral(m, std::log(xmin));
+    // Σ_{x=xmin}^{M−1} f(x) + Σ_{x≥M} f(x), the latter by the midpoint rule with its
+    // Euler–Maclaurin correction: Σ_{x≥M} f(x) ≈ ∫_{M−½}^∞ f + f'(M−½)/24.
+    double head_max = -std::numeric_limits<double>::infinity(), head = 0;
+    const double x0 = xmin;
+    std::array<double, kExplicitTerms> lt{};
+    for (int k = 0; k < kExplicitTerms; ++k) {
+        double lx = std::log(x0 + k);
+        lt[k] = -m.exponent * lx - std::exp(m.shape * (lx - m.log_cutoff));
+        head_max = std::max(head_max, lt[k]);
+    }
+    for (double v : lt) head += std::exp(v - head_max);
+    const double log_head = head_max + std::log(head);
+    const double mhalf = x0 + kExplicitTerms - 0.5;
+    const double lm = std::log(mhalf);
+    const double log_f_m = -m.exponent * lm - std::exp(m.shape * (lm - m.log_cutoff));
+    // f'(x)/f(x) = −(a + c (x/x*)^c)/x; f' < 0 whenever the integrand decays.
+    const double dlogf = -(m.exponent + m.shape * std::exp(m.shape * (lm - m.log_cutoff))) / mhalf;
+    const double log_tail = log_tail_integral(m, lm);
+    const double corr = std::exp(log_f_m - log_tail) * dlogf / 24.0;  // relative to the tail
+    const double log_rest = log_tail + std::log1p(std::max(corr, -0.5));
+    return log_sum_exp2(log_head, log_rest);
+}
+
+double cutoff_log_likelihood(const TailCells& cells, const CutoffModel& m) {
+    const double log_z = cutoff_log_normaliser(m, cells.xmin, cells.discrete);
+    double ll = 0;
+    for (std::size_t k = 0; k < cells.log_x.size(); ++k)
+        if (cells.weight[k] > 0) ll += cells.weight[k] * cutoff_log_pdf(m, cells.log_x[k], log_z);
+    return ll;
+}
+
+namespace {
+
+double logistic(double p) { return 1 / (1 + std::exp(-p)); }
+double logit(double y) {
+    y = std::clamp(y, 1e-9, 1 - 1e-9);
+    return std::log(y / (1 - y));
+}
+
+// The smooth map from the optimiser's unbounded coordinates to a model inside the bounds.
+struct Bounds {
+    double v_lo, v_hi, lc_lo = std::log(0.1), lc_hi = std::log(5.0);
+    CutoffModel model(const Eigen::VectorXd& p, bool free_shape) const {
+        CutoffModel m;
+        m.exponent = p[0];
+        m.log_cutoff = v_lo + (v_hi - v_lo) * logistic(p[1]);
+        m.shape = free_shape ? std::exp(lc_lo + (lc_hi - lc_lo) * logistic(p[2])) : 1.0;
+        return m;
+    }
+    Eigen::VectorXd coords(const CutoffModel& m, bool free_shape) const {
+        Eigen::VectorXd p(free_shape ? 3 : 2);
+        p[0] = m.exponent;
+        p[1] = logit((m.log_cutoff - v_lo) / (v_hi - v_lo));
+        if (free_shape) p[2] = logit((std::log(m.shape) - lc_lo) / (lc_hi - lc_lo));
+        return p;
+    }
+};
+
+// Σ w ln x and the per-cell data needed for Σ w (x/x*)^c without revisiting the cells twice.
+double weighted_log_sum(const TailCells& c) {
+    double s = 0;
+    for (std::size_t k = 0; k < c.log_x.size(); ++k) s += c.weight[k] * c.log_x[k];
+    return s;
+}
+
+}  // namespace
+
+CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& opt) {
+    const double n = cells.n();
+    if (!(n > 0)) throw std::invalid_argument("fit_cutoff_power_law: empty tail");
+    const double lmin = std::log(cells.xmin), lmax = std::log(std::max(cells.max_x, cells.xmin));
+    Bounds bounds{lmin - 3, lmax + 7};
+    const double sum_log = weighted_log_sum(cells);
+
+    CutoffModel start;
+    if (opt.start) {
+        start = *opt.start;
+    } else {
+        // The continuous pure-power-law MLE (with CSN's −½ shift for integers) starts a.
+        double denom = sum_log - n * (cells.discrete ? std::log(cells.xmin - 0.5) : lmin);
+        start.exponent = std::clamp(1 + n / std::max(denom, 1e-300), 1.05, 6.0);
+        start.log_cutoff = lmax;
+        start.shape = 1;
+    }
+    if (!opt.free_shape) start.shape = 1;
+    start.log_cutoff = std::clamp(start.log_cutoff, bounds.v_lo + 1e-6, bounds.v_hi - 1e-6);
+    start.shape = std::clamp(start.shape, 0.1 + 1e-6, 5.0 - 1e-6);
+
+    auto nll = [&](const Eigen::VectorXd& p) {
+        CutoffModel m = bounds.model(p, opt.free_shape);
+        if (std::abs(m.exponent) > 20) return std::numeric_limits<double>::infinity();
+        double cut = 0;
+        for (std::size_t k = 0; k < cells.log_x.size(); ++k)
+            cut += cells.weight[k] * std::exp(m.shape * (cells.log_x[k] - m.log_cutoff));
+        double ll = -m.exponent * sum_log - cut - n * cutoff_log_normaliser(m, cells.xmin, cells.discrete);
+        return -ll / n;  // per point, so tolerances mean the same for every sample size
+    };
+    NelderMeadOptions nm;
+    nm.initial_step = 0.2;
+    nm.f_tolerance = 1e-11;
+    nm.x_tolerance = 1e-5;
+    nm.max_evaluations = 3000;
+    auto r = nelder_mead(nll, bounds.coords(start, opt.free_shape), nm);
+    // One restart from the optimum guards against a collapsed simplex (Nelder–Mead's known
+    // failure mode) at little cost.
+    auto r2 = nelder_mead(nll, r.x, nm);
+    if (r2.value <= r.value) r = NelderMeadResult{r2.x, r2.value, r.evaluations + r2.evaluations, r2.converged};
+
+    CutoffFit fit;
+    fit.model = bounds.model(r.x, opt.free_shape);
+    fit.log_likelihood = -r.value * n;
+    fit.converged = r.converged;
+    fit.evaluations = r.evaluations;
+    fit.cutoff_at_bound = fit.model.log_cutoff > bounds.v_hi - 0.05;
+    return fit;
+}
+
+}  // namespace rockdem::analysis

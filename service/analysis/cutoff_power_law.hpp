@@ -1,0 +1,55 @@
+#pragma once
+// The seed's form p(x) = x^-a · exp(−(x/x*)^c) / Z on x ≥ xmin (physics.md §8.2), its
+// exponentially truncated special case c = 1 (the `powerlaw` package's truncated_power_law,
+// λ = 1/x*), and their maximum-likelihood fits on TailCells.
+//
+// Z: continuous data by composite Gauss–Legendre quadrature in u = ln x (the integrand
+// e^{(1−a)u − e^{c(u − ln x*)}} is smooth in u and its cutoff region is resolved by panels
+// across which (x/x*)^c grows by at most 2); integer data by the explicit sum over the first 64 integers and the quadrature
+// with an Euler–Maclaurin correction for the rest (error O(f'''/1920), below 1e-10 relative).
+// Fit: Nelder–Mead on (a, ln x*, ln c) mapped smoothly into bounds: ln x* within
+// [ln xmin − 3, ln max_x + 7] and c within [0.1, 5]. A cutoff at the upper bound means the data
+// show no cutoff within their range (reported, not hidden).
+#include <optional>
+
+#include "analysis/tail_cells.hpp"
+
+namespace rockdem::analysis {
+
+struct CutoffModel {
+    double exponent = 2;     ///< a
+    double log_cutoff = 0;   ///< ln x*
+    double shape = 1;        ///< c
+};
+
+/// ln Z of the model on [xmin, ∞) (continuous) or {xmin, xmin+1, …} (discrete).
+double cutoff_log_normaliser(const CutoffModel& m, double xmin, bool discrete);
+
+/// ln p(x) at ln x = log_x, for the model normalised with ln Z = log_z.
+inline double cutoff_log_pdf(const CutoffModel& m, double log_x, double log_z);
+
+/// Σ weight · ln p over the cells.
+double cutoff_log_likelihood(const TailCells& cells, const CutoffModel& m);
+
+struct CutoffFit {
+    CutoffModel model;
+    double log_likelihood = 0;
+    bool cutoff_at_bound = false;   ///< ln x* ended at the upper bound: no cutoff resolved
+    bool converged = false;
+    int evaluations = 0;
+};
+
+struct CutoffFitOptions {
+    bool free_shape = true;          ///< false: c fixed at 1 (exponentially truncated)
+    std::optional<CutoffModel> start;  ///< default: a from the pure power law, x* = max_x, c = 1
+};
+
+/// Maximum-likelihood fit. Throws std::invalid_argument on an empty tail.
+CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------
+inline double cutoff_log_pdf(const CutoffModel& m, double log_x, double log_z) {
+    return -m.exponent * log_x - std::exp(m.shape * (log_x - m.log_cutoff)) - log_z;
+}
+
+}  // namespace rockdem::analysis

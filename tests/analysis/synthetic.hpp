@@ -1,0 +1,60 @@
+#pragma once
+// Samplers with known truth for the analysis tests: the seed's form p(x) ∝ x^-a e^{−(x/x*)^c}
+// on x ≥ xmin, continuous (exact rejection from a Pareto proposal) and discrete (exact inverse
+// CDF over the tabulated probabilities).
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace rockdem::analysis::test {
+
+/// Continuous: x = xmin U^{−1/(a−1)} accepted with probability e^{−((x/x*)^c − (xmin/x*)^c)} ≤ 1.
+/// cutoff ≤ 0 means none (pure power law). Needs a > 1.
+inline std::vector<double> draw_continuous(std::size_t n, double a, double xmin, double cutoff, double shape,
+                                           std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<double> out;
+    out.reserve(n);
+    while (out.size() < n) {
+        double x = xmin * std::pow(1 - u(rng), -1 / (a - 1));
+        if (cutoff <= 0 || u(rng) < std::exp(-(std::pow(x / cutoff, shape) - std::pow(xmin / cutoff, shape))))
+            out.push_back(x);
+    }
+    return out;
+}
+
+/// Discrete on {xmin, xmin+1, …}: tabulates p up to where its tail is negligible (≤ 1e-13 of
+/// the total; the pure case is tabulated to 2·10^6, beyond which lies < 1e-8 for a ≥ 2.2).
+class DiscreteSampler {
+public:
+    DiscreteSampler(double a, int64_t xmin, double cutoff, double shape) : xmin_(xmin) {
+        double total = 0;
+        const int64_t limit = 2'000'000;
+        for (int64_t x = xmin; x < xmin + limit; ++x) {
+            double p = std::pow(static_cast<double>(x), -a);
+            if (cutoff > 0) p *= std::exp(-std::pow(x / cutoff, shape));
+            total += p;
+            cdf_.push_back(total);
+            if (cutoff > 0 && p < 1e-13 * total && x > cutoff) break;
+        }
+        for (double& c : cdf_) c /= total;
+    }
+    double operator()(std::mt19937_64& rng) const {
+        double v = std::uniform_real_distribution<double>(0, 1)(rng);
+        auto it = std::lower_bound(cdf_.begin(), cdf_.end(), v);
+        if (it == cdf_.end()) --it;
+        return static_cast<double>(xmin_ + (it - cdf_.begin()));
+    }
+    std::vector<double> draw(std::size_t n, std::mt19937_64& rng) const {
+        std::vector<double> out(n);
+        for (auto& v : out) v = (*this)(rng);
+        return out;
+    }
+
+private:
+    int64_t xmin_;
+    std::vector<double> cdf_;
+};
+
+}  // namespace rockdem::analysis::test
