@@ -43,6 +43,12 @@ export const runFields = {
   breaks: (r) => numberOrUndefined(first(r, 'break_events', 'counts.break_events', 'n_break_events',
     'counts.breaks', 'breaks')),
   bursts: (r) => numberOrUndefined(first(r, 'bursts', 'counts.bursts', 'n_bursts', 'burst_count')),
+  reason: (r) => first(r, 'reason', 'error'),
+  finished: (r) => first(r, 'finished_at', 'finished'),
+  sampleReused: (r) => first(r, 'sample_reused'),
+  // Time unit of t, durations and t_c: integration steps for simulated runs, the catalogue's own
+  // for imported ones.
+  timeUnit: (r) => first(r, 'time_unit') ?? 'step',
   // The configured target particle count, for runs whose sample figures are not known yet.
   targetParticles: (r) => numberOrUndefined(first(r, 'config.sample.particles', 'configuration.sample.particles')),
 };
@@ -135,6 +141,8 @@ export function fitOf(quantity) {
     xmin: val('xmin', 'x_min') ?? numberOrUndefined(quantity?.xmin),
     n: val('n', 'n_fit', 'n_fitted') ?? numberOrUndefined(quantity?.n),
     discrete: Boolean(first(f, 'discrete') ?? quantity?.discrete),
+    // The fit's cutoff ran to its upper bound: the data resolve no cutoff in their range.
+    cutoffAtBound: Boolean(first(f, 'cutoff_at_bound')),
     curve: Array.isArray(f.curve) ? f.curve : undefined,
   };
   return Number.isFinite(fit.exponent) ? fit : undefined;

@@ -62,6 +62,11 @@ function sticks(u, seriesIdx, idx0, idx1) {
 
 const noPath = () => null;
 
+// Simulated runs count time in integration steps; imported catalogues name their own unit.
+function timeLabel(unit) {
+  return unit === 'step' ? 'steps Δt' : unit;
+}
+
 function pointsSeries(label, color, size = 6) {
   return { label, stroke: color, fill: color, width: 0, paths: noPath, points: { show: true, size, fill: color, stroke: color, width: 1 } };
 }
@@ -221,7 +226,7 @@ function annotate(labels) {
 
 // Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel}].
 // time: durations and waiting times, labelled in steps below and in t_c above.
-export function drawDensity(container, { symbol, unit, series, time = false, tc }) {
+export function drawDensity(container, { symbol, unit, series, time = false, tc, timeUnit = 'step' }) {
   const shown = series.filter((s) => s.bins.length);
   if (!shown.length) {
     emptyPlot(container, `No ${symbol} values to bin for this run.`);
@@ -238,13 +243,13 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc 
     }
   }
   const data = uPlot.join(tables);
-  const xLabel = time ? `${symbol} [steps Δt]` : unit ? `${symbol} [${unit}]` : symbol;
+  const xLabel = time ? `${symbol} [${timeLabel(timeUnit)}]` : unit ? `${symbol} [${unit}]` : symbol;
   const axes = [
     axis({ label: xLabel, values: logValues, space: 40 }),
     axis({ label: `p(${symbol})`, values: logValues, size: 60, space: 30 }),
   ];
   if (time && Number.isFinite(tc) && tc > 0) {
-    axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} Δt)`, grid: { show: false },
+    axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} ${timeUnit === 'step' ? 'Δt' : timeUnit})`, grid: { show: false },
       values: (u, splits) => splits.map((v) => (logTick(v) === '' ? '' : num(v / tc, 2))), space: 40 }));
   }
   const labels = shown.filter((s) => s.fitPoints.length && s.fitText).map((s, k) => {
@@ -265,7 +270,7 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc 
 
 // Seed Fig. 4a: ⟨E⟩(Δ) on the left axis, ⟨T⟩(Δ) on the right, log-log, with the fitted lines.
 // series: [{label, color, axis: 'E'|'T', points: [{x, y}], line: [[x, y]], lineLabel, dash}]
-export function drawScaling(container, { series, tc }) {
+export function drawScaling(container, { series, tc, timeUnit = 'step' }) {
   const shown = series.filter((s) => s.points.length);
   if (!shown.length) {
     emptyPlot(container, 'No conditional averages ⟨E⟩(Δ), ⟨T⟩(Δ) for this run.');
@@ -285,7 +290,7 @@ export function drawScaling(container, { series, tc }) {
     }
   }
   const data = uPlot.join(tables);
-  const tcNote = Number.isFinite(tc) ? ` (t_c = ${num(tc, 3)} Δt)` : '';
+  const tcNote = Number.isFinite(tc) ? ` (t_c = ${num(tc, 3)} ${timeUnit === 'step' ? 'Δt' : timeUnit})` : '';
   const labels = shown.filter((s) => s.line.length && s.lineText).map((s) => ({
     x: s.line[1][0], y: s.line[1][1], text: s.lineText, color: s.color, scale: s.axis,
   }));
@@ -298,7 +303,7 @@ export function drawScaling(container, { series, tc }) {
     axes: [
       axis({ label: 'burst size Δ [broken beams]', values: logValues, space: 40 }),
       axis({ scale: 'E', label: '⟨E⟩ [E_b R_min³]  ●', values: logValues, size: 60, space: 30 }),
-      axis({ scale: 'T', side: 1, label: `⟨T⟩ [steps Δt]${tcNote}  ○`, values: logValues, size: 60, space: 30,
+      axis({ scale: 'T', side: 1, label: `⟨T⟩ [${timeLabel(timeUnit)}]${tcNote}  ○`, values: logValues, size: 60, space: 30,
         grid: { show: false } }),
     ],
     series: uSeries,

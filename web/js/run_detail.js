@@ -2,7 +2,7 @@
 // log-log densities with their fits (Fig. 3) and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Every section
 // loads on its own, so one failing endpoint shows its error without hiding the others.
 import { allBursts, api } from './api.js';
-import { el, errorBox, int, num, pct, withError } from './format.js';
+import { date, el, errorBox, int, num, pct, withError } from './format.js';
 import { fittedDensity, scalingLine } from './fitcurve.js';
 import {
   ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
@@ -32,7 +32,8 @@ function fitTable(q, perPhase) {
   const rows = perPhase.map(({ phase, fit, pl, nTotal }) => el('tr', {},
     el('th', { scope: 'row' }, el('span', { class: 'swatch', style: `background:${phase.color}` }), phase.label),
     el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—'),
-    el('td', { class: 'num' }, fit ? withError(fit.cutoff, fit.cutoffErr) : '—'),
+    el('td', { class: 'num', title: fit?.cutoffAtBound ? `the fit's cutoff reached its bound (${num(fit.cutoff, 3)}): none within the data` : null },
+      fit ? (fit.cutoffAtBound ? 'not resolved' : withError(fit.cutoff, fit.cutoffErr)) : '—'),
     el('td', { class: 'num' }, fit ? withError(fit.shape, fit.shapeErr) : '—'),
     el('td', { class: 'num' }, fit ? num(fit.xmin, 3) : '—'),
     el('td', { class: 'num' }, fit ? `${int(fit.n)}${nTotal ? ` / ${int(nTotal)}` : ''}` : nTotal ? `— / ${int(nTotal)}` : '—'),
@@ -121,8 +122,15 @@ export function mountRunDetail(view, { id, params }) {
       bursts && !burstsError
         ? summaryItem(tcParam ? `bursts at t_c = ${num(tcValue(), 3)}` : 'bursts', int(bursts.length), 'the catalogue drawn below')
         : summaryItem('bursts', int(runFields.bursts(r)), 'at the run’s stored t_c'),
-      summaryItem('t_c [steps]', num(tcValue(), 3)),
+      summaryItem(`t_c [${runFields.timeUnit(r) === 'step' ? 'steps' : runFields.timeUnit(r)}]`, num(tcValue(), 3)),
     ];
+    if (runFields.created(r)) items.push(summaryItem('created', date(runFields.created(r))));
+    if (runFields.finished(r)) items.push(summaryItem('finished', date(runFields.finished(r))));
+    if (runFields.sampleReused(r)) items.push(summaryItem('sample', 'reused from the store'));
+    const reason = runFields.reason(r);
+    if (reason && runFields.status(r) !== 'succeeded') {
+      items.push(summaryItem('reason', typeof reason === 'string' ? reason : JSON.stringify(reason)));
+    }
     if (bursts && bursts.length) {
       const post = bursts.filter((b) => b.phase === 'post');
       const broken = bursts.reduce((s, b) => s + (Number(b.size) || 0), 0);
@@ -190,7 +198,7 @@ export function mountRunDetail(view, { id, params }) {
       });
       if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');
       else drawDensity(f.plot, { symbol: f.q.symbol, unit: f.q.key === 'size' ? 'broken beams' : f.q.key === 'energy' ? 'E_b R_min³' : '',
-        series, time: f.q.time, tc: statsTc });
+        series, time: f.q.time, tc: statsTc, timeUnit: runFields.timeUnit(state.run ?? {}) });
       f.table.replaceChildren(perPhase.length ? fitTable(f.q, perPhase) : '');
     }
     // Fig. 4a
@@ -211,7 +219,7 @@ export function mountRunDetail(view, { id, params }) {
           el('td', { class: 'num' }, Number.isFinite(sc.xmin) || Number.isFinite(sc.xmax) ? `${num(sc.xmin, 3)} … ${num(sc.xmax, 3)}` : '—')));
       }
     });
-    drawScaling(fig4.plot, { series, tc: statsTc });
+    drawScaling(fig4.plot, { series, tc: statsTc, timeUnit: runFields.timeUnit(state.run ?? {}) });
     statsErrors.replaceChildren(...failures.map((e) => errorBox(e, 'Stats')));
     fig4table.replaceChildren(rows.length
       ? el('table', { class: 'fit-table' }, el('thead', {}, el('tr', {}, el('th', {}, 'relation'), el('th', {}, 'phase'),

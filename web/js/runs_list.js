@@ -37,7 +37,10 @@ function stateCell(row) {
   if (row.job && (ACTIVE_STATES.has(jobFields.state(row.job)) || jobFields.state(row.job) === 'failed')) {
     return jobProgress(row.job, { onCancel: row.onCancel });
   }
-  return stateBadge(row.state);
+  const badge = stateBadge(row.state);
+  const reason = runFields.reason(row.run);
+  if (reason && row.state !== 'succeeded') badge.title = typeof reason === 'string' ? reason : JSON.stringify(reason);
+  return badge;
 }
 
 function compare(a, b) {
