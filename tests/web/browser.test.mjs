@@ -155,6 +155,10 @@ test('the runs list shows the run with its figures, linked to its detail', async
   assert.equal(cells[3], format.int(model.runFields.particles(run)), 'particles N as GET /runs/<id> says');
   assert.equal(cells[9], format.int(model.runFields.breaks(run)), 'break events as GET /runs/<id> says');
   assert.equal(cells[10], format.int(model.runFields.bursts(run)), 'bursts as GET /runs/<id> says');
+  // The figures are there to read under the names the page knows (web/README.md), not "—".
+  for (const f of ['particles', 'beams', 'porosity', 'meanContacts', 'peakStress', 'peakStrain', 'bursts']) {
+    assert.ok(Number.isFinite(model.runFields[f](run)), `the page finds ${f} in GET /runs/${ctx.runId}: ${JSON.stringify(run)}`);
+  }
   assert.ok(model.runFields.breaks(run) > 0, `the small run broke no beam: ${JSON.stringify(run)}`);
   assert.equal(await page.locator('.error-box').count(), 0, await page.locator('.error-box').allTextContents().then(String));
   // Sorting by particle count flips its direction on a second click.
@@ -224,7 +228,7 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 
-test('the job form shows the service’s validation error beside the field, then submits', async () => {
+test('the job form shows the service’s validation error beside the field, submits, and its job is cancelled from the page', async () => {
   const { page } = ctx;
   await page.goto(`${ctx.base}/#/new`);
   await page.fill('#f-sample-particles', '-300');
@@ -236,24 +240,33 @@ test('the job form shows the service’s validation error beside the field, then
   assert.match(await page.locator('#form-errors').textContent(), /422/);
   await page.screenshot({ path: join(OUT, 'job-form-error.png'), fullPage: true });
 
-  await page.fill('#f-sample-particles', String(SMALL_RUN.sample?.particles ?? 300));
-  await page.fill('#f-loading-strain_rate_per_step', String(SMALL_RUN.loading?.strain_rate_per_step ?? 1e-6));
+  // A valid submission: a sample large enough (N = 2000) that its job is still queued or
+  // running while the page shows its progress, and is then cancelled from the page.
+  await page.fill('#f-sample-particles', '2000');
   await page.click('#job-submit');
   await page.waitForURL(/#\/runs\/[^/]+$/, { timeout: 10_000 });
   const newRun = decodeURIComponent(new URL(page.url()).hash.split('/').pop());
   assert.notEqual(newRun, String(ctx.runId), 'a new run');
   const all = (await api('GET', '/jobs')).json;
-  const list = Array.isArray(all) ? all : all.jobs ?? all.items ?? [];
-  const job = model.latestJobByRun(list).get(newRun);
+  const job = model.latestJobByRun(Array.isArray(all) ? all : all.jobs ?? all.items ?? []).get(newRun);
   assert.ok(job, `GET /jobs lists a job for run ${newRun}`);
-  await page.locator('.panel-head .badge').first().waitFor({ timeout: 10_000 });
-  await page.screenshot({ path: join(OUT, 'job-submitted.png'), fullPage: true });
-  // The second run is not needed: cancel it from the page while it is queued or running.
+  const jobId = model.jobFields.id(job);
+  const jobState = async () => model.jobFields.state((await api('GET', `/jobs/${jobId}`)).json);
+  assert.ok(['queued', 'running'].includes(await jobState()), 'the N = 2000 job is still active');
+
+  await page.goto(`${ctx.base}/#/runs`);
+  const row = page.locator(`#runs-table tr[data-run="${newRun}"]`);
+  await row.locator('[role="progressbar"]').waitFor({ timeout: 10_000 });
+  assert.match(await row.locator('.progress-wrap').getAttribute('data-state'), /^(queued|running)$/);
+  await page.screenshot({ path: join(OUT, 'runs-list-progress.png'), fullPage: true });
+
+  await row.locator('a.run-link').click();
   const cancel = page.locator('.detail-progress button.link-button');
-  if (await cancel.isVisible()) {
-    await cancel.click();
-    await waitFor(`job ${model.jobFields.id(job)} to stop`, async () =>
-      ['cancelled', 'succeeded', 'failed'].includes(model.jobFields.state((await api('GET', `/jobs/${model.jobFields.id(job)}`)).json)), 30_000);
-    assert.notEqual(model.jobFields.state((await api('GET', `/jobs/${model.jobFields.id(job)}`)).json), 'failed', 'cancel does not fail the job');
-  }
+  await cancel.waitFor({ timeout: 10_000 });
+  await page.screenshot({ path: join(OUT, 'job-submitted.png'), fullPage: true });
+  await cancel.click();
+  await waitFor(`job ${jobId} to stop after cancel`, async () => !['queued', 'running'].includes(await jobState()), 60_000);
+  assert.equal(await jobState(), 'cancelled', 'the page cancelled the job');
+  await page.waitForFunction(() => document.querySelector('.panel-head .badge')?.textContent !== 'running'
+    && document.querySelector('.panel-head .badge')?.textContent !== 'queued', null, { timeout: 10_000 });
 });

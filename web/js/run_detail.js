@@ -49,6 +49,7 @@ export function mountRunDetail(view, { id, params }) {
   const tcParam = params.get('tc');
   const state = { run: null, job: null, stopped: false };
   let lastCurveDraw = 0;
+  const isActive = () => Boolean(state.job && ACTIVE_STATES.has(jobFields.state(state.job)));
 
   const header = el('div', { class: 'panel-head' }, el('h1', {}, `Run #${id}`));
   const headerErr = el('div');
@@ -232,12 +233,15 @@ export function mountRunDetail(view, { id, params }) {
   }
 
   async function cancel(job) {
+    const wasActive = isActive();
     try {
       await api.cancelJob(jobFields.id(job));
     } catch (e) {
       headerErr.replaceChildren(errorBox(e, 'Cancel'));
     }
     await refreshJob();
+    // A job that stopped at once leaves the poller nothing to notice: reload the run here.
+    if (wasActive && !isActive()) await loadAll();
   }
 
   async function refreshJob() {
@@ -264,7 +268,6 @@ export function mountRunDetail(view, { id, params }) {
     await Promise.all([loadCurveAndBursts(), loadStats()]);
   }
 
-  const isActive = () => state.job && ACTIVE_STATES.has(jobFields.state(state.job));
   // While the run's job is active: its progress every 1.5 s, the curve so far every 6 s, and
   // everything once more when it ends.
   const poller = poll(async () => {
