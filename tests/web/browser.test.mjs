@@ -96,6 +96,9 @@ before(async () => {
   ctx.server.stdout.pipe(log);
   ctx.server.stderr.pipe(log);
   ctx.server.on('exit', (code, signal) => { ctx.exited = signal ?? `code ${code}`; });
+  // Never leave the service behind, also when ctest's timeout or ^C ends this process.
+  process.on('exit', () => { if (!ctx.exited) ctx.server.kill('SIGKILL'); });
+  for (const sig of ['SIGTERM', 'SIGINT']) process.on(sig, () => process.exit(1));
   await waitFor('GET /healthz → 200', async () => (await fetch(`${ctx.base}/healthz`)).status === 200, 30_000, 200);
 
   const require = createRequire(join(SOURCE, 'web/package.json'));
