@@ -147,8 +147,12 @@ export function mountRunDetail(view, { id, params }) {
     if (!tcInput.value && Number.isFinite(runFields.tc(r))) tcInput.placeholder = String(runFields.tc(r));
   }
 
+  const isImported = () => runFields.kind(state.run ?? {}) === 'imported';
+
   function drawFig2() {
-    if (curveError && burstsError) {
+    if (isImported()) {
+      emptyPlot(fig2.plot, 'An imported catalogue has no constitutive curve and no strain; its bursts are in the statistics below.');
+    } else if (curveError && burstsError) {
       emptyPlot(fig2.plot, 'Neither the curve nor the bursts could be read.');
     } else if (curve || bursts) {
       drawCurveWithBursts(fig2.plot, curve ?? curveColumns([]), bursts ?? [], {
@@ -162,7 +166,7 @@ export function mountRunDetail(view, { id, params }) {
 
   async function loadCurveAndBursts() {
     const tc = tcValue();
-    const [c, b] = await Promise.allSettled([api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
+    const [c, b] = await Promise.allSettled([isImported() ? [] : api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
     if (c.status === 'fulfilled') { curve = curveColumns(c.value); curveError = null; } else curveError = c.reason;
     if (b.status === 'fulfilled') { bursts = b.value; burstsError = null; } else burstsError = b.reason;
     lastCurveDraw = Date.now();
@@ -171,8 +175,7 @@ export function mountRunDetail(view, { id, params }) {
   }
 
   async function loadStats() {
-    const imported = runFields.kind(state.run ?? {}) === 'imported';
-    const phases = imported ? [{ key: 'all', label: 'all bursts', color: COLORS.pre }] : PHASES;
+    const phases = isImported() ? [{ key: 'all', label: 'all bursts', color: COLORS.pre }] : PHASES;
     const tc = tcParam ? tcValue() : undefined;
     const answers = await Promise.allSettled(phases.map((p) => api.stats(id, { tc, phase: p.key })));
     const failures = answers.filter((a) => a.status === 'rejected').map((a) => a.reason);
