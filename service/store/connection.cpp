@@ -23,9 +23,16 @@ void check_creatable(const fs::path& path) {
         if (fs::is_directory(status)) throw StoreError(path, "is a directory, not a store file");
         if (access(path.c_str(), R_OK | W_OK) != 0)
             throw StoreError(path, std::string("cannot open the store for writing: ") + std::strerror(errno));
-        return;
     }
     fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (fs::exists(status)) {
+        // WAL keeps two files beside the store (-wal, -shm): the directory must take them.
+        if (access(dir.c_str(), W_OK | X_OK) != 0)
+            throw StoreError(path, "cannot write the store: directory " + dir.string() +
+                                       " is not writable (" + std::strerror(errno) +
+                                       "), and WAL needs to create the -wal and -shm files there");
+        return;
+    }
     if (!fs::is_directory(dir, ec))
         throw StoreError(path, "cannot create the store: directory " + dir.string() + " does not exist");
     if (access(dir.c_str(), W_OK | X_OK) != 0)

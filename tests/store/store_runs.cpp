@@ -1,0 +1,146 @@
+// Runs: provenance at the start, summary at the end, imported catalogues.
+#include <catch2/catch.hpp>
+
+#include <limits>
+
+#include "rockdem/version.hpp"
+#include "store/store_writer.hpp"
+#include "store_fixture.hpp"
+
+using namespace rockdem;
+using namespace rockdem::store;
+using namespace rockdem::store::test;
+
+TEST_CASE("a run records its provenance and, at the end, its summary", "[store][runs]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    auto run_id = begin_simulated_run(store);
+    auto run = store.get_run(run_id);
+    REQUIRE(run);
+    CHECK(run->status == RunStatus::running);
+    CHECK(run->kind == RunKind::simulated);
+    CHECK(run->provenance.version == version());
+    CHECK(run->provenance.git_commit == git_commit());
+    CHECK(run->provenance.pid == getpid());
+    CHECK(run->provenance.threads == 1);
+    CHECK_FALSE(run->provenance.host.empty());
+    CHECK(run->tc == 25);
+    CHECK(run->dt == 0.1);
+    CHECK(run->created_at.size() == 24);  // 2026-01-02T03:04:05.678Z
+
+    {
+        StoreWriter writer(path, run_id);
+        // A curve rising to 3.0 at step 40, then falling; breaks begin at step 20.
+        const double stress[] = {0.0, 1.0, 2.5, 3.0, 2.0, 0.5};
+        for (int k = 0; k < 6; ++k) {
+            CurvePoint p;
+            p.step = 20 * k;
+            p.strain = 1e-4 * k;
+            p.stress = stress[k];
+            writer.on_curve(p);
+        }
+        auto e = synthetic_event(60);  // step 20
+        e.strain = 1e-4;
+        std::vector<BreakEvent> one{e};
+        writer.on_breaks(one);
+        writer.close();
+    }
+    RunFinish finish;
+    finish.load_seconds = 1.5;
+    finish.wall_seconds = 2.0;
+    store.finish_run(run_id, finish);
+    run = store.get_run(run_id);
+    CHECK(run->status == RunStatus::succeeded);
+    CHECK(run->peak_stress == 3.0);
+    CHECK(run->peak_step == 60);
+    CHECK(run->peak_strain == Approx(3e-4));
+    CHECK(run->final_strain == Approx(5e-4));
+    CHECK(run->steps == 100);
+    CHECK(run->breaks == 1);
+    CHECK(run->first_break_strain == 1e-4);
+    CHECK(run->wall_seconds == 2.0);
+    CHECK_FALSE(run->reason);
+    CHECK(run->finished_at);
+    CHECK_THROWS_WITH(store.finish_run(run_id, finish), Catch::Contains("not 'running'"));
+    CHECK_THROWS_WITH(store.finish_run(run_id + 9, finish), Catch::Contains("no run"));
+    CHECK(store.count_runs() == 1);
+    CHECK(store.list_runs().size() == 1);
+}
+
+TEST_CASE("a failed run keeps its reason and its events", "[store][runs]") {
+    TempDir dir;
+    auto store = Store::open(dir / "s.sqlite");
+    auto run_id = begin_simulated_run(store);
+    RunFinish f;
+    f.status = RunStatus::failed;
+    f.reason = "non-finite force on particle 17 at step 900";
+    store.finish_run(run_id, f);
+    auto run = store.get_run(run_id);
+    CHECK(run->status == RunStatus::failed);
+    CHECK(run->reason == f.reason);
+    CHECK_FALSE(run->peak_stress);  // no curve, no peak
+}
+
+TEST_CASE("an imported catalogue becomes a run of events in time order", "[store][runs][import]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    NewRun run;
+    run.kind = RunKind::imported;
+    run.tc = 0.5;
+    run.time_unit = "s";
+    run.source = "lab.csv";
+    std::vector<ImportedEvent> rows{{3.0, 1, 2, 3, 10}, {1.0, 4, 5, 6, 20}, {2.0, 7, 8, 9, 30}, {1.0, 0, 0, 0, 40}};
+    auto id = store.create_imported_run(run, rows);
+    auto r = store.get_run(id);
+    CHECK(r->kind == RunKind::imported);
+    CHECK(r->status == RunStatus::succeeded);
+    CHECK_FALSE(r->sample_id);
+    CHECK(r->time_unit == "s");
+    CHECK(r->source == "lab.csv");
+    CHECK(r->breaks == 4);
+    auto events = store.load_events(id);
+    REQUIRE(events.size() == 4);
+    // Sorted by t, ties in catalogue order.
+    CHECK(events[0].t == 1.0);
+    CHECK(events[0].energy == 20);
+    CHECK(events[1].energy == 40);
+    CHECK(events[2].t == 2.0);
+    CHECK(events[3].t == 3.0);
+    CHECK(events[3].seq == 4);
+    CHECK_FALSE(events[0].beam_id);
+    CHECK_FALSE(events[0].strain);
+}
+
+TEST_CASE("a catalogue with a non-finite value is refused and stores nothing", "[store][runs][import][errors]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    NewRun run;
+    run.kind = RunKind::imported;
+    run.tc = 1;
+    std::vector<ImportedEvent> rows{{1, 0, 0, 0, 1}, {2, 0, std::numeric_limits<double>::infinity(), 0, 1}};
+    CHECK_THROWS_WITH(store.create_imported_run(run, rows), Catch::Contains("row 2") && Catch::Contains("y"));
+    CHECK(store.count_runs() == 0);
+
+    auto id = store.begin_run(run);
+    std::vector<ImportedEvent> first{{1, 0, 0, 0, 1}};
+    store.import_events(id, first);
+    CHECK_THROWS_WITH(store.import_events(id, rows), Catch::Contains("row 2"));
+    std::vector<ImportedEvent> more{{5, 0, 0, 0, 1}, {4, 0, 0, 0, 2}};
+    store.import_events(id, more);
+    auto events = store.load_events(id);
+    REQUIRE(events.size() == 3);
+    CHECK(events[1].seq == 2);
+    CHECK(events[1].t == 4);
+    store.finish_run(id, RunFinish{});
+    CHECK(store.get_run(id)->breaks == 3);
+    CHECK_THROWS_WITH(store.import_events(id, more), Catch::Contains("not 'running'"));
+
+    auto sim = begin_simulated_run(store);
+    CHECK_THROWS_WITH(store.import_events(sim, more), Catch::Contains("not 'imported'"));
+    NewRun no_tc = run;
+    no_tc.tc = 0;
+    CHECK_THROWS_WITH(store.begin_run(no_tc), Catch::Contains("tc"));
+}
