@@ -30,11 +30,12 @@ echo "setup: system packages present" >&2
 # The web page (web/) and its browser test: Debian's Chromium, Node.js, and the npm packages
 # pinned in web/package-lock.json (uPlot, served by rockdem at /vendor/uplot; playwright-core).
 # `npm ci` only when web/node_modules is missing or the lock file changed since the last one.
-web_packages=(chromium nodejs)
+# node and npm are looked up by command, not by package: a machine may carry them from
+# another Debian-format package (e.g. a nodejs build that bundles npm).
 web_missing=()
-for p in "${web_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || web_missing+=("$p")
-done
+dpkg-query -W -f='${Status}' chromium 2>/dev/null | grep -q 'install ok installed' || web_missing+=(chromium)
+command -v node >/dev/null 2>&1 || web_missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || web_missing+=(npm)
 if [ ${#web_missing[@]} -gt 0 ]; then
   echo "setup: installing ${web_missing[*]}" >&2
   export DEBIAN_FRONTEND=noninteractive
