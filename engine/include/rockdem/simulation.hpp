@@ -37,7 +37,8 @@ struct LoadingResult {
     int threads = 1;
 };
 
-/// A non-finite position or velocity: the run is unstable (Δt too large or bad input).
+/// A non-finite position or velocity, or a runaway particle (moving more than H_s/10 per step
+/// or rotating more than 1 rad per step): the run is unstable (Δt too large or bad input).
 struct NonFiniteError : std::runtime_error {
     NonFiniteError(int64_t step_, int64_t particle_, const std::string& what)
         : std::runtime_error(what), step(step_), particle(particle_) {}

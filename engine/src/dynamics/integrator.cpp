@@ -19,9 +19,10 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     }
 }
 
-int64_t second_half_kick(ParticleState& s, double dt, int lanes) {
+int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step) {
     const int64_t n = static_cast<int64_t>(s.size());
     const double h = 0.5 * dt;
+    const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
     int64_t bad = n;
 #pragma omp parallel for num_threads(lanes) schedule(static) reduction(min : bad)
     for (int64_t p = 0; p < n; ++p) {
@@ -32,7 +33,7 @@ int64_t second_half_kick(ParticleState& s, double dt, int lanes) {
         // One sum of everything that can go bad: NaN/Inf anywhere makes it non-finite.
         const double probe = s.x[p].x + s.x[p].y + s.x[p].z + s.v[p].x + s.v[p].y + s.v[p].z +
                              s.w[p].x + s.w[p].y + s.w[p].z;
-        if (!std::isfinite(probe)) bad = std::min(bad, p);
+        if (!std::isfinite(probe) || norm2(s.v[p]) > v_max2 || norm2(s.w[p]) > w_max2) bad = std::min(bad, p);
     }
     return bad == n ? -1 : bad;
 }

@@ -14,8 +14,9 @@ namespace rockdem {
 void half_kick_and_drift(ParticleState& s, double dt, int lanes);
 
 /// Step 5 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T. Returns the smallest particle id whose
-/// position, velocity or angular velocity is not finite afterwards, or −1.
-int64_t second_half_kick(ParticleState& s, double dt, int lanes);
+/// position, velocity or angular velocity is not finite afterwards, or which runs away
+/// (|v|Δt > `max_step` or |ω|Δt > 1 rad: an unstable integration seconds before overflow), or −1.
+int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step = 1e300);
 
 /// ½ Σ (m v² + I ω²) over all particles, summed in id order.
 double kinetic_energy(const ParticleState& s);

@@ -79,6 +79,7 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
 
 LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& config, const LoadingSetup& setup)
     : setup_(setup),
+      clamps_(),
       particles_(clamped_particles(sample, config, clamps_)),
       beams_(sample, particles_, config.beams),
       contacts_(particles_, beams_, config.contacts, setup.dt),
@@ -178,11 +179,13 @@ void LoadingSimulation::reduce_and_measure_boundary() {
 
 void LoadingSimulation::integrate_second_half() {
     const auto t0 = Clock::now();
-    const int64_t bad = second_half_kick(particles_, setup_.dt, setup_.lanes);
+    // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
+    // here keeps absurd (finite) coordinates away from the neighbour grid.
+    const int64_t bad = second_half_kick(particles_, setup_.dt, setup_.lanes, 0.1 * clamps_.height());
     times_.integrate += seconds_since(t0);
     if (bad >= 0)
         throw NonFiniteError(step_, bad,
-                             "non-finite state at loading step " + std::to_string(step_) + ", particle " +
+                             "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
                                  std::to_string(bad) + " (Δt = " + std::to_string(setup_.dt) + " τ0 too large?)");
 }
 

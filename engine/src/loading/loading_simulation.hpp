@@ -85,8 +85,8 @@ private:
     void emit_events(EventSink& sink, bool curve_step);
 
     LoadingSetup setup_;
+    ClampLayers clamps_;         // before particles_: filled while particles_ is constructed
     ParticleState particles_;
-    ClampLayers clamps_;
     BeamSet beams_;
     ContactStage contacts_;
     ForceBuffers buffers_;
