@@ -56,6 +56,11 @@ std::vector<Burst> find_bursts(std::span<const EventPoint> events, int64_t tc, c
     }
     auto at = [&](std::size_t k) -> const EventPoint& { return sorted ? events[k] : events[order[k]]; };
 
+    // Count first so the catalogue is allocated once (a 10^6-event run has ~4·10^5 bursts).
+    std::size_t count = 1;
+    for (std::size_t k = 1; k < events.size(); ++k) count += at(k).t - at(k - 1).t >= tc;
+    out.reserve(count);
+
     BurstBuilder cur;
     cur.start(at(0));
     for (std::size_t k = 1; k < events.size(); ++k) {

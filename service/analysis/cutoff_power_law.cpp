@@ -6,6 +6,9 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "analysis/nelder_mead.hpp"
 
@@ -21,41 +24,52 @@ constexpr std::array<double, 8> kGLw = {0.1012285362903763, 0.2223810344533745, 
                                         0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                                         0.2223810344533745, 0.1012285362903763};
 constexpr int kMaxPanels = 600;
+const std::array<double, 8> kLogGLw = [] {
+    std::array<double, 8> l{};
+    for (int k = 0; k < 8; ++k) l[k] = std::log(kGLw[k]);
+    return l;
+}();
 
 // ln ∫_0^∞ e^{φ(s)} ds with φ(s) = b s − e^{q + c s}, by Gauss–Legendre panels marched in s
 // and summed with a running maximum (log-sum-exp). A panel's width keeps both factors smooth
 // on it: ≤ 1, ≤ 3/|b| for the power part, and small enough that t = e^{q+cs} grows by at most
-// 2 across it (h = ln(1 + 2/t)/c), so the steep cutoff region gets ~t_end/2 panels for any c.
+// max(2, t − t0) across it (t0 = t at s = 0), so the steep cutoff region gets ~8 panels for
+// any c: where t − t0 > 8 the integrand is below e^{-8} of its start and an 8-point rule on a
+// doubling of t − t0 is still accurate to 1e-9 of that panel's share.
 double log_integral(double b, double q, double c) {
-    // Beyond t = e^{q+cs} = 60 (plus the power part's possible growth) the integrand is
-    // negligible; for b < 0 the power part alone makes it negligible after s = 46/|b|.
-    double s_end = std::max(0.0, (std::log(60.0) - q) / c);
-    if (b > 0) s_end = std::max(0.0, (std::log(106.0 + b * s_end) - q) / c);
+    // The cutoff factor relative to its value at s = 0 is e^{−(t − t0)}, t = e^{q+cs}, t0 = e^q:
+    // beyond t − t0 = 60 (plus the power part's possible growth) the integrand is negligible;
+    // for b < 0 the power part alone makes it negligible after s = 46/|b|.
+    const double t0 = std::exp(q);
+    double s_end = (std::log(t0 + 60.0) - q) / c;
+    if (b > 0) s_end = (std::log(t0 + 106.0 + b * s_end) - q) / c;
     if (b < 0) s_end = std::min(s_end, 46.0 / -b);
-    if (s_end <= 0) s_end = 1e-300;
     const double h_power = b != 0 ? std::min(1.0, 3.0 / std::abs(b)) : 1.0;
 
-    double best = -std::numeric_limits<double>::infinity(), acc = 0;
-    auto add = [&](double log_term) {
-        if (log_term > best) {
-            acc = acc * std::exp(best - log_term) + 1;
-            best = log_term;
-        } else {
-            acc += std::exp(log_term - best);
-        }
-    };
+    // Nodes first (positions and log-weights), then the integrand on all of them at once with
+    // Eigen's vectorised exp, summed as a log-sum-exp (no overflow when the power part grows
+    // before the cutoff).
+    thread_local std::vector<double> nodes, log_w;
+    nodes.clear();
+    log_w.clear();
     double s = 0;
     for (int panel = 0; s < s_end && panel < kMaxPanels; ++panel) {
         const double t = std::exp(q + c * s);
-        double w = std::min({h_power, std::log1p(2.0 / t) / c, s_end - s});
+        double w = std::min({h_power, std::log1p(std::max(2.0, t - t0) / t) / c, s_end - s});
         if (panel == kMaxPanels - 1) w = s_end - s;
-        const double mid = s + 0.5 * w;
+        const double mid = s + 0.5 * w, log_half_w = std::log(0.5 * w);
         for (int k = 0; k < 8; ++k) {
-            const double x = mid + 0.5 * w * kGLx[k];
-            add(std::log(0.5 * w * kGLw[k]) + b * x - std::exp(q + c * x));
+            nodes.push_back(mid + 0.5 * w * kGLx[k]);
+            log_w.push_back(log_half_w + kLogGLw[k]);
         }
         s += w;
     }
+    const auto n = static_cast<Eigen::Index>(nodes.size());
+    Eigen::Map<const Eigen::ArrayXd> x(nodes.data(), n), lw(log_w.data(), n);
+    thread_local Eigen::ArrayXd phi;
+    phi = lw + b * x - (q + c * x).exp();
+    const double best = phi.maxCoeff();
+    const double acc = (phi - best).exp().sum();
     return best + std::log(acc);
 }
 
@@ -81,13 +95,16 @@ double cutoff_log_normaliser(const CutoffModel& m, double xmin, bool discrete) {
     // Euler–Maclaurin correction: Σ_{x≥M} f(x) ≈ ∫_{M−½}^∞ f + f'(M−½)/24.
     double head_max = -std::numeric_limits<double>::infinity(), head = 0;
     const double x0 = xmin;
-    std::array<double, kExplicitTerms> lt{};
-    for (int k = 0; k < kExplicitTerms; ++k) {
-        double lx = std::log(x0 + k);
-        lt[k] = -m.exponent * lx - std::exp(m.shape * (lx - m.log_cutoff));
-        head_max = std::max(head_max, lt[k]);
+    // ln(xmin + k) is the same for every evaluation of one fit: keep it per thread.
+    thread_local double cached_xmin = -1;
+    thread_local Eigen::Array<double, kExplicitTerms, 1> log_x;
+    if (cached_xmin != x0) {
+        for (int k = 0; k < kExplicitTerms; ++k) log_x[k] = std::log(x0 + k);
+        cached_xmin = x0;
     }
-    for (double v : lt) head += std::exp(v - head_max);
+    const Eigen::Array<double, kExplicitTerms, 1> lt = -m.exponent * log_x - (m.shape * (log_x - m.log_cutoff)).exp();
+    head_max = lt.maxCoeff();
+    head = (lt - head_max).exp().sum();
     const double log_head = head_max + std::log(head);
     const double mhalf = x0 + kExplicitTerms - 0.5;
     const double lm = std::log(mhalf);
@@ -165,25 +182,28 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
     start.log_cutoff = std::clamp(start.log_cutoff, bounds.v_lo + 1e-6, bounds.v_hi - 1e-6);
     start.shape = std::clamp(start.shape, 0.1 + 1e-6, 5.0 - 1e-6);
 
+    const auto K = static_cast<Eigen::Index>(cells.log_x.size());
+    Eigen::Map<const Eigen::ArrayXd> u(cells.log_x.data(), K), w(cells.weight.data(), K);
     auto nll = [&](const Eigen::VectorXd& p) {
         CutoffModel m = bounds.model(p, opt.free_shape);
         if (std::abs(m.exponent) > 20) return std::numeric_limits<double>::infinity();
-        double cut = 0;
-        for (std::size_t k = 0; k < cells.log_x.size(); ++k)
-            cut += cells.weight[k] * std::exp(m.shape * (cells.log_x[k] - m.log_cutoff));
+        // Σ w (x/x*)^c, vectorised: the only per-cell work of an evaluation.
+        const double cut = (w * (m.shape * (u - m.log_cutoff)).exp()).sum();
         double ll = -m.exponent * sum_log - cut - n * cutoff_log_normaliser(m, cells.xmin, cells.discrete);
         return -ll / n;  // per point, so tolerances mean the same for every sample size
     };
     NelderMeadOptions nm;
-    nm.initial_step = 0.2;
-    nm.f_tolerance = 1e-11;
-    nm.x_tolerance = 1e-5;
+    nm.initial_step = opt.initial_step;
+    nm.f_tolerance = 1e-12;
+    nm.x_tolerance = opt.x_tolerance;
     nm.max_evaluations = 3000;
     auto r = nelder_mead(nll, bounds.coords(start, opt.free_shape), nm);
-    // One restart from the optimum guards against a collapsed simplex (Nelder–Mead's known
-    // failure mode) at little cost.
-    auto r2 = nelder_mead(nll, r.x, nm);
-    if (r2.value <= r.value) r = NelderMeadResult{r2.x, r2.value, r.evaluations + r2.evaluations, r2.converged};
+    if (opt.restart) {
+        // A restart from the optimum guards against a collapsed simplex (Nelder–Mead's known
+        // failure mode) at little cost.
+        auto r2 = nelder_mead(nll, r.x, nm);
+        if (r2.value <= r.value) r = NelderMeadResult{r2.x, r2.value, r.evaluations + r2.evaluations, r2.converged};
+    }
 
     CutoffFit fit;
     fit.model = bounds.model(r.x, opt.free_shape);

@@ -42,6 +42,9 @@ struct CutoffFit {
 struct CutoffFitOptions {
     bool free_shape = true;          ///< false: c fixed at 1 (exponentially truncated)
     std::optional<CutoffModel> start;  ///< default: a from the pure power law, x* = max_x, c = 1
+    double x_tolerance = 1e-5;       ///< in the optimiser's coordinates (a itself, logits of the rest)
+    double initial_step = 0.2;
+    bool restart = true;             ///< restart once from the optimum
 };
 
 /// Maximum-likelihood fit. Throws std::invalid_argument on an empty tail.

@@ -50,13 +50,22 @@ double discrete_alpha(double n, double log_sum, double xmin) {
     return 1 + std::exp(nelder_mead(nll, x0, opt).x[0]);
 }
 
-double log_likelihood(const SortedSample& s, std::size_t from, double xmin, double alpha) {
-    const double n = static_cast<double>(s.size() - from);
-    const double log_sum = s.log_sum_from(from);
-    if (s.discrete()) return -n * std::log(hurwitz_zeta(alpha, xmin)) - alpha * log_sum;
-    return n * std::log((alpha - 1) / xmin) - alpha * (log_sum - n * std::log(xmin));
+}  // namespace
+
+double power_law_alpha(double n, double log_sum, double xmin, bool discrete) {
+    return discrete ? discrete_alpha(n, log_sum, xmin) : 1 + n / std::max(1e-300, log_sum - n * std::log(xmin));
 }
 
+double power_law_log_normaliser(double alpha, double xmin, bool discrete) {
+    if (discrete) return std::log(hurwitz_zeta(alpha, xmin));
+    return (1 - alpha) * std::log(xmin) - std::log(alpha - 1);
+}
+
+namespace {
+double log_likelihood(const SortedSample& s, std::size_t from, double xmin, double alpha) {
+    const double n = static_cast<double>(s.size() - from);
+    return -n * power_law_log_normaliser(alpha, xmin, s.discrete()) - alpha * s.log_sum_from(from);
+}
 }  // namespace
 
 double ks_distance(const SortedSample& s, double xmin, double alpha) {
@@ -106,8 +115,7 @@ PowerLawFit fit_power_law(const SortedSample& s, double xmin) {
     f.discrete = s.discrete();
     f.xmin = xmin;
     f.n = static_cast<int64_t>(n_tail);
-    f.alpha = s.discrete() ? discrete_alpha(n, log_sum, xmin)
-                           : 1 + n / std::max(1e-300, log_sum - n * std::log(xmin));
+    f.alpha = power_law_alpha(n, log_sum, xmin, s.discrete());
     f.sigma = (f.alpha - 1) / std::sqrt(n);
     f.D = ks_distance(s, xmin, f.alpha);
     f.log_likelihood = log_likelihood(s, from, xmin, f.alpha);

@@ -43,6 +43,13 @@ private:
     bool discrete_;
 };
 
+/// MLE of α from the tail's size n and Σ ln x (continuous closed form; integer data by
+/// Nelder–Mead on the zeta likelihood).
+double power_law_alpha(double n, double log_sum, double xmin, bool discrete);
+
+/// ln Z of x^-α on the tail: ln ζ(α, xmin) for integers, ln(xmin^{1−α}/(α − 1)) otherwise.
+double power_law_log_normaliser(double alpha, double xmin, bool discrete);
+
 /// MLE of α with the given xmin (no KS choice); includes D. Needs ≥ 2 points ≥ xmin.
 PowerLawFit fit_power_law(const SortedSample& s, double xmin);
 

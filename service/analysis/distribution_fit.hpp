@@ -1,0 +1,35 @@
+#pragma once
+// One quantity's distribution as the contract's `stats` answer gives it: the log-binned
+// density, the seed form fitted above the KS-chosen xmin with bootstrap uncertainties, the pure
+// and exponentially truncated power laws in `powerlaw`'s vocabulary, their likelihood-ratio
+// comparisons and the exponent against xmin.
+//
+// Bootstrap: xmin is held at its KS value (re-scanning it per replicate would dominate the
+// cost); each replicate resamples the whole sample (single run: the values; ensemble: whole
+// runs, physics.md §8.2) and refits α, the truncated law and the seed form from the point
+// estimate. Errors are the replicates' standard deviations, ci68 their 16th–84th percentiles.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <vector>
+
+#include "analysis/power_law.hpp"
+#include "analysis/tail_cells.hpp"
+
+namespace rockdem::analysis {
+
+struct DistributionOptions {
+    bool discrete = false;
+    int bootstrap = 100;          ///< replicates; 0 = none (errors null)
+    uint64_t seed = 1;
+    XminScanOptions scan;
+    int max_cells = kDefaultMaxCells;
+    int bins_per_decade = 10;
+};
+
+/// `values` > 0; `group` (empty, or one entry per value in [0, groups)) names the run of each
+/// value so the bootstrap resamples whole runs.
+nlohmann::json analyse_distribution(std::span<const double> values, std::span<const int> group, int groups,
+                                    const DistributionOptions& options);
+
+}  // namespace rockdem::analysis

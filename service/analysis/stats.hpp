@@ -1,0 +1,50 @@
+#pragma once
+// The contract's `stats` answer: every statistic of §8 as a projection of a run's bursts (or of
+// an ensemble of runs). Layout (documented for users in service/analysis/README.md):
+//   {"tc", "runs": [{"run", "bursts", "peak"}], "peak_strain", "bootstrap", "bootstrap_unit",
+//    "phases": {"all": P, "pre": P|null, "post": P|null}}
+//   P = {"bursts", "breaks", "size", "energy", "duration", "waiting",        ← distribution_fit
+//        "energy_vs_size", "duration_vs_size", "wait_after_vs_size", "wait_before_vs_size",
+//        "consecutive_distance_vs_strain", "correlation_integral", "scaling_checks"}
+// Quantities: size Δ (integer); energy E > 0; duration T + 1 tick (the number of ticks a burst
+// spans, so single-tick bursts have a logarithm); waiting t_w^a (continuous).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "analysis/bursts.hpp"
+#include "analysis/peak.hpp"
+#include "analysis/spatial.hpp"
+
+namespace rockdem::analysis {
+
+/// One run's projection, as the statistics need it.
+struct RunBursts {
+    int64_t run_id = 0;
+    std::vector<Burst> bursts;
+    std::optional<Peak> peak;                 ///< none for imported runs
+    std::optional<SampleGeometry> geometry;   ///< none for imported runs
+};
+
+struct StatsOptions {
+    /// Bootstrap replicates per fit. 100 keeps a 10^6-event run within ~2 s on two cores;
+    /// raise it for publication figures (physics.md asks ≥ 1000).
+    int bootstrap = 100;
+    uint64_t seed = 1;
+    int bins_per_decade = 10;
+    int64_t min_tail = 50;
+    int max_xmin_candidates = 120;
+    int distance_window = 50;
+    int correlation_window = 200;
+    int threads = 2;                          ///< worker threads for the independent fits
+    std::vector<std::string> phases = {"all", "pre", "post"};
+};
+
+/// Statistics of one run (one entry) or of an ensemble pooled over runs (bootstrap over whole
+/// runs). `tc` is only reported. Throws std::invalid_argument for an unknown phase name.
+nlohmann::json compute_stats(std::span<const RunBursts> runs, int64_t tc, const StatsOptions& options = {});
+
+}  // namespace rockdem::analysis
