@@ -1,0 +1,127 @@
+// `rockdem serve`: the HTTP service (service/http) over the job queue (service/jobs) and the
+// store. SIGTERM and SIGINT stop it gracefully: the listener closes, requests in progress
+// finish, running jobs are interrupted at their next step boundary and settled (JobQueue).
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <pthread.h>
+#include <thread>
+
+#include "command.hpp"
+#include "http/http_server.hpp"
+#include "jobs/api.hpp"
+#include "jobs/job_queue.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::cli {
+
+namespace {
+
+void say(const std::string& text) { std::cerr << ("rockdem serve: " + text + "\n") << std::flush; }
+
+std::string join_ids(const std::vector<int64_t>& ids) {
+    std::string s;
+    for (auto id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+    return s;
+}
+
+void report_recovery(const store::RecoveryReport& r) {
+    if (!r.interrupted_runs.empty()) say("runs left running by a dead process, now interrupted: " + join_ids(r.interrupted_runs));
+    if (!r.requeued_jobs.empty()) say("jobs of a dead process put back in the queue: " + join_ids(r.requeued_jobs));
+    if (!r.failed_jobs.empty()) say("jobs of a dead process failed (second attempt died too): " + join_ids(r.failed_jobs));
+    if (!r.cancelled_jobs.empty()) say("jobs of a dead process whose cancel was requested, now cancelled: " + join_ids(r.cancelled_jobs));
+}
+
+/// The signals that stop the service are blocked in every thread and taken by sigwait in one:
+/// no async-signal-safety concerns, and the stop runs as ordinary code.
+sigset_t stop_signals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGINT);
+    return set;
+}
+
+int run_serve(const Args& args) {
+    std::filesystem::path db = args.get_or("db", "rockdem.sqlite");
+    http::ServerOptions server;
+    server.host = args.get_or("host", "127.0.0.1");
+    server.port = static_cast<int>(args.get_int("port", 8080, 0, 65535));
+    server.max_body_bytes = static_cast<std::size_t>(args.get_int("max-body", 1 << 20, 1024, 1LL << 30));
+    jobs::QueueOptions queue_options;
+    queue_options.workers = static_cast<int>(args.get_int("workers", 1, 1, 256));
+    jobs::ApiOptions api_options;
+    api_options.limits.max_particles = args.get_int("max-particles", 200000, 20, 100000000);
+    api_options.limits.allow_sample_files = false;
+    queue_options.limits = api_options.limits;
+    if (auto t = args.get("token")) server.token = *t;
+    else if (const char* env = std::getenv("ROCKDEM_TOKEN"); env && *env) server.token = std::string(env);
+    if (server.token && server.token->empty()) throw UsageError("--token: the token must not be empty");
+    std::optional<std::filesystem::path> web;
+    if (auto w = args.get("web")) web = *w;
+    try {
+        server.web_dir = http::find_web_dir(web, ROCKDEM_SOURCE_DIR);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+
+    sigset_t signals = stop_signals();
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts, so all inherit it
+
+    // Opening read-write migrates the file and settles what a dead process left running.
+    {
+        auto store = store::Store::open(db);
+        report_recovery(store.recovery());
+    }
+    jobs::JobQueue queue(db, queue_options);
+    jobs::Api api(db, &queue, api_options);
+    http::HttpServer http(api, server);
+    http.bind();
+    queue.start();
+    say("store " + std::filesystem::absolute(db).string() + ", " + std::to_string(queue_options.workers) + " worker(s)" +
+        (server.token ? ", token required for POST" : "") +
+        (server.web_dir.empty() ? ", no web page found (use --web DIR)" : ", page from " + server.web_dir.string()));
+    say("listening on http://" + server.host + ":" + std::to_string(http.bound_port()));
+
+    std::atomic<bool> served{false};
+    std::thread waiter([&] {
+        int sig = 0;
+        sigwait(&signals, &sig);
+        if (served) return;  // woken by the shutdown below, not by an operator
+        say(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", stopping");
+        http.stop();
+    });
+    http.serve();
+    // The listener is closed and its requests answered; now the workers settle their jobs.
+    served = true;
+    pthread_kill(waiter.native_handle(), SIGTERM);  // wakes the waiter if no signal came
+    waiter.join();
+    queue.stop();
+    say("stopped");
+    return kOk;
+}
+
+ROCKDEM_COMMAND(Command{
+    "serve",
+    "the HTTP service with its job queue and the static page",
+    "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
+    "                     [--max-particles N] [--max-body BYTES] [--web DIR]\n\n"
+    "Serves the HTTP API of shared/contract.md (GET /openapi.json describes it) and the page in web/\n"
+    "at /. Jobs are stored in the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it:\n"
+    "running jobs end at their next step as failed with an 'interrupted' error (their events stay).\n"
+    "A job whose process died (SIGKILL, crash) is re-queued once when the service starts again and\n"
+    "failed after a second death.",
+    {{"db", true, "store file (default rockdem.sqlite)"},
+     {"host", true, "address to listen on (default 127.0.0.1, loopback only)"},
+     {"port", true, "TCP port (default 8080; 0 = any free port, printed on stderr)"},
+     {"workers", true, "simulations run at once (default 1)"},
+     {"token", true, "require Authorization: Bearer TOKEN on POST (default $ROCKDEM_TOKEN)"},
+     {"max-particles", true, "largest sample.particles a job may ask for (default 200000)"},
+     {"max-body", true, "largest request body in bytes (default 1048576)"},
+     {"web", true, "directory of the page (default: web/ of the source tree or the install)"}},
+    0,
+    run_serve});
+
+}  // namespace
+}  // namespace rockdem::cli

@@ -1,0 +1,264 @@
+#include "jobs/api.hpp"
+
+#include <charconv>
+#include <limits>
+
+#include "jobs/catalogue_csv.hpp"
+#include "jobs/json_views.hpp"
+#include "jobs/problem.hpp"
+#include "jobs/run_projection.hpp"
+#include "analysis/burst_io.hpp"
+
+namespace rockdem::jobs {
+
+namespace {
+
+constexpr int64_t kMaxPage = 1000;          // jobs and runs per page
+constexpr int64_t kMaxEventsPage = 100000;  // events per page
+constexpr int64_t kMaxTc = std::numeric_limits<int32_t>::max();
+
+/// Path ids are matched as digits by the router; one too large for int64 cannot exist.
+int64_t parse_id(const std::string& what, const std::string& text) {
+    int64_t id = 0;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+    if (ec != std::errc() || ptr != text.data() + text.size() || id < 1) throw not_found(what, text);
+    return id;
+}
+
+Reply json_reply(int status, nlohmann::json body) {
+    Reply r;
+    r.status = status;
+    r.body = std::move(body);
+    return r;
+}
+
+/// A printable-ASCII key of bounded length (it is stored and compared byte for byte).
+void check_idempotency_key(const std::string& key, std::size_t max_length) {
+    bool printable = !key.empty();
+    for (unsigned char c : key) printable = printable && c >= 0x21 && c <= 0x7e;
+    if (!printable || key.size() > max_length)
+        throw unprocessable("invalid Idempotency-Key header",
+                            {{"Idempotency-Key", "must be 1 to " + std::to_string(max_length) +
+                                                     " printable ASCII characters without spaces"}});
+}
+
+store::Page page_of(Query& q) {
+    store::Page page;
+    page.limit = q.integer("limit", 100, 1, kMaxPage);
+    page.offset = q.integer("offset", 0, 0, std::numeric_limits<int32_t>::max());
+    return page;
+}
+
+}  // namespace
+
+void check_json_depth(const std::string& text, int max_depth) {
+    int depth = 0;
+    bool in_string = false, escaped = false;
+    for (char c : text) {
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+            continue;
+        }
+        if (c == '"') in_string = true;
+        else if (c == '{' || c == '[') {
+            if (++depth > max_depth)
+                throw bad_request("the body nests JSON deeper than " + std::to_string(max_depth) + " levels",
+                                  {{"body", "nested deeper than " + std::to_string(max_depth) + " levels"}});
+        } else if (c == '}' || c == ']') {
+            --depth;
+        }
+    }
+}
+
+Api::Api(std::filesystem::path db_path, JobQueue* queue, ApiOptions options)
+    : db_path_(db_path), queue_(queue), options_(options), readers_(db_path), writer_(store::Store::open(db_path)) {}
+
+Reply Api::health() {
+    try {
+        auto reader = readers_.acquire();
+        nlohmann::json body = {{"status", "ok"},
+                               {"schema_version", reader->schema_version()},
+                               {"jobs", reader->count_jobs()},
+                               {"runs", reader->count_runs()},
+                               {"running_jobs", queue_ ? nlohmann::json(queue_->running_jobs()) : nlohmann::json::array()}};
+        return json_reply(200, std::move(body));
+    } catch (const std::exception& e) {
+        throw Problem(503, "Service Unavailable", std::string("the store is not reachable: ") + e.what());
+    }
+}
+
+// --- jobs --------------------------------------------------------------------------------
+
+Reply Api::submit_job(const std::string& body, const std::optional<std::string>& key, const QueryParams& query) {
+    Query q(query, {});
+    q.finish();
+    if (key) check_idempotency_key(*key, options_.max_idempotency_key);
+    // Raw NUL never occurs in JSON text; nlohmann's parser would stop at it and accept the rest.
+    if (body.find('\0') != std::string::npos)
+        throw bad_request("the body is not JSON: it contains a NUL byte", {{"body", "contains a NUL byte"}});
+    check_json_depth(body, options_.max_json_depth);
+    std::string canonical;
+    try {
+        config::parse_run_config_text(body, options_.limits);
+        canonical = nlohmann::json::parse(body).dump();
+    } catch (const config::SyntaxError& e) {
+        throw bad_request(std::string("the body is not JSON: ") + e.what(), {{"body", e.what()}});
+    } catch (const config::ValidationError& e) {
+        throw unprocessable("the run configuration has invalid fields", e.errors);
+    }
+    auto enqueued = writer_.enqueue_job(canonical, key);
+    if (!enqueued.created && enqueued.job.config_json != canonical)
+        throw unprocessable("the Idempotency-Key was already used with another configuration",
+                            {{"Idempotency-Key", "already used for job " + std::to_string(enqueued.job.id) +
+                                                     " with a different configuration"}});
+    if (enqueued.created && queue_) queue_->wake();
+    const auto& job = enqueued.job;
+    Reply r = json_reply(202, {{"id", job.id},
+                               {"run_id", job.run_id ? nlohmann::json(*job.run_id) : nlohmann::json(nullptr)},
+                               {"state", store::name(job.state)}});
+    r.headers.emplace_back("Location", "/jobs/" + std::to_string(job.id));
+    if (!enqueued.created) r.headers.emplace_back("Idempotent-Replayed", "true");
+    return r;
+}
+
+Reply Api::list_jobs(const QueryParams& query) {
+    Query q(query, {"limit", "offset"});
+    auto page = page_of(q);
+    q.finish();
+    auto reader = readers_.acquire();
+    nlohmann::json jobs = nlohmann::json::array();
+    for (const auto& j : reader->list_jobs(page)) jobs.push_back(job_json(j));
+    return json_reply(200, {{"jobs", jobs}, {"total", reader->count_jobs()}, {"limit", page.limit}, {"offset", page.offset}});
+}
+
+Reply Api::get_job(const std::string& id, const QueryParams& query) {
+    Query(query, {}).finish();
+    int64_t job_id = parse_id("job", id);
+    auto reader = readers_.acquire();
+    auto job = reader->get_job(job_id);
+    if (!job) throw not_found("job", id);
+    return json_reply(200, job_json(*job));
+}
+
+Reply Api::cancel_job(const std::string& id, const QueryParams& query) {
+    Query(query, {}).finish();
+    int64_t job_id = parse_id("job", id);
+    auto job = writer_.request_cancel(job_id);
+    if (!job) throw not_found("job", id);
+    if (queue_) queue_->cancel(job_id);
+    // 202: a running job stops at its next step boundary, after this answer.
+    return json_reply(job->state == store::JobState::running ? 202 : 200, job_json(*job));
+}
+
+// --- runs --------------------------------------------------------------------------------
+
+store::RunRecord Api::find_run(const store::Store& reader, const std::string& id) const {
+    auto run = reader.get_run(parse_id("run", id));
+    if (!run) throw not_found("run", id);
+    return *run;
+}
+
+std::optional<int64_t> Api::burst_count(const store::Store& reader, const store::RunRecord& run) {
+    // Only final runs have a fixed count; it is computed once and then read from the cache.
+    if (run.status == store::RunStatus::running) return std::nullopt;
+    int64_t tc = default_tc(run);
+    if (auto n = reader.count_bursts(run.id, static_cast<double>(tc))) return n;
+    return static_cast<int64_t>(jobs::run_bursts(reader, &writer_, run, tc).size());
+}
+
+nlohmann::json Api::run_summary(const store::Store& reader, const store::RunRecord& run) {
+    std::optional<store::SampleRecord> sample;
+    if (run.sample_id) sample = reader.get_sample(*run.sample_id);
+    return run_json(run, sample, burst_count(reader, run));
+}
+
+Reply Api::list_runs(const QueryParams& query) {
+    Query q(query, {"limit", "offset"});
+    auto page = page_of(q);
+    q.finish();
+    auto reader = readers_.acquire();
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& r : reader->list_runs(page)) runs.push_back(run_summary(*reader, r));
+    return json_reply(200, {{"runs", runs}, {"total", reader->count_runs()}, {"limit", page.limit}, {"offset", page.offset}});
+}
+
+Reply Api::get_run(const std::string& id, const QueryParams& query) {
+    Query(query, {}).finish();
+    auto reader = readers_.acquire();
+    return json_reply(200, run_summary(*reader, find_run(*reader, id)));
+}
+
+Reply Api::run_curve(const std::string& id, const QueryParams& query) {
+    Query(query, {}).finish();
+    auto reader = readers_.acquire();
+    auto run = find_run(*reader, id);
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& c : reader->load_curve(run.id)) points.push_back(curve_point_json(c));
+    return json_reply(200, points);
+}
+
+Reply Api::run_events(const std::string& id, const QueryParams& query) {
+    Query q(query, {"after", "limit"});
+    int64_t after = q.integer("after", 0, 0, std::numeric_limits<int64_t>::max());
+    int64_t limit = q.integer("limit", 1000, 1, kMaxEventsPage);
+    q.finish();
+    auto reader = readers_.acquire();
+    auto run = find_run(*reader, id);
+    auto events = reader->load_events(run.id, after, limit);
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& e : events) list.push_back(event_json(e));
+    nlohmann::json next = events.size() == static_cast<std::size_t>(limit) ? nlohmann::json(events.back().seq)
+                                                                             : nlohmann::json(nullptr);
+    return json_reply(200, {{"run_id", run.id}, {"after", after}, {"limit", limit}, {"events", list}, {"next_after", next},
+                            {"total", reader->count_events(run.id)}});
+}
+
+Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
+    Query q(query, {"tc", "phase", "min_size", "limit", "offset"});
+    auto tc_arg = q.integer("tc", 0, 1, kMaxTc);
+    auto phase = q.choice("phase", "all", {"pre", "post", "all"});
+    auto min_size = q.integer("min_size", 1, 1, std::numeric_limits<int64_t>::max());
+    auto limit = q.integer("limit", std::numeric_limits<int64_t>::max(), 1, std::numeric_limits<int64_t>::max());
+    auto offset = q.integer("offset", 0, 0, std::numeric_limits<int64_t>::max());
+    q.finish();
+    auto reader = readers_.acquire();
+    auto run = find_run(*reader, id);
+    int64_t tc = tc_arg > 0 ? tc_arg : default_tc(run);
+    auto all = jobs::run_bursts(*reader, &writer_, run, tc);
+    std::vector<analysis::Burst> selected;
+    for (const auto& b : all) {
+        if (b.size < min_size) continue;
+        if (phase != "all" && (!b.phase || analysis::phase_name(*b.phase) != phase)) continue;
+        selected.push_back(b);
+    }
+    int64_t total = static_cast<int64_t>(selected.size());
+    auto first = std::min<int64_t>(offset, total);
+    auto last = std::min<int64_t>(total, first + std::min<int64_t>(limit, total - first));
+    std::span<const analysis::Burst> page(selected.data() + first, static_cast<std::size_t>(last - first));
+    return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"phase", phase}, {"min_size", min_size},
+                            {"offset", offset}, {"total", total}, {"bursts", analysis::bursts_to_json(page)}});
+}
+
+Reply Api::import_run(const std::string& body, const QueryParams& query) {
+    Query q(query, {"tc", "source"});
+    q.require("tc", "the catalogue's correlation time tc > 0, in its time unit");
+    auto tc = q.number("tc", 0, std::numeric_limits<double>::max(), true);
+    auto source = q.text("source", "upload", 200);
+    q.finish();
+    auto rows = parse_catalogue_csv(body);
+    store::NewRun run;
+    run.kind = store::RunKind::imported;
+    run.config_json = nlohmann::json({{"analysis", {{"tc", *tc}}}, {"source", source}}).dump();
+    run.tc = tc.value();
+    run.source = source;
+    run.time_unit = "catalogue";
+    int64_t run_id = writer_.create_imported_run(run, rows);
+    auto reader = readers_.acquire();
+    Reply r = json_reply(201, run_summary(*reader, *reader->get_run(run_id)));
+    r.headers.emplace_back("Location", "/runs/" + std::to_string(run_id));
+    return r;
+}
+
+}  // namespace rockdem::jobs

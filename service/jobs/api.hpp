@@ -1,0 +1,77 @@
+#pragma once
+// The HTTP API (shared/contract.md "HTTP API") as a plain library: each route is one method
+// taking the request's decoded parts and returning a Reply, or throwing a Problem. It never
+// sees the transport; service/http maps httplib requests onto it.
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "config/run_config.hpp"
+#include "jobs/job_queue.hpp"
+#include "jobs/query.hpp"
+#include "jobs/reader_pool.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::jobs {
+
+struct Reply {
+    int status = 200;
+    nlohmann::json body;
+    std::vector<std::pair<std::string, std::string>> headers;
+};
+
+struct ApiOptions {
+    /// Bounds on submitted configurations; sample files are never read for HTTP callers.
+    config::Limits limits{200000, false};
+    /// Deepest JSON nesting a request body may have (the configuration needs 3).
+    int max_json_depth = 32;
+    /// Longest Idempotency-Key accepted.
+    std::size_t max_idempotency_key = 200;
+};
+
+class Api {
+public:
+    /// `db_path` must be a migrated store (open it read-write once first). `queue` may be null
+    /// (jobs are then only enqueued, for another process's workers).
+    Api(std::filesystem::path db_path, JobQueue* queue, ApiOptions options = {});
+
+    Reply health();
+    /// POST /jobs. `key` is the Idempotency-Key header when given.
+    Reply submit_job(const std::string& body, const std::optional<std::string>& key, const QueryParams& query);
+    Reply list_jobs(const QueryParams& query);
+    Reply get_job(const std::string& id, const QueryParams& query);
+    Reply cancel_job(const std::string& id, const QueryParams& query);
+
+    Reply list_runs(const QueryParams& query);
+    Reply get_run(const std::string& id, const QueryParams& query);
+    Reply run_curve(const std::string& id, const QueryParams& query);
+    Reply run_events(const std::string& id, const QueryParams& query);
+    Reply run_bursts(const std::string& id, const QueryParams& query);
+    Reply run_stats(const std::string& id, const QueryParams& query);
+    /// POST /runs/import?tc=T with a CSV body.
+    Reply import_run(const std::string& body, const QueryParams& query);
+
+private:
+    store::RunRecord find_run(const store::Store& reader, const std::string& id) const;
+    std::optional<int64_t> burst_count(const store::Store& reader, const store::RunRecord& run);
+    nlohmann::json run_summary(const store::Store& reader, const store::RunRecord& run);
+
+    std::filesystem::path db_path_;
+    JobQueue* queue_;
+    ApiOptions options_;
+    ReaderPool readers_;
+    /// The one writable connection of the request side (enqueue, cancel, import, bursts cache).
+    store::Store writer_;
+};
+
+/// Throws a 400 Problem when `text` nests arrays/objects deeper than `max_depth` (checked
+/// before parsing, so a hostile body cannot exhaust the parser's or destructor's stack).
+void check_json_depth(const std::string& text, int max_depth);
+
+}  // namespace rockdem::jobs

@@ -1,0 +1,94 @@
+#pragma once
+// The worker pool behind POST /jobs: `workers` threads take queued jobs from the store
+// (Store::claim_job, so several processes may share one queue), run each through
+// execute_run off the HTTP threads, and settle the job from the run's outcome.
+//
+// Cancellation: cancel(id) sets the running job's CancelFlag at once; a worker also polls the
+// store's cancel_requested flag (at most every `cancel_poll`) so a cancel recorded by another
+// process is seen too. Either way the engine stops at the next step boundary.
+//
+// Graceful stop (stop(), on SIGTERM/SIGINT): no job is claimed any more; every running job is
+// interrupted at its next step boundary, its run is finished by execute_run with the events
+// already written (a consistent prefix), and the job ends `failed` with an error that says it
+// was interrupted by the shutdown. It is not re-queued: a stop is an operator's decision, and
+// re-running hours of simulation nobody asked for again is worse than a clear final state.
+// (A process that dies without stopping — SIGKILL, a crash — leaves its job 'running'; the next
+// Store::open re-queues it once and fails it after a second death, schema/README.md.)
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "config/run_config.hpp"
+#include "jobs/run_pipeline.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::jobs {
+
+struct QueueOptions {
+    int workers = 1;
+    /// How often an idle worker looks for work enqueued without wake() (e.g. by another process).
+    std::chrono::milliseconds idle_poll{500};
+    /// How often a running job re-reads its cancel_requested flag from the store.
+    std::chrono::milliseconds cancel_poll{250};
+    /// Bounds applied again when a job is taken (its configuration was validated on submit).
+    config::Limits limits{200000, false};
+};
+
+/// execute_run's signature: the pool runs jobs through it (tests may pass their own).
+using RunFunction = std::function<RunOutcome(const std::filesystem::path&, const RunConfig&, const std::string&,
+                                             const RunHooks&)>;
+
+class JobQueue {
+public:
+    JobQueue(std::filesystem::path db_path, QueueOptions options, RunFunction run = execute_run);
+    JobQueue(const JobQueue&) = delete;
+    JobQueue& operator=(const JobQueue&) = delete;
+    /// stop().
+    ~JobQueue();
+
+    /// Starts the workers. Throws std::invalid_argument for workers < 1.
+    void start();
+    /// A job was enqueued: an idle worker claims it now instead of at its next poll.
+    void wake();
+    /// Stops job `job_id` at its next step boundary if a worker of this pool runs it. The
+    /// caller records the request in the store first (Store::request_cancel).
+    void cancel(int64_t job_id);
+    /// Graceful stop (see above); blocks until every worker has settled its job and exited.
+    void stop();
+
+    /// Ids of the jobs the workers are running now.
+    std::vector<int64_t> running_jobs() const;
+
+private:
+    struct Running {
+        CancelFlag flag{false};
+        std::atomic<bool> user_cancel{false};
+    };
+
+    void work_loop(int worker);
+    void run_job(store::Store& store, const store::JobRecord& job);
+    std::shared_ptr<Running> enter(int64_t job_id);
+    void leave(int64_t job_id);
+
+    std::filesystem::path db_path_;
+    QueueOptions options_;
+    RunFunction run_;
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    bool stopping_ = false;
+    bool woken_ = false;
+    std::map<int64_t, std::shared_ptr<Running>> running_;
+    std::vector<std::thread> threads_;
+};
+
+}  // namespace rockdem::jobs

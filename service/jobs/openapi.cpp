@@ -1,0 +1,168 @@
+#include "jobs/openapi.hpp"
+
+#include "rockdem/version.hpp"
+
+namespace rockdem::jobs {
+
+namespace {
+
+using json = nlohmann::json;
+
+json ref(const std::string& name) { return {{"$ref", "#/components/schemas/" + name}}; }
+
+json problem_response(const std::string& description) {
+    return {{"description", description}, {"content", {{"application/problem+json", {{"schema", ref("Problem")}}}}}};
+}
+
+json json_response(const std::string& description, json schema) {
+    return {{"description", description}, {"content", {{"application/json", {{"schema", std::move(schema)}}}}}};
+}
+
+json query_param(const std::string& name, json schema, const std::string& description, bool required = false) {
+    return {{"name", name}, {"in", "query"}, {"required", required}, {"schema", std::move(schema)}, {"description", description}};
+}
+
+json id_param(const std::string& description) {
+    return {{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "integer"}, {"minimum", 1}}},
+            {"description", description}};
+}
+
+json paging() {
+    return json::array({query_param("limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}, {"default", 100}}, "rows per page"),
+                        query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "rows skipped, newest first")});
+}
+
+json tc_param() {
+    return query_param("tc", {{"type", "integer"}, {"minimum", 1}},
+                       "correlation time in the run's time unit (default: the run's tc rounded up)");
+}
+
+json phase_param() {
+    return query_param("phase", {{"type", "string"}, {"enum", {"pre", "post", "all"}}, {"default", "all"}},
+                       "bursts before or after the stress peak");
+}
+
+json common_errors(json responses, bool with_id, bool mutating) {
+    responses["422"] = problem_response("unknown or invalid query parameters (errors name them)");
+    if (with_id) responses["404"] = problem_response("no resource with this id");
+    if (mutating) responses["401"] = problem_response("a token is configured and the request lacks `Authorization: Bearer <token>`");
+    return responses;
+}
+
+json schemas() {
+    json field_error = {{"type", "object"}, {"required", {"field", "message"}},
+                        {"properties", {{"field", {{"type", "string"}, {"description", "dotted path, e.g. sample.particles"}}},
+                                        {"message", {{"type", "string"}}}}}};
+    json problem = {{"type", "object"}, {"description", "RFC 9457 problem details"},
+                    {"required", {"title", "status", "detail", "errors"}},
+                    {"properties", {{"type", {{"type", "string"}}}, {"title", {{"type", "string"}}}, {"status", {{"type", "integer"}}},
+                                    {"detail", {{"type", "string"}}}, {"errors", {{"type", "array"}, {"items", ref("FieldError")}}}}}};
+    json progress = {{"type", "object"},
+                     {"properties", {{"phase", {{"type", {"string", "null"}}, {"enum", {"preparing", "bonding", "loading", "done", nullptr}}}},
+                                     {"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}},
+                                     {"fraction", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}}}}};
+    json job = {{"type", "object"}, {"required", {"id", "state", "run_id", "progress", "error"}},
+                {"properties", {{"id", {{"type", "integer"}}},
+                                {"state", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}},
+                                {"run_id", {{"type", {"integer", "null"}}, {"description", "set once the job's run has begun"}}},
+                                {"progress", ref("Progress")}, {"error", {{"type", {"string", "null"}}}},
+                                {"config", ref("RunConfig")}, {"created_at", {{"type", "string"}}},
+                                {"started_at", {{"type", {"string", "null"}}}}, {"finished_at", {{"type", {"string", "null"}}}},
+                                {"attempts", {{"type", "integer"}}}, {"cancel_requested", {{"type", "boolean"}}}}}};
+    json run_config = {{"type", "object"},
+                       {"description", "the run configuration (shared/contract.md); every field optional, unknown fields rejected"},
+                       {"properties", {{"seed", {{"type", "integer"}}}, {"sample", {{"type", "object"}}}, {"beams", {{"type", "object"}}},
+                                       {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}}}}};
+    json run = {{"type", "object"},
+                {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", {"simulated", "imported"}}}},
+                                {"status", {{"type", "string"}, {"enum", {"running", "succeeded", "failed", "cancelled", "interrupted"}}}},
+                                {"reason", {{"type", {"string", "null"}}}}, {"config", ref("RunConfig")}, {"tc", {{"type", "number"}}},
+                                {"sample", {{"type", {"object", "null"}},
+                                            {"properties", {{"particles", {{"type", "integer"}}}, {"beams", {{"type", "integer"}}},
+                                                            {"porosity", {{"type", "number"}}}, {"mean_contacts", {{"type", "number"}}}}}}},
+                                {"peak_stress", {{"type", {"number", "null"}}}}, {"peak_strain", {{"type", {"number", "null"}}}},
+                                {"break_events", {{"type", "integer"}}},
+                                {"bursts", {{"type", {"integer", "null"}}, {"description", "at the run's tc; null while running"}}}}}};
+    json burst = {{"type", "object"},
+                  {"properties", {{"index", {{"type", "integer"}}}, {"first_t", {{"type", "number"}}}, {"last_t", {{"type", "number"}}},
+                                  {"size", {{"type", "integer"}}}, {"energy", {{"type", "number"}}}, {"duration", {{"type", "number"}}},
+                                  {"wait_before", {{"type", {"number", "null"}}}}, {"wait_after", {{"type", {"number", "null"}}}},
+                                  {"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}},
+                                  {"strain", {{"type", {"number", "null"}}}}, {"phase", {{"type", {"string", "null"}}, {"enum", {"pre", "post", nullptr}}}}}}};
+    json curve_point = {{"type", "object"},
+                        {"properties", {{"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}},
+                                        {"stress", {{"type", "number"}}}, {"broken", {{"type", "integer"}}}}}};
+    return {{"FieldError", field_error}, {"Problem", problem}, {"Progress", progress}, {"Job", job},
+            {"RunConfig", run_config}, {"Run", run}, {"Burst", burst}, {"CurvePoint", curve_point}};
+}
+
+json paths() {
+    json p;
+    json idem = {{"name", "Idempotency-Key"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "string"}, {"maxLength", 200}}},
+                 {"description", "the same key returns the same job (422 if reused with another configuration)"}};
+    p["/jobs"]["post"] = {
+        {"summary", "submit a run configuration as a job"},
+        {"parameters", json::array({idem})},
+        {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", ref("RunConfig")}}}}}}},
+        {"responses", common_errors({{"202", json_response("queued; Location: /jobs/<id>",
+                                                           {{"type", "object"}, {"properties", {{"id", {{"type", "integer"}}}, {"run_id", {{"type", {"integer", "null"}}}}, {"state", {{"type", "string"}}}}}})},
+                                     {"400", problem_response("the body is not JSON or nests too deeply")},
+                                     {"413", problem_response("the body is too large")},
+                                     {"415", problem_response("Content-Type is not application/json")}},
+                                    false, true)}};
+    p["/jobs"]["get"] = {{"summary", "jobs, newest first"}, {"parameters", paging()},
+                         {"responses", common_errors({{"200", json_response("a page of jobs", {{"type", "object"}, {"properties", {{"jobs", {{"type", "array"}, {"items", ref("Job")}}}, {"total", {{"type", "integer"}}}}}})}}, false, false)}};
+    p["/jobs/{id}"]["get"] = {{"summary", "one job with its progress"}, {"parameters", json::array({id_param("job id")})},
+                              {"responses", common_errors({{"200", json_response("the job", ref("Job"))}}, true, false)}};
+    p["/jobs/{id}/cancel"]["post"] = {{"summary", "cancel a queued or running job (stops at the next step; stored events stay)"},
+                                      {"parameters", json::array({id_param("job id")})},
+                                      {"responses", common_errors({{"200", json_response("the job, now cancelled (or already final)", ref("Job"))},
+                                                                   {"202", json_response("the job, running until its next step boundary", ref("Job"))}},
+                                                                  true, true)}};
+    p["/runs"]["get"] = {{"summary", "run summaries, newest first"}, {"parameters", paging()},
+                         {"responses", common_errors({{"200", json_response("a page of runs", {{"type", "object"}, {"properties", {{"runs", {{"type", "array"}, {"items", ref("Run")}}}, {"total", {{"type", "integer"}}}}}})}}, false, false)}};
+    p["/runs/{id}"]["get"] = {{"summary", "run summary"}, {"parameters", json::array({id_param("run id")})},
+                              {"responses", common_errors({{"200", json_response("the run", ref("Run"))}}, true, false)}};
+    p["/runs/{id}/curve"]["get"] = {{"summary", "the constitutive curve"}, {"parameters", json::array({id_param("run id")})},
+                                    {"responses", common_errors({{"200", json_response("curve points", {{"type", "array"}, {"items", ref("CurvePoint")}})}}, true, false)}};
+    json events_params = json::array({id_param("run id"),
+                                      query_param("after", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "events with seq > after"),
+                                      query_param("limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}, {"default", 1000}}, "events per page")});
+    p["/runs/{id}/events"]["get"] = {{"summary", "break events, paged by seq"}, {"parameters", events_params},
+                                     {"responses", common_errors({{"200", json_response("{events, next_after, total}", {{"type", "object"}})}}, true, false)}};
+    json burst_params = json::array({id_param("run id"), tc_param(), phase_param(),
+                                     query_param("min_size", {{"type", "integer"}, {"minimum", 1}, {"default", 1}}, "smallest size"),
+                                     query_param("limit", {{"type", "integer"}, {"minimum", 1}}, "bursts per page (default all)"),
+                                     query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "bursts skipped")});
+    p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"parameters", burst_params},
+                                     {"responses", common_errors({{"200", json_response("{run_id, tc, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
+    p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"},
+                                    {"parameters", json::array({id_param("run id"), tc_param(), phase_param()})},
+                                    {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
+    p["/runs/import"]["post"] = {{"summary", "store an external event catalogue as a run"},
+                                 {"parameters", json::array({query_param("tc", {{"type", "number"}, {"exclusiveMinimum", 0}}, "correlation time, catalogue unit", true),
+                                                             query_param("source", {{"type", "string"}, {"maxLength", 200}}, "the catalogue's name")})},
+                                 {"requestBody", {{"required", true}, {"content", {{"text/csv", {{"schema", {{"type", "string"}, {"description", "header t,x,y,z,energy"}}}}}}}}},
+                                 {"responses", common_errors({{"201", json_response("the run; Location: /runs/<id>", ref("Run"))}}, false, true)}};
+    p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"},
+                            {"responses", {{"200", json_response("ok", {{"type", "object"}})}, {"503", problem_response("the store is not reachable")}}}};
+    p["/openapi.json"]["get"] = {{"summary", "this document"}, {"responses", {{"200", json_response("OpenAPI 3.1", {{"type", "object"}})}}}};
+    return p;
+}
+
+}  // namespace
+
+const nlohmann::json& openapi_document() {
+    static const json doc = {
+        {"openapi", "3.1.0"},
+        {"info", {{"title", "rockdem"}, {"version", rockdem::version()},
+                  {"description", "Bonded-particle DEM of a porous sandstone under uniaxial compression: jobs, runs, "
+                                  "break events and their burst projections. Errors are application/problem+json."}}},
+        {"components", {{"schemas", schemas()},
+                        {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"},
+                                                         {"description", "required on POST when the service runs with --token"}}}}}}},
+        {"paths", paths()}};
+    return doc;
+}
+
+}  // namespace rockdem::jobs

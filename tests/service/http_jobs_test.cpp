@@ -1,0 +1,169 @@
+// Real jobs through the real server (in this process, real store file, real engine): a small
+// run to `succeeded` with its bursts and stats served, cancellation within a second, and 50
+// concurrent readers during a run.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+
+#include "service_fixture.hpp"
+
+using namespace rockdem;
+using namespace std::chrono_literals;
+
+namespace {
+
+int64_t submit(const test::TestServer& server, const std::string& config) {
+    auto c = server.client();
+    auto res = c.Post("/jobs", config, "application/json");
+    REQUIRE(res);
+    REQUIRE(res->status == 202);
+    auto body = nlohmann::json::parse(res->body);
+    CHECK(body["state"] == "queued");
+    CHECK(body.contains("run_id"));
+    return body["id"].get<int64_t>();
+}
+
+}  // namespace
+
+TEST_CASE("a small job runs to succeeded and its run, curve, events, bursts and stats are served", "[service][http][run]") {
+    test::TestServer server;
+    auto job_id = submit(server, test::kSmallJob);
+    auto job = server.wait_for_final(job_id, 120s);
+    INFO(job.dump());
+    REQUIRE(job["state"] == "succeeded");
+    CHECK(job["progress"]["phase"] == "done");
+    CHECK(job["error"].is_null());
+    REQUIRE(job["run_id"].is_number_integer());
+    const std::string run_path = "/runs/" + std::to_string(job["run_id"].get<int64_t>());
+
+    auto run = server.get_json(run_path);
+    CHECK(run["status"] == "succeeded");
+    CHECK(run["sample"]["particles"].get<int64_t>() > 200);
+    CHECK(run["sample"]["beams"].get<int64_t>() > 0);
+    CHECK(run["peak_stress"].get<double>() > 0);
+    const int64_t breaks = run["break_events"].get<int64_t>();
+    REQUIRE(breaks > 0);
+
+    auto curve = server.get_json(run_path + "/curve");
+    REQUIRE(curve.is_array());
+    REQUIRE_FALSE(curve.empty());
+    for (const char* k : {"step", "strain", "stress", "broken"}) CHECK(curve[0].contains(k));
+
+    // Events: pages of 7 chained by next_after give every event once, in seq order.
+    int64_t after = 0, seen = 0;
+    while (true) {
+        auto page = server.get_json(run_path + "/events?limit=7&after=" + std::to_string(after));
+        for (const auto& e : page["events"]) CHECK(e["seq"].get<int64_t>() == ++seen);
+        if (page["next_after"].is_null()) break;
+        after = page["next_after"].get<int64_t>();
+    }
+    CHECK(seen == breaks);
+
+    // Bursts at the run's tc: a partition of the events, fields as the contract defines them.
+    auto bursts = server.get_json(run_path + "/bursts");
+    CHECK(bursts["tc"] == 25);
+    const auto& list = bursts["bursts"];
+    REQUIRE(list.size() == bursts["total"].get<std::size_t>());
+    CHECK(run["bursts"] == bursts["total"]);
+    int64_t total_size = 0;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto& b = list[k];
+        total_size += b["size"].get<int64_t>();
+        CHECK(b["index"] == k);
+        CHECK(b["duration"].get<double>() == b["last_t"].get<double>() - b["first_t"].get<double>());
+        CHECK((b["phase"] == "pre" || b["phase"] == "post"));
+        if (k + 1 < list.size()) {
+            double gap = list[k + 1]["first_t"].get<double>() - b["last_t"].get<double>();
+            CHECK(gap >= 25);
+            CHECK(b["wait_after"].get<double>() == gap);
+            CHECK(list[k + 1]["wait_before"].get<double>() == gap);
+        }
+    }
+    CHECK(total_size == breaks);
+    CHECK(list.front()["wait_before"].is_null());
+    CHECK(list.back()["wait_after"].is_null());
+    auto pre = server.get_json(run_path + "/bursts?phase=pre");
+    auto post = server.get_json(run_path + "/bursts?phase=post");
+    CHECK(pre["total"].get<int64_t>() + post["total"].get<int64_t>() == bursts["total"].get<int64_t>());
+    // A smaller tc can only split bursts.
+    auto fine = server.get_json(run_path + "/bursts?tc=1");
+    CHECK(fine["total"].get<int64_t>() >= bursts["total"].get<int64_t>());
+
+    auto c = server.client();
+    auto stats = c.Get((run_path + "/stats?phase=all").c_str());
+    REQUIRE(stats);
+    REQUIRE(stats->status == 200);
+    auto s = nlohmann::json::parse(stats->body);
+    CHECK(s.contains("phases"));
+    CHECK(s["tc"] == 25);
+}
+
+TEST_CASE("cancelling a running job stops it within a second; its events stay", "[service][http][run]") {
+    test::TestServer server;
+    // Slow loading, so the job is still running when cancelled.
+    auto job_id = submit(server, R"({"seed":2,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-8}})");
+    REQUIRE(test::wait_until([&] {
+        auto j = server.get_json("/jobs/" + std::to_string(job_id));
+        return j["state"] == "running" && j["progress"]["phase"] == "loading";
+    }, 120s));
+    auto c = server.client();
+    auto t0 = std::chrono::steady_clock::now();
+    auto res = c.Post(("/jobs/" + std::to_string(job_id) + "/cancel").c_str(), "", "application/json");
+    REQUIRE(res);
+    CHECK((res->status == 202 || res->status == 200));
+    auto job = server.wait_for_final(job_id, 5s);
+    auto elapsed = std::chrono::steady_clock::now() - t0;
+    CHECK(job["state"] == "cancelled");
+    CHECK(elapsed < 1s);
+    REQUIRE(job["run_id"].is_number_integer());
+    auto run = server.get_json("/runs/" + std::to_string(job["run_id"].get<int64_t>()));
+    CHECK(run["status"] == "cancelled");
+    // Cancelling again changes nothing.
+    auto again = c.Post(("/jobs/" + std::to_string(job_id) + "/cancel").c_str(), "", "application/json");
+    REQUIRE(again);
+    CHECK(again->status == 200);
+    CHECK(nlohmann::json::parse(again->body)["state"] == "cancelled");
+}
+
+TEST_CASE("50 concurrent readers during a run see no errors", "[service][http][run]") {
+    test::TestServer server;
+    auto job_id = submit(server, test::kSmallJob);
+    const std::string job_path = "/jobs/" + std::to_string(job_id);
+    std::atomic<bool> done{false};
+    std::atomic<int64_t> requests{0}, failures{0};
+    std::mutex log_mutex;
+    std::string first_failure;
+    std::vector<std::thread> readers;
+    for (int r = 0; r < 50; ++r) {
+        readers.emplace_back([&, r] {
+            auto c = server.client();
+            while (!done) {
+                std::vector<std::string> paths = {job_path, "/jobs?limit=5", "/runs", "/healthz"};
+                auto j = c.Get(job_path.c_str());
+                if (j && j->status == 200) {
+                    auto body = nlohmann::json::parse(j->body);
+                    if (body["run_id"].is_number_integer()) {
+                        std::string run = "/runs/" + std::to_string(body["run_id"].get<int64_t>());
+                        paths.insert(paths.end(), {run, run + "/curve", run + "/events?limit=50", run + "/bursts?limit=20"});
+                    }
+                }
+                const auto& path = paths[static_cast<std::size_t>(r + requests.load()) % paths.size()];
+                auto res = c.Get(path.c_str());
+                ++requests;
+                if (!res || res->status != 200) {
+                    ++failures;
+                    std::lock_guard lock(log_mutex);
+                    if (first_failure.empty())
+                        first_failure = path + ": " + (res ? std::to_string(res->status) + " " + res->body : httplib::to_string(res.error()));
+                }
+            }
+        });
+    }
+    auto job = server.wait_for_final(job_id, 180s);
+    done = true;
+    for (auto& t : readers) t.join();
+    INFO(first_failure);
+    CHECK(job["state"] == "succeeded");
+    CHECK(requests > 100);
+    CHECK(failures == 0);
+}

@@ -1,0 +1,169 @@
+// The real `rockdem serve` binary as a child process: killed with SIGKILL during a job and
+// started again, the job is settled as documented (re-queued once, then run to the end);
+// stopped with SIGTERM, it exits 0 and the running job ends failed as "interrupted", while a
+// queued job stays queued and goes on at the next start.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "service_fixture.hpp"
+
+using namespace rockdem;
+using namespace std::chrono_literals;
+
+namespace {
+
+/// A port that was free a moment ago (the kernel's choice for port 0).
+int free_port() {
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    close(fd);
+    return ntohs(a.sin_port);
+}
+
+class ServeProcess {
+public:
+    ServeProcess(const std::filesystem::path& db, const std::filesystem::path& log, int port) : port_(port) {
+        pid_ = fork();
+        if (pid_ == 0) {
+            int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            std::string p = std::to_string(port);
+            execl(ROCKDEM_BINARY, ROCKDEM_BINARY, "serve", "--db", db.c_str(), "--port", p.c_str(), "--workers", "1",
+                  static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        REQUIRE(pid_ > 0);
+        REQUIRE(test::wait_until([&] {
+            auto res = client().Get("/healthz");
+            return res && res->status == 200;
+        }, 30s));
+    }
+    ~ServeProcess() {
+        if (pid_ > 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, nullptr, 0);
+        }
+    }
+    httplib::Client client() const {
+        httplib::Client c("127.0.0.1", port_);
+        c.set_connection_timeout(1s);
+        c.set_read_timeout(10s);
+        return c;
+    }
+    nlohmann::json get(const std::string& path) const {
+        auto res = client().Get(path.c_str());
+        if (!res) throw std::runtime_error("GET " + path + ": " + httplib::to_string(res.error()));
+        return nlohmann::json::parse(res->body);
+    }
+    /// Sends `sig` and waits for the exit; returns the wait status.
+    int signal_and_wait(int sig) {
+        kill(pid_, sig);
+        int status = 0;
+        waitpid(pid_, &status, 0);
+        pid_ = -1;
+        return status;
+    }
+
+private:
+    pid_t pid_ = -1;
+    int port_;
+};
+
+int64_t submit(const ServeProcess& p, const std::string& config) {
+    auto res = p.client().Post("/jobs", config, "application/json");
+    REQUIRE(res);
+    REQUIRE(res->status == 202);
+    return nlohmann::json::parse(res->body)["id"].get<int64_t>();
+}
+
+bool is_loading(const ServeProcess& p, int64_t job) {
+    auto j = p.get("/jobs/" + std::to_string(job));
+    return j["state"] == "running" && j["progress"]["phase"] == "loading";
+}
+
+/// Loading slow enough to be caught running, yet a few seconds in all.
+const char* kKillableJob = R"({"seed":3,"sample":{"particles":300},"loading":{"strain_rate_per_step":4e-7}})";
+
+}  // namespace
+
+TEST_CASE("serve killed with SIGKILL during a job: on restart the job is re-queued and runs to the end",
+          "[service][process]") {
+    test::TempDir dir;
+    auto db = dir / "rockdem.sqlite";
+    auto log = dir / "serve.log";
+    int64_t job = 0, first_run = 0;
+    {
+        ServeProcess serve(db, log, free_port());
+        job = submit(serve, kKillableJob);
+        REQUIRE(test::wait_until([&] { return is_loading(serve, job); }, 120s));
+        first_run = serve.get("/jobs/" + std::to_string(job))["run_id"].get<int64_t>();
+        int status = serve.signal_and_wait(SIGKILL);
+        CHECK(WIFSIGNALED(status));
+    }
+    {
+        // Before any restart the store still says running: nothing settled it.
+        auto s = store::Store::open_readonly(db);
+        CHECK(s.get_job(job)->state == store::JobState::running);
+    }
+    ServeProcess again(db, log, free_port());
+    auto run = again.get("/runs/" + std::to_string(first_run));
+    CHECK(run["status"] == "interrupted");
+    CHECK(run["break_events"].get<int64_t>() >= 0);
+    nlohmann::json j;
+    REQUIRE(test::wait_until([&] {
+        j = again.get("/jobs/" + std::to_string(job));
+        return j["state"] == "succeeded" || j["state"] == "failed" || j["state"] == "cancelled";
+    }, 180s));
+    INFO(j.dump());
+    CHECK(j["state"] == "succeeded");
+    CHECK(j["attempts"] == 2);
+    CHECK(j["run_id"] != first_run);  // a fresh run; the interrupted one keeps its prefix
+}
+
+TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job kept for the next start",
+          "[service][process]") {
+    test::TempDir dir;
+    auto db = dir / "rockdem.sqlite";
+    auto log = dir / "serve.log";
+    int64_t running = 0, queued = 0;
+    {
+        ServeProcess serve(db, log, free_port());
+        running = submit(serve, R"({"seed":4,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-8}})");
+        queued = submit(serve, test::kSmallJob);
+        REQUIRE(test::wait_until([&] { return is_loading(serve, running); }, 120s));
+        auto t0 = std::chrono::steady_clock::now();
+        int status = serve.signal_and_wait(SIGTERM);
+        CHECK(std::chrono::steady_clock::now() - t0 < 5s);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 0);
+    }
+    {
+        auto s = store::Store::open_readonly(db);
+        auto r = *s.get_job(running);
+        CHECK(r.state == store::JobState::failed);
+        CHECK_THAT(r.error.value_or(""), Catch::StartsWith("interrupted"));
+        REQUIRE(r.run_id);
+        CHECK(s.get_run(*r.run_id)->status != store::RunStatus::running);  // finished, not half-written
+        CHECK(s.get_job(queued)->state == store::JobState::queued);
+    }
+    ServeProcess again(db, log, free_port());
+    nlohmann::json j;
+    REQUIRE(test::wait_until([&] {
+        j = again.get("/jobs/" + std::to_string(queued));
+        return j["state"] == "succeeded" || j["state"] == "failed";
+    }, 180s));
+    CHECK(j["state"] == "succeeded");
+    CHECK(again.get("/jobs/" + std::to_string(running))["state"] == "failed");
+}

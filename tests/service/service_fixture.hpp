@@ -1,0 +1,128 @@
+#pragma once
+// Shared pieces of the service tests: a temporary directory, a real server in this process on
+// a free loopback port (Api + HttpServer + JobQueue over a real store file), polling helpers.
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "http/http_server.hpp"
+#include "jobs/api.hpp"
+#include "jobs/job_queue.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::test {
+
+/// A small job that runs to the end in seconds: N ≈ 300 and a fast strain rate.
+inline const char* kSmallJob =
+    R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25}})";
+
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        path_ = std::filesystem::temp_directory_path() / ("rockdem-service-" + std::to_string(rd()) + std::to_string(rd()));
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    const std::filesystem::path& path() const { return path_; }
+    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+    std::filesystem::path path_;
+};
+
+/// Polls `done` every 20 ms until it holds or `timeout` passes; returns whether it held.
+inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+    auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (done()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return done();
+}
+
+struct ServerSetup {
+    int workers = 1;
+    std::optional<std::string> token;
+    std::size_t max_body_bytes = 64 * 1024;
+    jobs::RunFunction run = jobs::execute_run;
+    int64_t max_particles = 5000;
+};
+
+/// The real service in this process: store file, worker pool, API and HTTP listener.
+class TestServer {
+public:
+    explicit TestServer(ServerSetup setup = {}) : db_(dir_ / "rockdem.sqlite") {
+        store::Store::open(db_);  // migrate, as `rockdem serve` does first
+        jobs::QueueOptions q;
+        q.workers = setup.workers;
+        q.idle_poll = std::chrono::milliseconds(100);
+        q.cancel_poll = std::chrono::milliseconds(50);
+        q.limits = {setup.max_particles, false};
+        queue_ = std::make_unique<jobs::JobQueue>(db_, q, setup.run);
+        jobs::ApiOptions a;
+        a.limits = {setup.max_particles, false};
+        api_ = std::make_unique<jobs::Api>(db_, queue_.get(), a);
+        http::ServerOptions h;
+        h.port = 0;
+        h.token = setup.token;
+        h.max_body_bytes = setup.max_body_bytes;
+        h.read_timeout = std::chrono::seconds(2);
+        http_ = std::make_unique<http::HttpServer>(*api_, h);
+        http_->bind();
+        queue_->start();
+        thread_ = std::thread([this] { http_->serve(); });
+    }
+    ~TestServer() {
+        http_->stop();
+        thread_.join();
+        queue_->stop();
+    }
+
+    int port() const { return http_->bound_port(); }
+    const std::filesystem::path& db() const { return db_; }
+    const std::filesystem::path& dir() const { return dir_.path(); }
+    jobs::JobQueue& queue() { return *queue_; }
+    httplib::Client client() const {
+        httplib::Client c("127.0.0.1", port());
+        c.set_read_timeout(std::chrono::seconds(30));
+        return c;
+    }
+    /// GET path → parsed JSON; fails the test on a transport error.
+    nlohmann::json get_json(const std::string& path) const {
+        auto c = client();
+        auto res = c.Get(path.c_str());
+        if (!res) throw std::runtime_error("GET " + path + ": " + httplib::to_string(res.error()));
+        return nlohmann::json::parse(res->body);
+    }
+    /// Polls GET /jobs/<id> until the job reaches a final state or `timeout` passes.
+    nlohmann::json wait_for_final(int64_t job, std::chrono::milliseconds timeout) const {
+        nlohmann::json j;
+        wait_until([&] {
+            j = get_json("/jobs/" + std::to_string(job));
+            std::string s = j.value("state", "");
+            return s == "succeeded" || s == "failed" || s == "cancelled";
+        }, timeout);
+        return j;
+    }
+
+private:
+    TempDir dir_;
+    std::filesystem::path db_;
+    std::unique_ptr<jobs::JobQueue> queue_;
+    std::unique_ptr<jobs::Api> api_;
+    std::unique_ptr<http::HttpServer> http_;
+    std::thread thread_;
+};
+
+}  // namespace rockdem::test
