@@ -56,6 +56,7 @@ struct BenchResult {
     int threads = 1;
     double seconds = 0, particle_steps_per_second = 0;
     StageTimes stages;
+    double cpu_seconds = 0;  ///< process CPU time of the timed steps (all threads; shows a busy machine)
 };
 
 /// Times `steps` loading steps (breaking on, from the intact sample).

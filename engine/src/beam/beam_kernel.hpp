@@ -60,6 +60,23 @@ struct BeamDeformation {
     double psi = 0;         ///< twist of end j relative to end i about n, radians
 };
 
+/// atan(t)/t as a function of u = t² for |t| ≤ 0.1 (u ≤ 0.01): the alternating series to u⁸,
+/// truncation error < u⁹/19 < 1e-19, i.e. exact in double precision. Beams live at angles below
+/// Θ_th = 0.035 rad, so the hot path never calls atan2 (≈ 3 calls per beam otherwise).
+inline double atan_over_t(double u) {
+    return 1 + u * (-1.0 / 3 + u * (1.0 / 5 + u * (-1.0 / 7 + u * (1.0 / 9 + u * (-1.0 / 11 + u * (1.0 / 13 +
+           u * (-1.0 / 15 + u * (1.0 / 17))))))));
+}
+
+/// atan2(y, x), through the series when x > 0 and |y| ≤ 0.1 x.
+inline double small_atan2(double y, double x) {
+    if (x > 0 && y * y <= 0.01 * x * x) {
+        const double t = y / x;
+        return t * atan_over_t(t * t);
+    }
+    return std::atan2(y, x);
+}
+
 /// rotvec(n → a) = (n×a)/|n×a| · atan2(|n×a|, n·a), with the series n×a for tiny angles.
 /// Also returns w = n×a, c = n·a for the transport of the reference normal.
 struct ChordRotation {
@@ -71,11 +88,14 @@ inline ChordRotation chord_rotation(const Vec3& n, const Vec3& a) {
     ChordRotation r;
     r.w = cross(n, a);
     r.c = dot(n, a);
-    const double s = norm(r.w);
-    if (s < 1e-12 && r.c > 0) {
-        r.phi = r.w;
-        r.angle = s;
+    const double s2 = norm2(r.w);
+    if (r.c > 0 && s2 <= 0.01 * r.c * r.c) {
+        // θ/s = atan(t)/(t c) with t = s/c: no sqrt or atan2 needed for φ.
+        const double g = atan_over_t(s2 / (r.c * r.c)) / r.c;
+        r.phi = r.w * g;
+        r.angle = std::sqrt(s2) * g;
     } else {
+        const double s = std::sqrt(s2);
         r.angle = std::atan2(s, r.c);
         r.phi = r.w * (r.angle / s);
     }
@@ -103,7 +123,7 @@ inline BeamDeformation beam_deformation(const Vec3& x_i, const Vec3& x_j, const 
     d.theta_j = cj.angle;
     const Vec3 bi = transport_to_chord(ci, apply(r_i, frame.b_i));
     const Vec3 bj = transport_to_chord(cj, apply(r_j, frame.b_j));
-    d.psi = std::atan2(dot(cross(bi, bj), d.n), dot(bi, bj));
+    d.psi = small_atan2(dot(cross(bi, bj), d.n), dot(bi, bj));
     return d;
 }
 

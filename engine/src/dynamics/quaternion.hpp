@@ -27,9 +27,18 @@ inline Quat normalized(const Quat& q) {
 }
 
 /// exp(θ) = (cos(|θ|/2), sin(|θ|/2) θ/|θ|): the rotation by the rotation vector θ (§5.3).
+/// Per-step rotations are tiny (|ω|Δt ~ 1e-5), so for half-angles h ≤ 0.05 the Taylor series of
+/// cos h and sin(h)/(2h) to h⁸ is used (truncation < h¹⁰/10! ≈ 3e-20): exact in double
+/// precision and free of sin, cos and sqrt.
 inline Quat exp_map(const Vec3& theta) {
-    const double a = norm(theta);
-    if (a < 1e-300) return {};
+    const double a2 = norm2(theta);
+    const double h2 = 0.25 * a2;
+    if (h2 <= 0.0025) {
+        const double c = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30 * (1 - h2 / 56)));
+        const double s = 0.5 * (1 - h2 / 6 * (1 - h2 / 20 * (1 - h2 / 42 * (1 - h2 / 72))));
+        return {c, theta.x * s, theta.y * s, theta.z * s};
+    }
+    const double a = std::sqrt(a2);
     const double h = 0.5 * a;
     const double s = std::sin(h) / a;
     return {std::cos(h), theta.x * s, theta.y * s, theta.z * s};

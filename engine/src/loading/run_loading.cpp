@@ -1,6 +1,7 @@
 // run_loading and bench_loading: the loop around LoadingSimulation — cancellation between
 // steps, the stress monitor's stop rule (§6.4), the result summary.
 #include <chrono>
+#include <ctime>
 
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
@@ -55,8 +56,10 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
     LoadingSimulation sim(sample, config, setup);
     NullSink sink;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int64_t k = 0; k < steps; ++k) sim.step(sink);
     BenchResult b;
+    b.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     b.particles = static_cast<int64_t>(sample.size());
     b.beams = static_cast<int64_t>(sample.bonds.size());

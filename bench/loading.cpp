@@ -1,0 +1,187 @@
+// Loading-phase throughput and full runs to failure (physics.md §6, §9).
+//
+//   bench_loading --particles N --threads T --steps S [--file F --beams-file B]
+//       times S loading steps (breaking on, from the intact sample) and prints particle-steps
+//       per second and the time per stage.
+//   bench_loading ... --run [--curve out.csv]
+//       runs to failure and prints first-break strain, breaks, peak, bursts (t_c = 25 steps).
+// Without --file the peer sample closest to N from shared/peer-samples is used.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rockdem/simulation.hpp"
+
+using namespace rockdem;
+
+namespace {
+
+/// Peer-sample files (`# N .. D d H h Rmin r` header, `id x y z r` rows; `i j` bonds), lengths
+/// rescaled so that the smallest radius is 1 (physics.md §13 `sample.file`).
+Sample read_peer_sample(const std::string& file, const std::string& beams_file) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("cannot open " + file);
+    Sample s;
+    std::string line;
+    double diameter = 0, height = 0;
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        if (line[0] == '#') {
+            std::istringstream h(line.substr(1));
+            std::string key;
+            double value;
+            while (h >> key)
+                if ((key == "D" || key == "H") && h >> value) (key == "D" ? diameter : height) = value;
+            continue;
+        }
+        std::istringstream row(line);
+        long id;
+        Vec3 x;
+        double r;
+        if (!(row >> id >> x.x >> x.y >> x.z >> r)) throw std::runtime_error("bad particle row in " + file + ": " + line);
+        if (id != static_cast<long>(s.size())) throw std::runtime_error("ids must be 0..N-1 in order in " + file);
+        s.position.push_back(x);
+        s.radius.push_back(r);
+    }
+    const double r_min = *std::min_element(s.radius.begin(), s.radius.end());
+    for (auto& x : s.position) x = x / r_min;
+    for (auto& r : s.radius) r /= r_min;
+    s.diameter = diameter / r_min;
+    s.height = height / r_min;
+    std::ifstream bin(beams_file);
+    if (!bin) throw std::runtime_error("cannot open " + beams_file);
+    int32_t i, j;
+    while (bin >> i >> j) s.bonds.push_back({std::min(i, j), std::max(i, j)});
+    s.figures.method = "file";
+    return s;
+}
+
+struct BurstCount {
+    int64_t bursts = 0, post_peak_bursts = 0, post_peak_breaks = 0;
+};
+
+/// Bursts of §7.2: consecutive breaks closer than t_c steps belong together (strict <).
+BurstCount count_bursts(const std::vector<int64_t>& steps, double tc, int64_t peak_step) {
+    BurstCount c;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+        const bool starts = k == 0 || static_cast<double>(steps[k] - steps[k - 1]) >= tc;
+        if (starts) {
+            ++c.bursts;
+            if (steps[k] > peak_step) ++c.post_peak_bursts;
+        }
+        if (steps[k] > peak_step) ++c.post_peak_breaks;
+    }
+    return c;
+}
+
+struct RunSink final : EventSink {
+    std::vector<int64_t> break_steps;
+    std::vector<CurvePoint> curve;
+    void on_breaks(std::span<const BreakEvent> events) override {
+        for (const auto& e : events) break_steps.push_back(e.step);
+    }
+    void on_curve(const CurvePoint& p) override { curve.push_back(p); }
+    void on_progress(const Progress& p) override {
+        std::fprintf(stderr, "\rstep %lld strain %.5f", static_cast<long long>(p.step), p.strain);
+    }
+};
+
+void print_stages(const StageTimes& t, double total) {
+    auto row = [&](const char* name, double s) { std::printf("  %-10s %8.3f s  %5.1f %%\n", name, s, 100 * s / total); };
+    row("integrate", t.integrate);
+    row("neighbors", t.neighbors);
+    row("beams", t.beams);
+    row("contacts", t.contacts);
+    row("boundary", t.boundary);
+    row("events", t.events);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int particles = 2000, threads = 1;
+    long steps = 2000;
+    bool run = false;
+    std::string file, beams_file, curve_file;
+    RunConfig config;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        auto next = [&]() -> std::string {
+            if (k + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+            return argv[++k];
+        };
+        if (a == "--particles") particles = std::stoi(next());
+        else if (a == "--threads") threads = std::stoi(next());
+        else if (a == "--steps") steps = std::stol(next());
+        else if (a == "--file") file = next();
+        else if (a == "--beams-file") beams_file = next();
+        else if (a == "--run") run = true;
+        else if (a == "--curve") curve_file = next();
+        else if (a == "--dt") config.loading.dt = std::stod(next());
+        else if (a == "--rate") config.loading.strain_rate_per_step = std::stod(next());
+        else if (a == "--ramp") config.loading.ramp_steps = std::stol(next());
+        else if (a == "--max-strain") config.loading.max_strain = std::stod(next());
+        else {
+            std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+            return 2;
+        }
+    }
+    if (file.empty()) {
+        const int n = particles >= 12000 ? 20000 : particles >= 3500 ? 5000 : 2000;
+        const std::string dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
+        file = dir + "sample_" + std::to_string(n) + ".txt";
+        beams_file = dir + "bonds_" + std::to_string(n) + ".txt";
+    }
+    const Sample sample = read_peer_sample(file, beams_file);
+    config.threads = threads;
+    std::printf("sample %s: %zu particles, %zu beams, D %.2f, H %.2f\n", file.c_str(), sample.size(),
+                sample.bonds.size(), sample.diameter, sample.height);
+    std::printf("stable dt bound (C = 0.3): %.4f tau0; affine c_L estimate %.3f\n",
+                stable_time_step(sample, config.beams, config.contacts),
+                estimated_wave_speed(sample, config.beams, config.sample.density));
+    if (!run) {
+        const BenchResult b = bench_loading(sample, config, steps);
+        const double cpu = b.cpu_seconds;
+        std::printf("threads %d, %lld steps: %.3f s, %.3f M particle-steps/s, %.1f us/step\n", b.threads,
+                    static_cast<long long>(b.steps), b.seconds, b.particle_steps_per_second / 1e6,
+                    1e6 * b.seconds / static_cast<double>(b.steps));
+        // On a shared machine the wall time includes time the scheduler gave to others.
+        std::printf("process CPU time %.3f s (%.2f cores busy on average); per CPU-second %.3f M particle-steps/s\n",
+                    cpu, cpu / b.seconds, static_cast<double>(b.particles) * b.steps / cpu / 1e6);
+        print_stages(b.stages, b.seconds);
+        return 0;
+    }
+    RunSink sink;
+    const LoadingResult r = run_loading(sample, config, sink);
+    std::fprintf(stderr, "\n");
+    const BurstCount bursts = count_bursts(sink.break_steps, config.analysis.tc, r.peak_step);
+    std::printf("run: threads %d, dt %.3f, ramp %lld steps, %lld steps, %.1f s wall (%.3f M particle-steps/s)\n",
+                r.threads, r.dt, static_cast<long long>(r.ramp_steps), static_cast<long long>(r.steps),
+                r.wall_seconds, static_cast<double>(sample.size()) * r.steps / r.wall_seconds / 1e6);
+    std::printf("stop: %s\n", r.stop_reason.c_str());
+    std::printf("peak stress %.6g at strain %.5f (step %lld)\n", r.peak_stress, r.peak_strain,
+                static_cast<long long>(r.peak_step));
+    std::printf("first break at strain %.5f (step %lld)\n", r.first_break_strain,
+                static_cast<long long>(r.first_break_step));
+    std::printf("breaks %lld of %lld beams; bursts (tc = %.0f) %lld\n", static_cast<long long>(r.breaks),
+                static_cast<long long>(r.beams), config.analysis.tc, static_cast<long long>(bursts.bursts));
+    std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams\n",
+                bursts.bursts ? 100.0 * bursts.post_peak_bursts / bursts.bursts : 0.0,
+                r.breaks ? 100.0 * bursts.post_peak_breaks / r.breaks : 0.0);
+    print_stages(r.stages, r.wall_seconds);
+    if (!curve_file.empty()) {
+        std::ofstream out(curve_file);
+        out << "step,strain,stress,stress_top,stress_bottom,broken,kinetic_energy,beam_energy\n";
+        for (const auto& p : sink.curve)
+            out << p.step << ',' << p.strain << ',' << p.stress << ',' << p.stress_top << ',' << p.stress_bottom << ','
+                << p.broken << ',' << p.kinetic_energy << ',' << p.beam_energy << '\n';
+    }
+    return 0;
+}
