@@ -18,6 +18,12 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes);
 /// (|v|Δt > `max_step` or |ω|Δt > 1 rad: an unstable integration seconds before overflow), or −1.
 int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step = 1e300);
 
+/// second_half_kick on particles [begin, end) only, with the lane reduction of `buffers` fused in
+/// front (one pass over the particle arrays instead of two). Call from one thread per range.
+class ForceBuffers;
+int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffers, double dt, std::size_t begin,
+                                    std::size_t end, double max_step);
+
 /// ½ Σ (m v² + I ω²) over all particles, summed in id order.
 double kinetic_energy(const ParticleState& s);
 

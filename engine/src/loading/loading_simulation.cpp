@@ -79,12 +79,15 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
 
 LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& config, const LoadingSetup& setup)
     : setup_(setup),
+      sample_id_(morton_order(sample, 8.0)),  // cell ≈ one mean particle diameter
+      sample_(reordered(sample, sample_id_)),
       clamps_(),
-      particles_(clamped_particles(sample, config, clamps_)),
-      beams_(sample, particles_, config.beams),
+      particles_(clamped_particles(sample_, config, clamps_)),
+      beams_(sample_, particles_, config.beams),
       contacts_(particles_, beams_, config.contacts, setup.dt),
       buffers_(setup.lanes, particles_.size()),
-      lane_out_(setup.lanes) {
+      lane_out_(setup.lanes),
+      lane_times_(setup.lanes) {
     platen_.strain_per_step = setup.strain_per_step;
     platen_.ramp_steps = setup.ramp_steps;
     platen_.height = clamps_.height();
@@ -107,11 +110,9 @@ void LoadingSimulation::step(EventSink& sink) {
     integrate_first_half();
     apply_clamp_kinematics();
     update_neighbors();
-    clear_forces();
-    compute_beam_forces(curve_step);
-    compute_contact_forces();
-    reduce_and_measure_boundary();
+    compute_forces(curve_step);
     integrate_second_half();
+    measure_boundary();
     emit_events(sink, curve_step);
 }
 
@@ -134,39 +135,62 @@ void LoadingSimulation::update_neighbors() {
     times_.neighbors += seconds_since(t0);
 }
 
-void LoadingSimulation::clear_forces() {
-    const auto t0 = Clock::now();
+void LoadingSimulation::compute_forces(bool want_energy) {
+    beam_settings_.want_energy = want_energy;
     const int lanes = setup_.lanes;
 #pragma omp parallel for num_threads(lanes) schedule(static, 1)
-    for (int lane = 0; lane < lanes; ++lane) buffers_.clear(particles_, lane);
-    times_.beams += seconds_since(t0);
+    for (int lane = 0; lane < lanes; ++lane) {
+        clear_forces_lane(lane);
+        beam_forces_lane(lane);
+        contact_forces_lane(lane);
+    }
+    times_.beams = lane_times_[0].beams;
+    times_.contacts = lane_times_[0].contacts;
 }
 
-void LoadingSimulation::compute_beam_forces(bool want_energy) {
+void LoadingSimulation::clear_forces_lane(int lane) {
     const auto t0 = Clock::now();
-    beam_settings_.want_energy = want_energy;
-    beam_forces(beams_, particles_, buffers_, beam_settings_, lane_out_);
-    times_.beams += seconds_since(t0);
+    buffers_.clear(particles_, lane);
+    lane_times_[lane].beams += seconds_since(t0);
 }
 
-void LoadingSimulation::compute_contact_forces() {
+void LoadingSimulation::beam_forces_lane(int lane) {
+    const auto t0 = Clock::now();
+    rockdem::beam_forces_lane(beams_, particles_, buffers_, lane, beam_settings_, lane_out_[lane]);
+    lane_times_[lane].beams += seconds_since(t0);
+}
+
+void LoadingSimulation::contact_forces_lane(int lane) {
     if (!setup_.contacts) return;
     const auto t0 = Clock::now();
-    contacts_.forces(particles_, buffers_);
-    times_.contacts += seconds_since(t0);
+    contacts_.forces_lane(particles_, buffers_, lane);
+    lane_times_[lane].contacts += seconds_since(t0);
 }
 
-void LoadingSimulation::reduce_and_measure_boundary() {
+void LoadingSimulation::integrate_second_half() {
     const auto t0 = Clock::now();
     const int lanes = setup_.lanes;
-    if (lanes > 1) {
-        const std::size_t n = particles_.size();
-#pragma omp parallel for num_threads(lanes) schedule(static, 1)
-        for (int lane = 0; lane < lanes; ++lane) {
-            const LaneRange r = lane_range(n, lanes, lane);
-            buffers_.reduce(particles_, r.begin, r.end);
-        }
+    const std::size_t n = particles_.size();
+    // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
+    // here keeps absurd (finite) coordinates away from the neighbour grid.
+    const double max_step = 0.1 * clamps_.height();
+    int64_t bad = static_cast<int64_t>(n);
+#pragma omp parallel for num_threads(lanes) schedule(static, 1) reduction(min : bad)
+    for (int lane = 0; lane < lanes; ++lane) {
+        const LaneRange r = lane_range(n, lanes, lane);
+        const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
+        if (b >= 0) bad = std::min(bad, b);
     }
+    times_.integrate += seconds_since(t0);
+    if (bad < static_cast<int64_t>(n))
+        throw NonFiniteError(step_, sample_id_[bad],
+                             "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
+                                 std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.dt) +
+                                 " τ0 too large?)");
+}
+
+void LoadingSimulation::measure_boundary() {
+    const auto t0 = Clock::now();
     // Forces exerted by the free particles on each clamp layer (clamp–clamp beams are not
     // evaluated and intra-layer contacts cancel), σ compression-positive (§6.3).
     double f_top = 0, f_bottom = 0;
@@ -175,18 +199,6 @@ void LoadingSimulation::reduce_and_measure_boundary() {
     stress_top_ = f_top / area_;
     stress_bottom_ = -f_bottom / area_;
     times_.boundary += seconds_since(t0);
-}
-
-void LoadingSimulation::integrate_second_half() {
-    const auto t0 = Clock::now();
-    // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
-    // here keeps absurd (finite) coordinates away from the neighbour grid.
-    const int64_t bad = second_half_kick(particles_, setup_.dt, setup_.lanes, 0.1 * clamps_.height());
-    times_.integrate += seconds_since(t0);
-    if (bad >= 0)
-        throw NonFiniteError(step_, bad,
-                             "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
-                                 std::to_string(bad) + " (Δt = " + std::to_string(setup_.dt) + " τ0 too large?)");
 }
 
 void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
@@ -209,6 +221,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             e.step = step_;
             e.strain = eps;
             if (setup_.contacts) contacts_.allow(e.i, e.j);
+            e.i = sample_id_[e.i];
+            e.j = sample_id_[e.j];
+            if (e.i > e.j) std::swap(e.i, e.j);
         }
         beams_.remove(removed_slots_);
         if (first_break_step_ < 0) {

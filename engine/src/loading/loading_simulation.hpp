@@ -4,12 +4,14 @@
 //   1 half-kick + drift        (§5.3 steps 1–2)
 //   2 clamp kinematics         (§6.1/§6.2: top layer displaced, bottom fixed)
 //   3 neighbour update         (§4.5, only when the skin is used up)
-//   4 clear forces             (per-lane buffers)
-//   5 beams                    (§3.8: forces, breaking test, breaks flagged)
-//   6 contacts                 (§4: unbonded and formerly bonded pairs)
-//   7 boundary                 (lane reduction; F_top, F_bot → σ, §6.3)
-//   8 second half-kick         (§5.3 step 5) + finiteness check
-//   9 events                   (remove broken beams; breaks, curve point, progress → sink)
+//   4 forces, per lane:        clear the lane's buffer, beams (§3.8: forces, breaking test,
+//                              breaks flagged), contacts (§4: unbonded and formerly bonded pairs)
+//   5 lane reduction + second half-kick (§5.3 step 5) + finiteness check, per particle range
+//   6 boundary                 (F_top, F_bot on the clamp layers → σ, §6.3)
+//   7 events                   (remove broken beams; breaks, curve point, progress → sink)
+// Stages 4 and 5 are one parallel region each (a lane's clear/beams/contacts need no barrier:
+// a lane writes only its own buffer), so a step has three fork-joins in all; on a machine
+// shared with other jobs every barrier costs a scheduler time slice when a thread is preempted.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -22,6 +24,7 @@
 #include "loading/clamp_layers.hpp"
 #include "loading/contact_stage.hpp"
 #include "loading/platen_schedule.hpp"
+#include "loading/spatial_order.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/sample.hpp"
@@ -63,7 +66,9 @@ public:
     int64_t first_break_step() const { return first_break_step_; }
     double first_break_strain() const { return first_break_strain_; }
     const StageTimes& stage_times() const { return times_; }
+    /// Particle state in storage order; sample_id(k) is the sample id of storage index k.
     const ParticleState& particles() const { return particles_; }
+    int32_t sample_id(std::size_t k) const { return sample_id_[k]; }
     const BeamSet& beams() const { return beams_; }
     const ClampLayers& clamps() const { return clamps_; }
     const LoadingSetup& setup() const { return setup_; }
@@ -77,14 +82,17 @@ private:
     void integrate_first_half();
     void apply_clamp_kinematics();
     void update_neighbors();
-    void clear_forces();
-    void compute_beam_forces(bool want_energy);
-    void compute_contact_forces();
-    void reduce_and_measure_boundary();
+    void compute_forces(bool want_energy);
+    void clear_forces_lane(int lane);
+    void beam_forces_lane(int lane);
+    void contact_forces_lane(int lane);
     void integrate_second_half();
+    void measure_boundary();
     void emit_events(EventSink& sink, bool curve_step);
 
     LoadingSetup setup_;
+    std::vector<int32_t> sample_id_;  ///< storage index → sample id (spatial order)
+    Sample sample_;                   ///< the sample in storage order
     ClampLayers clamps_;         // before particles_: filled while particles_ is constructed
     ParticleState particles_;
     BeamSet beams_;
@@ -93,6 +101,7 @@ private:
     PlatenSchedule platen_;
     BeamStageSettings beam_settings_;
     std::vector<BeamLaneOutput> lane_out_;
+    std::vector<StageTimes> lane_times_;  ///< beams/contacts time of each lane; lane 0 is reported
     std::vector<BreakEvent> step_breaks_;
     std::vector<int32_t> removed_slots_;
     double area_ = 1;  ///< A0 = π D0²/4

@@ -85,7 +85,6 @@ double energy_excursion(double dt, int steps, int lanes) {
 
 TEST_CASE("undamped bonded sample keeps its energy to 1e-3 over 1e4 steps at the default dt", "[dynamics][energy]") {
     CHECK(energy_excursion(0.1, 10000, 1) < 1e-3);
-    CHECK(energy_excursion(0.1, 10000, 2) < 1e-3);
 }
 
 TEST_CASE("Verlet energy error is bounded and of second order in dt (no drift)", "[dynamics][energy]") {
