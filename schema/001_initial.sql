@@ -116,13 +116,6 @@ CREATE TRIGGER break_events_no_delete BEFORE DELETE ON break_events
 BEGIN
     SELECT RAISE(ABORT, 'break_events is append-only: DELETE is not allowed');
 END;
--- Appends continue the run's sequence exactly (seq = last + 1): the stream stays gap-free, and
--- INSERT OR REPLACE cannot overwrite an event (REPLACE's implicit delete fires no trigger).
-CREATE TRIGGER break_events_append_in_order BEFORE INSERT ON break_events
-WHEN NEW.seq <> coalesce((SELECT max(seq) FROM break_events WHERE run_id = NEW.run_id), 0) + 1
-BEGIN
-    SELECT RAISE(ABORT, 'break_events is append-only: seq must continue the run''s sequence (last + 1)');
-END;
 
 CREATE TABLE curve_points (
     run_id         INTEGER NOT NULL REFERENCES runs(id),

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <ctime>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -61,35 +62,53 @@ public:
         last_step_ = check.int64(2);
     }
 
+    /// Commits `b` in transactions of at most `chunk` events each (a transaction that outgrows
+    /// the page cache spills into the WAL before it commits, which is slower).
+    void commit(const Batch& b, std::size_t chunk) {
+        std::span<const BreakEvent> events(b.events);
+        const std::optional<Progress> none;
+        do {
+            auto n = std::min(chunk, events.size());
+            bool last = n == events.size();
+            commit_one(events.first(n), last ? std::span<const CurvePoint>(b.curve) : std::span<const CurvePoint>(),
+                       last ? b.progress : none);
+            events = events.subspan(n);
+            ++transactions_;
+        } while (!events.empty());
+    }
+
+    int64_t transactions() const { return transactions_; }
+
+    int64_t last_seq() const { return last_seq_; }
+
+private:
     /// One transaction; on failure it rolls back and the store keeps the previous prefix.
-    void commit(const Batch& b) {
+    void commit_one(std::span<const BreakEvent> events, std::span<const CurvePoint> curve,
+                    const std::optional<Progress>& progress) {
         Tx tx(db_);
         int64_t seq = last_seq_, step = last_step_;
-        for (const auto& e : b.events) {
+        for (const auto& e : events) {
             insert_event(e, ++seq);
             step = std::max(step, e.step);
         }
-        for (const auto& c : b.curve) {
+        for (const auto& c : curve) {
             insert_curve(c);
             step = std::max(step, c.step);
         }
-        if (b.progress) step = std::max(step, b.progress->step);
+        if (progress) step = std::max(step, progress->step);
         run_.bind(1, run_id_).bind(2, seq).bind(3, step).run();
-        if (b.progress && job_id_)
+        if (progress && job_id_)
             job_.bind(1, *job_id_)
-                .bind(2, phase_name(b.progress->phase))
-                .bind(3, b.progress->step)
-                .bind(4, b.progress->strain)
-                .bind(5, b.progress->fraction)
+                .bind(2, phase_name(progress->phase))
+                .bind(3, progress->step)
+                .bind(4, progress->strain)
+                .bind(5, progress->fraction)
                 .run();
         tx.commit();
         last_seq_ = seq;
         last_step_ = step;
     }
 
-    int64_t last_seq() const { return last_seq_; }
-
-private:
     void step_and_reset(const Stmt& s, const char* what) {
         sqlite3_stmt* raw = s.raw();
         int rc = sqlite3_step(raw);
@@ -147,7 +166,14 @@ private:
     std::optional<int64_t> job_id_;
     Stmt event_, curve_, run_, job_;
     int64_t last_seq_ = 0, last_step_ = 0;
+    int64_t transactions_ = 0;
 };
+
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 }  // namespace
 
@@ -171,6 +197,7 @@ struct StoreWriter::Impl {
     std::atomic<bool> failed{false};
     std::atomic<int64_t> events_committed{0};
     std::atomic<int64_t> batches_committed{0};
+    std::atomic<double> writer_cpu{0};
     std::thread thread;
 
     [[noreturn]] void throw_error() const {
@@ -195,7 +222,7 @@ struct StoreWriter::Impl {
             lock.unlock();
             space.notify_all();
             try {
-                committer->commit(taken);
+                committer->commit(taken, options.batch_events);
             } catch (const std::exception& e) {
                 lock.lock();
                 error = e.what();
@@ -204,7 +231,8 @@ struct StoreWriter::Impl {
                 return;
             }
             events_committed += static_cast<int64_t>(taken.events.size());
-            ++batches_committed;
+            batches_committed = committer->transactions();
+            writer_cpu = thread_cpu_seconds();
             taken.clear();
             lock.lock();
             committed = generation;
@@ -238,6 +266,9 @@ StoreWriter::StoreWriter(const std::filesystem::path& path, int64_t run_id, Writ
     impl_->run_id = run_id;
     impl_->options = options;
     impl_->db = open_writer_connection(path, options.open);
+    // 32 MiB of page cache: a batch (~150 B per event) and the b-tree's right edge stay in
+    // memory, so a transaction never spills into the WAL before its commit.
+    impl_->db->exec("PRAGMA cache_size = -32768", "sizing the writer's page cache");
     impl_->committer = std::make_unique<BatchCommitter>(*impl_->db, run_id, options.job_id);
     impl_->pending.events.reserve(std::min<std::size_t>(options.queue_capacity, 1 << 16));
     impl_->thread = std::thread([impl = impl_.get()] { impl->loop(); });
@@ -317,5 +348,6 @@ void StoreWriter::close() {
 int64_t StoreWriter::run_id() const { return impl_->run_id; }
 int64_t StoreWriter::events_committed() const { return impl_->events_committed; }
 int64_t StoreWriter::batches_committed() const { return impl_->batches_committed; }
+double StoreWriter::writer_cpu_seconds() const { return impl_->writer_cpu; }
 
 }  // namespace rockdem::store

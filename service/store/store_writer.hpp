@@ -22,8 +22,9 @@
 namespace rockdem::store {
 
 struct WriterOptions {
-    std::size_t queue_capacity = 1 << 18;       ///< events queued before on_breaks waits
-    std::size_t batch_events = 1 << 14;         ///< commit as soon as this many are pending
+    std::size_t queue_capacity = 1 << 16;       ///< events queued before on_breaks waits
+    std::size_t batch_events = 1 << 13;         ///< commit as soon as this many are pending;
+                                                ///< also the most events in one transaction
     std::chrono::milliseconds max_latency{200}; ///< longest an event waits to be committed
     std::optional<int64_t> job_id;              ///< mirror on_progress into this job's row
     OpenOptions open;
@@ -55,6 +56,9 @@ public:
     int64_t run_id() const;
     int64_t events_committed() const;   ///< break events durably in the store
     int64_t batches_committed() const;  ///< transactions committed so far
+    /// CPU seconds the writer thread has used (updated after each batch): its load per event,
+    /// independent of other work sharing the machine.
+    double writer_cpu_seconds() const;
 
 private:
     struct Impl;
