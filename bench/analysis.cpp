@@ -57,12 +57,12 @@ int main(int argc, char** argv) {
         for (int64_t k = 0; k < size && events.size() < n_events; ++k) {
             if (k > 0) t += std::uniform_int_distribution<int64_t>(0, tc - 1)(rng);
             double r = 0.5 * D0 * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
-            events.push_back({t, r * std::cos(phi), r * std::sin(phi), H0 * u(rng), std::pow(1 - u(rng), -1.0),
+            events.push_back({static_cast<double>(t), r * std::cos(phi), r * std::sin(phi), H0 * u(rng), std::pow(1 - u(rng), -1.0),
                               0.0});
         }
         t += tc + static_cast<int64_t>(tc * (std::pow(1 - u(rng), -1.0 / 1.2) - 1));
     }
-    const double strain_per_step = 0.008 / static_cast<double>(t);
+    const double strain_per_step = 0.008 / static_cast<double>(t);  // t: the last event time
     for (auto& e : events) e.strain = e.t * strain_per_step;
     std::vector<CurveRow> curve;
     const int64_t peak_step = static_cast<int64_t>(0.88 * t);

@@ -1,25 +1,29 @@
 #include "analysis/burst_io.hpp"
 
 #include <cmath>
-#include <iomanip>
+#include <charconv>
 
 namespace rockdem::analysis {
 
 namespace {
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-template <class T>
-nlohmann::json optional_or_null(const std::optional<T>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+// Times are steps for simulated runs: whole numbers print as integers, not as 12.0.
+nlohmann::json time_json(double t) {
+    if (t == std::floor(t) && std::abs(t) < 9.0e15) return nlohmann::json(static_cast<int64_t>(t));
+    return nlohmann::json(t);
+}
+nlohmann::json optional_time(const std::optional<double>& v) { return v ? time_json(*v) : nlohmann::json(nullptr); }
 }  // namespace
 
 nlohmann::json burst_to_json(const Burst& b) {
     return {{"index", b.index},
-            {"first_t", b.first_t},
-            {"last_t", b.last_t},
+            {"first_t", time_json(b.first_t)},
+            {"last_t", time_json(b.last_t)},
             {"size", b.size},
             {"energy", b.energy},
-            {"duration", b.duration},
-            {"wait_before", optional_or_null(b.wait_before)},
-            {"wait_after", optional_or_null(b.wait_after)},
+            {"duration", time_json(b.duration)},
+            {"wait_before", optional_time(b.wait_before)},
+            {"wait_after", optional_time(b.wait_after)},
             {"x", b.x},
             {"y", b.y},
             {"z", b.z},
@@ -33,17 +37,28 @@ nlohmann::json bursts_to_json(std::span<const Burst> bursts) {
     return out;
 }
 
+namespace {
+// The shortest text that reads back as the same double (std::to_chars), as JSON prints it.
+struct Num {
+    double v;
+};
+std::ostream& operator<<(std::ostream& os, Num n) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, n.v);
+    return os.write(buf, r.ptr - buf);
+}
+}  // namespace
+
 void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts) {
     os << "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase\n";
-    os << std::setprecision(17);
     for (const auto& b : bursts) {
-        os << b.index << ',' << b.first_t << ',' << b.last_t << ',' << b.size << ',' << b.energy << ','
-           << b.duration << ',';
-        if (b.wait_before) os << *b.wait_before;
+        os << b.index << ',' << Num{b.first_t} << ',' << Num{b.last_t} << ',' << b.size << ',' << Num{b.energy} << ','
+           << Num{b.duration} << ',';
+        if (b.wait_before) os << Num{*b.wait_before};
         os << ',';
-        if (b.wait_after) os << *b.wait_after;
-        os << ',' << b.x << ',' << b.y << ',' << b.z << ',';
-        if (std::isfinite(b.strain)) os << b.strain;
+        if (b.wait_after) os << Num{*b.wait_after};
+        os << ',' << Num{b.x} << ',' << Num{b.y} << ',' << Num{b.z} << ',';
+        if (std::isfinite(b.strain)) os << Num{b.strain};
         os << ',';
         if (b.phase) os << phase_name(*b.phase);
         os << '\n';

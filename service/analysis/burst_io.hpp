@@ -13,7 +13,7 @@ namespace rockdem::analysis {
 nlohmann::json burst_to_json(const Burst& b);
 nlohmann::json bursts_to_json(std::span<const Burst> bursts);
 
-/// Header line plus one row per burst; doubles with 17 significant digits (round-trip exact).
+/// Header line plus one row per burst; numbers in their shortest round-trip form.
 void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts);
 
 }  // namespace rockdem::analysis

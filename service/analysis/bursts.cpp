@@ -1,6 +1,7 @@
 #include "analysis/bursts.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -34,15 +35,15 @@ struct BurstBuilder {
         b.index = index;
         b.duration = b.last_t - b.first_t;
         b.x = sx / n, b.y = sy / n, b.z = sz / n;
-        if (peak) b.phase = b.first_t < peak->step ? BurstPhase::pre : BurstPhase::post;
+        if (peak) b.phase = b.first_t < static_cast<double>(peak->step) ? BurstPhase::pre : BurstPhase::post;
         return b;
     }
 };
 
 }  // namespace
 
-std::vector<Burst> find_bursts(std::span<const EventPoint> events, int64_t tc, const std::optional<Peak>& peak) {
-    if (tc <= 0) throw std::invalid_argument("find_bursts: tc = " + std::to_string(tc) + " must be > 0");
+std::vector<Burst> find_bursts(std::span<const EventPoint> events, double tc, const std::optional<Peak>& peak) {
+    if (!(tc > 0) || !std::isfinite(tc)) throw std::invalid_argument("find_bursts: tc = " + std::to_string(tc) + " must be > 0");
     std::vector<Burst> out;
     if (events.empty()) return out;
 

@@ -8,7 +8,7 @@ namespace rockdem::analysis {
 
 /// One break event (physics.md §7.1), reduced to what bursts and statistics use.
 struct EventPoint {
-    int64_t t = 0;          ///< time: integration step (simulated) or the catalogue's own tick
+    double t = 0;           ///< time: integration step (simulated) or the catalogue's own unit
     double x = 0, y = 0, z = 0;  ///< position, R_min (simulated) or the catalogue's unit
     double energy = 0;      ///< released energy U (§3.5), code units
     /// The sample's macroscopic strain at t; NaN when unknown (imported catalogues).

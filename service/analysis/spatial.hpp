@@ -27,7 +27,8 @@ nlohmann::json consecutive_distance(std::span<const Burst> bursts, const std::op
 /// from 10⁻³ to 2× the bursts' bounding-box diagonal).
 struct CorrelationWindows {
     struct Window {
-        int64_t index = 0, t = 0;        ///< first burst's index and time
+        int64_t index = 0;               ///< first burst's index
+        double t = 0;                    ///< and time
         double strain = 0;               ///< first burst's strain (NaN when unknown)
         std::optional<BurstPhase> phase; ///< first burst's phase
         std::vector<double> pairs_within;  ///< pairs closer than r_k

@@ -21,6 +21,7 @@ using nlohmann::json;
 // post-peak ones the rest: each phase is a view, nothing is copied.
 struct PhaseSelection {
     std::vector<std::span<const Burst>> per_run;
+    std::vector<double> time_resolution;  ///< per run
     bool available = true;
 };
 
@@ -37,6 +38,7 @@ PhaseSelection select_phase(std::span<const RunBursts> runs, const std::string& 
         const auto split = static_cast<std::size_t>(first_post - all.begin());
         const bool has_phase = !all.empty() && all.front().phase.has_value();
         any_phase = any_phase || has_phase;
+        s.time_resolution.push_back(r.time_resolution);
         if (phase == "all") s.per_run.push_back(all);
         else if (!has_phase) s.per_run.push_back({});
         else if (phase == "pre") s.per_run.push_back(all.first(split));
@@ -52,7 +54,10 @@ struct Column {
     std::vector<int> group;
 };
 
-Column column(const PhaseSelection& sel, const std::function<std::optional<double>(const Burst&)>& get) {
+// A quantity of a burst; dt is its run's time resolution (for durations).
+using Getter = std::optional<double> (*)(const Burst&, double dt);
+
+Column column(const PhaseSelection& sel, Getter get) {
     Column c;
     std::size_t n = 0;
     for (const auto& run : sel.per_run) n += run.size();
@@ -60,29 +65,25 @@ Column column(const PhaseSelection& sel, const std::function<std::optional<doubl
     c.group.reserve(n);
     for (std::size_t r = 0; r < sel.per_run.size(); ++r)
         for (const auto& b : sel.per_run[r])
-            if (auto v = get(b); v && *v > 0 && std::isfinite(*v)) c.values.push_back(*v), c.group.push_back(static_cast<int>(r));
+            if (auto v = get(b, sel.time_resolution[r]); v && *v > 0 && std::isfinite(*v)) c.values.push_back(*v), c.group.push_back(static_cast<int>(r));
     return c;
 }
 
-std::optional<double> size_of(const Burst& b) { return static_cast<double>(b.size); }
-std::optional<double> energy_of(const Burst& b) { return b.energy; }
-std::optional<double> duration_of(const Burst& b) { return static_cast<double>(b.duration + 1); }
-std::optional<double> waiting_of(const Burst& b) {
-    return b.wait_after ? std::optional<double>(static_cast<double>(*b.wait_after)) : std::nullopt;
-}
-std::optional<double> wait_before_of(const Burst& b) {
-    return b.wait_before ? std::optional<double>(static_cast<double>(*b.wait_before)) : std::nullopt;
-}
+std::optional<double> size_of(const Burst& b, double) { return static_cast<double>(b.size); }
+std::optional<double> energy_of(const Burst& b, double) { return b.energy; }
+std::optional<double> duration_of(const Burst& b, double dt) { return b.duration + dt; }
+std::optional<double> waiting_of(const Burst& b, double) { return b.wait_after; }
+std::optional<double> wait_before_of(const Burst& b, double) { return b.wait_before; }
 
-json scaling_of(const PhaseSelection& sel, const std::function<std::optional<double>(const Burst&)>& get, int bpd) {
+json scaling_of(const PhaseSelection& sel, Getter get, int bpd) {
     std::vector<double> x, y;
     std::size_t n = 0;
     for (const auto& run : sel.per_run) n += run.size();
     x.reserve(n);
     y.reserve(n);
-    for (const auto& run : sel.per_run)
-        for (const auto& b : run)
-            if (auto v = get(b)) x.push_back(static_cast<double>(b.size)), y.push_back(*v);
+    for (std::size_t r = 0; r < sel.per_run.size(); ++r)
+        for (const auto& b : sel.per_run[r])
+            if (auto v = get(b, sel.time_resolution[r])) x.push_back(static_cast<double>(b.size)), y.push_back(*v);
     return scaling_relation(x, y, {.bins_per_decade = bpd});
 }
 
@@ -116,14 +117,14 @@ void run_parallel(std::vector<std::function<void()>>& jobs, int threads) {
 
 }  // namespace
 
-json compute_stats(std::span<const RunBursts> runs, int64_t tc, const StatsOptions& opt) {
+json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOptions& opt) {
     json out;
     out["tc"] = tc;
     out["runs"] = json::array();
     for (const auto& r : runs) {
         json peak = r.peak ? json{{"step", r.peak->step}, {"strain", r.peak->strain}, {"stress", r.peak->stress}}
                            : json(nullptr);
-        out["runs"].push_back({{"run", r.run_id}, {"bursts", r.bursts.size()}, {"peak", peak}});
+        out["runs"].push_back({{"run", r.run_id}, {"tc", r.tc}, {"bursts", r.bursts.size()}, {"peak", peak}});
     }
     out["peak_strain"] = runs.size() == 1 && runs[0].peak ? json(runs[0].peak->strain) : json(nullptr);
     const bool by_run = runs.size() >= 2;
@@ -132,7 +133,7 @@ json compute_stats(std::span<const RunBursts> runs, int64_t tc, const StatsOptio
 
     struct Quantity {
         const char* name;
-        std::optional<double> (*get)(const Burst&);
+        Getter get;
         bool discrete;
     };
     const Quantity quantities[] = {{"size", size_of, true}, {"energy", energy_of, false},

@@ -6,8 +6,9 @@
 //   P = {"bursts", "breaks", "size", "energy", "duration", "waiting",        ← distribution_fit
 //        "energy_vs_size", "duration_vs_size", "wait_after_vs_size", "wait_before_vs_size",
 //        "consecutive_distance_vs_strain", "correlation_integral", "scaling_checks"}
-// Quantities: size Δ (integer); energy E > 0; duration T + 1 tick (the number of ticks a burst
-// spans, so single-tick bursts have a logarithm); waiting t_w^a (continuous).
+// Quantities: size Δ (integer); energy E > 0; duration T + 1 step (the number of steps a burst
+// spans, so single-tick bursts have a logarithm; imported catalogues add their time
+// resolution instead); waiting t_w^a (continuous).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -24,9 +25,13 @@ namespace rockdem::analysis {
 /// One run's projection, as the statistics need it.
 struct RunBursts {
     int64_t run_id = 0;
+    double tc = 0;                            ///< the correlation time the bursts were cut with
     std::vector<Burst> bursts;
     std::optional<Peak> peak;                 ///< none for imported runs
     std::optional<SampleGeometry> geometry;   ///< none for imported runs
+    /// δt added to durations for their statistics (T + δt > 0): 1 step for simulated runs,
+    /// the catalogue's time resolution for imported ones.
+    double time_resolution = 1;
 };
 
 struct StatsOptions {
@@ -45,6 +50,6 @@ struct StatsOptions {
 
 /// Statistics of one run (one entry) or of an ensemble pooled over runs (bootstrap over whole
 /// runs). `tc` is only reported. Throws std::invalid_argument for an unknown phase name.
-nlohmann::json compute_stats(std::span<const RunBursts> runs, int64_t tc, const StatsOptions& options = {});
+nlohmann::json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOptions& options = {});
 
 }  // namespace rockdem::analysis

@@ -10,7 +10,7 @@
 using namespace rockdem::analysis;
 
 namespace {
-EventPoint ev(int64_t t, double energy = 1, double x = 0, double y = 0, double z = 0, double strain = NAN) {
+EventPoint ev(double t, double energy = 1, double x = 0, double y = 0, double z = 0, double strain = NAN) {
     return EventPoint{t, x, y, z, energy, strain};
 }
 }  // namespace

@@ -1,0 +1,135 @@
+#include "analysis/run_projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace rockdem::analysis {
+
+UnknownRun::UnknownRun(int64_t id) : std::invalid_argument("no run with id " + std::to_string(id)), run_id(id) {}
+
+namespace {
+store::RunRecord require_run(const store::Store& store, int64_t run_id) {
+    auto run = store.get_run(run_id);
+    if (!run) throw UnknownRun(run_id);
+    return *run;
+}
+
+// The smallest positive gap between event times: an imported catalogue's time resolution.
+double time_resolution(std::span<const EventPoint> events) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < events.size(); ++k) {
+        double d = events[k].t - events[k - 1].t;
+        if (d > 0) best = std::min(best, d);
+    }
+    return std::isfinite(best) ? best : 1.0;
+}
+}  // namespace
+
+store::BurstRow to_row(const Burst& b) {
+    store::BurstRow r;
+    r.idx = b.index;
+    r.first_t = b.first_t, r.last_t = b.last_t;
+    r.size = b.size;
+    r.energy = b.energy;
+    r.duration = b.duration;
+    r.wait_before = b.wait_before, r.wait_after = b.wait_after;
+    r.x = b.x, r.y = b.y, r.z = b.z;
+    if (std::isfinite(b.strain)) r.strain = b.strain;
+    if (b.phase) r.phase = phase_name(*b.phase);
+    return r;
+}
+
+Burst from_row(const store::BurstRow& r) {
+    Burst b;
+    b.index = r.idx;
+    b.first_t = r.first_t, b.last_t = r.last_t;
+    b.size = r.size;
+    b.energy = r.energy;
+    b.duration = r.duration;
+    b.wait_before = r.wait_before, b.wait_after = r.wait_after;
+    b.x = r.x, b.y = r.y, b.z = r.z;
+    b.strain = r.strain.value_or(std::numeric_limits<double>::quiet_NaN());
+    if (r.phase) b.phase = *r.phase == "pre" ? BurstPhase::pre : BurstPhase::post;
+    return b;
+}
+
+std::vector<EventPoint> load_event_points(const store::Store& store, int64_t run_id) {
+    require_run(store, run_id);
+    auto stored = store.load_events(run_id);
+    std::vector<EventPoint> out;
+    out.reserve(stored.size());
+    for (const auto& e : stored)
+        out.push_back({e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())});
+    return out;
+}
+
+std::optional<Peak> load_peak(const store::Store& store, int64_t run_id) {
+    auto stored = store.load_curve(run_id);
+    std::vector<CurveRow> curve;
+    curve.reserve(stored.size());
+    for (const auto& c : stored) curve.push_back({c.step, c.strain, c.stress});
+    return find_peak(curve);
+}
+
+RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc_opt) {
+    const auto run = require_run(store, run_id);
+    const double tc = tc_opt.value_or(run.tc);
+    if (!(tc > 0) || !std::isfinite(tc))
+        throw std::invalid_argument("tc = " + std::to_string(tc) + " must be a finite number > 0");
+    RunBursts out;
+    out.run_id = run_id;
+    out.tc = tc;
+    out.peak = load_peak(store, run_id);
+    if (run.sample_id)
+        if (auto s = store.get_sample(*run.sample_id)) out.geometry = SampleGeometry{s->diameter, s->height};
+
+    const bool finished = run.status != store::RunStatus::running;
+    const int64_t events = store.count_events(run_id);
+    if (finished) {
+        if (auto cached = store.load_bursts(run_id, tc)) {
+            int64_t covered = 0;
+            for (const auto& r : *cached) covered += r.size;
+            if (covered == events) {
+                out.bursts.reserve(cached->size());
+                for (const auto& r : *cached) out.bursts.push_back(from_row(r));
+                if (run.kind == store::RunKind::imported) {
+                    // The resolution comes from the events; only imported runs need it.
+                    out.time_resolution = time_resolution(load_event_points(store, run_id));
+                }
+                return out;
+            }
+        }
+    }
+    const auto points = load_event_points(store, run_id);
+    if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
+    out.bursts = find_bursts(points, tc, out.peak);
+    if (finished && !store.read_only()) {
+        std::vector<store::BurstRow> rows;
+        rows.reserve(out.bursts.size());
+        for (const auto& b : out.bursts) rows.push_back(to_row(b));
+        store.replace_bursts(run_id, tc, rows);
+    }
+    return out;
+}
+
+nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
+                         const StatsOptions& options) {
+    if (run_ids.empty()) throw std::invalid_argument("stats: no run given");
+    std::vector<RunBursts> runs;
+    std::optional<double> common_tc;
+    bool same_tc = true;
+    for (int64_t id : run_ids) {
+        const auto run = require_run(store, id);
+        const double t = tc.value_or(run.tc);
+        if (common_tc && *common_tc != t) same_tc = false;
+        common_tc = t;
+        runs.push_back(run_bursts(store, id, t));
+    }
+    auto out = compute_stats(runs, *common_tc, options);
+    if (!same_tc) out["tc"] = nullptr;
+    return out;
+}
+
+}  // namespace rockdem::analysis

@@ -1,0 +1,45 @@
+#pragma once
+// The projections of stored runs: a run's bursts for a tc (served from the store's `bursts`
+// cache when it holds that (run, tc), rebuilt and cached otherwise) and the `stats` answer of
+// one run or of an ensemble of runs. This is the only analysis file that knows the store.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "analysis/stats.hpp"
+#include "store/store.hpp"
+
+namespace rockdem::analysis {
+
+/// A run id the store does not know (the CLI exits 2, HTTP answers 404).
+struct UnknownRun : std::invalid_argument {
+    explicit UnknownRun(int64_t run_id);
+    int64_t run_id;
+};
+
+/// The break events of a run as the projections take them, in time order.
+std::vector<EventPoint> load_event_points(const store::Store& store, int64_t run_id);
+
+/// The smoothed stress peak of a run's curve (none for imported runs or an empty curve).
+std::optional<Peak> load_peak(const store::Store& store, int64_t run_id);
+
+/// The bursts of a run for `tc` (default: the run's own tc), with its peak and geometry.
+/// The cache is used only for finished runs and only when its bursts account for every
+/// stored event; otherwise the bursts are rebuilt from the events and, if the store is
+/// writable and the run finished, cached. Throws UnknownRun, std::invalid_argument for tc ≤ 0.
+RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt);
+
+/// The contract's `stats` answer for one run, or pooled over several (bootstrap over runs).
+/// With several runs and no tc each run uses its own; "tc" in the answer is then null unless
+/// they agree.
+nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
+                         const StatsOptions& options = {});
+
+/// Conversions between the projection and the cache rows.
+store::BurstRow to_row(const Burst& b);
+Burst from_row(const store::BurstRow& r);
+
+}  // namespace rockdem::analysis

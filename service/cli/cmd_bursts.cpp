@@ -1,0 +1,46 @@
+// `rockdem bursts --run ID [--db PATH] [--tc T] [--format json|csv]`: the burst catalogue of a
+// run (contract "Burst fields"), from the store's cache or rebuilt for a tc it does not hold.
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/burst_io.hpp"
+#include "analysis/run_projection.hpp"
+#include "cli_store.hpp"
+#include "command.hpp"
+
+namespace rockdem::cli {
+namespace {
+
+int run_bursts(const Args& args) {
+    const int64_t run_id = required_run_id(args);
+    const auto tc = optional_tc(args);
+    const std::string format = args.get_or("format", "json");
+    if (format != "json" && format != "csv") throw UsageError("--format: '" + format + "' is not json or csv");
+    auto store = open_existing_store(args);
+    analysis::RunBursts rb;
+    try {
+        rb = analysis::run_bursts(store, run_id, tc);
+    } catch (const analysis::UnknownRun& e) {
+        throw UsageError(std::string(e.what()) + " in " + store.path().string());
+    }
+    if (format == "csv") analysis::write_bursts_csv(std::cout, rb.bursts);
+    else std::cout << analysis::bursts_to_json(rb.bursts).dump() << "\n";
+    return kOk;
+}
+
+ROCKDEM_COMMAND({"bursts",
+                 "the burst catalogue of a run (JSON or CSV)",
+                 "usage: rockdem bursts --run ID [--db PATH] [--tc T] [--format json|csv]\n\n"
+                 "Prints the bursts of run ID: maximal sequences of break events with consecutive times\n"
+                 "closer than tc (strictly). Fields: index, first_t, last_t, size, energy, duration,\n"
+                 "wait_before, wait_after, x, y, z, strain, phase (null / empty when not defined).\n"
+                 "Without --tc the run's own tc is used. Bursts are cached in the store per (run, tc).",
+                 {{"run", true, "run id"},
+                  {"db", true, "store file (default rockdem.sqlite)"},
+                  {"tc", true, "correlation time, in the run's time unit (default: the run's tc)"},
+                  {"format", true, "json (default) or csv"}},
+                 0,
+                 run_bursts});
+
+}  // namespace
+}  // namespace rockdem::cli

@@ -1,0 +1,58 @@
+// `rockdem stats --run ID[,ID...] [--db PATH] [--tc T]`: the statistics of a run, or pooled
+// over an ensemble of runs, as the JSON the HTTP endpoint serves (service/analysis/README.md).
+#include <iostream>
+#include <limits>
+
+#include "analysis/run_projection.hpp"
+#include "cli_store.hpp"
+#include "command.hpp"
+
+namespace rockdem::cli {
+namespace {
+
+std::vector<std::string> parse_phases(const std::string& text) {
+    if (text == "all") return {"all", "pre", "post"};
+    if (text == "pre" || text == "post") return {text};
+    throw UsageError("--phase: '" + text + "' is not all, pre or post");
+}
+
+int run_stats(const Args& args) {
+    const auto ids = required_run_ids(args);
+    const auto tc = optional_tc(args);
+    analysis::StatsOptions opt;
+    opt.bootstrap = static_cast<int>(args.get_int("bootstrap", opt.bootstrap, 0, 100000));
+    opt.seed = static_cast<uint64_t>(args.get_int("seed", 1, 0, std::numeric_limits<int64_t>::max()));
+    opt.phases = parse_phases(args.get_or("phase", "all"));
+    auto store = open_existing_store(args);
+    nlohmann::json out;
+    try {
+        out = analysis::run_stats(store, ids, tc, opt);
+    } catch (const analysis::UnknownRun& e) {
+        throw UsageError(std::string(e.what()) + " in " + store.path().string());
+    }
+    std::cout << out.dump() << "\n";
+    return kOk;
+}
+
+ROCKDEM_COMMAND({"stats",
+                 "distributions, fits and scaling relations of a run or an ensemble",
+                 "usage: rockdem stats --run ID[,ID...] [--db PATH] [--tc T] [--phase all|pre|post]\n"
+                 "                     [--bootstrap N] [--seed S]\n\n"
+                 "Prints the statistics of the bursts of run ID as one JSON object (the same answer as\n"
+                 "GET /runs/ID/stats): log-binned densities of size, energy, duration and waiting time,\n"
+                 "maximum-likelihood fits of x^-a exp(-(x/x*)^c) above the KS-chosen xmin with bootstrap\n"
+                 "errors, the pure and truncated power laws with likelihood-ratio tests, exponent vs\n"
+                 "xmin, the scaling relations, consecutive-burst distances and C(r). With several runs\n"
+                 "(e.g. --run 3,4,5, different seeds) the statistics are pooled and the bootstrap\n"
+                 "resamples whole runs. --phase all (default) gives all, pre and post.",
+                 {{"run", true, "run id, or a comma-separated list of run ids to pool"},
+                  {"db", true, "store file (default rockdem.sqlite)"},
+                  {"tc", true, "correlation time (default: each run's tc)"},
+                  {"phase", true, "all (default: all, pre and post), pre or post"},
+                  {"bootstrap", true, "bootstrap replicates per fit (default 100; 0 = none)"},
+                  {"seed", true, "seed of the bootstrap (default 1)"}},
+                 0,
+                 run_stats});
+
+}  // namespace
+}  // namespace rockdem::cli
