@@ -30,6 +30,13 @@ struct SampleFigures {
     int64_t deposition_steps = 0;
     double wall_seconds = 0;        ///< preparation wall time
     std::string method;             ///< "dynamic", "geometric" or "file"
+    // Added by sample preparation (issue 3):
+    int64_t triangulation_edges = 0;  ///< edges of the triangulation the beams were chosen from
+    int64_t added_contacts = 0;     ///< contact network: overlapping pairs that were no Delaunay edge
+    double max_overlap = 0;         ///< max over overlapping pairs of ξ/min(R_i, R_j)
+    double contact_tail_rate = 0;   ///< λ of the least-squares fit ln p(n_c) = a − λ n_c for n_c > 3
+    bool relaxed = true;            ///< deposition met the §2.2 rest criterion (false: step cap hit)
+    int64_t inserted = 0;           ///< particles sedimented before trimming at H
 };
 
 struct Sample {

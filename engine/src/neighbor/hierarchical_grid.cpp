@@ -95,9 +95,11 @@ void HierarchicalGrid::find(std::span<const Vec3> x, std::span<const double> rad
     }
 
     // Search from the smaller member of each pair.
+    // A second thread pays off only for large sets (fork/join and, on a shared machine, a
+    // descheduled partner stalling the barrier).
     int threads = 1;
 #ifdef _OPENMP
-    threads = omp_get_max_threads();
+    if (n >= 8192) threads = omp_get_max_threads();
 #endif
     per_thread_.resize(threads);
     for (auto& v : per_thread_) v.clear();

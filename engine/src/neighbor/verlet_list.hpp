@@ -28,6 +28,21 @@
 
 namespace rockdem {
 
+/// Re-aligns `values`, parallel to the sorted `previous` pairs, to the sorted `current` pairs:
+/// surviving pairs keep their value, new pairs get T{}. O(old + new), allocates once.
+template <class T>
+void carry_pair_values(std::span<const CandidatePair> previous, std::span<const CandidatePair> current,
+                       std::vector<T>& values) {
+    std::vector<T> next(current.size(), T{});
+    std::size_t a = 0;
+    const std::size_t n_old = std::min(previous.size(), values.size());
+    for (std::size_t b = 0; b < current.size() && a < n_old; ++b) {
+        while (a < n_old && previous[a] < current[b]) ++a;
+        if (a < n_old && previous[a] == current[b]) next[b] = values[a];
+    }
+    values.swap(next);
+}
+
 class VerletList {
 public:
     VerletList(std::unique_ptr<PairSearch> search, double skin);
@@ -47,14 +62,7 @@ public:
     /// Re-aligns `values` (parallel to the previous pairs()) to the current pairs().
     template <class T>
     void carry(std::vector<T>& values) const {
-        std::vector<T> next(pairs_.size(), T{});
-        std::size_t a = 0;
-        const std::size_t n_old = std::min(previous_.size(), values.size());
-        for (std::size_t b = 0; b < pairs_.size() && a < n_old; ++b) {
-            while (a < n_old && previous_[a] < pairs_[b]) ++a;
-            if (a < n_old && previous_[a] == pairs_[b]) next[b] = values[a];
-        }
-        values.swap(next);
+        carry_pair_values<T>(previous_, pairs_, values);
     }
 
 private:

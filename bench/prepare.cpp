@@ -1,0 +1,110 @@
+// bench_prepare: prepares one sample and prints its figures and the wall time.
+//   bench_prepare [--particles N] [--seed S] [--friction MU] [--rolling MU_R] [--batch B]
+//                 [--gap G] [--network contact|delaunay|regular] [--sigma S] [--threads T]
+//                 [--out PREFIX]   (writes PREFIX.particles `id x y z r` and PREFIX.beams `i j`)
+// After the figures it re-bonds the same packing with other gap tolerances and networks
+// (bonding is cheap) to show the ⟨n_c⟩ each would give.
+#include <omp.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "rockdem/prepare.hpp"
+#include "sample/bonding.hpp"
+
+using namespace rockdem;
+
+int main(int argc, char** argv) {
+    SampleParams sp;
+    BeamParams bp;
+    uint64_t seed = 1;
+    std::string out_prefix;
+    for (int a = 1; a + 1 < argc; a += 2) {
+        const std::string k = argv[a];
+        const char* v = argv[a + 1];
+        if (k == "--particles") sp.particles = std::atoi(v);
+        else if (k == "--seed") seed = std::strtoull(v, nullptr, 10);
+        else if (k == "--friction") sp.deposition.friction = std::atof(v);
+        else if (k == "--rolling") sp.deposition.rolling_friction = std::atof(v);
+        else if (k == "--batch") sp.deposition.batch = std::atoi(v);
+        else if (k == "--gap") bp.gap_tolerance = std::atof(v);
+        else if (k == "--sigma") sp.radius_sigma = std::atof(v);
+        else if (k == "--threads") omp_set_num_threads(std::atoi(v));
+        else if (k == "--out") out_prefix = v;
+        else if (k == "--network") {
+            const std::string n = v;
+            bp.network = n == "delaunay" ? BeamNetwork::delaunay : n == "regular" ? BeamNetwork::regular : BeamNetwork::contact;
+        } else {
+            std::fprintf(stderr, "unknown option %s\n", k.c_str());
+            return 2;
+        }
+    }
+    double last = -1;
+    const Sample s = prepare_sample(sp, bp, seed, [&](const Progress& p) {
+        if (p.fraction - last >= 0.05 || p.phase == Phase::bonding) {
+            std::fprintf(stderr, "  %s step %lld  %.0f%%\n", phase_name(p.phase), (long long)p.step, 100 * p.fraction);
+            last = p.fraction;
+        }
+    });
+    const SampleFigures& f = s.figures;
+    std::printf("target N          %d (D = %.2f, H = %.2f)\n", sp.particles, s.diameter, s.height);
+    std::printf("particles N       %lld (inserted %lld)\n", (long long)f.particles, (long long)f.inserted);
+    std::printf("beams             %lld (triangulation edges %lld, added overlapping non-Delaunay %lld)\n",
+                (long long)f.beams, (long long)f.triangulation_edges, (long long)f.added_contacts);
+    std::printf("porosity Phi      %.4f\n", f.porosity);
+    std::printf("<n_c>             %.3f\n", f.mean_contacts);
+    std::printf("p(n_c) tail rate  %.3f  (ln p = a - rate*n_c, n_c > 3)\n", f.contact_tail_rate);
+    std::printf("max overlap       %.4f min(R_i,R_j)\n", f.max_overlap);
+    std::printf("final height      %.2f\n", f.final_height);
+    std::printf("deposition steps  %lld (relaxed: %s)\n", (long long)f.deposition_steps, f.relaxed ? "yes" : "no");
+    std::printf("wall time         %.1f s (threads %d)\n", f.wall_seconds, omp_get_max_threads());
+    std::printf("p(n_c):");
+    for (std::size_t k = 0; k < f.contact_histogram.size(); ++k)
+        std::printf(" %zu:%.4f", k, double(f.contact_histogram[k]) / double(f.particles));
+    std::printf("\np(R) bins [R_lo, R_hi) measured / target:\n");
+    for (std::size_t k = 0; k < f.radius_density.size(); ++k)
+        std::printf("  %6.2f %6.2f  %.5f  %.5f\n", f.radius_bin_edges[k], f.radius_bin_edges[k + 1], f.radius_density[k],
+                    f.radius_target[k]);
+    std::printf("re-bonding the same packing:\n");
+    for (double gap : {0.001, 0.01, 0.03, 0.05, 0.1, 0.16}) {
+        BeamParams b = bp;
+        b.network = BeamNetwork::contact;
+        b.gap_tolerance = gap;
+        Sample t = s;
+        t.bonds = bond_particles(t.position, t.radius, b, sp.radius_mode).bonds;
+        measure_sample(t, sp);
+        std::printf("  contact  g_tol %.3f  beams %lld  <n_c> %.3f  tail rate %.3f  p(0..3) %.3f %.3f %.3f %.3f\n", gap,
+                    (long long)t.figures.beams, t.figures.mean_contacts, t.figures.contact_tail_rate,
+                    double(t.figures.contact_histogram[0]) / t.size(),
+                    t.figures.contact_histogram.size() > 1 ? double(t.figures.contact_histogram[1]) / t.size() : 0.0,
+                    t.figures.contact_histogram.size() > 2 ? double(t.figures.contact_histogram[2]) / t.size() : 0.0,
+                    t.figures.contact_histogram.size() > 3 ? double(t.figures.contact_histogram[3]) / t.size() : 0.0);
+    }
+    for (BeamNetwork net : {BeamNetwork::delaunay, BeamNetwork::regular}) {
+        BeamParams b = bp;
+        b.network = net;
+        Sample t = s;
+        t.bonds = bond_particles(t.position, t.radius, b, sp.radius_mode).bonds;
+        measure_sample(t, sp);
+        std::printf("  %s  beams %lld  <n_c> %.3f\n", net == BeamNetwork::delaunay ? "delaunay" : "regular ",
+                    (long long)t.figures.beams, t.figures.mean_contacts);
+    }
+    if (!out_prefix.empty()) {
+        FILE* fp = std::fopen((out_prefix + ".particles").c_str(), "w");
+        FILE* fb = std::fopen((out_prefix + ".beams").c_str(), "w");
+        if (!fp || !fb) {
+            std::fprintf(stderr, "cannot write %s.*\n", out_prefix.c_str());
+            return 1;
+        }
+        std::fprintf(fp, "# N %zu D %.17g H %.17g Rmin 1 (id x y z r)\n", s.size(), s.diameter, s.height);
+        for (std::size_t i = 0; i < s.size(); ++i)
+            std::fprintf(fp, "%zu %.17g %.17g %.17g %.17g\n", i, s.position[i].x, s.position[i].y, s.position[i].z,
+                         s.radius[i]);
+        for (const auto& b : s.bonds) std::fprintf(fb, "%d %d\n", b.i, b.j);
+        std::fclose(fp);
+        std::fclose(fb);
+    }
+    return 0;
+}

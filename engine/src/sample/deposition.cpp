@@ -1,0 +1,462 @@
+#include "sample/deposition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "neighbor/verlet_list.hpp"
+
+namespace rockdem {
+
+namespace {
+
+void require(bool ok, const std::string& field, double value, const char* range) {
+    if (!ok) throw std::invalid_argument(field + " = " + std::to_string(value) + " is out of range (" + range + ")");
+}
+
+// Below this many items per loop a second thread costs more in fork/join than it saves
+// (and the machine is shared: a descheduled thread stalls the barrier).
+constexpr int64_t kParallelMin = 8192;
+
+constexpr double kHertzTimeFactor = 2.9432;  // t_c = k ξ_max / v, k = 4/5·B(2/5, 1/2)
+
+}  // namespace
+
+Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts, uint64_t seed,
+                       DepositionControls controls)
+    : sample_(sample), contacts_(contacts), ctl_(controls), radii_(sample), rng_(seed) {
+    const DepositionParams& d = sample.deposition;
+    require(sample.particles >= 10 && sample.particles <= 10000000, "sample.particles", sample.particles,
+            "10 .. 1e7");
+    require(sample.density > 0 && std::isfinite(sample.density), "sample.density", sample.density, "> 0");
+    require(d.friction >= 0 && std::isfinite(d.friction), "sample.deposition.friction", d.friction, ">= 0");
+    require(d.rolling_friction >= 0 && std::isfinite(d.rolling_friction), "sample.deposition.rolling_friction",
+            d.rolling_friction, ">= 0");
+    require(d.gravity > 0 && std::isfinite(d.gravity), "sample.deposition.gravity", d.gravity, "> 0");
+    require(d.drag >= 0 && std::isfinite(d.drag), "sample.deposition.drag", d.drag, ">= 0");
+    require(d.batch >= 1, "sample.deposition.batch", d.batch, ">= 1");
+    require(contacts.youngs_modulus > 0, "contacts.youngs_modulus", contacts.youngs_modulus, "> 0");
+    require(contacts.poisson > -1 && contacts.poisson < 0.5, "contacts.poisson", contacts.poisson, "(-1, 0.5)");
+    require(contacts.damping >= 0, "contacts.damping", contacts.damping, ">= 0");
+
+    wall_radius_ = 0.5 * sample.diameter();
+    height_ = sample.height();
+    r_max_ = radii_.r_max();
+    require(wall_radius_ > r_max_, "sample.particles", sample.particles,
+            "container radius must exceed the largest particle radius");
+
+    if (ctl_.dt > 0) {
+        dt_ = ctl_.dt;
+    } else {
+        // The fastest dynamics: the smallest sphere (R = 1) hitting a rigid wall at the largest
+        // impact speed, falling from the top of the insertion slab onto the pile (5 R_max).
+        // Resolve that Hertz contact time with 12 steps (the typical collision is slower and
+        // bigger; Verlet is stable to ~3 steps per contact).
+        const double m = 4.0 / 3.0 * M_PI * sample.density;
+        const double k = contact::wall_coefficients(contacts.youngs_modulus, contacts.poisson, 0, 0, 1.0).k_n;
+        const double v = std::sqrt(2.0 * d.gravity * 5.0 * r_max_);
+        const double xi_max = std::pow(5.0 * m * v * v / (4.0 * k), 0.4);
+        dt_ = kHertzTimeFactor * xi_max / v / 12.0;
+    }
+    require(dt_ > 0 && std::isfinite(dt_), "deposition dt", dt_, "> 0");
+}
+
+double Deposition::pile_top() const {
+    if (r_.empty()) return 0.0;
+    std::vector<double> top(r_.size());
+    for (std::size_t i = 0; i < r_.size(); ++i) top[i] = x_[i].z + r_[i];
+    const std::size_t k = static_cast<std::size_t>(0.95 * double(top.size() - 1));
+    std::nth_element(top.begin(), top.begin() + k, top.end());
+    return top[k];
+}
+
+void Deposition::insert_batch() {
+    z_top_ = pile_top();
+    double z_lo = z_top_ + r_max_, z_hi = z_top_ + 3.0 * r_max_;
+    std::vector<double> radii(sample_.deposition.batch);
+    for (auto& r : radii) r = radii_.draw(rng_);
+    // Largest first: random sequential insertion jams late for big spheres, not for small ones.
+    std::sort(radii.begin(), radii.end(), std::greater<>());
+
+    // Spheres already reaching into the slab (a few tall ones of the pile) must be avoided too.
+    std::vector<std::size_t> obstacles;
+    for (std::size_t i = 0; i < r_.size(); ++i)
+        if (x_[i].z + r_[i] > z_lo) obstacles.push_back(i);
+    const std::size_t first_new = r_.size();
+    batch_begin_ = first_new;
+    for (double r : radii) {
+        Vec3 p;
+        for (int attempt = 0;; ++attempt) {
+            if (attempt > 0 && attempt % 2000 == 0) z_hi += r_max_;  // slab too full: make it taller
+            const double reach = wall_radius_ - r;
+            p.x = rng_.uniform(-reach, reach);
+            p.y = rng_.uniform(-reach, reach);
+            if (p.x * p.x + p.y * p.y > reach * reach) continue;
+            p.z = (z_hi - z_lo > 2 * r) ? rng_.uniform(z_lo + r, z_hi - r) : 0.5 * (z_lo + z_hi);
+            bool free = true;
+            for (std::size_t j = first_new; j < r_.size() && free; ++j) {
+                const double s = r + r_[j];
+                free = norm2(x_[j] - p) >= s * s;
+            }
+            for (std::size_t k = 0; k < obstacles.size() && free; ++k) {
+                const std::size_t j = obstacles[k];
+                const double s = r + r_[j];
+                free = norm2(x_[j] - p) >= s * s;
+            }
+            if (free) break;
+        }
+        const double m = 4.0 / 3.0 * M_PI * sample_.density * r * r * r;
+        x_.push_back(p);
+        v_.push_back({});
+        w_.push_back({});
+        f_.push_back({});
+        t_.push_back({});
+        x_build_.push_back(p);
+        r_.push_back(r);
+        mass_.push_back(m);
+        inv_mass_.push_back(1.0 / m);
+        inv_inertia_.push_back(1.0 / (0.4 * m * r * r));
+        awake_.push_back(1);
+        slow_steps_.push_back(0);
+        touching_.push_back(0);
+        floor_spring_.push_back({});
+        wall_spring_.push_back({});
+        active_.push_back(static_cast<int32_t>(r_.size() - 1));
+    }
+    // New spheres start with zero force: gravity enters at the first force evaluation.
+    list_valid_ = false;
+}
+
+void Deposition::half_kick() {
+    const double h = 0.5 * dt_;
+    const auto n = static_cast<int64_t>(active_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        v_[i] += (h * inv_mass_[i]) * f_[i];
+        w_[i] += (h * inv_inertia_[i]) * t_[i];
+    }
+}
+
+void Deposition::drift() {
+    const auto n = static_cast<int64_t>(active_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        x_[i] += dt_ * v_[i];
+    }
+}
+
+void Deposition::update_neighbors() {
+    if (!list_valid_) {
+        rebuild_neighbors();
+        return;
+    }
+    const double limit2 = 0.25 * ctl_.skin * ctl_.skin;
+    const auto n = static_cast<int64_t>(active_.size());
+    int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        if (norm2(x_[i] - x_build_[i]) > limit2) moved = 1;
+    }
+    if (moved) rebuild_neighbors();
+}
+
+void Deposition::rebuild_neighbors() {
+    const std::size_t n = r_.size();
+    // The active window: awake spheres and whatever they can reach before the next rebuild.
+    double z_cut = 1e300;
+    for (int32_t i : active_) z_cut = std::min(z_cut, x_[i].z - r_[i]);
+    z_cut -= ctl_.skin;
+    window_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (awake_[i] || x_[i].z + r_[i] >= z_cut) window_.push_back(static_cast<int32_t>(i));
+    window_x_.resize(window_.size());
+    window_r_.resize(window_.size());
+    for (std::size_t k = 0; k < window_.size(); ++k) {
+        window_x_[k] = x_[window_[k]];
+        window_r_[k] = r_[window_[k]];
+    }
+    grid_.find(window_x_, window_r_, ctl_.skin, {}, window_pairs_);
+
+    previous_pairs_.swap(pairs_);
+    pairs_.clear();
+    for (const auto& wp : window_pairs_) {
+        const int32_t i = window_[wp.i], j = window_[wp.j];
+        if (awake_[i] || awake_[j]) pairs_.push_back({i, j});  // stays sorted: window_ is ascending
+    }
+    carry_pair_values<Vec3>(previous_pairs_, pairs_, spring_);
+
+    const std::size_t np = pairs_.size();
+    coeff_.resize(np);
+    pair_force_.assign(np, {});
+    pair_torque_i_.assign(np, {});
+    pair_torque_j_.assign(np, {});
+    pair_touch_.assign(np, 0);
+    const ContactParams& c = contacts_;
+    for (std::size_t k = 0; k < np; ++k)
+        coeff_[k] = contact::sphere_pair_coefficients(c.youngs_modulus, c.poisson, c.damping,
+                                                      sample_.deposition.friction, r_[pairs_[k].i], r_[pairs_[k].j]);
+
+    // Incidence lists: +(k+1) where the particle is j, −(k+1) where it is i, in pair order.
+    incidence_start_.assign(n + 1, 0);
+    for (const auto& p : pairs_) {
+        ++incidence_start_[p.i + 1];
+        ++incidence_start_[p.j + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
+    incidence_.resize(incidence_start_[n]);
+    std::vector<int32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) {
+        incidence_[fill[pairs_[k].i]++] = -static_cast<int32_t>(k + 1);
+        incidence_[fill[pairs_[k].j]++] = static_cast<int32_t>(k + 1);
+    }
+    for (int32_t i : active_) x_build_[i] = x_[i];
+    list_valid_ = true;
+    ++builds_;
+}
+
+void Deposition::clear_forces() {
+    const double g = sample_.deposition.gravity;
+    const auto n = static_cast<int64_t>(active_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        f_[i] = Vec3{0, 0, -mass_[i] * g};
+        t_[i] = Vec3{};
+        touching_[i] = 0;
+    }
+}
+
+void Deposition::pair_forces() {
+    const double mu_r = sample_.deposition.rolling_friction;
+    const auto np = static_cast<int64_t>(pairs_.size());
+#pragma omp parallel for schedule(static) if (np > kParallelMin)
+    for (int64_t k = 0; k < np; ++k) {
+        const int32_t i = pairs_[k].i, j = pairs_[k].j;
+        contact::ContactForce cf;
+        if ((!awake_[i] && !awake_[j]) ||
+            !contact::sphere_sphere_contact(coeff_[k], x_[i], x_[j], v_[i], v_[j], w_[i], w_[j], dt_, spring_[k], cf)) {
+            pair_force_[k] = Vec3{};
+            pair_torque_i_[k] = Vec3{};
+            pair_torque_j_[k] = Vec3{};
+            pair_touch_[k] = 0;
+            continue;
+        }
+        if (mu_r > 0) {
+            const double r_eff = r_[i] * r_[j] / (r_[i] + r_[j]);
+            const double w_reg = std::max(mu_r * r_eff * cf.normal_force * dt_ *
+                                              std::max(inv_inertia_[i], inv_inertia_[j]), 1e-300);
+            const Vec3 roll = contact::rolling_resistance_torque(mu_r, r_eff, cf.normal_force, w_[j] - w_[i], w_reg);
+            cf.torque_j += roll;
+            cf.torque_i -= roll;
+        }
+        pair_touch_[k] = 1;
+        pair_force_[k] = cf.force_on_j;
+        pair_torque_i_[k] = cf.torque_i;
+        pair_torque_j_[k] = cf.torque_j;
+    }
+}
+
+void Deposition::wall_forces() {
+    const ContactParams& c = contacts_;
+    const double mu = sample_.deposition.friction, mu_r = sample_.deposition.rolling_friction;
+    const auto n = static_cast<int64_t>(active_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        const double r = r_[i];
+        const double xi_floor = r - x_[i].z;
+        const double rho = std::sqrt(x_[i].x * x_[i].x + x_[i].y * x_[i].y);
+        const double xi_wall = rho + r - wall_radius_;
+        if (xi_floor <= 0 && xi_wall <= 0) {
+            floor_spring_[i] = Vec3{};
+            wall_spring_[i] = Vec3{};
+            continue;
+        }
+        const contact::PairCoefficients wc = contact::wall_coefficients(c.youngs_modulus, c.poisson, c.damping, mu, r);
+        auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
+            contact::ContactForce cf;
+            if (!contact::sphere_wall_contact(wc, xi, normal, v_[i], w_[i], dt_, spring, cf)) return;
+            touching_[i] = 1;
+            f_[i] += cf.force_on_j;
+            t_[i] += cf.torque_i;
+            if (mu_r > 0) {
+                const double w_reg = std::max(mu_r * r * cf.normal_force * dt_ * inv_inertia_[i], 1e-300);
+                t_[i] += contact::rolling_resistance_torque(mu_r, r, cf.normal_force, w_[i], w_reg);
+            }
+        };
+        apply(xi_floor, Vec3{0, 0, -1}, floor_spring_[i]);
+        if (rho > 0) apply(xi_wall, Vec3{x_[i].x / rho, x_[i].y / rho, 0}, wall_spring_[i]);
+    }
+}
+
+void Deposition::gather() {
+    const double drag = sample_.deposition.drag;
+    const auto n = static_cast<int64_t>(active_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (int64_t a = 0; a < n; ++a) {
+        const int32_t i = active_[a];
+        Vec3 f = f_[i], t = t_[i];
+        bool touching = touching_[i] != 0;
+        for (int32_t e = incidence_start_[i]; e < incidence_start_[i + 1]; ++e) {
+            const int32_t s = incidence_[e];
+            touching = touching || pair_touch_[std::abs(s) - 1];
+            if (s > 0) {
+                f += pair_force_[s - 1];
+                t += pair_torque_j_[s - 1];
+            } else {
+                f -= pair_force_[-s - 1];
+                t += pair_torque_i_[-s - 1];
+            }
+        }
+        // The drag γ_g acts on spheres in contact only: free fall stays ballistic. A global drag
+        // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
+        // while the seed's grains lose their energy in collisions (§2.1).
+        if (touching) {
+            f -= (drag * mass_[i]) * v_[i];
+            t -= (drag / inv_inertia_[i]) * w_[i];
+        }
+        f_[i] = f;
+        t_[i] = t;
+    }
+}
+
+void Deposition::update_sleep() {
+    if (!sleeping_enabled_) return;
+    const double depth = z_top_ - ctl_.sleep_depth_in_rmax * r_max_;
+    const double v2 = ctl_.sleep_speed * ctl_.sleep_speed;
+    bool changed = false;
+    for (int32_t i : active_) {
+        if (x_[i].z < depth && norm2(v_[i]) < v2) {
+            if (++slow_steps_[i] >= ctl_.sleep_steps) {
+                awake_[i] = 0;
+                v_[i] = Vec3{};
+                w_[i] = Vec3{};
+                changed = true;
+            }
+        } else {
+            slow_steps_[i] = 0;
+        }
+    }
+    if (changed)
+        active_.erase(std::remove_if(active_.begin(), active_.end(), [&](int32_t i) { return !awake_[i]; }),
+                      active_.end());
+}
+
+void Deposition::step() {
+    half_kick();
+    drift();
+    update_neighbors();
+    clear_forces();
+    wall_forces();
+    pair_forces();
+    gather();
+    half_kick();
+    update_sleep();
+    ++steps_;
+}
+
+double Deposition::max_speed(std::size_t from) const {
+    double v2 = 0;
+    for (std::size_t i = from; i < r_.size(); ++i) v2 = std::max(v2, norm2(v_[i]));
+    return std::sqrt(v2);
+}
+
+double Deposition::quantile_speed(std::size_t from, double q) const {
+    if (from >= r_.size()) return 0.0;
+    std::vector<double> v2(r_.size() - from);
+    for (std::size_t i = from; i < r_.size(); ++i) v2[i - from] = norm2(v_[i]);
+    const std::size_t k = static_cast<std::size_t>(q * double(v2.size() - 1));
+    std::nth_element(v2.begin(), v2.begin() + k, v2.end());
+    return std::sqrt(v2[k]);
+}
+
+double Deposition::max_contact_speed() const {
+    // Spheres touching something; a fine in free fall through a pore is not "unrelaxed packing".
+    double v2 = 0;
+    for (std::size_t i = 0; i < r_.size(); ++i) {
+        bool touching = touching_[i] != 0;
+        for (int32_t e = incidence_start_[i]; e < incidence_start_[i + 1] && !touching; ++e)
+            touching = pair_touch_[std::abs(incidence_[e]) - 1] != 0;
+        if (touching) v2 = std::max(v2, norm2(v_[i]));
+    }
+    return std::sqrt(v2);
+}
+
+double Deposition::kinetic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < r_.size(); ++i)
+        e += 0.5 * mass_[i] * norm2(v_[i]) + 0.5 / inv_inertia_[i] * norm2(w_[i]);
+    return e;
+}
+
+void Deposition::check_cancel(const CancelFlag* cancel) const {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+}
+
+Packing Deposition::run(const std::function<void(int64_t, double)>& progress, const CancelFlag* cancel) {
+    const double g = sample_.deposition.gravity;
+    const int64_t max_batch_steps =
+        ctl_.max_batch_steps > 0 ? ctl_.max_batch_steps
+                                 : static_cast<int64_t>(std::ceil(3.0 * std::sqrt(4.0 * r_max_ / g) / dt_));
+    auto report = [&](double fraction) {
+        if (progress) progress(steps_, std::clamp(fraction, 0.0, 1.0));
+    };
+
+    // Sedimentation, batch by batch, until the pile surface reaches H.
+    for (;;) {
+        check_cancel(cancel);
+        const double top = pile_top();
+        report(0.9 * top / height_);
+        if (top >= height_) break;
+        insert_batch();
+        // The batch has certainly landed once it had the time to fall through the slab.
+        const int64_t min_steps = static_cast<int64_t>(std::ceil(std::sqrt(2.0 * 3.0 * r_max_ / g) / dt_));
+        for (int64_t s = 1; s <= max_batch_steps; ++s) {
+            step();
+            if (s % 256 == 0) {
+                check_cancel(cancel);
+                if (s >= min_steps && quantile_speed(batch_begin_, 0.9) < ctl_.batch_rest_speed) break;
+            }
+        }
+    }
+
+    // Relaxation: everybody awake until the §2.2 item-7 criterion holds.
+    sleeping_enabled_ = false;
+    active_.clear();
+    for (std::size_t i = 0; i < r_.size(); ++i) {
+        awake_[i] = 1;
+        active_.push_back(static_cast<int32_t>(i));
+    }
+    list_valid_ = false;
+    double weight_scale = 0;
+    for (std::size_t i = 0; i < r_.size(); ++i) weight_scale += mass_[i] * g * r_[i];
+    Packing out;
+    for (int64_t s = 1;; ++s) {
+        step();
+        if (s % 100 == 0) {
+            check_cancel(cancel);
+            out.kinetic_energy = kinetic_energy();
+            out.max_speed = max_contact_speed();
+            out.relaxed = out.kinetic_energy < ctl_.relax_energy * weight_scale && out.max_speed < ctl_.relax_speed;
+            if (out.relaxed || s >= ctl_.max_relax_steps) break;
+            if (s % 2000 == 0) report(0.9 + 0.1 * std::min(1.0, double(s) / double(ctl_.max_relax_steps)));
+        }
+    }
+    report(1.0);
+
+    // Trim at H.
+    out.inserted = static_cast<int64_t>(r_.size());
+    for (std::size_t i = 0; i < r_.size(); ++i)
+        if (x_[i].z + r_[i] <= height_) {
+            out.position.push_back(x_[i]);
+            out.radius.push_back(r_[i]);
+        }
+    out.steps = steps_;
+    return out;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,126 @@
+#pragma once
+// Dynamic sedimentation (physics.md §2.2): batches of spheres fall under gravity into a
+// cylinder, collide through the Hertz–Mindlin kernels of contact/hertz_mindlin.hpp with
+// friction μ_dep, touch the floor and the cylindrical wall, and settle; buried settled spheres
+// sleep; at the end everything is woken and relaxed to rest.
+//
+// Drag γ_g acts on spheres in contact only (see gather()).
+//
+// Stages of one step (velocity Verlet for x, v, ω; orientations are not tracked because bonding
+// resets them to identity):
+//   half_kick → drift → update_neighbors → clear_forces (gravity, drag) → pair_forces →
+//   wall_forces → gather → half_kick
+// Pair forces are computed per pair into pair-owned slots and gathered per particle in pair
+// order, so the result does not depend on the thread count (and is deterministic per seed).
+//
+// Only the "active window" enters the neighbour search: every awake sphere plus sleeping spheres
+// whose top lies above the lowest awake bottom minus the skin. Deeper sleepers cannot be reached
+// before the next rebuild, and pairs of two sleepers are dropped (both are frozen).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+#include "neighbor/hierarchical_grid.hpp"
+#include "rockdem/events.hpp"
+#include "rockdem/params.hpp"
+#include "rockdem/vec3.hpp"
+#include "sample/radius_distribution.hpp"
+#include "sample/random.hpp"
+
+namespace rockdem {
+
+/// Tunables of the deposition that are not in the run configuration (physics.md §2.2 values).
+struct DepositionControls {
+    double dt = 0;                      ///< Δt_dep in τ0; 0 = derive from the softest-collision estimate
+    double skin = 1.5;                  ///< Verlet skin in R_min (large: spheres fall far between rebuilds)
+    /// Next batch when 90 % of the last batch move slower than this. Not max|v| < 1e-4 (§2.2
+    /// item 5): with 1:20 radii single fines keep trickling down pores and along the wall, and
+    /// the slow tail of the settling (q90 from 1e-3 to 1e-4) costs as many steps as the fall.
+    /// The next batch and the final relaxation finish the settling.
+    double batch_rest_speed = 1e-3;
+    double sleep_speed = 1e-5;          ///< a buried sphere slower than this ...
+    int64_t sleep_steps = 1000;         ///< ... for this many steps falls asleep
+    double sleep_depth_in_rmax = 3;     ///< buried = centre deeper than this · R_max below z_top
+    double relax_energy = 1e-8;         ///< E_kin < relax_energy · Σ m g R ...
+    double relax_speed = 1e-6;          ///< ... and max|v| of touching spheres below this: relaxed
+    int64_t max_relax_steps = 20000;   ///< give up relaxing after this many steps (reported)
+    int64_t max_batch_steps = 0;        ///< 0 = 3·sqrt(4 R_max / g)/Δt (§2.2 item 5)
+};
+
+/// Result of a deposition: the settled, trimmed packing (no beams yet).
+struct Packing {
+    std::vector<Vec3> position;
+    std::vector<double> radius;
+    int64_t steps = 0;
+    bool relaxed = false;       ///< the §2.2 item-7 criterion was met
+    double max_speed = 0;       ///< max |v| of touching spheres at the end of relaxation
+    double kinetic_energy = 0;  ///< at the end of relaxation
+    int64_t inserted = 0;       ///< spheres inserted before trimming
+};
+
+class Deposition {
+public:
+    /// Validates the parameters (std::invalid_argument naming the field).
+    Deposition(const SampleParams& sample, const ContactParams& contacts, uint64_t seed,
+               DepositionControls controls = {});
+
+    /// Runs to the end; `progress(step, fraction)` every few hundred steps. Throws Cancelled.
+    Packing run(const std::function<void(int64_t, double)>& progress, const CancelFlag* cancel);
+
+    double dt() const { return dt_; }
+    int64_t neighbor_builds() const { return builds_; }
+
+private:
+    void insert_batch();
+    double pile_top() const;  ///< 95th percentile of z + R, 0 for an empty container
+    void step();
+    void half_kick();
+    void drift();
+    void update_neighbors();
+    void rebuild_neighbors();
+    void clear_forces();
+    void pair_forces();
+    void wall_forces();
+    void gather();
+    void update_sleep();
+    double max_speed(std::size_t from) const;
+    double quantile_speed(std::size_t from, double q) const;  ///< q-quantile of |v|, spheres from..end
+    double max_contact_speed() const;          ///< over spheres touching a sphere or a wall
+    double kinetic_energy() const;
+    void check_cancel(const CancelFlag* cancel) const;
+
+    SampleParams sample_;
+    ContactParams contacts_;
+    DepositionControls ctl_;
+    RadiusDistribution radii_;
+    Random rng_;
+    double dt_ = 0, wall_radius_ = 0, height_ = 0, r_max_ = 0, z_top_ = 0;
+
+    // Particle state (dense ids in insertion order).
+    std::vector<Vec3> x_, v_, w_, f_, t_, x_build_;
+    std::vector<double> r_, mass_, inv_mass_, inv_inertia_;
+    std::vector<uint8_t> awake_;
+    std::vector<int32_t> active_;  ///< ids of awake spheres, ascending
+    std::vector<int32_t> slow_steps_;
+    std::vector<uint8_t> touching_;  ///< touched a wall this step (drag applies)
+    std::vector<Vec3> floor_spring_, wall_spring_;
+    std::size_t batch_begin_ = 0;  ///< first id of the current batch
+    bool sleeping_enabled_ = true;
+
+    // Neighbour list over the active window, in global ids, sorted by (i, j).
+    HierarchicalGrid grid_;
+    std::vector<int32_t> window_;
+    std::vector<Vec3> window_x_;
+    std::vector<double> window_r_;
+    std::vector<CandidatePair> window_pairs_, pairs_, previous_pairs_;
+    std::vector<contact::PairCoefficients> coeff_;
+    std::vector<Vec3> spring_, pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<uint8_t> pair_touch_;
+    std::vector<int32_t> incidence_start_, incidence_;  ///< CSR: per particle, signed pair slots
+    bool list_valid_ = false;
+    int64_t steps_ = 0;
+    int64_t builds_ = 0;
+};
+
+}  // namespace rockdem
