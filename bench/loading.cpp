@@ -5,6 +5,8 @@
 //       per second and the time per stage.
 //   bench_loading ... --run [--curve out.csv]
 //       runs to failure and prints first-break strain, breaks, peak, bursts (t_c = 25 steps).
+//   Physics switches for sensitivity runs: --dt X | --dt-auto, --rate X, --ramp S, --max-strain X,
+//   --tension-only, --beta X, --friction X.
 // Without --file the peer sample closest to N from shared/peer-samples is used.
 #include <algorithm>
 #include <cmath>
@@ -128,6 +130,10 @@ int main(int argc, char** argv) {
         else if (a == "--rate") config.loading.strain_rate_per_step = std::stod(next());
         else if (a == "--ramp") config.loading.ramp_steps = std::stol(next());
         else if (a == "--max-strain") config.loading.max_strain = std::stod(next());
+        else if (a == "--tension-only") config.beams.tension_only = true;
+        else if (a == "--beta") config.beams.damping = std::stod(next());
+        else if (a == "--friction") config.contacts.friction = std::stod(next());
+        else if (a == "--dt-auto") config.loading.dt_auto = true;
         else {
             std::fprintf(stderr, "unknown argument %s\n", a.c_str());
             return 2;

@@ -62,7 +62,7 @@ struct BenchResult {
 /// Times `steps` loading steps (breaking on, from the intact sample).
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps);
 
-/// The stable Δt bound of §5.4 for this sample (C = 0.3).
+/// The stable Δt bound of §5.4 for this sample (C = 0.3), for density ρ = 1 (it scales with √ρ).
 double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);
 
 /// Upper-bound (affine) estimate of the P-wave speed c_L of the bonded sample in R_min/τ0,

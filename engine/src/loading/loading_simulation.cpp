@@ -55,7 +55,8 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
     if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
 
     LoadingSetup s;
-    s.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) : l.dt;
+    // The §5.4 bound is computed for ρ = 1; it scales with √ρ.
+    s.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
     require(s.dt > 0 && std::isfinite(s.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", s.dt, "> 0");
     const double c_l = estimated_wave_speed(sample, config.beams, config.sample.density);
     double z_lo = 1e300, z_hi = -1e300;
@@ -249,7 +250,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         pr.phase = Phase::loading;
         pr.step = step_;
         pr.strain = strain();
-        pr.fraction = std::min(1.0, strain() / setup_.expected_end_strain);
+        last_fraction_ = std::max(last_fraction_, std::min(1.0, strain() / setup_.expected_end_strain));
+        pr.fraction = last_fraction_;
         sink.on_progress(pr);
     }
     times_.events += seconds_since(t0);

@@ -72,6 +72,9 @@ public:
     const BeamSet& beams() const { return beams_; }
     const ClampLayers& clamps() const { return clamps_; }
     const LoadingSetup& setup() const { return setup_; }
+    /// Updates the strain at which the run is expected to end (for Progress::fraction, which
+    /// never decreases).
+    void set_expected_end_strain(double strain) { setup_.expected_end_strain = strain; }
     /// Σ U of intact beams at the current configuration (recomputed, not cached).
     double beam_energy() const;
     /// FNV-1a hash of positions, velocities, orientations and the intact-beam set: equal hashes
@@ -109,6 +112,7 @@ private:
     double stress_top_ = 0, stress_bottom_ = 0;
     int64_t first_break_step_ = -1;
     double first_break_strain_ = 0;
+    double last_fraction_ = 0;
     StageTimes times_;
 };
 

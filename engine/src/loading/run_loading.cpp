@@ -1,5 +1,6 @@
 // run_loading and bench_loading: the loop around LoadingSimulation — cancellation between
 // steps, the stress monitor's stop rule (§6.4), the result summary.
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
@@ -24,6 +25,9 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         sim.step(sink);
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
+        // The run ends at 3 ε_c at the latest (§6.4): use the running peak for the progress.
+        if (monitor.peak_strain() > 0)
+            sim.set_expected_end_strain(std::min(config.loading.max_strain, 3 * monitor.peak_strain()));
     }
     Progress done;
     done.phase = Phase::loading;

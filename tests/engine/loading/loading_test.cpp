@@ -121,6 +121,10 @@ TEST_CASE("disordered bonded sample: linear start, a peak, a drop", "[loading]")
     // Progress: phase loading, ends at 1.
     REQUIRE(!sink.progress.empty());
     CHECK(sink.progress.back().fraction == 1.0);
+    for (std::size_t k = 1; k < sink.progress.size(); ++k) {
+        CHECK(sink.progress[k].fraction >= sink.progress[k - 1].fraction);
+        CHECK(sink.progress[k].step > sink.progress[k - 1].step);
+    }
     CHECK(sink.progress.back().phase == Phase::loading);
     // Curve bookkeeping: broken count is cumulative, energies are sane.
     for (std::size_t k = 1; k < sink.curve.size(); ++k) CHECK(sink.curve[k].broken >= sink.curve[k - 1].broken);
@@ -214,4 +218,24 @@ TEST_CASE("invalid loading parameters are rejected with the field name", "[loadi
     config = RunConfig{};
     config.loading.clamp_thickness = 1000;
     CHECK_THROWS_WITH(run_loading(s, config, sink), Catch::Contains("clamp_thickness"));
+}
+
+TEST_CASE("wave-speed estimate of a simple-cubic lattice is the chain speed a sqrt(k_a/m)", "[loading]") {
+    // Only the z beams stretch under a uniform ε_zz; lateral beams are transverse to z with
+    // n_z = 0 and contribute nothing: c² = (nz−1)/nz · k_a a² / m.
+    LatticeSpec spec;
+    const Sample s = lattice_sample(spec);
+    const double a = spec.spacing, k_a = kPi / a, m = 4.0 / 3.0 * kPi;
+    const double expected = std::sqrt((spec.nz - 1.0) / spec.nz * k_a * a * a / m);
+    CHECK(estimated_wave_speed(s, BeamParams{}, 1.0) == Approx(expected).epsilon(1e-12));
+    // The platen ramp of §6.2 is T_ramp = 2 H_s / c_L.
+    RunConfig config = lattice_config();
+    config.loading.ramp_steps = -1;
+    const LoadingSetup setup = resolve_setup(s, config);
+    const double H = (spec.nz - 1) * a + 2;
+    CHECK(setup.ramp_steps == static_cast<int64_t>(std::ceil(2 * H / expected / config.loading.dt)));
+    // Physical time mode (§6.5): ε̇Δt = 4.5e-6 Δt c_L / (D0/2).
+    config.loading.time_mode = TimeMode::physical;
+    CHECK(resolve_setup(s, config).strain_per_step ==
+          Approx(4.5e-6 * config.loading.dt * expected / (0.5 * s.diameter)).epsilon(1e-12));
 }
