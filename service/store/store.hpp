@@ -68,8 +68,9 @@ public:
     /// Inserts a run with status 'running', stamped with this process (pid, host, token) and
     /// the provenance (version, git commit, host, threads). Returns its id.
     int64_t begin_run(const NewRun& run);
-    /// Ends a 'running' run: status, reason, timings and summary (see RunFinish). Throws
-    /// StoreError when the run is unknown or no longer running.
+    /// Ends a 'running' run: status, reason, timings and summary (see RunFinish). Close the
+    /// run's StoreWriter first, so the counts include every event. Throws StoreError when the
+    /// run is unknown or no longer running.
     void finish_run(int64_t run_id, const RunFinish& finish);
     std::optional<RunRecord> get_run(int64_t run_id) const;
     std::vector<RunRecord> list_runs(Page page = {}) const;
