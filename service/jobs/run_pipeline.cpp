@@ -1,0 +1,174 @@
+#include "jobs/run_pipeline.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <thread>
+
+#include "config/run_config.hpp"
+#include "rockdem/prepare.hpp"
+#include "store/store.hpp"
+#include "store/store_writer.hpp"
+
+namespace rockdem::jobs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// FNV-1a of a file's bytes; throws naming the file when it cannot be read.
+uint64_t file_hash(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read sample file '" + path + "'");
+    uint64_t h = 1469598103934665603ull;
+    for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
+        h ^= static_cast<unsigned char>(*it);
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+/// Forwards everything to the store writer and progress also to the caller's hook.
+class ForwardingSink final : public EventSink {
+public:
+    ForwardingSink(store::StoreWriter& writer, const std::function<void(const Progress&)>& hook)
+        : writer_(writer), hook_(hook) {}
+    void on_breaks(std::span<const BreakEvent> events) override { writer_.on_breaks(events); }
+    void on_curve(const CurvePoint& point) override { writer_.on_curve(point); }
+    void on_progress(const Progress& progress) override {
+        writer_.on_progress(progress);
+        if (hook_) hook_(progress);
+    }
+
+private:
+    store::StoreWriter& writer_;
+    const std::function<void(const Progress&)>& hook_;
+};
+
+struct SampleChoice {
+    int64_t id = 0;
+    bool reused = false;
+    Sample sample;
+    double prepare_seconds = 0;
+};
+
+SampleChoice obtain_sample(store::Store& store, const RunConfig& config, const RunHooks& hooks) {
+    const auto t0 = Clock::now();
+    const std::string key = stored_sample_key(config);
+    SampleChoice out;
+    if (auto found = store.find_sample(key)) {
+        out.id = found->id;
+        out.reused = true;
+        out.sample = store.load_sample(found->id);
+    } else {
+        if (!config.sample.file.empty()) {
+            out.sample = load_sample(config.sample.file, config.sample.beams_file, config.beams);
+        } else {
+            out.sample = prepare_sample(config.sample, config.beams, config.seed, hooks.on_progress, hooks.cancel);
+        }
+        const std::string sample_json = config::to_json(config)["sample"].dump();
+        out.id = store.save_sample(key, static_cast<int64_t>(config.seed), sample_json, out.sample);
+    }
+    out.prepare_seconds = seconds_since(t0);
+    return out;
+}
+
+int resolved_threads(int requested) {
+    if (requested > 0) return requested;
+    unsigned hw = std::thread::hardware_concurrency();
+    return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+}  // namespace
+
+std::string stored_sample_key(const RunConfig& config) {
+    std::string key = config::sample_key(config);
+    if (!config.sample.file.empty())
+        key += ";files=" + std::to_string(file_hash(config.sample.file)) + "," +
+               std::to_string(file_hash(config.sample.beams_file));
+    return key;
+}
+
+RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& config,
+                       const std::string& config_json, const RunHooks& hooks) {
+    const auto t0 = Clock::now();
+    store::Store store = store::Store::open(db_path);
+    RunOutcome out;
+
+    SampleChoice sample;
+    try {
+        sample = obtain_sample(store, config, hooks);
+    } catch (const Cancelled&) {
+        out.status = store::RunStatus::cancelled;
+        out.reason = "cancelled while preparing the sample";
+        return out;
+    }
+    out.sample_id = sample.id;
+    out.sample_reused = sample.reused;
+
+    RunConfig effective = config;
+    effective.threads = resolved_threads(config.threads);
+
+    store::NewRun run;
+    run.kind = store::RunKind::simulated;
+    run.sample_id = sample.id;
+    run.config_json = config_json;
+    run.tc = config.analysis.tc;
+    run.sample_reused = sample.reused;
+    run.threads = effective.threads;
+    if (!config.loading.dt_auto) run.dt = config.loading.dt;
+    out.run_id = store.begin_run(run);
+    if (hooks.job_id) store.attach_job_run(*hooks.job_id, out.run_id);
+
+    store::WriterOptions options;
+    options.job_id = hooks.job_id;
+    store::StoreWriter writer(db_path, out.run_id, options);
+    ForwardingSink sink(writer, hooks.on_progress);
+
+    store::RunFinish finish;
+    std::exception_ptr failure;
+    const auto t_load = Clock::now();
+    try {
+        out.loading = run_loading(sample.sample, effective, sink, hooks.cancel);
+        writer.close();
+        finish.status = store::RunStatus::succeeded;
+        finish.reason = out.loading.stop_reason;
+        finish.steps = out.loading.steps;
+        finish.peak_stress = out.loading.peak_stress;
+        finish.peak_strain = out.loading.peak_strain;
+        finish.peak_step = out.loading.peak_step;
+    } catch (const Cancelled&) {
+        finish.status = store::RunStatus::cancelled;
+        finish.reason = "cancelled";
+    } catch (const std::exception& e) {
+        finish.status = store::RunStatus::failed;
+        finish.reason = e.what();
+        failure = std::current_exception();
+    }
+    if (finish.status != store::RunStatus::succeeded) {
+        try {
+            writer.close();  // keep every event that was handed over: the stored prefix stays valid
+        } catch (const std::exception& e) {
+            if (!failure) {
+                finish.status = store::RunStatus::failed;
+                failure = std::current_exception();
+            }
+            finish.reason += std::string("; store writer: ") + e.what();
+        }
+    }
+    finish.prepare_seconds = sample.prepare_seconds;
+    finish.load_seconds = seconds_since(t_load);
+    finish.wall_seconds = seconds_since(t0);
+    store.finish_run(out.run_id, finish);
+    out.status = finish.status;
+    out.reason = finish.reason;
+    if (failure) std::rethrow_exception(failure);
+    return out;
+}
+
+}  // namespace rockdem::jobs

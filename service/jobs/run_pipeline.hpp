@@ -1,0 +1,45 @@
+#pragma once
+// One run configuration executed end to end against a store: the sample is reused when the
+// store holds one with the same key (seed + sample configuration) and prepared (or loaded from
+// files) otherwise; the run is begun, its events stream through a StoreWriter, and the run is
+// finished with its status and summary. `rockdem run` and the job workers both call this.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "rockdem/events.hpp"
+#include "rockdem/params.hpp"
+#include "rockdem/simulation.hpp"
+#include "store/records.hpp"
+
+namespace rockdem::jobs {
+
+struct RunHooks {
+    std::function<void(const Progress&)> on_progress;  ///< called from the stepping thread
+    const CancelFlag* cancel = nullptr;
+    std::optional<int64_t> job_id;  ///< mirror progress into this job's row; attach the run to it
+};
+
+struct RunOutcome {
+    int64_t run_id = 0;             ///< 0 when the run never began (cancelled while preparing)
+    int64_t sample_id = 0;
+    bool sample_reused = false;
+    store::RunStatus status = store::RunStatus::succeeded;
+    std::string reason;
+    LoadingResult loading;
+};
+
+/// Executes `config` (whose canonical JSON is `config_json`) against the store at `db_path`.
+/// Cancellation (hooks.cancel) ends with status cancelled and does not throw. An engine or
+/// store failure finishes the run as failed with the reason, then rethrows.
+RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& config,
+                       const std::string& config_json, const RunHooks& hooks = {});
+
+/// The key under which a configuration's sample is stored: config::sample_key, plus a hash of
+/// the files' contents for samples loaded from files (so an edited file is not mistaken for
+/// the stored one).
+std::string stored_sample_key(const RunConfig& config);
+
+}  // namespace rockdem::jobs
