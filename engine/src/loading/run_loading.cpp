@@ -1,6 +1,8 @@
 // run_loading and bench_loading: the loop around LoadingSimulation — cancellation between
 // steps, the stress monitor's stop rule (§6.4), the result summary.
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
@@ -23,6 +25,9 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         sim.step(sink);
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
+        // The run ends at 3 ε_c at the latest (§6.4): use the running peak for the progress.
+        if (monitor.peak_strain() > 0)
+            sim.set_expected_end_strain(std::min(config.loading.max_strain, 3 * monitor.peak_strain()));
     }
     Progress done;
     done.phase = Phase::loading;
@@ -55,8 +60,10 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
     LoadingSimulation sim(sample, config, setup);
     NullSink sink;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int64_t k = 0; k < steps; ++k) sim.step(sink);
     BenchResult b;
+    b.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     b.particles = static_cast<int64_t>(sample.size());
     b.beams = static_cast<int64_t>(sample.bonds.size());
