@@ -66,6 +66,7 @@ int run_serve(const Args& args) {
         throw UsageError(e.what());
     }
 
+    std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not end the service
     sigset_t signals = stop_signals();
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts, so all inherit it
 

@@ -6,8 +6,8 @@
 #include "jobs/catalogue_csv.hpp"
 #include "jobs/json_views.hpp"
 #include "jobs/problem.hpp"
-#include "jobs/run_projection.hpp"
 #include "analysis/burst_io.hpp"
+#include "analysis/run_projection.hpp"
 
 namespace rockdem::jobs {
 
@@ -15,7 +15,6 @@ namespace {
 
 constexpr int64_t kMaxPage = 1000;          // jobs and runs per page
 constexpr int64_t kMaxEventsPage = 100000;  // events per page
-constexpr int64_t kMaxTc = std::numeric_limits<int32_t>::max();
 
 /// Path ids are matched as digits by the router; one too large for int64 cannot exist.
 int64_t parse_id(const std::string& what, const std::string& text) {
@@ -160,15 +159,22 @@ store::RunRecord Api::find_run(const store::Store& reader, const std::string& id
     return *run;
 }
 
-std::optional<int64_t> Api::burst_count(const store::Store& reader, const store::RunRecord& run) {
-    // Only final runs have a fixed count; it is computed once and then read from the cache.
-    if (run.status == store::RunStatus::running) return std::nullopt;
-    int64_t tc = default_tc(run);
-    if (auto n = reader.count_bursts(run.id, static_cast<double>(tc))) return n;
-    return static_cast<int64_t>(jobs::run_bursts(reader, &writer_, run, tc).size());
+store::Store& Api::projection_store(store::Store& reader, const store::RunRecord& run, double tc) {
+    // A finished run's projection is cached once, through the one writable connection; all
+    // else (cache hits, running runs) is read on the caller's own connection.
+    bool finished = run.status != store::RunStatus::running;
+    if (finished && !reader.count_bursts(run.id, tc)) return writer_;
+    return reader;
 }
 
-nlohmann::json Api::run_summary(const store::Store& reader, const store::RunRecord& run) {
+std::optional<int64_t> Api::burst_count(store::Store& reader, const store::RunRecord& run) {
+    // Only final runs have a fixed count; it is computed once and then read from the cache.
+    if (run.status == store::RunStatus::running) return std::nullopt;
+    if (auto n = reader.count_bursts(run.id, run.tc)) return n;
+    return static_cast<int64_t>(analysis::run_bursts(writer_, run.id).bursts.size());
+}
+
+nlohmann::json Api::run_summary(store::Store& reader, const store::RunRecord& run) {
     std::optional<store::SampleRecord> sample;
     if (run.sample_id) sample = reader.get_sample(*run.sample_id);
     return run_json(run, sample, burst_count(reader, run));
@@ -217,7 +223,7 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
 
 Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     Query q(query, {"tc", "phase", "min_size", "limit", "offset"});
-    auto tc_arg = q.integer("tc", 0, 1, kMaxTc);
+    auto tc_arg = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     auto min_size = q.integer("min_size", 1, 1, std::numeric_limits<int64_t>::max());
     auto limit = q.integer("limit", std::numeric_limits<int64_t>::max(), 1, std::numeric_limits<int64_t>::max());
@@ -225,8 +231,8 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     q.finish();
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
-    int64_t tc = tc_arg > 0 ? tc_arg : default_tc(run);
-    auto all = jobs::run_bursts(*reader, &writer_, run, tc);
+    double tc = tc_arg.value_or(run.tc);
+    auto all = analysis::run_bursts(projection_store(*reader, run, tc), run.id, tc).bursts;
     std::vector<analysis::Burst> selected;
     for (const auto& b : all) {
         if (b.size < min_size) continue;
@@ -235,7 +241,7 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     }
     int64_t total = static_cast<int64_t>(selected.size());
     auto first = std::min<int64_t>(offset, total);
-    auto last = std::min<int64_t>(total, first + std::min<int64_t>(limit, total - first));
+    auto last = first + std::min<int64_t>(limit, total - first);
     std::span<const analysis::Burst> page(selected.data() + first, static_cast<std::size_t>(last - first));
     return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"phase", phase}, {"min_size", min_size},
                             {"offset", offset}, {"total", total}, {"bursts", analysis::bursts_to_json(page)}});

@@ -59,8 +59,9 @@ public:
 
 private:
     store::RunRecord find_run(const store::Store& reader, const std::string& id) const;
-    std::optional<int64_t> burst_count(const store::Store& reader, const store::RunRecord& run);
-    nlohmann::json run_summary(const store::Store& reader, const store::RunRecord& run);
+    std::optional<int64_t> burst_count(store::Store& reader, const store::RunRecord& run);
+    nlohmann::json run_summary(store::Store& reader, const store::RunRecord& run);
+    store::Store& projection_store(store::Store& reader, const store::RunRecord& run, double tc);
 
     std::filesystem::path db_path_;
     JobQueue* queue_;

@@ -33,8 +33,8 @@ json paging() {
 }
 
 json tc_param() {
-    return query_param("tc", {{"type", "integer"}, {"minimum", 1}},
-                       "correlation time in the run's time unit (default: the run's tc rounded up)");
+    return query_param("tc", {{"type", "number"}, {"exclusiveMinimum", 0}},
+                       "correlation time in the run's time unit (default: the run's tc)");
 }
 
 json phase_param() {

@@ -1,9 +1,10 @@
 // Real jobs through the real server (in this process, real store file, real engine): a small
-// run to `succeeded` with its bursts and stats served, cancellation within a second, and 50
-// concurrent readers during a run.
+// run to `succeeded` while 50 concurrent readers poll, then its bursts and stats served;
+// cancellation within a second. The sample is prepared once (service_fixture.hpp).
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <mutex>
 
 #include "service_fixture.hpp"
 
@@ -23,15 +24,65 @@ int64_t submit(const test::TestServer& server, const std::string& config) {
     return body["id"].get<int64_t>();
 }
 
+/// Polls the API from `readers` threads (job, lists, the run and its projections once the
+/// job has one) until the job is final; every answer must be a 200.
+nlohmann::json read_concurrently_until_final(const test::TestServer& server, int64_t job_id, int readers_count,
+                                             std::chrono::milliseconds timeout) {
+    const std::string job_path = "/jobs/" + std::to_string(job_id);
+    std::atomic<bool> done{false};
+    std::atomic<int64_t> requests{0}, failures{0};
+    std::mutex log_mutex;
+    std::string first_failure;
+    std::vector<std::thread> readers;
+    for (int r = 0; r < readers_count; ++r) {
+        readers.emplace_back([&, r] {
+            auto c = server.client();
+            while (!done) {
+                std::vector<std::string> paths = {job_path, "/jobs?limit=5", "/runs", "/healthz"};
+                auto j = c.Get(job_path.c_str());
+                ++requests;
+                if (!j || j->status != 200) {
+                    ++failures;
+                } else {
+                    auto body = nlohmann::json::parse(j->body);
+                    if (body["run_id"].is_number_integer()) {
+                        std::string run = "/runs/" + std::to_string(body["run_id"].get<int64_t>());
+                        paths.insert(paths.end(), {run, run + "/curve", run + "/events?limit=50", run + "/bursts?limit=20"});
+                    }
+                }
+                const auto& path = paths[static_cast<std::size_t>(r + requests.load()) % paths.size()];
+                auto res = c.Get(path.c_str());
+                ++requests;
+                if (!res || res->status != 200) {
+                    ++failures;
+                    std::lock_guard lock(log_mutex);
+                    if (first_failure.empty())
+                        first_failure = path + ": " + (res ? std::to_string(res->status) + " " + res->body : httplib::to_string(res.error()));
+                }
+            }
+        });
+    }
+    auto job = server.wait_for_final(job_id, timeout);
+    done = true;
+    for (auto& t : readers) t.join();
+    INFO(first_failure);
+    CHECK(requests > 100);
+    CHECK(failures == 0);
+    return job;
+}
+
 }  // namespace
 
-TEST_CASE("a small job runs to succeeded and its run, curve, events, bursts and stats are served", "[service][http][run]") {
-    test::TestServer server;
+TEST_CASE("a small job runs to succeeded under 50 concurrent readers; its run, curve, events, bursts and stats are served",
+          "[service][http][run]") {
+    test::ServerSetup setup;
+    setup.prepared_sample = true;
+    test::TestServer server(setup);
     auto job_id = submit(server, test::kSmallJob);
-    auto job = server.wait_for_final(job_id, 120s);
+    auto job = read_concurrently_until_final(server, job_id, 50, 240s);
     INFO(job.dump());
     REQUIRE(job["state"] == "succeeded");
-    CHECK(job["progress"]["phase"] == "done");
+    CHECK(job["progress"]["fraction"] == Approx(1));
     CHECK(job["error"].is_null());
     REQUIRE(job["run_id"].is_number_integer());
     const std::string run_path = "/runs/" + std::to_string(job["run_id"].get<int64_t>());
@@ -99,9 +150,10 @@ TEST_CASE("a small job runs to succeeded and its run, curve, events, bursts and 
 }
 
 TEST_CASE("cancelling a running job stops it within a second; its events stay", "[service][http][run]") {
-    test::TestServer server;
-    // Slow loading, so the job is still running when cancelled.
-    auto job_id = submit(server, R"({"seed":2,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-8}})");
+    test::ServerSetup setup;
+    setup.prepared_sample = true;
+    test::TestServer server(setup);
+    auto job_id = submit(server, test::kSlowJob);
     REQUIRE(test::wait_until([&] {
         auto j = server.get_json("/jobs/" + std::to_string(job_id));
         return j["state"] == "running" && j["progress"]["phase"] == "loading";
@@ -123,47 +175,4 @@ TEST_CASE("cancelling a running job stops it within a second; its events stay", 
     REQUIRE(again);
     CHECK(again->status == 200);
     CHECK(nlohmann::json::parse(again->body)["state"] == "cancelled");
-}
-
-TEST_CASE("50 concurrent readers during a run see no errors", "[service][http][run]") {
-    test::TestServer server;
-    auto job_id = submit(server, test::kSmallJob);
-    const std::string job_path = "/jobs/" + std::to_string(job_id);
-    std::atomic<bool> done{false};
-    std::atomic<int64_t> requests{0}, failures{0};
-    std::mutex log_mutex;
-    std::string first_failure;
-    std::vector<std::thread> readers;
-    for (int r = 0; r < 50; ++r) {
-        readers.emplace_back([&, r] {
-            auto c = server.client();
-            while (!done) {
-                std::vector<std::string> paths = {job_path, "/jobs?limit=5", "/runs", "/healthz"};
-                auto j = c.Get(job_path.c_str());
-                if (j && j->status == 200) {
-                    auto body = nlohmann::json::parse(j->body);
-                    if (body["run_id"].is_number_integer()) {
-                        std::string run = "/runs/" + std::to_string(body["run_id"].get<int64_t>());
-                        paths.insert(paths.end(), {run, run + "/curve", run + "/events?limit=50", run + "/bursts?limit=20"});
-                    }
-                }
-                const auto& path = paths[static_cast<std::size_t>(r + requests.load()) % paths.size()];
-                auto res = c.Get(path.c_str());
-                ++requests;
-                if (!res || res->status != 200) {
-                    ++failures;
-                    std::lock_guard lock(log_mutex);
-                    if (first_failure.empty())
-                        first_failure = path + ": " + (res ? std::to_string(res->status) + " " + res->body : httplib::to_string(res.error()));
-                }
-            }
-        });
-    }
-    auto job = server.wait_for_final(job_id, 180s);
-    done = true;
-    for (auto& t : readers) t.join();
-    INFO(first_failure);
-    CHECK(job["state"] == "succeeded");
-    CHECK(requests > 100);
-    CHECK(failures == 0);
 }

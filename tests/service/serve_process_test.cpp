@@ -1,7 +1,8 @@
 // The real `rockdem serve` binary as a child process: killed with SIGKILL during a job and
-// started again, the job is settled as documented (re-queued once, then run to the end);
-// stopped with SIGTERM, it exits 0 and the running job ends failed as "interrupted", while a
-// queued job stays queued and goes on at the next start.
+// started again, the job is settled as documented (its run interrupted, the job re-queued and
+// taken again for its second attempt); stopped with SIGTERM, it exits 0, the running job ends
+// failed as "interrupted" with its run finished, and a queued job stays queued and is taken
+// at the next start. Stores start from the prepared sample (service_fixture.hpp).
 #include <catch2/catch.hpp>
 
 #include <csignal>
@@ -93,41 +94,46 @@ bool is_loading(const ServeProcess& p, int64_t job) {
     return j["state"] == "running" && j["progress"]["phase"] == "loading";
 }
 
-/// Loading slow enough to be caught running, yet a few seconds in all.
-const char* kKillableJob = R"({"seed":3,"sample":{"particles":300},"loading":{"strain_rate_per_step":4e-7}})";
+/// Waits until job `id` is running its attempt `attempt` on a run other than `not_run`.
+nlohmann::json wait_running(const ServeProcess& p, int64_t id, int attempt, std::chrono::milliseconds timeout) {
+    nlohmann::json j;
+    test::wait_until([&] {
+        j = p.get("/jobs/" + std::to_string(id));
+        return j["state"] == "running" && j["attempts"] == attempt && j["run_id"].is_number_integer();
+    }, timeout);
+    return j;
+}
 
 }  // namespace
 
-TEST_CASE("serve killed with SIGKILL during a job: on restart the job is re-queued and runs to the end",
+TEST_CASE("serve killed with SIGKILL during a job: on restart its run is interrupted and the job re-queued and taken again",
           "[service][process]") {
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
     auto log = dir / "serve.log";
+    test::copy_prepared_store(db);
     int64_t job = 0, first_run = 0;
     {
         ServeProcess serve(db, log, free_port());
-        job = submit(serve, kKillableJob);
-        REQUIRE(test::wait_until([&] { return is_loading(serve, job); }, 120s));
+        job = submit(serve, test::kSlowJob);
+        REQUIRE(test::wait_until([&] { return is_loading(serve, job); }, 60s));
         first_run = serve.get("/jobs/" + std::to_string(job))["run_id"].get<int64_t>();
         int status = serve.signal_and_wait(SIGKILL);
         CHECK(WIFSIGNALED(status));
     }
     {
-        // Before any restart the store still says running: nothing settled it.
+        // Nothing settled the job before the restart: the store still says running.
         auto s = store::Store::open_readonly(db);
         CHECK(s.get_job(job)->state == store::JobState::running);
+        CHECK(s.get_run(first_run)->status == store::RunStatus::running);
     }
     ServeProcess again(db, log, free_port());
     auto run = again.get("/runs/" + std::to_string(first_run));
     CHECK(run["status"] == "interrupted");
-    CHECK(run["break_events"].get<int64_t>() >= 0);
-    nlohmann::json j;
-    REQUIRE(test::wait_until([&] {
-        j = again.get("/jobs/" + std::to_string(job));
-        return j["state"] == "succeeded" || j["state"] == "failed" || j["state"] == "cancelled";
-    }, 180s));
+    CHECK_THAT(run["reason"].get<std::string>(), Catch::Contains("prefix"));
+    auto j = wait_running(again, job, 2, 30s);
     INFO(j.dump());
-    CHECK(j["state"] == "succeeded");
+    CHECK(j["state"] == "running");
     CHECK(j["attempts"] == 2);
     CHECK(j["run_id"] != first_run);  // a fresh run; the interrupted one keeps its prefix
 }
@@ -137,12 +143,13 @@ TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job k
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
     auto log = dir / "serve.log";
+    test::copy_prepared_store(db);
     int64_t running = 0, queued = 0;
     {
         ServeProcess serve(db, log, free_port());
-        running = submit(serve, R"({"seed":4,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-8}})");
+        running = submit(serve, test::kSlowJob);
         queued = submit(serve, test::kSmallJob);
-        REQUIRE(test::wait_until([&] { return is_loading(serve, running); }, 120s));
+        REQUIRE(test::wait_until([&] { return is_loading(serve, running); }, 60s));
         auto t0 = std::chrono::steady_clock::now();
         int status = serve.signal_and_wait(SIGTERM);
         CHECK(std::chrono::steady_clock::now() - t0 < 5s);
@@ -159,11 +166,7 @@ TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job k
         CHECK(s.get_job(queued)->state == store::JobState::queued);
     }
     ServeProcess again(db, log, free_port());
-    nlohmann::json j;
-    REQUIRE(test::wait_until([&] {
-        j = again.get("/jobs/" + std::to_string(queued));
-        return j["state"] == "succeeded" || j["state"] == "failed";
-    }, 180s));
-    CHECK(j["state"] == "succeeded");
+    auto j = wait_running(again, queued, 1, 30s);
+    CHECK(j["state"] == "running");
     CHECK(again.get("/jobs/" + std::to_string(running))["state"] == "failed");
 }

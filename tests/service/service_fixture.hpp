@@ -12,16 +12,22 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "config/run_config.hpp"
 #include "http/http_server.hpp"
+#include "jobs/run_pipeline.hpp"
+#include "rockdem/prepare.hpp"
 #include "jobs/api.hpp"
 #include "jobs/job_queue.hpp"
 #include "store/store.hpp"
 
 namespace rockdem::test {
 
-/// A small job that runs to the end in seconds: N ≈ 300 and a fast strain rate.
+/// A small job: N ≈ 300 and a fast strain rate. Every job of these tests uses seed 1 and this
+/// sample, so they all reuse the one prepared by prepared_store_template().
 inline const char* kSmallJob =
     R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25}})";
+/// The same sample loaded so slowly that the job is still running whenever a test acts on it.
+inline const char* kSlowJob = R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-9}})";
 
 class TempDir {
 public:
@@ -51,7 +57,29 @@ inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseco
     return done();
 }
 
+/// A store file holding the sample of kSmallJob, prepared once per test process (preparation
+/// is most of a small job's time); tests copy it so that their jobs start loading at once.
+inline const std::filesystem::path& prepared_store_template() {
+    static TempDir dir;
+    static const std::filesystem::path db = [] {
+        auto path = dir / "template.sqlite";
+        auto config = config::parse_run_config_text(kSmallJob);
+        auto sample = prepare_sample(config.sample, config.beams, config.seed);
+        auto store = store::Store::open(path);
+        store.save_sample(jobs::stored_sample_key(config), static_cast<int64_t>(config.seed),
+                          config::to_json(config)["sample"].dump(), sample);
+        return path;
+    }();
+    return db;
+}
+
+/// Copies the template store to `db` (after its connection closed: the file is complete).
+inline void copy_prepared_store(const std::filesystem::path& db) {
+    std::filesystem::copy_file(prepared_store_template(), db, std::filesystem::copy_options::overwrite_existing);
+}
+
 struct ServerSetup {
+    bool prepared_sample = false;   ///< start from the template store (sample already stored)
     int workers = 1;
     std::optional<std::string> token;
     std::size_t max_body_bytes = 64 * 1024;
@@ -63,6 +91,7 @@ struct ServerSetup {
 class TestServer {
 public:
     explicit TestServer(ServerSetup setup = {}) : db_(dir_ / "rockdem.sqlite") {
+        if (setup.prepared_sample) copy_prepared_store(db_);
         store::Store::open(db_);  // migrate, as `rockdem serve` does first
         jobs::QueueOptions q;
         q.workers = setup.workers;
