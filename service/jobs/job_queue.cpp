@@ -145,16 +145,19 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     RunHooks hooks;
     hooks.cancel = &running->flag;
     hooks.job_id = job.id;
-    hooks.on_progress = [&](const Progress&) {
-        // A cancel recorded by another process reaches us through the store, polled sparingly.
+    hooks.on_progress = [&](const Progress& p) {
         auto now = Clock::now();
         if (now - last_poll < options_.cancel_poll) return;
         last_poll = now;
         try {
+            // A cancel recorded by another process reaches us through the store, polled sparingly.
             if (store.cancel_requested(job.id)) {
                 running->user_cancel = true;
                 running->flag = true;
             }
+            // The run's StoreWriter mirrors progress once loading has begun; before that (sample
+            // preparation, minutes for a large sample) the job row is kept current from here.
+            if (p.phase == Phase::preparing || p.phase == Phase::bonding) store.update_job_progress(job.id, p);
         } catch (const std::exception&) {
             // A busy store delays the poll; the in-process cancel path still works.
         }
@@ -166,7 +169,7 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     };
     try {
         RunOutcome out = run_(db_path_, config, job.config_json, hooks);
-        std::string run_text = " (run " + std::to_string(out.run_id) + ")";
+        std::string run_text = out.run_id > 0 ? " (run " + std::to_string(out.run_id) + ")" : " (before its run began)";
         switch (out.status) {
         case store::RunStatus::succeeded: settle(store::JobState::succeeded, std::nullopt); break;
         case store::RunStatus::cancelled:

@@ -37,7 +37,8 @@ struct QueueOptions {
     int workers = 1;
     /// How often an idle worker looks for work enqueued without wake() (e.g. by another process).
     std::chrono::milliseconds idle_poll{500};
-    /// How often a running job re-reads its cancel_requested flag from the store.
+    /// How often a running job re-reads its cancel_requested flag from the store (and, while
+    /// its sample is prepared, writes its progress to the job row).
     std::chrono::milliseconds cancel_poll{250};
     /// Bounds applied again when a job is taken (its configuration was validated on submit).
     config::Limits limits{200000, false};

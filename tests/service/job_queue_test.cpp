@@ -17,6 +17,7 @@ namespace {
 /// engine does; `fail_with` makes it throw instead of finishing.
 struct ScriptedRun {
     int steps = 50;
+    Phase phase = Phase::loading;   ///< the phase it reports
     std::string fail_with;
     std::shared_ptr<std::atomic<int>> started = std::make_shared<std::atomic<int>>(0);
     std::shared_ptr<std::atomic<int>> concurrent = std::make_shared<std::atomic<int>>(0);
@@ -38,7 +39,7 @@ struct ScriptedRun {
                 break;
             }
             std::this_thread::sleep_for(2ms);
-            if (hooks.on_progress) hooks.on_progress(Progress{Phase::loading, s, 0, double(s) / steps});
+            if (hooks.on_progress) hooks.on_progress(Progress{phase, s, 0, double(s) / steps});
         }
         --*concurrent;
         if (!fail_with.empty() && out.status == store::RunStatus::succeeded) throw std::runtime_error(fail_with);
@@ -98,12 +99,18 @@ TEST_CASE("cancel stops a running job at its next step, in-process or through th
     auto store = store::Store::open(db);
     ScriptedRun slow;
     slow.steps = 100000;  // 200 s unless cancelled
+    slow.phase = Phase::preparing;
     JobQueue queue(db, fast_options(), slow);
     queue.start();
 
     auto a = store.enqueue_job("{}").job.id;
     queue.wake();
     REQUIRE(test::wait_until([&] { return queue.running_jobs() == std::vector<int64_t>{a}; }, 2000ms));
+    // Preparation has no run (and no run writer) yet: the pool keeps the job's progress current.
+    CHECK(test::wait_until([&] {
+        auto p = store.get_job(a)->progress;
+        return p.phase == "preparing" && p.step > 0;
+    }, 2000ms));
     auto t0 = std::chrono::steady_clock::now();
     store.request_cancel(a);
     queue.cancel(a);
