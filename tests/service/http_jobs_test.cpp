@@ -73,7 +73,7 @@ nlohmann::json read_concurrently_until_final(const test::TestServer& server, int
 
 }  // namespace
 
-TEST_CASE("a small job runs to succeeded under 50 concurrent readers; its run, curve, events, bursts and stats are served",
+TEST_CASE("a small job runs to succeeded under 50 concurrent readers, and its run, curve, events, bursts and stats are served",
           "[service][http][run]") {
     test::ServerSetup setup;
     setup.prepared_sample = true;
@@ -149,7 +149,7 @@ TEST_CASE("a small job runs to succeeded under 50 concurrent readers; its run, c
     CHECK(s["tc"] == 25);
 }
 
-TEST_CASE("cancelling a running job stops it within a second; its events stay", "[service][http][run]") {
+TEST_CASE("cancelling a running job stops it within a second and its events stay", "[service][http][run]") {
     test::ServerSetup setup;
     setup.prepared_sample = true;
     test::TestServer server(setup);
