@@ -2,6 +2,7 @@
 //   bench_prepare [--particles N] [--seed S] [--friction MU] [--rolling MU_R] [--batch B]
 //                 [--gap G] [--network contact|delaunay|regular] [--sigma S] [--threads T]
 //                 [--out PREFIX]   (writes PREFIX.particles `id x y z r` and PREFIX.beams `i j`)
+//   bench_prepare --grid-scaling 1   times the neighbour grid alone on random ratio-20 clouds.
 // After the figures it re-bonds the same packing with other gap tolerances and networks
 // (bonding is cheap) to show the ⟨n_c⟩ each would give.
 #include <omp.h>
@@ -12,9 +13,46 @@
 #include <string>
 
 #include "rockdem/prepare.hpp"
+#include "neighbor/hierarchical_grid.hpp"
 #include "sample/bonding.hpp"
+#include "sample/random.hpp"
+
+#include <chrono>
+#include <ctime>
 
 using namespace rockdem;
+
+namespace {
+
+/// Build time of the hierarchical grid on random clouds of log-uniform radii in [1, 20] at
+/// solid fraction 0.3: near-linear growth in N is the claim of neighbor/pair_search.hpp.
+void grid_scaling() {
+    std::printf("grid scaling (radii 1..20 log-uniform, solid fraction 0.3, skin 0.5):\n");
+    for (std::size_t n : {2500u, 5000u, 10000u, 20000u, 40000u, 80000u}) {
+        Random rng(n);
+        std::vector<double> r(n);
+        double volume = 0;
+        for (auto& x : r) {
+            x = std::exp(rng.uniform() * std::log(20.0));
+            volume += 4.0 / 3.0 * M_PI * x * x * x;
+        }
+        const double side = std::cbrt(volume / 0.3);
+        std::vector<Vec3> x(n);
+        for (auto& p : x) p = {rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)};
+        HierarchicalGrid grid;
+        std::vector<CandidatePair> pairs;
+        double best = 1e300;
+        for (int rep = 0; rep < 3; ++rep) {
+            // Process CPU time: the machine is shared, wall time measures the neighbours' load.
+            const std::clock_t t0 = std::clock();
+            grid.find(x, r, 0.5, {}, pairs);
+            best = std::min(best, double(std::clock() - t0) / CLOCKS_PER_SEC);
+        }
+        std::printf("  N %6zu  pairs %7zu  %.2f ms CPU  %.0f ns/particle\n", n, pairs.size(), 1e3 * best, 1e9 * best / n);
+    }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     SampleParams sp;
@@ -33,6 +71,10 @@ int main(int argc, char** argv) {
         else if (k == "--sigma") sp.radius_sigma = std::atof(v);
         else if (k == "--threads") omp_set_num_threads(std::atoi(v));
         else if (k == "--out") out_prefix = v;
+        else if (k == "--grid-scaling") {
+            grid_scaling();
+            return 0;
+        }
         else if (k == "--network") {
             const std::string n = v;
             bp.network = n == "delaunay" ? BeamNetwork::delaunay : n == "regular" ? BeamNetwork::regular : BeamNetwork::contact;

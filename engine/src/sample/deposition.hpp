@@ -39,12 +39,17 @@ struct DepositionControls {
     /// the slow tail of the settling (q90 from 1e-3 to 1e-4) costs as many steps as the fall.
     /// The next batch and the final relaxation finish the settling.
     double batch_rest_speed = 1e-3;
-    double sleep_speed = 1e-5;          ///< a buried sphere slower than this ...
+    /// A buried sphere slower than this ... (§2.2 says 1e-6; buried spheres keep jittering at
+    /// ~1e-6 while batches land above them, so few would ever sleep and the active set would grow
+    /// to the whole pile.)
+    double sleep_speed = 1e-5;
     int64_t sleep_steps = 1000;         ///< ... for this many steps falls asleep
     double sleep_depth_in_rmax = 3;     ///< buried = centre deeper than this · R_max below z_top
     double relax_energy = 1e-8;         ///< E_kin < relax_energy · Σ m g R ...
     double relax_speed = 1e-6;          ///< ... and max|v| of touching spheres below this: relaxed
-    int64_t max_relax_steps = 20000;   ///< give up relaxing after this many steps (reported)
+    /// Give up relaxing after this many steps (reported as Packing::relaxed = false): fines
+    /// trickling through pores and along the wall keep E_kin above the §2.2 criterion for long.
+    int64_t max_relax_steps = 20000;
     int64_t max_batch_steps = 0;        ///< 0 = 3·sqrt(4 R_max / g)/Δt (§2.2 item 5)
 };
 

@@ -1,6 +1,6 @@
 // Prepared samples (physics.md §2): sedimented by real dynamics, inside the container, barely
 // overlapping, deterministic, with contact figures in stated bounds. Each preparation runs once
-// per test binary and is shared by the test cases.
+// per test case (ctest runs each case in its own process).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -29,40 +29,41 @@ const Sample& sample_2000() {
     return s;
 }
 
+/// Every particle inside the container; wall and floor contacts are Hertzian, so a particle
+/// may press into them by a small overlap, bounded here by 5 % of its radius.
+void check_inside_container(const Sample& s) {
+    REQUIRE(s.size() > 0);
+    INFO("N = " << s.size() << ", D = " << s.diameter << ", H = " << s.height);
+    int outside = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const Vec3& x = s.position[i];
+        const double r = s.radius[i];
+        const bool inside = x.z - r >= -0.05 * r && x.z + r <= s.height &&
+                            std::hypot(x.x, x.y) + r <= 0.5 * s.diameter + 0.05 * r;
+        outside += inside ? 0 : 1;
+    }
+    CHECK(outside == 0);
+    CHECK(s.figures.final_height <= s.height);
+    // Trimming at H happened on a pile that had reached H (within one largest diameter).
+    CHECK(s.figures.final_height > s.height - 2 * 20.0);
+}
+
+/// g_dep = 1e-6 gives ≈ 0.6 % lithostatic overlap strain at the bottom of the full sample
+/// (§2.2); a small sphere wedged between big ones carries more, which the 12 % bound allows for.
+void check_overlaps(const Sample& s) {
+    CHECK(s.figures.max_overlap < 0.12);
+    CHECK(s.figures.max_overlap > 0);  // gravity really loaded the contacts
+}
+
 }  // namespace
 
-TEST_CASE("every particle of a prepared sample is inside the container", "[engine][sample][prepare]") {
-    for (const Sample* s : {&sample_500(), &sample_2000()}) {
-        REQUIRE(s->size() > 0);
-        INFO("N = " << s->size() << ", D = " << s->diameter << ", H = " << s->height);
-        int outside = 0;
-        for (std::size_t i = 0; i < s->size(); ++i) {
-            const Vec3& x = s->position[i];
-            const double r = s->radius[i];
-            // Wall and floor contacts are Hertzian: a particle may press into them by a small
-            // overlap, bounded here by 5 % of its radius.
-            const bool inside = x.z - r >= -0.05 * r && x.z + r <= s->height &&
-                                std::hypot(x.x, x.y) + r <= 0.5 * s->diameter + 0.05 * r;
-            outside += inside ? 0 : 1;
-        }
-        CHECK(outside == 0);
-        CHECK(s->figures.final_height <= s->height);
-        // Trimming at H happened on a pile that had reached H.
-        CHECK(s->figures.final_height > s->height - 2 * 20.0);
-    }
-}
-
-TEST_CASE("the largest overlap after relaxation is below 12 % of the smaller radius", "[engine][sample][prepare]") {
-    // g_dep = 1e-6 gives ≈ 0.6 % lithostatic overlap strain at the bottom of the full sample (§2.2);
-    // a small sphere wedged between big ones carries more, which the bound allows for.
-    CHECK(sample_500().figures.max_overlap < 0.12);
-    CHECK(sample_2000().figures.max_overlap < 0.12);
-    CHECK(sample_2000().figures.max_overlap > 0);  // gravity really loaded the contacts
-}
-
-TEST_CASE("the same seed gives an identical sample", "[engine][sample][prepare]") {
-    const Sample again = prepare_sample(params_for(500), BeamParams{}, 11);
+// ctest runs every TEST_CASE in its own process, so each prepared sample has one TEST_CASE.
+TEST_CASE("N = 500 sample: inside the container, small overlaps, identical for the same seed",
+          "[engine][sample][prepare]") {
     const Sample& s = sample_500();
+    check_inside_container(s);
+    check_overlaps(s);
+    const Sample again = prepare_sample(params_for(500), BeamParams{}, 11);
     REQUIRE(again.size() == s.size());
     CHECK(again.radius == s.radius);
     bool same_positions = true;
@@ -78,8 +79,11 @@ TEST_CASE("the same seed gives an identical sample", "[engine][sample][prepare]"
     CHECK(same_bonds);
 }
 
-TEST_CASE("N = 2000: particle count, beam count and contact number within stated bounds", "[engine][sample][prepare]") {
+TEST_CASE("N = 2000 sample: inside the container, small overlaps, counts and contact number in bounds",
+          "[engine][sample][prepare]") {
     const Sample& s = sample_2000();
+    check_inside_container(s);
+    check_overlaps(s);
     const SampleFigures& f = s.figures;
     INFO("N " << f.particles << " beams " << f.beams << " <n_c> " << f.mean_contacts << " Phi " << f.porosity);
     // N between the seed's Φ = 0.56 (N = 2000) and a dense frictional packing Φ = 0.35 (≈ 2900,
@@ -89,14 +93,16 @@ TEST_CASE("N = 2000: particle count, beam count and contact number within stated
     CHECK(f.porosity > 0.35);
     CHECK(f.porosity < 0.56);
     // Frictional sedimented packings: ⟨n_c⟩ between 3 (isostatic with friction, minus rattlers)
-    // and 6.5; beams = ⟨n_c⟩ N / 2 and never more than the Delaunay edges plus added contacts.
+    // and 6.5; beams never more than the Delaunay edges plus added contacts.
     CHECK(f.mean_contacts >= 3.0);
     CHECK(f.mean_contacts <= 6.5);
     CHECK(f.beams == static_cast<int64_t>(s.bonds.size()));
     CHECK(f.beams <= f.triangulation_edges + f.added_contacts);
     // Every beam joins a touching pair (contact network, g_tol = 1e-3 min R).
+    int loose = 0;
     for (const auto& b : s.bonds)
-        CHECK(b.rest_length - (s.radius[b.i] + s.radius[b.j]) <= 1e-3 * std::min(s.radius[b.i], s.radius[b.j]) + 1e-12);
+        loose += b.rest_length - (s.radius[b.i] + s.radius[b.j]) <= 1e-3 * std::min(s.radius[b.i], s.radius[b.j]) + 1e-12 ? 0 : 1;
+    CHECK(loose == 0);
     // The sample's radii still follow the target (Kolmogorov–Smirnov, α = 0.001): trimming and
     // insertion order do not select sizes.
     std::vector<double> r = s.radius;
