@@ -10,6 +10,10 @@
 #include "neighbor/hierarchical_grid.hpp"
 #include "neighbor/verlet_list.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 using namespace rockdem;
 
 namespace {
@@ -131,4 +135,25 @@ TEST_CASE("Verlet list excludes bonded pairs and lists them again once allowed",
     for (std::size_t k = 0; k < springs.size(); ++k)
         CHECK(springs[k] == (list.pairs()[k] == broken ? 0.0 : 1.5));
     CHECK_FALSE(list.update(c.x, c.r));
+}
+
+TEST_CASE("hierarchical grid output does not depend on the thread count", "[engine][neighbor]") {
+    // Above 8192 spheres the grid searches with all threads; the output must stay sorted and
+    // equal to the single-thread result and to the oracle.
+    const Cloud c = random_cloud(9000, 0.3, 21);
+    HierarchicalGrid grid;
+    std::vector<CandidatePair> multi, single, brute_pairs;
+    grid.find(c.x, c.r, 0.5, {}, multi);
+#ifdef _OPENMP
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    grid.find(c.x, c.r, 0.5, {}, single);
+    omp_set_num_threads(threads);
+#else
+    grid.find(c.x, c.r, 0.5, {}, single);
+#endif
+    BruteForceSearch brute;
+    brute.find(c.x, c.r, 0.5, {}, brute_pairs);
+    CHECK(multi == single);
+    CHECK(multi == brute_pairs);
 }
