@@ -86,8 +86,17 @@ BurstCount count_bursts(const std::vector<int64_t>& steps, double tc, int64_t pe
 struct RunSink final : EventSink {
     std::vector<int64_t> break_steps;
     std::vector<CurvePoint> curve;
+    int64_t stretch_compressive = 0, stretch_tensile = 0, bend = 0, clamped = 0;
+    double energy = 0;
     void on_breaks(std::span<const BreakEvent> events) override {
-        for (const auto& e : events) break_steps.push_back(e.step);
+        for (const auto& e : events) {
+            break_steps.push_back(e.step);
+            if (e.mode == BreakMode::bend) ++bend;
+            else if (e.axial_strain < 0) ++stretch_compressive;
+            else ++stretch_tensile;
+            clamped += e.clamped;
+            energy += e.energy;
+        }
     }
     void on_curve(const CurvePoint& p) override { curve.push_back(p); }
     void on_progress(const Progress& p) override {
@@ -181,6 +190,10 @@ int main(int argc, char** argv) {
     std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams\n",
                 bursts.bursts ? 100.0 * bursts.post_peak_bursts / bursts.bursts : 0.0,
                 r.breaks ? 100.0 * bursts.post_peak_breaks / r.breaks : 0.0);
+    std::printf("break modes: stretch-compressive %lld, stretch-tensile %lld, bend %lld; next to a clamp %lld; "
+                "released energy %.4g\n",
+                static_cast<long long>(sink.stretch_compressive), static_cast<long long>(sink.stretch_tensile),
+                static_cast<long long>(sink.bend), static_cast<long long>(sink.clamped), sink.energy);
     print_stages(r.stages, r.wall_seconds);
     if (!curve_file.empty()) {
         std::ofstream out(curve_file);
