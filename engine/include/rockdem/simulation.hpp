@@ -47,7 +47,10 @@ struct NonFiniteError : std::runtime_error {
 };
 
 /// Runs strain-controlled compression of `sample` to failure. Throws Cancelled, NonFiniteError,
-/// std::invalid_argument.
+/// std::invalid_argument. Threads: OpenMP, config.threads lanes (0 = all cores), three fork-joins
+/// per step. On an oversubscribed machine run with OMP_WAIT_POLICY=PASSIVE: with libgomp's
+/// default spinning a preempted lane stalls every barrier for a time slice (measured 30 ms/step
+/// instead of 1.4 ms at N = 2000 with 2 threads under load 10).
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink,
                           const CancelFlag* cancel = nullptr);
 
