@@ -124,6 +124,15 @@ struct StoredBreak {
     std::optional<double> strain;       ///< the sample's strain at that moment
 };
 
+/// A run's events as columns, for projections over many events (load_event_columns): the
+/// i-th entry of each vector belongs to event seq[i]. `strain` is empty for imported runs.
+struct EventColumns {
+    std::vector<int64_t> seq;
+    std::vector<double> t, x, y, z, energy;
+    std::vector<double> strain;
+    std::size_t size() const { return seq.size(); }
+};
+
 /// One row of an external catalogue (import_events).
 struct ImportedEvent {
     double t = 0, x = 0, y = 0, z = 0, energy = 0;

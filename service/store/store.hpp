@@ -80,6 +80,9 @@ public:
     /// Events with seq > after_seq in seq order, at most `limit` (negative = all).
     std::vector<StoredBreak> load_events(int64_t run_id, int64_t after_seq = 0,
                                          int64_t limit = -1) const;
+    /// All events of a run in seq order as columns (t, x, y, z, energy, strain): the compact
+    /// form for burst projections over long runs.
+    EventColumns load_event_columns(int64_t run_id) const;
     int64_t count_events(int64_t run_id) const;
     /// Appends an external catalogue's events to a run of kind 'imported' in one transaction,
     /// sorted stably by t, seq continuing after the stored ones. Rejects non-finite values

@@ -251,6 +251,34 @@ std::vector<StoredBreak> Store::load_events(int64_t run_id, int64_t after_seq, i
     return out;
 }
 
+EventColumns Store::load_event_columns(int64_t run_id) const {
+    std::lock_guard lock(impl_->mutex);
+    Db& db = *impl_->db;
+    EventColumns c;
+    auto n = static_cast<std::size_t>([&] {
+        Stmt count(db, "SELECT breaks FROM runs WHERE id = ?1");
+        count.bind(1, run_id);
+        return count.step() ? count.int64(0) : 0;
+    }());
+    for (auto* v : {&c.t, &c.x, &c.y, &c.z, &c.energy, &c.strain}) v->reserve(n);
+    c.seq.reserve(n);
+    Stmt s(db, "SELECT seq, t, x, y, z, energy, strain FROM break_events WHERE run_id = ?1 ORDER BY seq");
+    s.bind(1, run_id);
+    bool has_strain = true;
+    while (s.step()) {
+        c.seq.push_back(s.int64(0));
+        c.t.push_back(s.real(1));
+        c.x.push_back(s.real(2));
+        c.y.push_back(s.real(3));
+        c.z.push_back(s.real(4));
+        c.energy.push_back(s.real(5));
+        has_strain = has_strain && !s.is_null(6);
+        if (has_strain) c.strain.push_back(s.real(6));
+    }
+    if (!has_strain) c.strain.clear();
+    return c;
+}
+
 int64_t Store::count_events(int64_t run_id) const {
     std::lock_guard lock(impl_->mutex);
     Stmt s(*impl_->db, "SELECT count(*) FROM break_events WHERE run_id = ?1");

@@ -47,7 +47,7 @@ public:
           curve_(db,
                  "INSERT INTO curve_points (run_id, step, strain, stress, stress_top, stress_bottom, broken, "
                  "kinetic_energy, beam_energy) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)"),
-          run_(db, "UPDATE runs SET breaks = ?2, steps = max(steps, ?3) WHERE id = ?1"),
+          run_(db, "UPDATE runs SET breaks = ?2, steps = max(steps, ?3) WHERE id = ?1 AND status = 'running'"),
           job_(db,
                "UPDATE jobs SET progress_phase = ?2, progress_step = ?3, progress_strain = ?4, "
                "progress_fraction = ?5 WHERE id = ?1") {
@@ -97,6 +97,12 @@ private:
         }
         if (progress) step = std::max(step, progress->step);
         run_.bind(1, run_id_).bind(2, seq).bind(3, step).run();
+        // Events belong to a running run only: if it was finished (or marked interrupted)
+        // meanwhile, this batch is rolled back and the writer stops with this error.
+        if (sqlite3_changes(db_.handle()) != 1)
+            throw StoreError(db_.path(), "run " + std::to_string(run_id_) +
+                                             " is no longer 'running' (finished or recovered by another process); "
+                                             "its events are not appended");
         if (progress && job_id_)
             job_.bind(1, *job_id_)
                 .bind(2, phase_name(progress->phase))

@@ -27,7 +27,8 @@ struct WriterOptions {
                                                 ///< also the most events in one transaction
     std::chrono::milliseconds max_latency{200}; ///< longest an event waits to be committed
     std::optional<int64_t> job_id;              ///< mirror on_progress into this job's row
-    OpenOptions open;
+    /// A run should not fail because another connection held the lock for a while.
+    OpenOptions open{60000};
 };
 
 class StoreWriter final : public EventSink {

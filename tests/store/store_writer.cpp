@@ -175,3 +175,54 @@ TEST_CASE("a writer refuses a run that is unknown or not running", "[store][writ
     store.finish_run(run_id, RunFinish{});
     CHECK_THROWS_WITH(StoreWriter(path, run_id), Catch::Contains("not 'running'"));
 }
+
+TEST_CASE("events are not appended to a run that is no longer running", "[store][writer][errors]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    auto run_id = begin_simulated_run(store);
+    StoreWriter writer(path, run_id);
+    std::vector<BreakEvent> first{synthetic_event(1)};
+    writer.on_breaks(first);
+    writer.flush();
+    store.finish_run(run_id, RunFinish{});  // too early: the writer is still open
+    std::vector<BreakEvent> late{synthetic_event(2)};
+    writer.on_breaks(late);
+    CHECK_THROWS_WITH(writer.close(), Catch::Contains("no longer 'running'"));
+    CHECK(store.count_events(run_id) == 1);
+    CHECK(store.get_run(run_id)->breaks == 1);
+}
+
+TEST_CASE("the column loader returns the events in seq order", "[store][writer]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    auto run_id = begin_simulated_run(store);
+    {
+        StoreWriter writer(path, run_id);
+        stream(writer, 50, 4);
+        writer.close();
+    }
+    auto c = store.load_event_columns(run_id);
+    REQUIRE(c.size() == 50);
+    REQUIRE(c.strain.size() == 50);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        auto want = synthetic_event(static_cast<int64_t>(k) + 1);
+        CHECK(c.seq[k] == static_cast<int64_t>(k) + 1);
+        CHECK(c.t[k] == static_cast<double>(want.step));
+        CHECK(c.x[k] == want.midpoint.x);
+        CHECK(c.z[k] == want.midpoint.z);
+        CHECK(c.energy[k] == want.energy);
+        CHECK(c.strain[k] == want.strain);
+    }
+    NewRun imported;
+    imported.kind = RunKind::imported;
+    imported.tc = 1;
+    std::vector<ImportedEvent> rows{{2, 0, 0, 0, 1}, {1, 0, 0, 0, 3}};
+    auto id = store.create_imported_run(imported, rows);
+    auto ic = store.load_event_columns(id);
+    CHECK(ic.size() == 2);
+    CHECK(ic.strain.empty());
+    CHECK(ic.energy[0] == 3);
+    CHECK(store.load_event_columns(999).size() == 0);
+}
