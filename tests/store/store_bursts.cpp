@@ -25,7 +25,7 @@ BurstRow burst(int64_t idx, double first_t) {
 }
 }  // namespace
 
-TEST_CASE("bursts are cached per run and tc; an empty set is a cached answer", "[store][bursts]") {
+TEST_CASE("bursts are cached per run and tc, and an empty set is a cached answer", "[store][bursts]") {
     TempDir dir;
     auto store = Store::open(dir / "s.sqlite");
     auto run_id = begin_simulated_run(store);
