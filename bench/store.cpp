@@ -174,7 +174,9 @@ int breaks_at(int64_t s, double mean) {
 }
 
 struct Timing {
-    double wall = 0;        ///< the loop including close(): until every event is durable
+    double wall = 0;          ///< the loop including close(): until every event is durable
+    double close = 0;         ///< of which close(): last commit, checkpoint, fsync, join
+    double writer_cpu = 0;    ///< CPU of the writer thread
     double stepping_cpu = 0;  ///< CPU of the stepping thread alone
 };
 
@@ -200,15 +202,20 @@ Timing stepping_loop(EventSink& sink, const Options& o, double mean_breaks, int6
         }
         sink.on_progress({Phase::loading, s, 1.8e-7 * static_cast<double>(s), static_cast<double>(s) / o.steps});
     }
-    if (auto* w = dynamic_cast<StoreWriter*>(&sink)) w->close();  // the run is not done until durable
+    double loop = seconds_since(t0), writer_cpu = 0;
+    if (auto* w = dynamic_cast<StoreWriter*>(&sink)) {
+        w->close();  // the run is not done until every event is durable
+        writer_cpu = w->writer_cpu_seconds();
+    }
     *emitted = k;
-    return {seconds_since(t0), thread_cpu() - c0};
+    double wall = seconds_since(t0);
+    return {wall, wall - loop, writer_cpu, thread_cpu() - c0};
 }
 
 void slowdown(const Options& o) {
     auto path = o.dir / "bench_store_slowdown.sqlite";
     for (double mean : {0.25, 4.0, 40.0}) {
-        std::vector<double> null_wall, store_wall, null_cpu, store_cpu;
+        std::vector<double> null_wall, store_wall, null_cpu, store_cpu, store_close, writer_cpu;
         int64_t emitted = 0;
         for (int rep = 0; rep < 5; ++rep) {  // alternate, so drifts of a shared machine hit both
             NullSink null;
@@ -220,14 +227,18 @@ void slowdown(const Options& o) {
             null_cpu.push_back(a.stepping_cpu);
             store_wall.push_back(b.wall);
             store_cpu.push_back(b.stepping_cpu);
+            store_close.push_back(b.close);
+            writer_cpu.push_back(b.writer_cpu);
         }
         // The fastest of 5: the least disturbed by other jobs on the machine.
         auto best = [](std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); };
         double nw = best(null_wall), sw = best(store_wall), nc = best(null_cpu), sc = best(store_cpu);
+        double cl = best(store_close), wc = best(writer_cpu);
         std::printf("slowdown at %5.2f breaks/step (%lld breaks, %lld steps of %.0f us): wall NullSink %.3f s, "
-                    "StoreWriter %.3f s (%+.1f %%); stepping-thread CPU %.3f s vs %.3f s (%+.1f %%)\n",
+                    "StoreWriter %.3f s (%+.1f %%, of which close() %.3f s); stepping-thread CPU %.3f s vs %.3f s "
+                    "(%+.1f %%); writer-thread CPU %.3f s\n",
                     mean, static_cast<long long>(emitted), static_cast<long long>(o.steps), 1e6 * nw / o.steps, nw,
-                    sw, 100.0 * (sw - nw) / nw, nc, sc, 100.0 * (sc - nc) / nc);
+                    sw, 100.0 * (sw - nw) / nw, cl, nc, sc, 100.0 * (sc - nc) / nc, wc);
     }
 }
 
