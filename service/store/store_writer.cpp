@@ -246,7 +246,7 @@ struct StoreWriter::Impl {
         }
     }
 
-    /// Waits (outside any lock) for room in the queue; the caller then appends under `lock`.
+    /// Waits (the lock released meanwhile) for room in the queue; the caller then appends.
     void wait_for_room(std::unique_lock<std::mutex>& lock, std::size_t incoming) {
         space.wait(lock, [&] {
             return failed || pending.events.empty() ||
