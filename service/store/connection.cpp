@@ -40,10 +40,22 @@ void check_creatable(const fs::path& path) {
                                    std::strerror(errno) + ")");
 }
 
-/// Reads the header fields without writing anything. A file that is not SQLite fails here.
-int read_version(Db& db) {
+/// What identifies a file as a rockdem store, read in one statement so that the three values
+/// come from one snapshot (another process may be applying migration 1 right now).
+struct Header {
+    int version = 0;          ///< PRAGMA user_version
+    int64_t application_id = 0;
+    int64_t objects = 0;      ///< tables, indexes, triggers in sqlite_schema
+};
+
+/// Reads the header without writing anything. A file that is not SQLite fails here.
+Header read_header(Db& db) {
     try {
-        return static_cast<int>(db.query_int("PRAGMA user_version", "reading the schema version"));
+        Stmt s(db,
+               "SELECT (SELECT user_version FROM pragma_user_version), "
+               "(SELECT application_id FROM pragma_application_id), (SELECT count(*) FROM sqlite_schema)");
+        if (!s.step()) throw StoreError(db.path(), "reading the store header", "no row returned");
+        return {static_cast<int>(s.int64(0)), s.int64(1), s.int64(2)};
     } catch (const StoreError& e) {
         if ((e.sqlite_code() & 0xff) == SQLITE_NOTADB)
             throw StoreError(db.path(), "is not a rockdem store (not a SQLite database)", e.sqlite_message(),
@@ -53,21 +65,19 @@ int read_version(Db& db) {
 }
 
 /// Refuses SQLite files that belong to something else, and stores newer than this build.
-void check_identity(Db& db, int version) {
+void check_identity(Db& db, const Header& h) {
     int latest = Store::latest_schema_version();
-    if (version == 0) {
-        auto objects = db.query_int("SELECT count(*) FROM sqlite_schema", "reading the schema");
-        if (objects != 0)
+    if (h.version == 0) {
+        if (h.objects != 0)
             throw StoreError(db.path(), "is a SQLite database but not a rockdem store (schema version 0 with " +
-                                            std::to_string(objects) + " objects); refusing to touch it");
+                                            std::to_string(h.objects) + " objects); refusing to touch it");
         return;
     }
-    auto app = db.query_int("PRAGMA application_id", "reading the application id");
-    if (app != kApplicationId)
+    if (h.application_id != kApplicationId)
         throw StoreError(db.path(), "is a SQLite database but not a rockdem store (application_id " +
-                                        std::to_string(app) + ")");
-    if (version > latest)
-        throw StoreError(db.path(), "has schema version " + std::to_string(version) +
+                                        std::to_string(h.application_id) + ")");
+    if (h.version > latest)
+        throw StoreError(db.path(), "has schema version " + std::to_string(h.version) +
                                         ", newer than this rockdem understands (" + std::to_string(latest) +
                                         "); use a newer rockdem");
 }
@@ -101,7 +111,7 @@ std::unique_ptr<Db> open_writer_connection(const fs::path& path, const OpenOptio
     check_creatable(path);
     auto db = std::make_unique<Db>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     set_busy_timeout(*db, options);
-    check_identity(*db, read_version(*db));
+    check_identity(*db, read_header(*db));
     enable_wal(*db);
     set_synchronous_normal(*db);
     enable_foreign_keys(*db);
@@ -114,10 +124,10 @@ std::unique_ptr<Db> open_reader_connection(const fs::path& path, const OpenOptio
     if (!fs::is_regular_file(path, ec)) throw StoreError(path, "no store at this path");
     auto db = std::make_unique<Db>(path, SQLITE_OPEN_READONLY);
     set_busy_timeout(*db, options);
-    int version = read_version(*db);
-    check_identity(*db, version);
-    if (version < Store::latest_schema_version())
-        throw StoreError(path, "has schema version " + std::to_string(version) + ", older than this rockdem's " +
+    auto header = read_header(*db);
+    check_identity(*db, header);
+    if (header.version < Store::latest_schema_version())
+        throw StoreError(path, "has schema version " + std::to_string(header.version) + ", older than this rockdem's " +
                                    std::to_string(Store::latest_schema_version()) +
                                    "; open it read-write once (e.g. `rockdem run`) to migrate it");
     db->exec("PRAGMA query_only=ON", "making the connection query-only");

@@ -191,3 +191,32 @@ TEST_CASE("a read-only store answers queries and refuses writes", "[store][open]
     CHECK(ro.count_jobs() == 0);
     CHECK(file_bytes(path) == before);
 }
+
+TEST_CASE("processes opening a new store at once migrate it exactly once", "[store][open]") {
+    TempDir dir;
+    auto path = dir / "race.sqlite";
+    std::vector<pid_t> children;
+    for (int k = 0; k < 4; ++k) {
+        pid_t pid = fork();
+        if (pid == 0) {
+            try {
+                auto store = Store::open(path);
+                store.enqueue_job("{}");
+                _exit(store.schema_version() == Store::latest_schema_version() ? 0 : 1);
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "child: %s\n", e.what());
+                _exit(2);
+            }
+        }
+        children.push_back(pid);
+    }
+    for (auto pid : children) {
+        int status = 0;
+        waitpid(pid, &status, 0);
+        CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    }
+    RawDb raw(path);
+    CHECK(raw.one("PRAGMA user_version") == Store::latest_schema_version());
+    CHECK(raw.one("SELECT count(*) FROM jobs") == 4);
+    CHECK(raw.text("PRAGMA integrity_check") == "ok");
+}
