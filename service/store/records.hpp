@@ -175,7 +175,8 @@ struct JobRecord {
     std::string created_at;
     std::optional<std::string> started_at, finished_at;
     JobProgress progress;
-    std::optional<std::string> error;
+    std::optional<std::string> error;   ///< why it failed/was cancelled; on a re-queued job a note
+                                        ///< saying why (show it to users only when failed)
     std::optional<int64_t> run_id;
     std::optional<ProcessIdentity> worker;  ///< while running (and after, for the record)
     int64_t attempts = 0;               ///< times claimed
