@@ -124,6 +124,15 @@ struct StoredBreak {
     std::optional<double> strain;       ///< the sample's strain at that moment
 };
 
+/// A run's events as columns, for projections over many events (load_event_columns): the
+/// i-th entry of each vector belongs to event seq[i]. `strain` is empty for imported runs.
+struct EventColumns {
+    std::vector<int64_t> seq;
+    std::vector<double> t, x, y, z, energy;
+    std::vector<double> strain;
+    std::size_t size() const { return seq.size(); }
+};
+
 /// One row of an external catalogue (import_events).
 struct ImportedEvent {
     double t = 0, x = 0, y = 0, z = 0, energy = 0;
@@ -166,7 +175,8 @@ struct JobRecord {
     std::string created_at;
     std::optional<std::string> started_at, finished_at;
     JobProgress progress;
-    std::optional<std::string> error;
+    std::optional<std::string> error;   ///< why it failed/was cancelled; on a re-queued job a note
+                                        ///< saying why (show it to users only when failed)
     std::optional<int64_t> run_id;
     std::optional<ProcessIdentity> worker;  ///< while running (and after, for the record)
     int64_t attempts = 0;               ///< times claimed
