@@ -1,0 +1,156 @@
+// `rockdem import`, `rockdem bursts` and `rockdem stats` through the real binary on a real
+// temporary SQLite file: a synthetic catalogue whose bursts are known by construction.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+struct Result {
+    int code;
+    std::string out;   ///< stdout
+    std::string err;   ///< stderr
+};
+
+class Scratch {
+public:
+    Scratch() {
+        std::string tmpl = (std::filesystem::temp_directory_path() / "rockdem-cli-XXXXXX").string();
+        REQUIRE(mkdtemp(tmpl.data()) != nullptr);
+        dir_ = tmpl;
+    }
+    ~Scratch() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir_, ec);
+    }
+    std::string operator/(const std::string& name) const { return (dir_ / name).string(); }
+    Result run(const std::string& args) const {
+        const std::string err_file = *this / "stderr.txt";
+        std::string cmd = "cd '" + dir_.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" + err_file + "'";
+        FILE* p = popen(cmd.c_str(), "r");
+        REQUIRE(p != nullptr);
+        std::string out;
+        std::array<char, 4096> buf{};
+        while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+        int status = pclose(p);
+        std::ifstream e(err_file);
+        std::string err((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+    }
+
+private:
+    std::filesystem::path dir_;
+};
+
+// 400 planted bursts: inside one, events 0–0.9 time units apart; between, ≥ 1.5 apart; tc = 1.
+// Sizes cycle 1..5 so the catalogue has 1200 events and burst k has size k % 5 + 1.
+void write_catalogue(const std::string& path) {
+    std::ofstream f(path);
+    f << "energy,t,x,y,z\n";  // any column order
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    double t = 0;
+    for (int b = 0; b < 400; ++b) {
+        for (int k = 0; k <= b % 5; ++k) {
+            if (k > 0) t += 0.9 * u(rng);
+            f << 1 + u(rng) << "," << t << "," << u(rng) << "," << u(rng) << "," << u(rng) << "\n";
+        }
+        t += 1.5 + 3 * u(rng);
+    }
+}
+}  // namespace
+
+TEST_CASE("rockdem import stores a catalogue; bursts and stats read it back", "[cli][import][bursts][stats]") {
+    Scratch s;
+    write_catalogue(s / "ae.csv");
+    auto imp = s.run("import ae.csv --tc 1 --db ae.sqlite --time-unit s");
+    REQUIRE(imp.code == 0);
+    CHECK(imp.out == "1\n");
+    CHECK(imp.err.find("1200 events") != std::string::npos);
+
+    auto js = s.run("bursts --run 1 --db ae.sqlite");
+    REQUIRE(js.code == 0);
+    auto bursts = nlohmann::json::parse(js.out);
+    REQUIRE(bursts.size() == 400);
+    for (int k = 0; k < 400; ++k) REQUIRE(bursts[k]["size"] == k % 5 + 1);
+    CHECK(bursts[0]["wait_before"].is_null());
+    CHECK(bursts[399]["wait_after"].is_null());
+    CHECK(bursts[0]["phase"].is_null());
+    CHECK(bursts[0]["strain"].is_null());
+
+    auto csv = s.run("bursts --run 1 --db ae.sqlite --format csv");
+    REQUIRE(csv.code == 0);
+    CHECK(csv.out.rfind("index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase\n", 0) == 0);
+    CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 401);
+
+    // A larger tc merges bursts: 1.5 + 3u gaps are all < 5.
+    auto merged = nlohmann::json::parse(s.run("bursts --run 1 --db ae.sqlite --tc 5").out);
+    CHECK(merged.size() == 1);
+    CHECK(merged[0]["size"] == 1200);
+
+    auto st = s.run("stats --run 1 --db ae.sqlite --bootstrap 10");
+    REQUIRE(st.code == 0);
+    auto stats = nlohmann::json::parse(st.out);
+    CHECK(stats["tc"] == 1);
+    CHECK(stats["phases"]["all"]["bursts"] == 400);
+    CHECK(stats["phases"]["all"]["breaks"] == 1200);
+    CHECK(stats["phases"]["pre"].is_null());
+    CHECK(stats["phases"]["all"]["size"]["discrete"] == true);
+    CHECK(stats["phases"]["all"]["size"]["bins"].size() == 5);
+
+    // A second import is a second run; the pooled stats bootstrap whole runs.
+    REQUIRE(s.run("import ae.csv --tc 1 --db ae.sqlite").out == "2\n");
+    auto pooled = nlohmann::json::parse(s.run("stats --run 1,2 --db ae.sqlite --bootstrap 5").out);
+    CHECK(pooled["bootstrap_unit"] == "run");
+    CHECK(pooled["phases"]["all"]["bursts"] == 800);
+}
+
+TEST_CASE("import, bursts and stats reject bad input with exit 2 and say where", "[cli][import][bursts][stats]") {
+    Scratch s;
+    {
+        std::ofstream(s / "bad_header.csv") << "t,x,y,z,energy,amplitude\n1,0,0,0,1\n";
+        std::ofstream(s / "bad_value.csv") << "t,x,y,z,energy\n1,0,0,0,1\n2,0,zero,0,1\n";
+        std::ofstream(s / "negative.csv") << "t,x,y,z,energy\n1,0,0,0,-1\n";
+        std::ofstream(s / "short.csv") << "t,x,y,z,energy\n1,0,0\n";
+        std::ofstream(s / "good.csv") << "t,x,y,z,energy\n1,0,0,0,1\n5,0,0,0,2\n";
+    }
+    auto h = s.run("import bad_header.csv --tc 1 --db x.sqlite");
+    CHECK(h.code == 2);
+    CHECK(h.err.find("bad_header.csv:1: unknown column 'amplitude'") != std::string::npos);
+    auto v = s.run("import bad_value.csv --tc 1 --db x.sqlite");
+    CHECK(v.code == 2);
+    CHECK(v.err.find("bad_value.csv:3: column 'y': 'zero' is not a finite number") != std::string::npos);
+    CHECK(s.run("import negative.csv --tc 1 --db x.sqlite").err.find("negative") != std::string::npos);
+    CHECK(s.run("import short.csv --tc 1 --db x.sqlite").code == 2);
+    CHECK(s.run("import missing.csv --tc 1 --db x.sqlite").code == 2);
+    auto no_tc = s.run("import good.csv --db x.sqlite");
+    CHECK(no_tc.code == 2);
+    CHECK(no_tc.err.find("--tc") != std::string::npos);
+    CHECK(s.run("import good.csv --tc -3 --db x.sqlite").code == 2);
+    CHECK_FALSE(std::filesystem::exists(s / "x.sqlite"));  // nothing stored for bad input
+
+    REQUIRE(s.run("import good.csv --tc 1 --db x.sqlite").code == 0);
+    auto unknown = s.run("bursts --run 7 --db x.sqlite");
+    CHECK(unknown.code == 2);
+    CHECK(unknown.err.find("no run with id 7") != std::string::npos);
+    CHECK(s.run("bursts --run 1 --db x.sqlite --format xml").code == 2);
+    CHECK(s.run("bursts --run one --db x.sqlite").code == 2);
+    CHECK(s.run("bursts --run 1 --db absent.sqlite").code == 2);
+    CHECK_FALSE(std::filesystem::exists(s / "absent.sqlite"));
+    CHECK(s.run("stats --db x.sqlite").code == 2);
+    CHECK(s.run("stats --run 1,x --db x.sqlite").code == 2);
+    CHECK(s.run("stats --run 1 --db x.sqlite --phase middle").code == 2);
+    // Two events give one burst each: too few to fit, but a valid answer.
+    auto few = s.run("stats --run 1 --db x.sqlite");
+    CHECK(few.code == 0);
+    CHECK(nlohmann::json::parse(few.out)["phases"]["all"]["size"]["fit"].is_null());
+    for (auto cmd : {"import", "bursts", "stats"}) CHECK(s.run(std::string(cmd) + " --help").code == 0);
+}
