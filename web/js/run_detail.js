@@ -49,6 +49,7 @@ export function mountRunDetail(view, { id, params }) {
   const tcParam = params.get('tc');
   const state = { run: null, job: null, stopped: false };
   let lastCurveDraw = 0;
+  const isActive = () => Boolean(state.job && ACTIVE_STATES.has(jobFields.state(state.job)));
 
   const header = el('div', { class: 'panel-head' }, el('h1', {}, `Run #${id}`));
   const headerErr = el('div');
@@ -146,8 +147,12 @@ export function mountRunDetail(view, { id, params }) {
     if (!tcInput.value && Number.isFinite(runFields.tc(r))) tcInput.placeholder = String(runFields.tc(r));
   }
 
+  const isImported = () => runFields.kind(state.run ?? {}) === 'imported';
+
   function drawFig2() {
-    if (curveError && burstsError) {
+    if (isImported()) {
+      emptyPlot(fig2.plot, 'An imported catalogue has no constitutive curve and no strain; its bursts are in the statistics below.');
+    } else if (curveError && burstsError) {
       emptyPlot(fig2.plot, 'Neither the curve nor the bursts could be read.');
     } else if (curve || bursts) {
       drawCurveWithBursts(fig2.plot, curve ?? curveColumns([]), bursts ?? [], {
@@ -161,7 +166,7 @@ export function mountRunDetail(view, { id, params }) {
 
   async function loadCurveAndBursts() {
     const tc = tcValue();
-    const [c, b] = await Promise.allSettled([api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
+    const [c, b] = await Promise.allSettled([isImported() ? [] : api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
     if (c.status === 'fulfilled') { curve = curveColumns(c.value); curveError = null; } else curveError = c.reason;
     if (b.status === 'fulfilled') { bursts = b.value; burstsError = null; } else burstsError = b.reason;
     lastCurveDraw = Date.now();
@@ -170,8 +175,7 @@ export function mountRunDetail(view, { id, params }) {
   }
 
   async function loadStats() {
-    const imported = runFields.kind(state.run ?? {}) === 'imported';
-    const phases = imported ? [{ key: 'all', label: 'all bursts', color: COLORS.pre }] : PHASES;
+    const phases = isImported() ? [{ key: 'all', label: 'all bursts', color: COLORS.pre }] : PHASES;
     const tc = tcParam ? tcValue() : undefined;
     const answers = await Promise.allSettled(phases.map((p) => api.stats(id, { tc, phase: p.key })));
     const failures = answers.filter((a) => a.status === 'rejected').map((a) => a.reason);
@@ -232,12 +236,15 @@ export function mountRunDetail(view, { id, params }) {
   }
 
   async function cancel(job) {
+    const wasActive = isActive();
     try {
       await api.cancelJob(jobFields.id(job));
     } catch (e) {
       headerErr.replaceChildren(errorBox(e, 'Cancel'));
     }
     await refreshJob();
+    // A job that stopped at once leaves the poller nothing to notice: reload the run here.
+    if (wasActive && !isActive()) await loadAll();
   }
 
   async function refreshJob() {
@@ -264,7 +271,6 @@ export function mountRunDetail(view, { id, params }) {
     await Promise.all([loadCurveAndBursts(), loadStats()]);
   }
 
-  const isActive = () => state.job && ACTIVE_STATES.has(jobFields.state(state.job));
   // While the run's job is active: its progress every 1.5 s, the curve so far every 6 s, and
   // everything once more when it ends.
   const poller = poll(async () => {

@@ -37,7 +37,8 @@ struct LoadingResult {
     int threads = 1;
 };
 
-/// A non-finite position or velocity: the run is unstable (Δt too large or bad input).
+/// A non-finite position or velocity, or a runaway particle (moving more than H_s/10 per step
+/// or rotating more than 1 rad per step): the run is unstable (Δt too large or bad input).
 struct NonFiniteError : std::runtime_error {
     NonFiniteError(int64_t step_, int64_t particle_, const std::string& what)
         : std::runtime_error(what), step(step_), particle(particle_) {}
@@ -55,12 +56,13 @@ struct BenchResult {
     int threads = 1;
     double seconds = 0, particle_steps_per_second = 0;
     StageTimes stages;
+    double cpu_seconds = 0;  ///< process CPU time of the timed steps (all threads; shows a busy machine)
 };
 
 /// Times `steps` loading steps (breaking on, from the intact sample).
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps);
 
-/// The stable Δt bound of §5.4 for this sample (C = 0.3).
+/// The stable Δt bound of §5.4 for this sample (C = 0.3), for density ρ = 1 (it scales with √ρ).
 double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);
 
 /// Upper-bound (affine) estimate of the P-wave speed c_L of the bonded sample in R_min/τ0,
