@@ -116,6 +116,10 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     }
 
     SortedSample sample(std::vector<double>(values.begin(), values.end()), opt.discrete);
+    if (!(sample.values().front() < sample.values().back())) {
+        out["note"] = "all values are equal: no fit";
+        return out;
+    }
     XminScan scan = scan_xmin(sample, opt.scan);
     for (const auto& c : scan.candidates)
         out["exponent_vs_xmin"].push_back({{"xmin", c.xmin}, {"alpha", c.alpha}, {"sigma", c.sigma}, {"n", c.n}, {"D", c.D}});

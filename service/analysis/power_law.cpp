@@ -131,8 +131,11 @@ XminScan scan_xmin(const SortedSample& s, const XminScanOptions& opt) {
     // Distinct values that still leave `need` points at or above them.
     const double top = x[x.size() - static_cast<std::size_t>(need)];
     std::vector<double> distinct;
-    for (std::size_t k = 0; k < x.size() && x[k] <= top; ++k)
+    // A tail of one repeated value has no exponent: candidates stay below the largest value.
+    for (std::size_t k = 0; k < x.size() && x[k] <= top && x[k] < x.back(); ++k)
         if (distinct.empty() || x[k] != distinct.back()) distinct.push_back(x[k]);
+    if (distinct.empty())
+        throw std::invalid_argument("scan_xmin: no candidate xmin leaves two distinct values in the tail");
     std::vector<double> candidates;
     const int m = std::max(2, opt.max_candidates);
     if (static_cast<int>(distinct.size()) <= m) {

@@ -69,7 +69,8 @@ struct XminScan {
 /// CSN's xmin choice. Candidates are the distinct sample values with ≥ min_tail points at or
 /// above them, thinned to max_candidates log-spaced values when there are more (for continuous
 /// data every value is distinct, and scanning all of them would cost O(n²)).
-/// Throws std::invalid_argument when fewer than min_tail (or 2) points are available.
+/// Candidates lie below the largest value (a tail needs two distinct values). Throws
+/// std::invalid_argument when fewer than min_tail (or 2) points are available or no candidate exists.
 XminScan scan_xmin(const SortedSample& s, const XminScanOptions& options = {});
 
 }  // namespace rockdem::analysis

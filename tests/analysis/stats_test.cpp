@@ -270,3 +270,15 @@ TEST_CASE("stats of an imported run (no curve) have no pre/post phases", "[analy
     CHECK(s["peak_strain"].is_null());
     CHECK_THROWS_AS(compute_stats(std::span<const RunBursts>(&run, 1), 25, {.phases = {"middle"}}), std::invalid_argument);
 }
+
+TEST_CASE("a sample of one repeated value gets bins but no fit, with a note", "[analysis][stats]") {
+    std::vector<double> v(300, 4.0);
+    auto j = analyse_distribution(v, {}, 1, DistributionOptions{.discrete = true, .bootstrap = 5});
+    CHECK(j["fit"].is_null());
+    CHECK(j["power_law"].is_null());
+    CHECK(j["note"].get<std::string>().find("all values are equal") != std::string::npos);
+    CHECK(j["bins"].size() == 1);
+    // Two values: the tail at the smaller one is fittable.
+    v.resize(600, 9.0);
+    CHECK_FALSE(analyse_distribution(v, {}, 1, DistributionOptions{.discrete = true, .bootstrap = 5})["fit"].is_null());
+}
