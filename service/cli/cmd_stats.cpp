@@ -10,10 +10,12 @@
 namespace rockdem::cli {
 namespace {
 
-std::vector<std::string> parse_phases(const std::string& text) {
-    if (text == "all") return {"all", "pre", "post"};
-    if (text == "pre" || text == "post") return {text};
-    throw UsageError("--phase: '" + text + "' is not all, pre or post");
+// No --phase: every phase (all, pre, post); --phase X: only X, as GET /runs/ID/stats?phase=X.
+std::vector<std::string> parse_phases(const Args& args) {
+    auto text = args.get("phase");
+    if (!text) return {"all", "pre", "post"};
+    if (*text == "all" || *text == "pre" || *text == "post") return {*text};
+    throw UsageError("--phase: '" + *text + "' is not all, pre or post");
 }
 
 int run_stats(const Args& args) {
@@ -22,7 +24,7 @@ int run_stats(const Args& args) {
     analysis::StatsOptions opt;
     opt.bootstrap = static_cast<int>(args.get_int("bootstrap", opt.bootstrap, 0, 100000));
     opt.seed = static_cast<uint64_t>(args.get_int("seed", 1, 0, std::numeric_limits<int64_t>::max()));
-    opt.phases = parse_phases(args.get_or("phase", "all"));
+    opt.phases = parse_phases(args);
     auto store = open_existing_store(args);
     nlohmann::json out;
     try {
@@ -44,11 +46,12 @@ ROCKDEM_COMMAND({"stats",
                  "errors, the pure and truncated power laws with likelihood-ratio tests, exponent vs\n"
                  "xmin, the scaling relations, consecutive-burst distances and C(r). With several runs\n"
                  "(e.g. --run 3,4,5, different seeds) the statistics are pooled and the bootstrap\n"
-                 "resamples whole runs. --phase all (default) gives all, pre and post.",
+                 "resamples whole runs. Without --phase the answer holds the phases all, pre and post;\n"
+                 "--phase X holds only X.",
                  {{"run", true, "run id, or a comma-separated list of run ids to pool"},
                   {"db", true, "store file (default rockdem.sqlite)"},
                   {"tc", true, "correlation time (default: each run's tc)"},
-                  {"phase", true, "all (default: all, pre and post), pre or post"},
+                  {"phase", true, "all, pre or post: only that phase (default: all three)"},
                   {"bootstrap", true, "bootstrap replicates per fit (default 100; 0 = none)"},
                   {"seed", true, "seed of the bootstrap (default 1)"}},
                  0,

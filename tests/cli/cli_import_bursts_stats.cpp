@@ -106,6 +106,11 @@ TEST_CASE("rockdem import stores a catalogue; bursts and stats read it back", "[
     CHECK(stats["phases"]["all"]["size"]["discrete"] == true);
     CHECK(stats["phases"]["all"]["size"]["bins"].size() == 5);
 
+    // --phase X answers only X (as GET /runs/ID/stats?phase=X).
+    auto only_all = nlohmann::json::parse(s.run("stats --run 1 --db ae.sqlite --phase all --bootstrap 0").out);
+    CHECK(only_all["phases"].size() == 1);
+    CHECK(only_all["phases"]["all"]["size"]["fit"]["exponent_err"].is_null());  // no bootstrap
+
     // A second import is a second run; the pooled stats bootstrap whole runs.
     REQUIRE(s.run("import ae.csv --tc 1 --db ae.sqlite").out == "2\n");
     auto pooled = nlohmann::json::parse(s.run("stats --run 1,2 --db ae.sqlite --bootstrap 5").out);
