@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git curl
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libsqlite3-dev sqlite3
   libcpp-httplib-dev nlohmann-json3-dev

@@ -1,8 +1,10 @@
 // `rockdem`: one binary, subcommands as shared/contract.md lists them. main only dispatches;
 // each subcommand is a cmd_*.cpp that registers itself.
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <unistd.h>
 
 #include "command.hpp"
 #include "rockdem/version.hpp"
@@ -51,8 +53,21 @@ void print_command_help(const Command& c, std::ostream& os) {
 }  // namespace
 }  // namespace rockdem::cli
 
+namespace {
+// libgomp's default spin-waiting at barriers makes two engine threads far slower than one
+// when a core is shared with anything else (measured: 0.06–0.2 M particle-steps/s instead of
+// 1.3–1.6 M). libgomp reads OMP_WAIT_POLICY once, when it is loaded, so the binary sets it
+// and re-executes itself; an explicit setting by the user is kept.
+void ensure_passive_omp_wait(char** argv) {
+    if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
+}
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace rockdem::cli;
+    ensure_passive_omp_wait(argv);
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty()) {
         print_help(std::cerr);

@@ -248,6 +248,8 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
 }
 
 RunConfig parse_run_config_text(const std::string& text, const Limits& limits) {
+    // nlohmann's parser accepts a trailing NUL byte; a document carrying one is not JSON text.
+    if (text.find('\0') != std::string::npos) throw SyntaxError("not valid JSON: the text contains a NUL byte");
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);

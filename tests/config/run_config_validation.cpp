@@ -96,6 +96,7 @@ TEST_CASE("sample files can be refused and must come in pairs", "[config]") {
 
 TEST_CASE("text that is not JSON, or JSON that is not an object, is rejected", "[config]") {
     CHECK_THROWS_AS(parse_run_config_text("{\"seed\": "), SyntaxError);
+    CHECK_THROWS_AS(parse_run_config_text(std::string("{\"seed\": 1}\0", 12)), SyntaxError);
     CHECK(has_error(errors_of("[1, 2]"), "", "must be a JSON object"));
 }
 
