@@ -54,7 +54,7 @@ CREATE TABLE runs (
     tc                 REAL    NOT NULL CHECK (tc > 0),
     time_unit          TEXT    NOT NULL DEFAULT 'step',
     status             TEXT    NOT NULL
-        CHECK (status IN ('running', 'succeeded', 'failed', 'cancelled', 'interrupted')),
+        CHECK (status IN ('queued', 'running', 'succeeded', 'failed', 'cancelled', 'interrupted')),
     reason             TEXT,
     created_at         TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
     finished_at        TEXT,
@@ -77,7 +77,12 @@ CREATE TABLE runs (
     final_strain       REAL,
     breaks             INTEGER NOT NULL DEFAULT 0,
     steps              INTEGER NOT NULL DEFAULT 0,
-    CHECK ((kind = 'simulated') = (sample_id IS NOT NULL))
+    -- An imported run never has a sample. A simulated run has one from the moment it runs; it
+    -- lacks one only while queued (a job's run exists from POST /jobs on) or when it ended
+    -- failed or cancelled before its sample was made.
+    CHECK (kind = 'simulated' OR sample_id IS NULL),
+    CHECK (kind = 'imported' OR sample_id IS NOT NULL OR status IN ('queued', 'failed', 'cancelled')),
+    CHECK (kind = 'simulated' OR status <> 'queued')
 ) STRICT;
 CREATE INDEX runs_by_status ON runs(status);
 

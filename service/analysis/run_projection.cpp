@@ -85,7 +85,8 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
     if (run.sample_id)
         if (auto s = store.get_sample(*run.sample_id)) out.geometry = SampleGeometry{s->diameter, s->height};
 
-    const bool finished = run.status != store::RunStatus::running;
+    // A queued or running run still gains events: its bursts are never cached.
+    const bool finished = run.status != store::RunStatus::queued && run.status != store::RunStatus::running;
     const int64_t events = store.count_events(run_id);
     if (finished) {
         if (auto cached = store.load_bursts(run_id, tc)) {

@@ -100,15 +100,16 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
         throw bad_request("the body is not JSON: it contains a NUL byte", {{"body", "contains a NUL byte"}});
     check_json_depth(body, options_.max_json_depth);
     std::string canonical;
+    double tc = 0;
     try {
-        config::parse_run_config_text(body, options_.limits);
+        tc = config::parse_run_config_text(body, options_.limits).analysis.tc;
         canonical = nlohmann::json::parse(body).dump();
     } catch (const config::SyntaxError& e) {
         throw bad_request(std::string("the body is not JSON: ") + e.what(), {{"body", e.what()}});
     } catch (const config::ValidationError& e) {
         throw unprocessable("the run configuration has invalid fields", e.errors);
     }
-    auto enqueued = writer_.enqueue_job(canonical, key);
+    auto enqueued = writer_.enqueue_job(canonical, tc, key);
     if (!enqueued.created && enqueued.job.config_json != canonical)
         throw unprocessable("the Idempotency-Key was already used with another configuration",
                             {{"Idempotency-Key", "already used for job " + std::to_string(enqueued.job.id) +
@@ -162,7 +163,7 @@ store::RunRecord Api::find_run(const store::Store& reader, const std::string& id
 
 std::optional<int64_t> Api::burst_count(const store::Store& reader, const store::RunRecord& run) {
     // Only final runs have a fixed count; it is computed once and then read from the cache.
-    if (run.status == store::RunStatus::running) return std::nullopt;
+    if (run.status == store::RunStatus::queued || run.status == store::RunStatus::running) return std::nullopt;
     int64_t tc = default_tc(run);
     if (auto n = reader.count_bursts(run.id, static_cast<double>(tc))) return n;
     return static_cast<int64_t>(jobs::run_bursts(reader, &writer_, run, tc).size());

@@ -145,6 +145,7 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     RunHooks hooks;
     hooks.cancel = &running->flag;
     hooks.job_id = job.id;
+    hooks.run_id = job.run_id;  // the run made with the job (enqueue_job); started once the sample is ready
     hooks.on_progress = [&](const Progress&) {
         // A cancel recorded by another process reaches us through the store, polled sparingly.
         auto now = Clock::now();
@@ -179,8 +180,10 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
         case store::RunStatus::failed:
             settle(store::JobState::failed, out.reason.empty() ? "the run failed" + run_text : out.reason);
             break;
+        case store::RunStatus::queued:
         case store::RunStatus::running:
-            settle(store::JobState::failed, "the run pipeline returned a run still running" + run_text);
+            settle(store::JobState::failed,
+                   std::string("the run pipeline returned a run still ") + store::name(out.status) + run_text);
             break;
         }
     } catch (const Cancelled&) {

@@ -64,7 +64,7 @@ json schemas() {
     json job = {{"type", "object"}, {"required", {"id", "state", "run_id", "progress", "error"}},
                 {"properties", {{"id", {{"type", "integer"}}},
                                 {"state", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}},
-                                {"run_id", {{"type", {"integer", "null"}}, {"description", "set once the job's run has begun"}}},
+                                {"run_id", {{"type", {"integer", "null"}}, {"description", "the job's run, created with the job (status queued until a worker starts it); a re-queued job whose run had started gets a new one"}}},
                                 {"progress", ref("Progress")}, {"error", {{"type", {"string", "null"}}}},
                                 {"config", ref("RunConfig")}, {"created_at", {{"type", "string"}}},
                                 {"started_at", {{"type", {"string", "null"}}}}, {"finished_at", {{"type", {"string", "null"}}}},
@@ -75,14 +75,14 @@ json schemas() {
                                        {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}}}}};
     json run = {{"type", "object"},
                 {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", {"simulated", "imported"}}}},
-                                {"status", {{"type", "string"}, {"enum", {"running", "succeeded", "failed", "cancelled", "interrupted"}}}},
+                                {"status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled", "interrupted"}}}},
                                 {"reason", {{"type", {"string", "null"}}}}, {"config", ref("RunConfig")}, {"tc", {{"type", "number"}}},
                                 {"sample", {{"type", {"object", "null"}},
                                             {"properties", {{"particles", {{"type", "integer"}}}, {"beams", {{"type", "integer"}}},
                                                             {"porosity", {{"type", "number"}}}, {"mean_contacts", {{"type", "number"}}}}}}},
                                 {"peak_stress", {{"type", {"number", "null"}}}}, {"peak_strain", {{"type", {"number", "null"}}}},
                                 {"break_events", {{"type", "integer"}}},
-                                {"bursts", {{"type", {"integer", "null"}}, {"description", "at the run's tc; null while running"}}}}}};
+                                {"bursts", {{"type", {"integer", "null"}}, {"description", "at the run's tc; null while queued or running"}}}}}};
     json burst = {{"type", "object"},
                   {"properties", {{"index", {{"type", "integer"}}}, {"first_t", {{"type", "number"}}}, {"last_t", {{"type", "number"}}},
                                   {"size", {{"type", "integer"}}}, {"energy", {{"type", "number"}}}, {"duration", {{"type", "number"}}},

@@ -106,6 +106,7 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     } catch (const Cancelled&) {
         out.status = store::RunStatus::cancelled;
         out.reason = "cancelled while preparing the sample";
+        out.run_id = hooks.run_id.value_or(0);  // a queued run is settled with its job
         return out;
     }
     out.sample_id = sample.id;
@@ -114,16 +115,22 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     RunConfig effective = config;
     effective.threads = resolved_threads(config.threads);
 
-    store::NewRun run;
-    run.kind = store::RunKind::simulated;
-    run.sample_id = sample.id;
-    run.config_json = config_json;
-    run.tc = config.analysis.tc;
-    run.sample_reused = sample.reused;
-    run.threads = effective.threads;
-    if (!config.loading.dt_auto) run.dt = config.loading.dt;
-    out.run_id = store.begin_run(run);
-    if (hooks.job_id) store.attach_job_run(*hooks.job_id, out.run_id);
+    const std::optional<double> dt = config.loading.dt_auto ? std::nullopt : std::optional<double>(config.loading.dt);
+    if (hooks.run_id) {
+        store.start_run(*hooks.run_id, {sample.id, sample.reused, effective.threads, dt});
+        out.run_id = *hooks.run_id;
+    } else {
+        store::NewRun run;
+        run.kind = store::RunKind::simulated;
+        run.sample_id = sample.id;
+        run.config_json = config_json;
+        run.tc = config.analysis.tc;
+        run.sample_reused = sample.reused;
+        run.threads = effective.threads;
+        run.dt = dt;
+        out.run_id = store.begin_run(run);
+        if (hooks.job_id) store.attach_job_run(*hooks.job_id, out.run_id);
+    }
 
     store::WriterOptions options;
     options.job_id = hooks.job_id;

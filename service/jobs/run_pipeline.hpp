@@ -1,7 +1,7 @@
 #pragma once
 // One run configuration executed end to end against a store: the sample is reused when the
 // store holds one with the same key (seed + sample configuration) and prepared (or loaded from
-// files) otherwise; the run is begun, its events stream through a StoreWriter, and the run is
+// files) otherwise; the run is begun (or, for a job, its queued run started), its events stream through a StoreWriter, and the run is
 // finished with its status and summary. `rockdem run` and the job workers both call this.
 #include <cstdint>
 #include <filesystem>
@@ -20,10 +20,14 @@ struct RunHooks {
     std::function<void(const Progress&)> on_progress;  ///< called from the stepping thread
     const CancelFlag* cancel = nullptr;
     std::optional<int64_t> job_id;  ///< mirror progress into this job's row; attach the run to it
+    /// An existing 'queued' run (the job's, made at enqueue) to start instead of beginning a
+    /// new one (Store::start_run). Absent for `rockdem run`.
+    std::optional<int64_t> run_id;
 };
 
 struct RunOutcome {
-    int64_t run_id = 0;             ///< 0 when the run never began (cancelled while preparing)
+    /// hooks.run_id when given; else 0 when the run never began (cancelled while preparing).
+    int64_t run_id = 0;
     int64_t sample_id = 0;
     bool sample_reused = false;
     store::RunStatus status = store::RunStatus::succeeded;

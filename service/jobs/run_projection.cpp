@@ -82,7 +82,8 @@ int64_t default_tc(const store::RunRecord& run) {
 std::vector<analysis::Burst> run_bursts(const store::Store& reader, store::Store* cache, const store::RunRecord& run,
                                         int64_t tc) {
     if (tc < 1) throw std::invalid_argument("tc must be at least 1, got " + std::to_string(tc));
-    const bool final = run.status != store::RunStatus::running;
+    // A queued or running run still gains events: never cache its bursts.
+    const bool final = run.status != store::RunStatus::queued && run.status != store::RunStatus::running;
     const double key = static_cast<double>(tc);
     if (final && cache) {
         if (auto rows = cache->load_bursts(run.id, key)) {

@@ -28,7 +28,8 @@ constexpr std::array<std::pair<RunKind, const char*>, 2> kKinds{{
     {RunKind::simulated, "simulated"},
     {RunKind::imported, "imported"},
 }};
-constexpr std::array<std::pair<RunStatus, const char*>, 5> kStatuses{{
+constexpr std::array<std::pair<RunStatus, const char*>, 6> kStatuses{{
+    {RunStatus::queued, "queued"},
     {RunStatus::running, "running"},
     {RunStatus::succeeded, "succeeded"},
     {RunStatus::failed, "failed"},

@@ -14,7 +14,8 @@
 namespace rockdem::store {
 
 enum class RunKind { simulated, imported };
-enum class RunStatus { running, succeeded, failed, cancelled, interrupted };
+/// queued: a job's run, created with the job (POST /jobs), not yet started by a worker.
+enum class RunStatus { queued, running, succeeded, failed, cancelled, interrupted };
 enum class JobState { queued, running, succeeded, failed, cancelled };
 
 /// The text stored in the database ("simulated", "succeeded", "queued", ...).
@@ -59,6 +60,15 @@ struct NewRun {
     std::optional<double> dt;           ///< Δt in τ0
     std::string source;                 ///< imported: the catalogue's name; else empty
     std::string time_unit = "step";     ///< unit of t, tc, durations ("step" when simulated)
+};
+
+/// What start_run needs to move a queued run to 'running': the figures known once its sample
+/// is ready. The store stamps this process as the writer (pid, host, token) and provenance.
+struct RunStart {
+    int64_t sample_id = 0;
+    bool sample_reused = false;         ///< the sample was loaded from the store, not prepared
+    int threads = 0;
+    std::optional<double> dt;           ///< Δt in τ0
 };
 
 /// Figures of a run known only at its end. Absent peak fields are computed by finish_run

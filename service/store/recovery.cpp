@@ -1,7 +1,9 @@
 // Start-up recovery (schema/README.md "Recovery"): work left 'running' by a process that is
 // gone. A run becomes 'interrupted' (its events are a complete prefix). A job goes back to
 // the queue if it was on its first attempt, and fails after its second; a job whose cancel
-// was requested becomes 'cancelled'.
+// was requested becomes 'cancelled'. A job's run that never started ('queued': the worker died
+// preparing the sample) goes back to the queue with its job, or ends with it; a re-queued job
+// whose run had started gets a new queued run (the interrupted one keeps its events).
 #include <string>
 #include <vector>
 
@@ -22,6 +24,18 @@ struct Orphan {
 
 std::string describe(const ProcessIdentity& who) {
     return "process " + std::to_string(who.pid) + " on host " + who.host;
+}
+
+/// The run a re-queued job's next attempt will write: its current one while that is still
+/// queued, else a new queued run with the same configuration and tc. nullopt without a run.
+std::optional<int64_t> run_for_next_attempt(Db& db, int64_t job_id) {
+    Stmt s(db, "SELECT r.id, r.status, r.config, r.tc FROM jobs j JOIN runs r ON r.id = j.run_id WHERE j.id = ?1");
+    s.bind(1, job_id);
+    if (!s.step()) return std::nullopt;
+    if (s.text(1) == "queued") return s.int64(0);
+    const std::string config = s.text(2);
+    const double tc = s.real(3);
+    return insert_queued_run(db, config, tc);
 }
 
 std::vector<Orphan> dead_running_runs(Db& db) {
@@ -73,7 +87,7 @@ RecoveryReport recover_dead_writers(Db& db) {
                     "UPDATE jobs SET state = 'cancelled', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
                     "error = ?2 WHERE id = ?1 AND state = 'running'");
         Stmt requeue(db,
-                     "UPDATE jobs SET state = 'queued', started_at = NULL, run_id = NULL, worker_pid = NULL, "
+                     "UPDATE jobs SET state = 'queued', started_at = NULL, run_id = ?3, worker_pid = NULL, "
                      "worker_host = NULL, worker_token = NULL, progress_phase = NULL, progress_step = 0, "
                      "progress_strain = 0, progress_fraction = 0, error = ?2 WHERE id = ?1 AND state = 'running'");
         Stmt fail(db,
@@ -82,15 +96,17 @@ RecoveryReport recover_dead_writers(Db& db) {
         for (const auto& o : dead_running_jobs(db)) {
             std::string what = "worker " + describe(o.who) + " died during attempt " + std::to_string(o.attempts);
             if (o.cancel_requested) {
-                cancel.bind(1, o.id).bind(2, what + " after a cancel was requested").run();
+                const std::string error = what + " after a cancel was requested";
+                cancel.bind(1, o.id).bind(2, error).run();
+                settle_queued_run(db, o.id, RunStatus::cancelled, error + "; the run never started");
                 report.cancelled_jobs.push_back(o.id);
             } else if (o.attempts < kMaxJobAttempts) {
-                requeue.bind(1, o.id).bind(2, what + "; re-queued").run();
+                requeue.bind(1, o.id).bind(2, what + "; re-queued").bind(3, run_for_next_attempt(db, o.id)).run();
                 report.requeued_jobs.push_back(o.id);
             } else {
-                fail.bind(1, o.id)
-                    .bind(2, what + " of " + std::to_string(kMaxJobAttempts) + "; not retried again")
-                    .run();
+                const std::string error = what + " of " + std::to_string(kMaxJobAttempts) + "; not retried again";
+                fail.bind(1, o.id).bind(2, error).run();
+                settle_queued_run(db, o.id, RunStatus::failed, error + "; the run never started");
                 report.failed_jobs.push_back(o.id);
             }
         }

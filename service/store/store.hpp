@@ -68,6 +68,10 @@ public:
     /// Inserts a run with status 'running', stamped with this process (pid, host, token) and
     /// the provenance (version, git commit, host, threads). Returns its id.
     int64_t begin_run(const NewRun& run);
+    /// Starts a 'queued' run (a job's, made by enqueue_job): status 'running', its sample,
+    /// threads, dt and sample_reused, and this process as its writer. Throws StoreError when
+    /// the run is unknown, not simulated or not 'queued' (a run starts once).
+    void start_run(int64_t run_id, const RunStart& start);
     /// Ends a 'running' run: status, reason, timings and summary (see RunFinish). Close the
     /// run's StoreWriter first, so the counts include every event. Throws StoreError when the
     /// run is unknown or no longer running.
@@ -106,8 +110,11 @@ public:
         JobRecord job;
         bool created = false;       ///< false: the idempotency key was known, `job` is that job
     };
-    /// Adds a 'queued' job. With an idempotency key already used, returns that job unchanged.
-    Enqueued enqueue_job(const std::string& config_json,
+    /// Adds a 'queued' job and, in the same transaction, its run: kind simulated, status
+    /// 'queued', no sample yet, the configuration, `tc` (the configuration's analysis.tc) and
+    /// this process's provenance; jobs.run_id points at it. With an idempotency key already
+    /// used, returns that job unchanged and creates nothing.
+    Enqueued enqueue_job(const std::string& config_json, double tc,
                          const std::optional<std::string>& idempotency_key = std::nullopt);
     /// Atomically takes the oldest queued job: state 'running', started_at, worker = this
     /// process, attempts + 1. nullopt when the queue is empty.
@@ -115,10 +122,12 @@ public:
     void attach_job_run(int64_t job_id, int64_t run_id);
     void update_job_progress(int64_t job_id, const Progress& progress);
     /// Ends a job: state succeeded, failed or cancelled (error recorded when given). Returns
-    /// false (and changes nothing) if the job was already in a final state.
+    /// false (and changes nothing) if the job was already in a final state. A run of the job
+    /// still 'queued' (it never started: the sample preparation failed or was cancelled) ends
+    /// with it: 'cancelled' for a cancelled job, 'failed' otherwise, the reason saying why.
     bool finish_job(int64_t job_id, JobState state,
                     const std::optional<std::string>& error = std::nullopt);
-    /// A queued job becomes 'cancelled' at once; a running one gets cancel_requested = 1 for
+    /// A queued job becomes 'cancelled' at once, and its queued run with it; a running one gets cancel_requested = 1 for
     /// its worker to see (get_job / cancel_requested) and finish as 'cancelled'; a finished
     /// one is unchanged. nullopt for an unknown id.
     std::optional<JobRecord> request_cancel(int64_t job_id);

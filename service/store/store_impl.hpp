@@ -26,6 +26,15 @@ struct Store::Impl {
 /// The SQL expression for "now" as the store writes timestamps.
 inline constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
 
+/// Inserts a simulated run with status 'queued' and no sample, stamped with this process and
+/// its provenance, for a job about to be (re-)queued; the caller holds a transaction. Returns
+/// its id (store_runs.cpp). Throws StoreError for a tc that is not finite and > 0.
+int64_t insert_queued_run(Db& db, const std::string& config_json, double tc);
+
+/// Moves job `job_id`'s run, if it is still 'queued', to `status` (failed or cancelled) with
+/// `reason`: a job that ends before its run started takes its run with it (store_jobs.cpp).
+void settle_queued_run(Db& db, int64_t job_id, RunStatus status, const std::string& reason);
+
 /// Runs recovery on a writer connection (recovery.cpp).
 RecoveryReport recover_dead_writers(Db& db);
 

@@ -45,7 +45,14 @@ bool changed(Db& db, Stmt& s) {
 
 }  // namespace
 
-Store::Enqueued Store::enqueue_job(const std::string& config_json, const std::optional<std::string>& key) {
+void settle_queued_run(Db& db, int64_t job_id, RunStatus status, const std::string& reason) {
+    Stmt s(db,
+           "UPDATE runs SET status = ?2, reason = ?3, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+           "WHERE id = (SELECT run_id FROM jobs WHERE id = ?1) AND status = 'queued'");
+    s.bind(1, job_id).bind(2, name(status)).bind(3, reason).run();
+}
+
+Store::Enqueued Store::enqueue_job(const std::string& config_json, double tc, const std::optional<std::string>& key) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("enqueue_job");
     Db& db = *impl_->db;
@@ -55,8 +62,10 @@ Store::Enqueued Store::enqueue_job(const std::string& config_json, const std::op
         s.bind(1, *key);
         if (s.step()) return {*select_job(db, s.int64(0)), false};
     }
-    Stmt ins(db, "INSERT INTO jobs (state, config, idempotency_key) VALUES ('queued', ?1, ?2)");
-    ins.bind(1, config_json).bind(2, key).run();
+    // The job's run exists from now on, so the client gets its id with the 202 (contract).
+    const int64_t run_id = insert_queued_run(db, config_json, tc);
+    Stmt ins(db, "INSERT INTO jobs (state, config, idempotency_key, run_id) VALUES ('queued', ?1, ?2, ?3)");
+    ins.bind(1, config_json).bind(2, key).bind(3, run_id).run();
     auto job = *select_job(db, sqlite3_last_insert_rowid(db.handle()));
     tx.commit();
     return {std::move(job), true};
@@ -114,6 +123,15 @@ bool Store::finish_job(int64_t job_id, JobState state, const std::optional<std::
            "WHERE id = ?1 AND state IN ('queued', 'running')");
     s.bind(1, job_id).bind(2, name(state)).bind(3, error);
     bool done = changed(db, s);
+    if (done) {
+        const std::string what = "job " + std::to_string(job_id) + " ended '" + name(state) + "'";
+        if (state == JobState::cancelled)
+            settle_queued_run(db, job_id, RunStatus::cancelled, error.value_or(what + " before its run started"));
+        else if (state == JobState::failed)
+            settle_queued_run(db, job_id, RunStatus::failed, error.value_or(what + " before its run started"));
+        else  // succeeded without ever starting its run: nothing of it was computed
+            settle_queued_run(db, job_id, RunStatus::failed, what + " without starting this run");
+    }
     tx.commit();
     return done;
 }
@@ -127,6 +145,8 @@ std::optional<JobRecord> Store::request_cancel(int64_t job_id) {
                 "UPDATE jobs SET state = 'cancelled', cancel_requested = 1, "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?1 AND state = 'queued'");
     queued.bind(1, job_id).run();
+    if (sqlite3_changes(db.handle()) > 0)
+        settle_queued_run(db, job_id, RunStatus::cancelled, "the job was cancelled while queued");
     Stmt running(db, "UPDATE jobs SET cancel_requested = 1 WHERE id = ?1 AND state = 'running'");
     running.bind(1, job_id).run();
     auto job = select_job(db, job_id);

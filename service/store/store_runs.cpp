@@ -158,6 +158,16 @@ RunStatus status_of(Db& db, const std::filesystem::path& path, int64_t run_id, s
 
 }  // namespace
 
+int64_t insert_queued_run(Db& db, const std::string& config_json, double tc) {
+    NewRun run;
+    run.kind = RunKind::simulated;
+    run.config_json = config_json;
+    run.tc = tc;
+    if (!(tc > 0) || !std::isfinite(tc))
+        throw StoreError(db.path(), "enqueue_job: tc must be a finite number > 0, got " + std::to_string(tc));
+    return insert_run(db, run, RunStatus::queued);
+}
+
 int64_t Store::begin_run(const NewRun& run) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("begin_run");
@@ -166,6 +176,40 @@ int64_t Store::begin_run(const NewRun& run) {
     auto id = insert_run(*impl_->db, run, RunStatus::running);
     tx.commit();
     return id;
+}
+
+void Store::start_run(int64_t run_id, const RunStart& start) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("start_run");
+    Db& db = *impl_->db;
+    Tx tx(db);
+    std::string kind;
+    auto status = status_of(db, impl_->path, run_id, kind);
+    if (kind != "simulated")
+        throw StoreError(impl_->path, "start_run: run " + std::to_string(run_id) + " is '" + kind +
+                                          "', not 'simulated'");
+    if (status != RunStatus::queued)
+        throw StoreError(impl_->path, "start_run: run " + std::to_string(run_id) + " is '" + name(status) +
+                                          "', not 'queued'");
+    // The worker, not the process that enqueued the job, writes the run from now on: recovery
+    // judges a 'running' run by this process's liveness.
+    auto me = current_process();
+    Stmt u(db,
+           "UPDATE runs SET status = 'running', sample_id = ?2, sample_reused = ?3, threads = ?4, dt = ?5, "
+           "version = ?6, git_commit = ?7, host = ?8, pid = ?9, process_token = ?10 "
+           "WHERE id = ?1 AND status = 'queued'");
+    u.bind(1, run_id)
+        .bind(2, start.sample_id)
+        .bind(3, int64_t{start.sample_reused})
+        .bind(4, start.threads)
+        .bind(5, start.dt)
+        .bind(6, version())
+        .bind(7, git_commit())
+        .bind(8, me.host)
+        .bind(9, me.pid)
+        .bind(10, me.token)
+        .run();
+    tx.commit();
 }
 
 void Store::finish_run(int64_t run_id, const RunFinish& f) {

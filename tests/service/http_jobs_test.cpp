@@ -12,28 +12,87 @@ using namespace std::chrono_literals;
 
 namespace {
 
-int64_t submit(const test::TestServer& server, const std::string& config) {
+struct Submitted {
+    int64_t job_id = 0;
+    int64_t run_id = 0;
+};
+
+/// POST /jobs; the 202 carries the job's run id, and that run is served at once.
+Submitted submit_job(const test::TestServer& server, const std::string& config) {
     auto c = server.client();
     auto res = c.Post("/jobs", config, "application/json");
     REQUIRE(res);
     REQUIRE(res->status == 202);
     auto body = nlohmann::json::parse(res->body);
+    INFO(body.dump());
     CHECK(body["state"] == "queued");
-    CHECK(body.contains("run_id"));
-    return body["id"].get<int64_t>();
+    REQUIRE(body["run_id"].is_number_integer());
+    Submitted out{body["id"].get<int64_t>(), body["run_id"].get<int64_t>()};
+    auto run = c.Get(("/runs/" + std::to_string(out.run_id)).c_str());
+    REQUIRE(run);
+    CHECK(run->status == 200);
+    CHECK(nlohmann::json::parse(run->body)["id"] == out.run_id);
+    return out;
+}
+
+int64_t submit(const test::TestServer& server, const std::string& config) { return submit_job(server, config).job_id; }
+
+/// A worker's run that holds its job 'running' until the pool stops it, so jobs behind it stay queued.
+jobs::RunOutcome hold_until_stopped(const std::filesystem::path&, const RunConfig&, const std::string&,
+                                    const jobs::RunHooks& hooks) {
+    while (!(hooks.cancel && *hooks.cancel)) std::this_thread::sleep_for(5ms);
+    jobs::RunOutcome out;
+    out.run_id = hooks.run_id.value_or(0);
+    out.status = store::RunStatus::cancelled;
+    out.reason = "cancelled";
+    return out;
 }
 
 }  // namespace
 
+TEST_CASE("POST /jobs answers with the job's queued run, served by GET /runs and cancelled with the job", "[service][http][jobs]") {
+    test::ServerSetup setup;
+    setup.run = hold_until_stopped;
+    test::TestServer server(setup);
+    auto busy = submit_job(server, test::kSmallJob);
+    REQUIRE(test::wait_until([&] { return server.get_json("/jobs/" + std::to_string(busy.job_id))["state"] == "running"; }, 5s));
+    auto waiting = submit_job(server, R"({"seed":5,"sample":{"particles":300},"analysis":{"tc":40}})");
+    CHECK(waiting.run_id != busy.run_id);
+
+    auto job = server.get_json("/jobs/" + std::to_string(waiting.job_id));
+    CHECK(job["state"] == "queued");
+    CHECK(job["run_id"] == waiting.run_id);
+    auto run = server.get_json("/runs/" + std::to_string(waiting.run_id));
+    INFO(run.dump());
+    CHECK(run["status"] == "queued");
+    CHECK(run["kind"] == "simulated");
+    CHECK(run["sample"].is_null());
+    CHECK(run["tc"] == 40);
+    CHECK(run["config"]["seed"] == 5);
+    CHECK(run["bursts"].is_null());
+    CHECK(run["break_events"] == 0);
+    auto listed = server.get_json("/runs");
+    CHECK(listed.dump().find("\"queued\"") != std::string::npos);
+
+    auto c = server.client();
+    auto res = c.Post(("/jobs/" + std::to_string(waiting.job_id) + "/cancel").c_str(), "", "application/json");
+    REQUIRE(res);
+    CHECK(res->status == 200);
+    CHECK(server.get_json("/runs/" + std::to_string(waiting.run_id))["status"] == "cancelled");
+    CHECK(server.get_json("/runs/" + std::to_string(busy.run_id))["status"] == "queued");  // its worker never started it
+}
+
 TEST_CASE("a small job runs to succeeded and its run, curve, events, bursts and stats are served", "[service][http][run]") {
     test::TestServer server;
-    auto job_id = submit(server, test::kSmallJob);
+    auto submitted = submit_job(server, test::kSmallJob);
+    auto job_id = submitted.job_id;
     auto job = server.wait_for_final(job_id, 120s);
     INFO(job.dump());
     REQUIRE(job["state"] == "succeeded");
     CHECK(job["progress"]["phase"] == "done");
     CHECK(job["error"].is_null());
     REQUIRE(job["run_id"].is_number_integer());
+    CHECK(job["run_id"] == submitted.run_id);  // the run announced at submission is the one that ran
     const std::string run_path = "/runs/" + std::to_string(job["run_id"].get<int64_t>());
 
     auto run = server.get_json(run_path);

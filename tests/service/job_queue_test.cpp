@@ -68,8 +68,8 @@ TEST_CASE("workers take queued jobs and settle them by the run's outcome", "[ser
     test::TempDir dir;
     auto db = dir / "q.sqlite";
     auto store = store::Store::open(db);
-    auto good = store.enqueue_job(R"({"sample":{"particles":300}})").job.id;
-    auto invalid = store.enqueue_job(R"({"sample":{"particles":-1}})").job.id;  // bypassed the API
+    auto good = store.enqueue_job(R"({"sample":{"particles":300}})", 25).job.id;
+    auto invalid = store.enqueue_job(R"({"sample":{"particles":-1}})", 25).job.id;  // bypassed the API
     ScriptedRun ok;
     ok.steps = 5;
     JobQueue queue(db, fast_options(), ok);
@@ -83,7 +83,7 @@ TEST_CASE("workers take queued jobs and settle them by the run's outcome", "[ser
     ScriptedRun throws;
     throws.steps = 3;
     throws.fail_with = "engine exploded at step 3";
-    auto doomed = store.enqueue_job("{}").job.id;
+    auto doomed = store.enqueue_job("{}", 25).job.id;
     JobQueue q2(db, fast_options(), throws);
     q2.start();
     q2.wake();
@@ -101,7 +101,7 @@ TEST_CASE("cancel stops a running job at its next step, in-process or through th
     JobQueue queue(db, fast_options(), slow);
     queue.start();
 
-    auto a = store.enqueue_job("{}").job.id;
+    auto a = store.enqueue_job("{}", 25).job.id;
     queue.wake();
     REQUIRE(test::wait_until([&] { return queue.running_jobs() == std::vector<int64_t>{a}; }, 2000ms));
     auto t0 = std::chrono::steady_clock::now();
@@ -112,7 +112,7 @@ TEST_CASE("cancel stops a running job at its next step, in-process or through th
     CHECK(std::chrono::steady_clock::now() - t0 < 1s);
 
     // Another process's cancel is only in the store: the worker's poll finds it.
-    auto b = store.enqueue_job("{}").job.id;
+    auto b = store.enqueue_job("{}", 25).job.id;
     queue.wake();
     REQUIRE(test::wait_until([&] { return queue.running_jobs() == std::vector<int64_t>{b}; }, 2000ms));
     t0 = std::chrono::steady_clock::now();
@@ -127,8 +127,8 @@ TEST_CASE("stop interrupts running jobs, settles them as failed and leaves queue
     auto store = store::Store::open(db);
     ScriptedRun slow;
     slow.steps = 100000;
-    auto running = store.enqueue_job("{}").job.id;
-    auto waiting = store.enqueue_job("{}").job.id;
+    auto running = store.enqueue_job("{}", 25).job.id;
+    auto waiting = store.enqueue_job("{}", 25).job.id;
     {
         JobQueue queue(db, fast_options(), slow);
         queue.start();
@@ -149,7 +149,7 @@ TEST_CASE("several workers run jobs at once, each job exactly once", "[service][
     auto db = dir / "q.sqlite";
     auto store = store::Store::open(db);
     std::vector<int64_t> ids;
-    for (int k = 0; k < 6; ++k) ids.push_back(store.enqueue_job("{}").job.id);
+    for (int k = 0; k < 6; ++k) ids.push_back(store.enqueue_job("{}", 25).job.id);
     ScriptedRun run;
     run.steps = 50;  // 100 ms each
     JobQueue queue(db, fast_options(3), run);

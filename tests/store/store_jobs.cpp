@@ -11,19 +11,19 @@ using namespace rockdem::store::test;
 TEST_CASE("jobs are enqueued idempotently and claimed oldest first", "[store][jobs]") {
     TempDir dir;
     auto store = Store::open(dir / "s.sqlite");
-    auto a = store.enqueue_job(R"({"seed":1})", std::string("key-a"));
+    auto a = store.enqueue_job(R"({"seed":1})", 25, std::string("key-a"));
     CHECK(a.created);
     CHECK(a.job.state == JobState::queued);
     CHECK(a.job.idempotency_key == "key-a");
-    auto again = store.enqueue_job(R"({"seed":99})", std::string("key-a"));
+    auto again = store.enqueue_job(R"({"seed":99})", 25, std::string("key-a"));
     CHECK_FALSE(again.created);
     CHECK(again.job.id == a.job.id);
     CHECK(again.job.config_json == R"({"seed":1})");  // the first request stands
-    auto b = store.enqueue_job(R"({"seed":2})");
-    auto c = store.enqueue_job(R"({"seed":3})");
+    auto b = store.enqueue_job(R"({"seed":2})", 25);
+    auto c = store.enqueue_job(R"({"seed":3})", 25);
     CHECK(b.created);
     CHECK(store.count_jobs() == 3);
-    CHECK_THROWS_WITH(store.enqueue_job("{not json"), Catch::Contains("CHECK"));
+    CHECK_THROWS_WITH(store.enqueue_job("{not json", 25), Catch::Contains("CHECK"));
     CHECK(store.count_jobs() == 3);
 
     auto first = store.claim_job();
@@ -59,8 +59,8 @@ TEST_CASE("jobs are enqueued idempotently and claimed oldest first", "[store][jo
 TEST_CASE("cancelling: queued at once, running by request, finished unchanged", "[store][jobs]") {
     TempDir dir;
     auto store = Store::open(dir / "s.sqlite");
-    auto running = store.enqueue_job("{}").job;
-    auto queued = store.enqueue_job("{}").job;
+    auto running = store.enqueue_job("{}", 25).job;
+    auto queued = store.enqueue_job("{}", 25).job;
     REQUIRE(store.claim_job()->id == running.id);
 
     auto q = store.request_cancel(queued.id);
@@ -110,8 +110,8 @@ TEST_CASE("jobs of a dead worker are re-queued once, then failed", "[store][jobs
     int64_t job_id = 0, cancelled_id = 0;
     {
         auto store = Store::open(path);
-        job_id = store.enqueue_job("{}").job.id;
-        cancelled_id = store.enqueue_job("{}").job.id;
+        job_id = store.enqueue_job("{}", 25).job.id;
+        cancelled_id = store.enqueue_job("{}", 25).job.id;
     }
     REQUIRE(claim_in_dying_child(path) == job_id);
     {

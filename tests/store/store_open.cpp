@@ -186,7 +186,7 @@ TEST_CASE("a read-only store answers queries and refuses writes", "[store][open]
     auto ro = Store::open_readonly(path);
     CHECK(ro.read_only());
     CHECK(ro.get_run(run_id));
-    CHECK_THROWS_WITH(ro.enqueue_job("{}"), Catch::Contains("read-only"));
+    CHECK_THROWS_WITH(ro.enqueue_job("{}", 25), Catch::Contains("read-only"));
     CHECK_THROWS_WITH(ro.begin_run(NewRun{}), Catch::Contains("read-only"));
     CHECK(ro.count_jobs() == 0);
     CHECK(file_bytes(path) == before);

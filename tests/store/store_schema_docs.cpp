@@ -66,6 +66,21 @@ TEST_CASE("every table and column is documented in schema/README.md", "[store][d
     CHECK(checked > 80);
 }
 
+TEST_CASE("every run status and job state is documented with its meaning", "[store][docs]") {
+    const std::string runs = section(readme(), "runs");
+    REQUIRE_FALSE(runs.empty());
+    for (auto status : {RunStatus::queued, RunStatus::running, RunStatus::succeeded, RunStatus::failed,
+                        RunStatus::cancelled, RunStatus::interrupted}) {
+        INFO(name(status));
+        CHECK(runs.find("| `" + std::string(name(status)) + "` |") != std::string::npos);  // a lifecycle row
+    }
+    const std::string jobs = section(readme(), "jobs");
+    for (auto state : {JobState::queued, JobState::running, JobState::succeeded, JobState::failed, JobState::cancelled}) {
+        INFO(name(state));
+        CHECK(jobs.find("`" + std::string(name(state)) + "`") != std::string::npos);
+    }
+}
+
 TEST_CASE("the README's example queries run on a real store", "[store][docs]") {
     TempDir dir;
     auto path = dir / "s.sqlite";

@@ -126,10 +126,12 @@ TEST_CASE("progress is mirrored into the job row", "[store][writer]") {
     TempDir dir;
     auto path = dir / "s.sqlite";
     auto store = Store::open(path);
-    auto run_id = begin_simulated_run(store);
-    auto job = store.enqueue_job("{}").job;
+    auto job = store.enqueue_job("{}", 25).job;
+    REQUIRE(job.run_id);
+    const int64_t run_id = *job.run_id;
     REQUIRE(store.claim_job());
-    store.attach_job_run(job.id, run_id);
+    auto sample_id = store.save_sample("seed=1;sample={}", 1, R"({"particles":5})", tiny_sample(5));
+    store.start_run(run_id, {sample_id, false, 1, 0.1});
     WriterOptions options;
     options.job_id = job.id;
     StoreWriter writer(path, run_id, options);
