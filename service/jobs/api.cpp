@@ -99,15 +99,16 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
         throw bad_request("the body is not JSON: it contains a NUL byte", {{"body", "contains a NUL byte"}});
     check_json_depth(body, options_.max_json_depth);
     std::string canonical;
+    double tc = 0;
     try {
-        config::parse_run_config_text(body, options_.limits);
+        tc = config::parse_run_config_text(body, options_.limits).analysis.tc;
         canonical = nlohmann::json::parse(body).dump();
     } catch (const config::SyntaxError& e) {
         throw bad_request(std::string("the body is not JSON: ") + e.what(), {{"body", e.what()}});
     } catch (const config::ValidationError& e) {
         throw unprocessable("the run configuration has invalid fields", e.errors);
     }
-    auto enqueued = writer_.enqueue_job(canonical, key);
+    auto enqueued = writer_.enqueue_job(canonical, tc, key);
     if (!enqueued.created && enqueued.job.config_json != canonical)
         throw unprocessable("the Idempotency-Key was already used with another configuration",
                             {{"Idempotency-Key", "already used for job " + std::to_string(enqueued.job.id) +
@@ -162,14 +163,14 @@ store::RunRecord Api::find_run(const store::Store& reader, const std::string& id
 store::Store& Api::projection_store(store::Store& reader, const store::RunRecord& run, double tc) {
     // A finished run's projection is cached once, through the one writable connection; all
     // else (cache hits, running runs) is read on the caller's own connection.
-    bool finished = run.status != store::RunStatus::running;
+    bool finished = run.status != store::RunStatus::running && run.status != store::RunStatus::queued;
     if (finished && !reader.count_bursts(run.id, tc)) return writer_;
     return reader;
 }
 
 std::optional<int64_t> Api::burst_count(store::Store& reader, const store::RunRecord& run) {
     // Only final runs have a fixed count; it is computed once and then read from the cache.
-    if (run.status == store::RunStatus::running) return std::nullopt;
+    if (run.status == store::RunStatus::queued || run.status == store::RunStatus::running) return std::nullopt;
     if (auto n = reader.count_bursts(run.id, run.tc)) return n;
     return static_cast<int64_t>(analysis::run_bursts(writer_, run.id).bursts.size());
 }

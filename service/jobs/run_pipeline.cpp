@@ -41,11 +41,16 @@ public:
     void on_breaks(std::span<const BreakEvent> events) override { writer_.on_breaks(events); }
     void on_curve(const CurvePoint& point) override { writer_.on_curve(point); }
     void on_progress(const Progress& progress) override {
+        last_ = progress;
         writer_.on_progress(progress);
         if (hook_) hook_(progress);
     }
 
+    /// The latest progress handed over (step and strain of the last report).
+    const Progress& last() const { return last_; }
+
 private:
+    Progress last_;
     store::StoreWriter& writer_;
     const std::function<void(const Progress&)>& hook_;
 };
@@ -106,6 +111,7 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     } catch (const Cancelled&) {
         out.status = store::RunStatus::cancelled;
         out.reason = "cancelled while preparing the sample";
+        out.run_id = hooks.run_id.value_or(0);  // a queued run is settled with its job
         return out;
     }
     out.sample_id = sample.id;
@@ -114,16 +120,22 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     RunConfig effective = config;
     effective.threads = resolved_threads(config.threads);
 
-    store::NewRun run;
-    run.kind = store::RunKind::simulated;
-    run.sample_id = sample.id;
-    run.config_json = config_json;
-    run.tc = config.analysis.tc;
-    run.sample_reused = sample.reused;
-    run.threads = effective.threads;
-    if (!config.loading.dt_auto) run.dt = config.loading.dt;
-    out.run_id = store.begin_run(run);
-    if (hooks.job_id) store.attach_job_run(*hooks.job_id, out.run_id);
+    const std::optional<double> dt = config.loading.dt_auto ? std::nullopt : std::optional<double>(config.loading.dt);
+    if (hooks.run_id) {
+        store.start_run(*hooks.run_id, {sample.id, sample.reused, effective.threads, dt});
+        out.run_id = *hooks.run_id;
+    } else {
+        store::NewRun run;
+        run.kind = store::RunKind::simulated;
+        run.sample_id = sample.id;
+        run.config_json = config_json;
+        run.tc = config.analysis.tc;
+        run.sample_reused = sample.reused;
+        run.threads = effective.threads;
+        run.dt = dt;
+        out.run_id = store.begin_run(run);
+        if (hooks.job_id) store.attach_job_run(*hooks.job_id, out.run_id);
+    }
 
     store::WriterOptions options;
     options.job_id = hooks.job_id;
@@ -165,6 +177,12 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     finish.load_seconds = seconds_since(t_load);
     finish.wall_seconds = seconds_since(t0);
     store.finish_run(out.run_id, finish);
+    if (finish.status == store::RunStatus::succeeded) {
+        // The writer is closed: the final "done" report goes to the job row from here.
+        Progress done{Phase::done, sink.last().step, sink.last().strain, 1.0};
+        if (hooks.job_id) store.update_job_progress(*hooks.job_id, done);
+        if (hooks.on_progress) hooks.on_progress(done);
+    }
     out.status = finish.status;
     out.reason = finish.reason;
     if (failure) std::rethrow_exception(failure);
