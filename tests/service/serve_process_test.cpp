@@ -85,6 +85,7 @@ private:
 int64_t submit(const ServeProcess& p, const std::string& config) {
     auto res = p.client().Post("/jobs", config, "application/json");
     REQUIRE(res);
+    INFO(res->body);
     REQUIRE(res->status == 202);
     return nlohmann::json::parse(res->body)["id"].get<int64_t>();
 }

@@ -169,7 +169,7 @@ export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logS
     series: [
       { label: 'ε', value: (u, v) => (v === null ? '—' : num(v, 4)) },
       { ...lineSeries('σ', COLORS.stress, { width: 1.75 }), scale: 'stress', value: (u, v) => (v === null ? '—' : num(v, 4)) },
-      { label: 'Δ (burst)', scale: 'size', stroke: COLORS.burst, width: 1, paths: sticks, points: { show: false },
+      { label: 'Δ (burst)', scale: 'size', stroke: COLORS.burst, width: 2, paths: sticks, points: { show: false },
         value: (u, v) => (v === null ? '—' : String(v)) },
       { ...lineSeries(`⟨Δ⟩ over ${avgWindow} bursts`, COLORS.average, { width: 1.5 }), scale: 'size',
         value: (u, v) => (v === null ? '—' : num(v, 3)) },
