@@ -201,7 +201,7 @@ TEST_CASE("processes opening a new store at once migrate it exactly once", "[sto
         if (pid == 0) {
             try {
                 auto store = Store::open(path);
-                store.enqueue_job("{}");
+                store.enqueue_job("{}", 25);
                 _exit(store.schema_version() == Store::latest_schema_version() ? 0 : 1);
             } catch (const std::exception& e) {
                 std::fprintf(stderr, "child: %s\n", e.what());
