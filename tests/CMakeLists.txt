@@ -22,6 +22,7 @@ function(rockdem_test_suite name folder)
   add_dependencies(${name} rockdem)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        PROPERTIES TIMEOUT 900)
+  set_property(GLOBAL APPEND PROPERTY ROCKDEM_TEST_SUITES "$<TARGET_FILE:${name}>")
 endfunction()
 
 rockdem_test_suite(test_engine   engine   rockdem_engine)
@@ -30,6 +31,11 @@ rockdem_test_suite(test_store    store    rockdem_store)
 rockdem_test_suite(test_analysis analysis rockdem_analysis)
 rockdem_test_suite(test_service  service  rockdem_http rockdem_jobs)
 rockdem_test_suite(test_cli      cli      rockdem_engine)
+
+get_property(rockdem_suites GLOBAL PROPERTY ROCKDEM_TEST_SUITES)
+list(JOIN rockdem_suites "|" rockdem_suites)
+add_test(NAME test_names_are_ctest_safe
+  COMMAND ${CMAKE_COMMAND} -DSUITES=${rockdem_suites} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 
 # The page (web/) under node: its arithmetic (tests/web/units.test.mjs), and its browser test
 # (tests/web/browser.test.mjs): headless Chromium, driven by playwright-core from web/node_modules,

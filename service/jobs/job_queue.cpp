@@ -59,7 +59,10 @@ void JobQueue::stop() {
     {
         std::lock_guard lock(mutex_);
         stopping_ = true;
-        for (auto& [id, r] : running_) r->flag = true;
+        for (auto& [id, r] : running_) {
+            r->service_stopping = true;
+            r->flag = true;
+        }
         threads.swap(threads_);
     }
     wake_.notify_all();
@@ -76,7 +79,10 @@ std::vector<int64_t> JobQueue::running_jobs() const {
 std::shared_ptr<JobQueue::Running> JobQueue::enter(int64_t job_id) {
     auto r = std::make_shared<Running>();
     std::lock_guard lock(mutex_);
-    if (stopping_) r->flag = true;  // claimed just as the stop began: end it at once
+    if (stopping_) {  // claimed just as the stop began: end it at once
+        r->service_stopping = true;
+        r->flag = true;
+    }
     running_[job_id] = r;
     return r;
 }
@@ -144,6 +150,7 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     auto last_poll = Clock::now();
     RunHooks hooks;
     hooks.cancel = &running->flag;
+    hooks.stopping = &running->service_stopping;
     hooks.job_id = job.id;
     hooks.run_id = job.run_id;  // the run made with the job (enqueue_job); started once the sample is ready
     hooks.on_progress = [&](const Progress& p) {

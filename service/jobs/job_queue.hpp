@@ -73,6 +73,7 @@ private:
     struct Running {
         CancelFlag flag{false};
         std::atomic<bool> user_cancel{false};
+        std::atomic<bool> service_stopping{false};  ///< set with flag by stop(): the run ends interrupted
     };
 
     void work_loop(int worker);

@@ -155,8 +155,14 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
         finish.peak_strain = out.loading.peak_strain;
         finish.peak_step = out.loading.peak_step;
     } catch (const Cancelled&) {
-        finish.status = store::RunStatus::cancelled;
-        finish.reason = "cancelled";
+        if (hooks.stopping && hooks.stopping->load()) {
+            finish.status = store::RunStatus::interrupted;
+            finish.reason = "interrupted: the service was stopped during loading; the stored break events are a "
+                            "consistent prefix";
+        } else {
+            finish.status = store::RunStatus::cancelled;
+            finish.reason = "cancelled";
+        }
     } catch (const std::exception& e) {
         finish.status = store::RunStatus::failed;
         finish.reason = e.what();

@@ -3,6 +3,7 @@
 // store holds one with the same key (seed + sample configuration) and prepared (or loaded from
 // files) otherwise; the run is begun (or, for a job, its queued run started), its events stream through a StoreWriter, and the run is
 // finished with its status and summary. `rockdem run` and the job workers both call this.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -19,6 +20,9 @@ namespace rockdem::jobs {
 struct RunHooks {
     std::function<void(const Progress&)> on_progress;  ///< called from the stepping thread
     const CancelFlag* cancel = nullptr;
+    /// Set (before `cancel`) when the service is stopping rather than the user cancelling: the
+    /// run is then recorded 'interrupted' (a consistent prefix), not 'cancelled'.
+    const std::atomic<bool>* stopping = nullptr;
     std::optional<int64_t> job_id;  ///< mirror progress into this job's row; attach the run to it
     /// An existing 'queued' run (the job's, made at enqueue) to start instead of beginning a
     /// new one (Store::start_run). Absent for `rockdem run`.

@@ -15,7 +15,7 @@ EventPoint ev(double t, double energy = 1, double x = 0, double y = 0, double z 
 }
 }  // namespace
 
-TEST_CASE("a gap of exactly tc starts a new burst; tc − 1 does not", "[analysis][bursts]") {
+TEST_CASE("a gap of exactly tc starts a new burst but tc − 1 does not", "[analysis][bursts]") {
     // tc = 25: gaps 24 (join), 25 (split), 0 (same step: join), 26 (split).
     std::vector<EventPoint> e = {ev(100), ev(124), ev(149), ev(149), ev(149), ev(175)};
     auto b = find_bursts(e, 25);
@@ -102,7 +102,7 @@ TEST_CASE("a random catalogue is rebuilt exactly from its planted bursts", "[ana
     for (std::size_t k = 0; k < b.size(); ++k) REQUIRE(b[k].size == planted_sizes[k]);
 }
 
-TEST_CASE("pre/post split at the peak step; first_t equal to it is post", "[analysis][bursts]") {
+TEST_CASE("pre/post split at the peak step, first_t equal to it is post", "[analysis][bursts]") {
     std::vector<EventPoint> e = {ev(10), ev(100), ev(200)};
     auto b = find_bursts(e, 5, Peak{100, 0.006, 1.0});
     CHECK(*b[0].phase == BurstPhase::pre);

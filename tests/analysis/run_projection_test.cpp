@@ -74,7 +74,7 @@ TEST_CASE("bursts of a stored run are cached per (run, tc) and rebuilt for a new
     CHECK_THROWS_AS(run_bursts(st, id, 0.0), std::invalid_argument);
 }
 
-TEST_CASE("a simulated run: peak from the stored curve splits pre/post; geometry from its sample", "[analysis][store]") {
+TEST_CASE("a simulated run: peak from the stored curve splits pre/post and geometry comes from its sample", "[analysis][store]") {
     TempDir dir;
     auto path = dir / "s.sqlite";
     auto st = store::Store::open(path);

@@ -68,7 +68,7 @@ void write_catalogue(const std::string& path) {
 }
 }  // namespace
 
-TEST_CASE("rockdem import stores a catalogue; bursts and stats read it back", "[cli][import][bursts][stats]") {
+TEST_CASE("rockdem import stores a catalogue, bursts and stats read it back", "[cli][import][bursts][stats]") {
     Scratch s;
     write_catalogue(s / "ae.csv");
     auto imp = s.run("import ae.csv --tc 1 --db ae.sqlite --time-unit s");

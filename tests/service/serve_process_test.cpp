@@ -163,7 +163,7 @@ TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job k
         CHECK(r.state == store::JobState::failed);
         CHECK_THAT(r.error.value_or(""), Catch::StartsWith("interrupted"));
         REQUIRE(r.run_id);
-        CHECK(s.get_run(*r.run_id)->status != store::RunStatus::running);  // finished, not half-written
+        CHECK(s.get_run(*r.run_id)->status == store::RunStatus::interrupted);  // settled, not half-written
         CHECK(s.get_job(queued)->state == store::JobState::queued);
     }
     ServeProcess again(db, log, free_port());

@@ -52,7 +52,7 @@ int64_t claim_and_die(const std::filesystem::path& path, bool start_the_run) {
 
 }  // namespace
 
-TEST_CASE("enqueue_job creates a queued run linked to the job; a replay creates nothing", "[store][jobs][runs]") {
+TEST_CASE("enqueue_job creates a queued run linked to the job, and a replay creates nothing", "[store][jobs][runs]") {
     TempDir dir;
     auto store = Store::open(dir / "s.sqlite");
     auto first = store.enqueue_job(R"({"seed":7,"analysis":{"tc":40}})", 40, std::string("k"));
