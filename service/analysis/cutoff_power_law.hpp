@@ -11,7 +11,9 @@
 // [ln xmin − 3, ln max_x + 7] and c within [0.1, 5]. A cutoff at the upper bound means the data
 // show no cutoff within their range (reported, not hidden).
 #include <optional>
+#include <vector>
 
+#include "analysis/fit_bounds.hpp"
 #include "analysis/tail_cells.hpp"
 
 namespace rockdem::analysis {
@@ -35,6 +37,10 @@ struct CutoffFit {
     CutoffModel model;
     double log_likelihood = 0;
     bool cutoff_at_bound = false;   ///< ln x* ended at the upper bound: no cutoff resolved
+    /// Every parameter that ended at a bound: "cutoff" (ln x* within 0.05 of either end) and,
+    /// with a free shape, "shape" (ln c within 0.02 of ln 0.1 or ln 5). With the cutoff at its
+    /// upper bound the shape is not constrained by the data at all.
+    std::vector<BoundHit> at_bound;
     bool converged = false;
     int evaluations = 0;
 };

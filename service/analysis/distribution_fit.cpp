@@ -7,6 +7,7 @@
 #include "analysis/cutoff_power_law.hpp"
 #include "analysis/likelihood_ratio.hpp"
 #include "analysis/log_bins.hpp"
+#include "analysis/log_normal.hpp"
 
 namespace rockdem::analysis {
 
@@ -108,6 +109,7 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     out["fit"] = nullptr;
     out["power_law"] = nullptr;
     out["truncated_power_law"] = nullptr;
+    out["lognormal"] = nullptr;
     out["comparisons"] = json::array();
     out["exponent_vs_xmin"] = json::array();
     if (static_cast<int64_t>(values.size()) < std::max<int64_t>(2, opt.scan.min_tail)) {
@@ -129,6 +131,7 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     CutoffModel start{pl.alpha, std::log(cells.max_x), 1.0};
     CutoffFit seed_form = fit_cutoff_power_law(cells, {.free_shape = true, .start = start});
     CutoffFit truncated = fit_cutoff_power_law(cells, {.free_shape = false, .start = start});
+    const LogNormalFit lognormal = fit_log_normal(cells);
 
     // Bootstrap with xmin fixed; every replicate starts from the point estimates.
     std::vector<double> b_alpha, b_a, b_cut, b_shape, b_ta, b_tlambda;
@@ -165,6 +168,8 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
                   {"cutoff_err", finite_or_null(e_cut.sd)},
                   {"cutoff_ci68", {finite_or_null(e_cut.lo), finite_or_null(e_cut.hi)}},
                   {"cutoff_at_bound", seed_form.cutoff_at_bound},
+                  {"shape_at_bound", hits_parameter(seed_form.at_bound, "shape")},
+                  {"at_bound", bound_hits_json(seed_form.at_bound)},
                   {"shape", seed_form.model.shape},
                   {"shape_err", finite_or_null(e_shape.sd)},
                   {"shape_ci68", {finite_or_null(e_shape.lo), finite_or_null(e_shape.hi)}},
@@ -187,9 +192,17 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
                                   {"Lambda", std::exp(-truncated.model.log_cutoff)},
                                   {"Lambda_err", finite_or_null(e_tl.sd)},
                                   {"cutoff_at_bound", truncated.cutoff_at_bound},
+                                  {"at_bound", bound_hits_json(truncated.at_bound)},
                                   {"xmin", pl.xmin},
                                   {"n", pl.n},
                                   {"log_likelihood", truncated.log_likelihood}};
+    out["lognormal"] = {{"mu", lognormal.model.mu},
+                        {"sigma", lognormal.model.sigma},
+                        {"at_bound", bound_hits_json(lognormal.at_bound)},
+                        {"xmin", pl.xmin},
+                        {"n", pl.n},
+                        {"log_likelihood", lognormal.log_likelihood},
+                        {"converged", lognormal.converged}};
 
     const auto lp = pure_log_pdf(cells, pl.alpha);
     const auto lt = cutoff_log_pdfs(cells, truncated.model);
@@ -198,6 +211,12 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     out["comparisons"].push_back(ratio_json("power_law", "stretched_cutoff", likelihood_ratio(lp, ls, cells.weight, true, 2)));
     out["comparisons"].push_back(
         ratio_json("truncated_power_law", "stretched_cutoff", likelihood_ratio(lt, ls, cells.weight, true, 1)));
+    // The log-normal is not nested in any of them: Vuong's p (R < 0 favours the log-normal).
+    const auto ll = log_normal_log_pdfs(cells, lognormal.model);
+    out["comparisons"].push_back(ratio_json("power_law", "lognormal", likelihood_ratio(lp, ll, cells.weight, false)));
+    out["comparisons"].push_back(
+        ratio_json("truncated_power_law", "lognormal", likelihood_ratio(lt, ll, cells.weight, false)));
+    out["comparisons"].push_back(ratio_json("stretched_cutoff", "lognormal", likelihood_ratio(ls, ll, cells.weight, false)));
     return out;
 }
 

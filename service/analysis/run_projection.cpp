@@ -73,7 +73,27 @@ std::optional<Peak> load_peak(const store::Store& store, int64_t run_id) {
     return find_peak(curve);
 }
 
-RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc_opt) {
+namespace {
+// The events without the clamp-adjacent breaks, counting what was removed and what carries
+// no flag (a simulated run's NULL; imported catalogues have no platens and are not counted).
+std::vector<EventPoint> unclamped_event_points(const store::Store& store, int64_t run_id, bool simulated,
+                                               RunBursts& out) {
+    auto stored = store.load_events(run_id);
+    std::vector<EventPoint> points;
+    points.reserve(stored.size());
+    for (const auto& e : stored) {
+        if (e.clamped.value_or(false)) {
+            ++out.clamped_excluded;
+            continue;
+        }
+        if (simulated && !e.clamped) ++out.clamped_unknown;
+        points.push_back({e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())});
+    }
+    return points;
+}
+}  // namespace
+
+RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc_opt, ClampedBreaks clamped) {
     const auto run = require_run(store, run_id);
     const double tc = tc_opt.value_or(run.tc);
     if (!(tc > 0) || !std::isfinite(tc))
@@ -84,6 +104,13 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
     out.peak = load_peak(store, run_id);
     if (run.sample_id)
         if (auto s = store.get_sample(*run.sample_id)) out.geometry = SampleGeometry{s->diameter, s->height};
+
+    if (clamped == ClampedBreaks::exclude) {
+        const auto points = unclamped_event_points(store, run_id, run.kind == store::RunKind::simulated, out);
+        if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
+        out.bursts = find_bursts(points, tc, out.peak);
+        return out;
+    }
 
     // A queued or running run still gains events: its bursts are never cached.
     const bool finished = run.status != store::RunStatus::queued && run.status != store::RunStatus::running;
@@ -126,7 +153,7 @@ nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, 
         const double t = tc.value_or(run.tc);
         if (common_tc && *common_tc != t) same_tc = false;
         common_tc = t;
-        runs.push_back(run_bursts(store, id, t));
+        runs.push_back(run_bursts(store, id, t, options.clamped));
     }
     auto out = compute_stats(runs, *common_tc, options);
     if (!same_tc) out["tc"] = nullptr;

@@ -29,12 +29,15 @@ std::optional<Peak> load_peak(const store::Store& store, int64_t run_id);
 /// The bursts of a run for `tc` (default: the run's own tc), with its peak and geometry.
 /// The cache is used only for finished runs and only when its bursts account for every
 /// stored event; otherwise the bursts are rebuilt from the events and, if the store is
-/// writable and the run finished, cached. Throws UnknownRun, std::invalid_argument for tc ≤ 0.
-RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt);
+/// writable and the run finished, cached. With ClampedBreaks::exclude the events flagged
+/// `clamped` are dropped before the bursts are cut (never cached: the cache holds the bursts
+/// of every event). Throws UnknownRun, std::invalid_argument for tc ≤ 0.
+RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt,
+                     ClampedBreaks clamped = ClampedBreaks::include);
 
 /// The contract's `stats` answer for one run, or pooled over several (bootstrap over runs).
 /// With several runs and no tc each run uses its own; "tc" in the answer is then null unless
-/// they agree.
+/// they agree. options.clamped chooses whether clamp-adjacent breaks are kept.
 nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
                          const StatsOptions& options = {});
 

@@ -117,6 +117,14 @@ void run_parallel(std::vector<std::function<void()>>& jobs, int threads) {
 
 }  // namespace
 
+const char* clamped_name(ClampedBreaks c) { return c == ClampedBreaks::exclude ? "exclude" : "include"; }
+
+ClampedBreaks parse_clamped(const std::string& text) {
+    if (text == "include") return ClampedBreaks::include;
+    if (text == "exclude") return ClampedBreaks::exclude;
+    throw std::invalid_argument("clamped: '" + text + "' is not include or exclude");
+}
+
 json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOptions& opt) {
     json out;
     out["tc"] = tc;
@@ -124,8 +132,10 @@ json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOption
     for (const auto& r : runs) {
         json peak = r.peak ? json{{"step", r.peak->step}, {"strain", r.peak->strain}, {"stress", r.peak->stress}}
                            : json(nullptr);
-        out["runs"].push_back({{"run", r.run_id}, {"tc", r.tc}, {"bursts", r.bursts.size()}, {"peak", peak}});
+        out["runs"].push_back({{"run", r.run_id}, {"tc", r.tc}, {"bursts", r.bursts.size()}, {"peak", peak},
+                               {"clamped_excluded", r.clamped_excluded}, {"clamped_unknown", r.clamped_unknown}});
     }
+    out["clamped"] = clamped_name(opt.clamped);
     out["peak_strain"] = runs.size() == 1 && runs[0].peak ? json(runs[0].peak->strain) : json(nullptr);
     const bool by_run = runs.size() >= 2;
     out["bootstrap"] = opt.bootstrap;

@@ -22,6 +22,13 @@
 
 namespace rockdem::analysis {
 
+/// Breaks of beams with an end in a clamped layer (physics.md §6.3a, break_events.clamped):
+/// kept (the default) or removed from the events before the bursts are cut.
+enum class ClampedBreaks { include, exclude };
+const char* clamped_name(ClampedBreaks c);
+/// "include" or "exclude"; throws std::invalid_argument naming the value otherwise.
+ClampedBreaks parse_clamped(const std::string& text);
+
 /// One run's projection, as the statistics need it.
 struct RunBursts {
     int64_t run_id = 0;
@@ -32,6 +39,10 @@ struct RunBursts {
     /// δt added to durations for their statistics (T + δt > 0): 1 step for simulated runs,
     /// the catalogue's time resolution for imported ones.
     double time_resolution = 1;
+    /// With ClampedBreaks::exclude: the flagged breaks removed, and the breaks of a simulated
+    /// run whose flag is not stored (NULL; kept, as nothing says they are clamped).
+    int64_t clamped_excluded = 0;
+    int64_t clamped_unknown = 0;
 };
 
 struct StatsOptions {
@@ -46,6 +57,8 @@ struct StatsOptions {
     int correlation_window = 200;
     int threads = 2;                          ///< worker threads for the independent fits
     std::vector<std::string> phases = {"all", "pre", "post"};
+    /// Used by run_stats when it cuts the bursts; compute_stats only reports it.
+    ClampedBreaks clamped = ClampedBreaks::include;
 };
 
 /// Statistics of one run (one entry) or of an ensemble pooled over runs (bootstrap over whole

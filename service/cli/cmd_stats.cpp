@@ -1,9 +1,11 @@
 // `rockdem stats --run ID[,ID...] [--db PATH] [--tc T]`: the statistics of a run, or pooled
-// over an ensemble of runs, as the JSON the HTTP endpoint serves (service/analysis/README.md).
+// over an ensemble of runs, as the JSON the HTTP endpoint serves (service/analysis/README.md),
+// or with --format markdown the README's table of our exponents beside the seed's.
 #include <iostream>
 #include <limits>
 
 #include "analysis/run_projection.hpp"
+#include "analysis/stats_table.hpp"
 #include "cli_store.hpp"
 #include "command.hpp"
 
@@ -25,6 +27,13 @@ int run_stats(const Args& args) {
     opt.bootstrap = static_cast<int>(args.get_int("bootstrap", opt.bootstrap, 0, 100000));
     opt.seed = static_cast<uint64_t>(args.get_int("seed", 1, 0, std::numeric_limits<int64_t>::max()));
     opt.phases = parse_phases(args);
+    const std::string format = args.get_or("format", "json");
+    if (format != "json" && format != "markdown") throw UsageError("--format: '" + format + "' is not json or markdown");
+    try {
+        opt.clamped = analysis::parse_clamped(args.get_or("clamped", "include"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--") + e.what());
+    }
     auto store = open_existing_store(args);
     nlohmann::json out;
     try {
@@ -32,14 +41,16 @@ int run_stats(const Args& args) {
     } catch (const analysis::UnknownRun& e) {
         throw UsageError(std::string(e.what()) + " in " + store.path().string());
     }
-    std::cout << out.dump() << "\n";
+    if (format == "markdown") std::cout << analysis::stats_markdown(out);
+    else std::cout << out.dump() << "\n";
     return kOk;
 }
 
 ROCKDEM_COMMAND({"stats",
                  "distributions, fits and scaling relations of a run or an ensemble",
                  "usage: rockdem stats --run ID[,ID...] [--db PATH] [--tc T] [--phase all|pre|post]\n"
-                 "                     [--bootstrap N] [--seed S]\n\n"
+                 "                     [--bootstrap N] [--seed S] [--clamped include|exclude]\n"
+                 "                     [--format json|markdown]\n\n"
                  "Prints the statistics of the bursts of run ID as one JSON object (the same answer as\n"
                  "GET /runs/ID/stats): log-binned densities of size, energy, duration and waiting time,\n"
                  "maximum-likelihood fits of x^-a exp(-(x/x*)^c) above the KS-chosen xmin with bootstrap\n"
@@ -47,13 +58,17 @@ ROCKDEM_COMMAND({"stats",
                  "xmin, the scaling relations, consecutive-burst distances and C(r). With several runs\n"
                  "(e.g. --run 3,4,5, different seeds) the statistics are pooled and the bootstrap\n"
                  "resamples whole runs. Without --phase the answer holds the phases all, pre and post;\n"
-                 "--phase X holds only X.",
+                 "--phase X holds only X. --clamped exclude drops the breaks of beams with an end in a\n"
+                 "clamped layer before the bursts are cut (physics.md 6.3a). --format markdown prints,\n"
+                 "instead of the JSON, the table of our exponents beside the seed's (physics.md 8.1).",
                  {{"run", true, "run id, or a comma-separated list of run ids to pool"},
                   {"db", true, "store file (default rockdem.sqlite)"},
                   {"tc", true, "correlation time (default: each run's tc)"},
                   {"phase", true, "all, pre or post: only that phase (default: all three)"},
                   {"bootstrap", true, "bootstrap replicates per fit (default 100; 0 = none)"},
-                  {"seed", true, "seed of the bootstrap (default 1)"}},
+                  {"seed", true, "seed of the bootstrap (default 1)"},
+                  {"clamped", true, "include (default) or exclude the clamp-adjacent breaks"},
+                  {"format", true, "json (default) or markdown (the exponents table)"}},
                  0,
                  run_stats});
 

@@ -137,7 +137,9 @@ json paths() {
     p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"parameters", burst_params},
                                      {"responses", common_errors({{"200", json_response("{run_id, tc, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
     p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"},
-                                    {"parameters", json::array({id_param("run id"), tc_param(), phase_param()})},
+                                    {"parameters", json::array({id_param("run id"), tc_param(), phase_param(),
+                                                                query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
+                                                                            "keep or drop the breaks of beams with an end in a clamped layer")})},
                                     {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
     p["/runs/import"]["post"] = {{"summary", "store an external event catalogue as a run"},
                                  {"parameters", json::array({query_param("tc", {{"type", "number"}, {"exclusiveMinimum", 0}}, "correlation time, catalogue unit", true),

@@ -57,4 +57,36 @@ private:
     std::vector<double> cdf_;
 };
 
+/// Log-normal ln x ~ N(μ, σ²) truncated to x ≥ xmin (exact: rejection of the draws below).
+inline std::vector<double> draw_log_normal(std::size_t n, double mu, double sigma, double xmin, std::mt19937_64& rng) {
+    std::lognormal_distribution<double> d(mu, sigma);
+    std::vector<double> out;
+    out.reserve(n);
+    while (out.size() < n)
+        if (double x = d(rng); x >= xmin) out.push_back(x);
+    return out;
+}
+
+/// Integers k ≥ xmin with p(k) ∝ (1/k) e^{−(ln k − μ)²/(2σ²)}: a log-normal discretised the way
+/// the fit treats integer data (exact inverse CDF; tabulated until the rest is < 1e-13).
+inline std::vector<double> draw_discrete_log_normal(std::size_t n, double mu, double sigma, int64_t xmin,
+                                                    std::mt19937_64& rng) {
+    std::vector<double> cdf;
+    double total = 0;
+    for (int64_t k = xmin; k < xmin + 2'000'000; ++k) {
+        const double u = std::log(static_cast<double>(k));
+        const double p = std::exp(-u - (u - mu) * (u - mu) / (2 * sigma * sigma));
+        cdf.push_back(total += p);
+        if (u > mu && p < 1e-13 * total) break;
+    }
+    std::uniform_real_distribution<double> uni(0, 1);
+    std::vector<double> out(n);
+    for (auto& v : out) {
+        auto it = std::lower_bound(cdf.begin(), cdf.end(), uni(rng) * total);
+        if (it == cdf.end()) --it;
+        v = static_cast<double>(xmin + (it - cdf.begin()));
+    }
+    return out;
+}
+
 }  // namespace rockdem::analysis::test

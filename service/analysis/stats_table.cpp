@@ -1,0 +1,168 @@
+#include "analysis/stats_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <tuple>
+#include <vector>
+
+namespace rockdem::analysis {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kNone = "—";
+
+std::optional<double> number(const json& j) {
+    if (j.is_number()) return j.get<double>();
+    return std::nullopt;
+}
+// j[a][b]… without throwing on a missing or null step.
+const json& at(const json& j, std::initializer_list<const char*> path) {
+    static const json null_json;
+    const json* p = &j;
+    for (const char* k : path) {
+        if (!p->is_object() || !p->contains(k)) return null_json;
+        p = &(*p)[k];
+    }
+    return *p;
+}
+
+// Four significant digits for values, two for errors: enough to compare with the seed's
+// two-to-three-digit figures, and what the test reads back.
+std::string fmt(std::optional<double> v, const char* spec = "%.4g") {
+    if (!v || !std::isfinite(*v)) return kNone;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, spec, *v);
+    return buf;
+}
+std::string fmt_err(std::optional<double> v) { return fmt(v, "%.2g"); }
+std::string ratio(std::optional<double> a, std::optional<double> b, double scale = 1) {
+    if (!a || !b || *b == 0) return kNone;
+    return fmt(*a / *b * scale);
+}
+
+std::string percent(std::optional<double> part, std::optional<double> whole) {
+    std::string r = ratio(part, whole, 100);
+    return r == kNone ? r : r + " %";
+}
+
+struct Row {
+    std::string observable, ours, err = kNone, xmin = kNone, n = kNone, seed;
+};
+
+bool at_bound(const json& fit, const char* parameter) {
+    for (const auto& h : at(fit, {"at_bound"}))
+        if (h.value("parameter", "") == parameter) return true;
+    return false;
+}
+
+// Exponent, shape and cutoff of one quantity's seed-form fit. `per` divides the cutoff (tc for
+// durations and waiting times, which the seed gives in units of tc).
+struct QuantityRows {
+    const char* quantity;
+    const char* exponent, *shape, *cutoff;
+    const char* seed_exponent, *seed_shape, *seed_cutoff;
+    bool in_tc;
+};
+
+void distribution_rows(std::vector<Row>& rows, const json& phase, const QuantityRows& q, std::optional<double> tc) {
+    const json& fit = at(phase, {q.quantity, "fit"});
+    const std::string xmin = fmt(number(at(fit, {"xmin"})));
+    const std::string n = fmt(number(at(fit, {"n"})), "%.0f");
+    auto mark = [&](std::string s, const char* parameter) {
+        return at_bound(fit, parameter) && s != kNone ? s + " (at bound)" : s;
+    };
+    rows.push_back({q.exponent, fmt(number(at(fit, {"exponent"}))), fmt_err(number(at(fit, {"exponent_err"}))), xmin, n,
+                    q.seed_exponent});
+    rows.push_back({q.shape, mark(fmt(number(at(fit, {"shape"}))), "shape"), fmt_err(number(at(fit, {"shape_err"}))), xmin,
+                    n, q.seed_shape});
+    const auto cutoff = number(at(fit, {"cutoff"})), cutoff_err = number(at(fit, {"cutoff_err"}));
+    std::string c = q.in_tc ? ratio(cutoff, tc) : fmt(cutoff);
+    std::string ce = q.in_tc ? (cutoff_err && tc ? fmt_err(*cutoff_err / *tc) : kNone) : fmt_err(cutoff_err);
+    // A shape at its bound makes the cutoff a hard edge (c = 5) or a pure exponential limit
+    // (c = 0.1), not the seed's stretched form: the cutoff row says so too.
+    if (!at_bound(fit, "cutoff") && at_bound(fit, "shape") && c != kNone) c += " (shape at bound)";
+    rows.push_back({q.cutoff, mark(c, "cutoff"), ce, xmin, n, q.seed_cutoff});
+}
+
+void scaling_row(std::vector<Row>& rows, const json& phase, const char* relation, const char* label, const char* seed) {
+    const json& r = at(phase, {relation});
+    std::string range = kNone;
+    if (at(r, {"range"}).is_array() && r["range"].size() == 2 && r["range"][0].is_number())
+        range = "Δ " + fmt(number(r["range"][0])) + "–" + fmt(number(r["range"][1]));
+    rows.push_back({label, fmt(number(at(r, {"exponent"}))), fmt_err(number(at(r, {"exponent_err"}))), range,
+                    fmt(number(at(r, {"n"})), "%.0f"), seed});
+}
+
+// D2 of the last four C(r) windows: one run's slope, or the mean over an ensemble's runs.
+std::string d2_of(const json& phase) {
+    const json& ci = at(phase, {"correlation_integral"});
+    if (ci.is_object()) return fmt(number(at(ci, {"last_windows", "slope"})));
+    if (!ci.is_array() || ci.empty()) return kNone;
+    double sum = 0;
+    int k = 0;
+    for (const auto& r : ci)
+        if (auto s = number(at(r, {"last_windows", "slope"}))) sum += *s, ++k;
+    return k ? fmt(sum / k) + " (mean of " + std::to_string(k) + " runs)" : kNone;
+}
+
+}  // namespace
+
+std::string stats_markdown(const json& s) {
+    const json& phases = at(s, {"phases"});
+    const bool has_pre = at(phases, {"pre"}).is_object();
+    const char* main_phase = has_pre ? "pre" : "all";
+    const json& P = at(phases, {main_phase});
+    const json& all = at(phases, {"all"});
+    const json& post = at(phases, {"post"});
+    const auto tc = number(at(s, {"tc"}));
+    const std::size_t runs = at(s, {"runs"}).is_array() ? s["runs"].size() : 0;
+
+    std::vector<Row> rows;
+    std::optional<double> bursts_all = number(at(all, {"bursts"}));
+    rows.push_back({"bursts per sample (all phases)", runs && bursts_all ? fmt(*bursts_all / runs) : kNone, kNone, kNone,
+                    fmt(bursts_all, "%.0f"), "2000–2200"});
+    rows.push_back({"post-peak share of bursts", percent(number(at(post, {"bursts"})), bursts_all), kNone, kNone,
+                    kNone, "≈ 3 %"});
+    rows.push_back({"post-peak share of broken beams",
+                    percent(number(at(post, {"breaks"})), number(at(all, {"breaks"}))), kNone, kNone, kNone,
+                    "≈ 12 %"});
+    distribution_rows(rows, P, {"size", "size exponent τ", "size shape c", "size cutoff Δ*", "2.22", "1.5", "1200", false}, tc);
+    distribution_rows(rows, P, {"energy", "energy exponent α", "energy shape c_E", "energy cutoff E* (code units)", "2.02",
+                                "1.0", "1.1e7 (not comparable)", false}, tc);
+    distribution_rows(rows, P, {"duration", "duration exponent β", "duration shape c_T", "duration cutoff T*/t_c", "2.4",
+                                "1.5", "170", true}, tc);
+    distribution_rows(rows, P, {"waiting", "waiting-time exponent z", "waiting-time shape c_w", "waiting cutoff t_w*/t_c",
+                                "2.0", "1.2", "1600", true}, tc);
+    scaling_row(rows, P, "energy_vs_size", "ν_E, ⟨E⟩ ∝ Δ^ν_E", "1.15");
+    if (post.is_object()) scaling_row(rows, post, "energy_vs_size", "ν_E post-peak", "1.0");
+    scaling_row(rows, P, "duration_vs_size", "ν_T, ⟨T⟩ ∝ Δ^ν_T", "0.8");
+    scaling_row(rows, P, "wait_after_vs_size", "ν_w, ⟨t_w^a⟩ ∝ Δ^ν_w", "1.37 (large Δ)");
+    for (auto [key, label, seed] : {std::tuple{"alpha", "α predicted (τ + ν_E − 1)/ν_E", "2.06"},
+                                    std::tuple{"beta", "β predicted (τ + ν_T − 1)/ν_T", "2.53"}}) {
+        const json& c = at(P, {"scaling_checks", key});
+        std::string z = number(at(c, {"z"})) ? " (z = " + fmt(number(c["z"]), "%.2g") + ")" : "";
+        rows.push_back({label, fmt(number(at(c, {"predicted"}))) + z, fmt_err(number(at(c, {"predicted_err"}))), kNone,
+                        kNone, seed});
+    }
+    rows.push_back({"D2 of the last 4 C(r) windows (all phases)", d2_of(all), kNone, kNone, kNone, "2.55"});
+
+    std::ostringstream out;
+    std::string ids;
+    for (std::size_t k = 0; k < runs; ++k) ids += (k ? ", " : "") + at(s["runs"][k], {"run"}).dump();
+    out << "Run" << (runs == 1 ? " " : "s ") << ids << ": tc = " << fmt(tc) << ", phase " << main_phase
+        << " unless stated, clamp-adjacent breaks " << (at(s, {"clamped"}) == "exclude" ? "excluded" : "included")
+        << ", ± = bootstrap standard deviation (" << at(s, {"bootstrap"}).dump() << " replicates, by "
+        << (at(s, {"bootstrap_unit"}).is_string() ? s["bootstrap_unit"].get<std::string>() : std::string(kNone)) << ").\n\n";
+    out << "| observable | ours | ± | xmin / range | n | seed |\n";
+    out << "| --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& r : rows)
+        out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
+            << r.seed << " |\n";
+    return out.str();
+}
+
+}  // namespace rockdem::analysis

@@ -1,0 +1,203 @@
+// Statistics with and without the clamp-adjacent breaks (physics.md §6.3a) of a stored run,
+// and the Markdown table of the exponents read back against the answer it was made from.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "analysis/run_projection.hpp"
+#include "analysis/stats_table.hpp"
+#include "store/store_fixture.hpp"
+#include "store/store_writer.hpp"
+#include "synthetic.hpp"
+
+using namespace rockdem;
+using namespace rockdem::analysis;
+using nlohmann::json;
+using store::test::TempDir;
+
+namespace {
+// tc = 25. With every break: bursts {100, 120c, 140}, {300c}, {500, 510}, {700c, 710c}
+// (c = flagged clamped) = 4 bursts of 8 breaks. Without the flagged ones: 120 is gone, so 100
+// and 140 are 40 apart and split; {300} and {700, 710} vanish: {100}, {140}, {500, 510} =
+// 3 bursts of 4 breaks, 4 breaks excluded.
+struct Planted {
+    int64_t step;
+    bool clamped;
+};
+const Planted kEvents[] = {{100, false}, {120, true}, {140, false}, {300, true},
+                           {500, false}, {510, false}, {700, true}, {710, true}};
+
+int64_t planted_store_run(store::Store& st, const std::filesystem::path& path) {
+    const int64_t id = store::test::begin_simulated_run(st);
+    {
+        store::StoreWriter w(path, id);
+        for (const auto& p : kEvents) {
+            BreakEvent e;
+            e.step = p.step;
+            e.clamped = p.clamped;
+            e.midpoint = {1.0 * p.step, 2.0, 3.0};
+            e.energy = 1.0;
+            e.strain = 1e-5 * p.step;
+            w.on_breaks(std::span<const BreakEvent>(&e, 1));
+        }
+        w.close();
+    }
+    st.finish_run(id, {});
+    return id;
+}
+}  // namespace
+
+TEST_CASE("clamped=exclude drops the flagged breaks before the bursts are cut", "[analysis][store][clamped]") {
+    TempDir dir;
+    auto path = dir / "c.sqlite";
+    auto st = store::Store::open(path);
+    const int64_t id = planted_store_run(st, path);
+
+    auto with = run_bursts(st, id);
+    REQUIRE(with.bursts.size() == 4);
+    CHECK(with.bursts[0].size == 3);
+    CHECK(with.clamped_excluded == 0);
+    auto without = run_bursts(st, id, std::nullopt, ClampedBreaks::exclude);
+    REQUIRE(without.bursts.size() == 3);
+    CHECK(without.bursts[0].size == 1);
+    CHECK(without.bursts[1].first_t == 140);
+    CHECK(without.bursts[2].size == 2);
+    CHECK(without.clamped_excluded == 4);
+    CHECK(without.clamped_unknown == 0);
+    // The cache keeps the bursts of every event.
+    CHECK(st.count_bursts(id, 25) == 4);
+    CHECK(run_bursts(st, id).bursts.size() == 4);
+
+    const int64_t ids[] = {id};
+    StatsOptions opt;
+    opt.bootstrap = 0;
+    auto a = run_stats(st, ids, std::nullopt, opt);
+    CHECK(a["clamped"] == "include");
+    CHECK(a["phases"]["all"]["bursts"] == 4);
+    CHECK(a["phases"]["all"]["breaks"] == 8);
+    CHECK(a["runs"][0]["clamped_excluded"] == 0);
+    opt.clamped = ClampedBreaks::exclude;
+    auto b = run_stats(st, ids, std::nullopt, opt);
+    CHECK(b["clamped"] == "exclude");
+    CHECK(b["phases"]["all"]["bursts"] == 3);
+    CHECK(b["phases"]["all"]["breaks"] == 4);
+    CHECK(b["runs"][0]["bursts"] == 3);
+    CHECK(b["runs"][0]["clamped_excluded"] == 4);
+
+    CHECK(parse_clamped("exclude") == ClampedBreaks::exclude);
+    CHECK_THROWS_AS(parse_clamped("no"), std::invalid_argument);
+}
+
+namespace {
+// Table cells: "| a | b | … |" split on " | ".
+std::vector<std::string> cells_of(const std::string& line) {
+    std::vector<std::string> out;
+    std::string s = line.substr(2, line.size() - 4);
+    std::size_t from = 0;
+    for (std::size_t k; (k = s.find(" | ", from)) != std::string::npos; from = k + 3) out.push_back(s.substr(from, k - from));
+    out.push_back(s.substr(from));
+    return out;
+}
+std::map<std::string, std::vector<std::string>> rows_of(const std::string& md) {
+    std::map<std::string, std::vector<std::string>> rows;
+    std::istringstream in(md);
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("| ", 0) == 0) {
+            auto c = cells_of(line);
+            rows[c[0]] = c;
+        }
+    return rows;
+}
+double cell_number(const std::string& c) { return std::strtod(c.c_str(), nullptr); }
+
+// A planted run with a peak: sizes of the seed form, breaks 1 step apart, gaps tc + Pareto.
+RunBursts planted(std::size_t n, uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    test::DiscreteSampler sizes(1.8, 1, 100, 1.5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<EventPoint> ev;
+    double t = 0;
+    for (std::size_t b = 0; b < n; ++b) {
+        const auto size = static_cast<int>(sizes(rng));
+        for (int k = 0; k < size; ++k) ev.push_back({t + k, u(rng) * 400, u(rng) * 400, u(rng) * 1000, u(rng) + 0.1, 1e-7 * t});
+        t += size - 1 + 25 + std::floor(25 * std::pow(1 - u(rng), -1.0));
+    }
+    RunBursts r;
+    r.run_id = 9;
+    r.tc = 25;
+    r.peak = Peak{static_cast<int64_t>(0.9 * t), 0.9e-7 * t, 1.0};
+    r.bursts = find_bursts(ev, 25, r.peak);
+    r.geometry = SampleGeometry{438.57, 1008.71};
+    return r;
+}
+}  // namespace
+
+TEST_CASE("the Markdown table holds the answer's own numbers beside the seed's", "[analysis][table]") {
+    auto run = planted(6000, 21);
+    StatsOptions opt;
+    opt.bootstrap = 20;
+    const json s = compute_stats(std::span<const RunBursts>(&run, 1), 25, opt);
+    const std::string md = stats_markdown(s);
+    INFO(md);
+    auto rows = rows_of(md);
+    const json& pre = s["phases"]["pre"];
+    REQUIRE(rows.count("size exponent τ"));
+    const auto& tau = rows["size exponent τ"];
+    CHECK(cell_number(tau[1]) == Approx(pre["size"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(tau[2]) == Approx(pre["size"]["fit"]["exponent_err"].get<double>()).epsilon(0.05));
+    CHECK(cell_number(tau[3]) == Approx(pre["size"]["fit"]["xmin"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(tau[4]) == pre["size"]["fit"]["n"].get<double>());
+    CHECK(tau[5] == "2.22");
+    CHECK(cell_number(rows["energy exponent α"][1]) == Approx(pre["energy"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["duration exponent β"][1]) == Approx(pre["duration"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["waiting-time exponent z"][1]) == Approx(pre["waiting"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
+    // Cutoffs of times in units of tc, as the seed states them.
+    CHECK(cell_number(rows["duration cutoff T*/t_c"][1]) ==
+          Approx(pre["duration"]["fit"]["cutoff"].get<double>() / 25).epsilon(5e-4));
+    CHECK(cell_number(rows["ν_E, ⟨E⟩ ∝ Δ^ν_E"][1]) == Approx(pre["energy_vs_size"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["ν_E post-peak"][1]) ==
+          Approx(s["phases"]["post"]["energy_vs_size"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["ν_T, ⟨T⟩ ∝ Δ^ν_T"][1]) == Approx(pre["duration_vs_size"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["ν_w, ⟨t_w^a⟩ ∝ Δ^ν_w"][1]) ==
+          Approx(pre["wait_after_vs_size"]["exponent"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["α predicted (τ + ν_E − 1)/ν_E"][1]) ==
+          Approx(pre["scaling_checks"]["alpha"]["predicted"].get<double>()).epsilon(5e-4));
+    CHECK(cell_number(rows["post-peak share of bursts"][1]) ==
+          Approx(100.0 * s["phases"]["post"]["bursts"].get<double>() / 6000).epsilon(5e-4));
+    CHECK(cell_number(rows["bursts per sample (all phases)"][1]) == 6000);
+    CHECK(cell_number(rows["D2 of the last 4 C(r) windows (all phases)"][1]) ==
+          Approx(s["phases"]["all"]["correlation_integral"]["last_windows"]["slope"].get<double>()).epsilon(5e-4));
+    CHECK(md.find("phase pre") != std::string::npos);
+}
+
+TEST_CASE("the table marks a cutoff at its bound and shows missing phases as a dash", "[analysis][table]") {
+    // Sizes whose tail bends upwards (integer power laws 2.5 and 1.8 mixed 4:1), no peak (so no
+    // pre/post): the seed form's cutoff is unresolved, at its bound or a hard edge c = 5.
+    std::mt19937_64 rng(4);
+    test::DiscreteSampler steep(2.5, 1, 0, 1), flat(1.8, 1, 0, 1);
+    std::vector<EventPoint> ev;
+    double t = 0;
+    for (int b = 0; b < 3000; ++b) {
+        const auto size = static_cast<int>(b % 5 == 0 ? flat(rng) : steep(rng));
+        for (int k = 0; k < size; ++k) ev.push_back({t + k, 0, 0, 0, 1.0});
+        t += size + 100;
+    }
+    RunBursts r;
+    r.run_id = 1;
+    r.tc = 25;
+    r.bursts = find_bursts(ev, 25);
+    StatsOptions opt;
+    opt.bootstrap = 0;
+    const json s = compute_stats(std::span<const RunBursts>(&r, 1), 25, opt);
+    REQUIRE_FALSE(s["phases"]["all"]["size"]["fit"]["at_bound"].empty());
+    auto rows = rows_of(stats_markdown(s));
+    CHECK(rows["size cutoff Δ*"][1].find("at bound)") != std::string::npos);
+    CHECK(rows["size exponent τ"][1].find("at bound") == std::string::npos);
+    CHECK(rows["post-peak share of bursts"][1] == "—");
+    CHECK(rows["ν_E post-peak"].empty());
+}
