@@ -111,6 +111,19 @@ TEST_CASE("rockdem import stores a catalogue; bursts and stats read it back", "[
     CHECK(only_all["phases"].size() == 1);
     CHECK(only_all["phases"]["all"]["size"]["fit"]["exponent_err"].is_null());  // no bootstrap
 
+    // --format markdown: the exponents table from the same answer (same seed, same numbers).
+    auto md = s.run("stats --run 1 --db ae.sqlite --phase all --bootstrap 0 --format markdown");
+    REQUIRE(md.code == 0);
+    char tau[32];
+    std::snprintf(tau, sizeof tau, "%.4g", only_all["phases"]["all"]["size"]["fit"]["exponent"].get<double>());
+    CHECK(md.out.find(std::string("| size exponent τ | ") + tau + " | ") != std::string::npos);
+    CHECK(md.out.find("phase all") != std::string::npos);
+    // --clamped exclude: an imported catalogue has no platens, nothing is removed.
+    auto ex = nlohmann::json::parse(s.run("stats --run 1 --db ae.sqlite --phase all --bootstrap 0 --clamped exclude").out);
+    CHECK(ex["clamped"] == "exclude");
+    CHECK(ex["runs"][0]["clamped_excluded"] == 0);
+    CHECK(ex["phases"]["all"]["bursts"] == 400);
+
     // A second import is a second run; the pooled stats bootstrap whole runs.
     REQUIRE(s.run("import ae.csv --tc 1 --db ae.sqlite").out == "2\n");
     auto pooled = nlohmann::json::parse(s.run("stats --run 1,2 --db ae.sqlite --bootstrap 5").out);
@@ -153,6 +166,8 @@ TEST_CASE("import, bursts and stats reject bad input with exit 2 and say where",
     CHECK(s.run("stats --db x.sqlite").code == 2);
     CHECK(s.run("stats --run 1,x --db x.sqlite").code == 2);
     CHECK(s.run("stats --run 1 --db x.sqlite --phase middle").code == 2);
+    CHECK(s.run("stats --run 1 --db x.sqlite --format xml").code == 2);
+    CHECK(s.run("stats --run 1 --db x.sqlite --clamped maybe").code == 2);
     // Two events give one burst each: too few to fit, but a valid answer.
     auto few = s.run("stats --run 1 --db x.sqlite");
     CHECK(few.code == 0);

@@ -207,6 +207,17 @@ TEST_CASE("a small job runs to succeeded under 50 concurrent readers, and its ru
     auto s = nlohmann::json::parse(stats->body);
     CHECK(s.contains("phases"));
     CHECK(s["tc"] == 25);
+    // clamped=exclude: the answer's breaks lose exactly the flagged ones it reports.
+    auto ex = c.Get((run_path + "/stats?phase=all&clamped=exclude").c_str());
+    REQUIRE(ex);
+    REQUIRE(ex->status == 200);
+    auto e = nlohmann::json::parse(ex->body);
+    CHECK(e["clamped"] == "exclude");
+    CHECK(e["phases"]["all"]["breaks"].get<int64_t>() + e["runs"][0]["clamped_excluded"].get<int64_t>() ==
+          s["phases"]["all"]["breaks"].get<int64_t>());
+    auto bad = c.Get((run_path + "/stats?clamped=maybe").c_str());
+    REQUIRE(bad);
+    CHECK(bad->status == 422);
 }
 
 TEST_CASE("cancelling a running job stops it within a second and its events stay", "[service][http][run]") {
