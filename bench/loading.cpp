@@ -112,6 +112,7 @@ void print_stages(const StageTimes& t, double total) {
     row("contacts", t.contacts);
     row("boundary", t.boundary);
     row("events", t.events);
+    row("(serial)", t.serial);
 }
 
 }  // namespace
@@ -171,6 +172,9 @@ int main(int argc, char** argv) {
         std::printf("process CPU time %.3f s (%.2f cores busy on average); per CPU-second %.3f M particle-steps/s\n",
                     cpu, cpu / b.seconds, static_cast<double>(b.particles) * b.steps / cpu / 1e6);
         print_stages(b.stages, b.seconds);
+        std::printf("CPU s per step in the force region, by thread:");
+        for (const double c : b.thread_cpu_seconds) std::printf(" %.3f ms", 1e3 * c / static_cast<double>(b.steps));
+        std::printf("\nstate hash %016llx\n", static_cast<unsigned long long>(b.state_hash));
         return 0;
     }
     RunSink sink;

@@ -1,11 +1,21 @@
 # The engine: particles, beams, contacts, time stepping. Links Eigen and CGAL only —
 # never SQLite or cpp-httplib (tests/engine/engine_boundaries.cpp enforces it).
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The one CGAL file is compiled apart: CGAL's usage requirements add -frounding-math, which on
+# every other engine file stops GCC from folding constants such as 1.0/17 (the series in the
+# beam kernel and the integrator then cost 16 divisions per beam; measured ~35 % of the step).
+set(ENGINE_CGAL_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/sample/triangulation.cpp)
+list(REMOVE_ITEM ENGINE_SOURCES ${ENGINE_CGAL_SOURCE})
+add_library(rockdem_engine_cgal STATIC ${ENGINE_CGAL_SOURCE})
+target_include_directories(rockdem_engine_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                       ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(rockdem_engine_cgal PRIVATE CGAL::CGAL)
 add_library(rockdem_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(rockdem_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OpenMP for the deposition force loop and the neighbour search (deterministic per thread count).
 find_package(OpenMP REQUIRED)
-target_link_libraries(rockdem_engine PUBLIC Threads::Threads OpenMP::OpenMP_CXX PRIVATE Eigen3::Eigen CGAL::CGAL)
+target_link_libraries(rockdem_engine PUBLIC Threads::Threads OpenMP::OpenMP_CXX
+                      PRIVATE Eigen3::Eigen rockdem_engine_cgal)
 target_compile_definitions(rockdem_engine PUBLIC
   ROCKDEM_VERSION="${PROJECT_VERSION}" ROCKDEM_GIT_COMMIT="${ROCKDEM_GIT_COMMIT}")

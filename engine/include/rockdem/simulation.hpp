@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
@@ -15,9 +16,12 @@ namespace rockdem {
 
 /// Wall time per stage of the time step, seconds. `integrate` = both half-kicks, the drift
 /// and the clamp kinematics; `boundary` = force reduction and platen-force accumulation;
-/// `events` = break removal, event assembly and sink calls.
+/// `events` = break removal, event assembly and sink calls. `serial` = the part of the step run
+/// outside parallel regions (clamp kinematics, neighbour check, boundary, events): Amdahl's
+/// serial fraction is serial / (sum of the stages).
 struct StageTimes {
     double integrate = 0, neighbors = 0, beams = 0, contacts = 0, boundary = 0, events = 0;
+    double serial = 0;
 };
 
 struct LoadingResult {
@@ -47,7 +51,7 @@ struct NonFiniteError : std::runtime_error {
 };
 
 /// Runs strain-controlled compression of `sample` to failure. Throws Cancelled, NonFiniteError,
-/// std::invalid_argument. Threads: OpenMP, config.threads lanes (0 = all cores), three fork-joins
+/// std::invalid_argument. Threads: OpenMP, config.threads lanes (0 = all cores), two fork-joins
 /// per step. On an oversubscribed machine run with OMP_WAIT_POLICY=PASSIVE: with libgomp's
 /// default spinning a preempted lane stalls every barrier for a time slice (measured 30 ms/step
 /// instead of 1.4 ms at N = 2000 with 2 threads under load 10).
@@ -60,6 +64,11 @@ struct BenchResult {
     double seconds = 0, particle_steps_per_second = 0;
     StageTimes stages;
     double cpu_seconds = 0;  ///< process CPU time of the timed steps (all threads; shows a busy machine)
+    /// FNV-1a hash of the state after the timed steps (positions, velocities, orientations,
+    /// intact beams): equal across builds means bit-identical results.
+    uint64_t state_hash = 0;
+    /// CPU seconds of each OpenMP thread inside the step's force + second-kick region.
+    std::vector<double> thread_cpu_seconds;
 };
 
 /// Times `steps` loading steps (breaking on, from the intact sample).

@@ -54,6 +54,7 @@ inline BeamFrame beam_frame(const Vec3& x_i, const Vec3& x_j, const Mat3& r_i, c
 struct BeamDeformation {
     Vec3 n;                 ///< current chord direction (x_j − x_i)/L
     double L = 0;           ///< current centre distance
+    double inv_L = 0;       ///< 1/L: one division shared by n, the chord spin and the shear force
     double eps = 0;         ///< ε = (L − L0)/L0
     Vec3 phi_i, phi_j;      ///< end rotations relative to the chord, ⟂ n, radians
     double theta_i = 0, theta_j = 0;  ///< |φ_i|, |φ_j|
@@ -64,8 +65,11 @@ struct BeamDeformation {
 /// truncation error < u⁹/19 < 1e-19, i.e. exact in double precision. Beams live at angles below
 /// Θ_th = 0.035 rad, so the hot path never calls atan2 (≈ 3 calls per beam otherwise).
 inline double atan_over_t(double u) {
-    return 1 + u * (-1.0 / 3 + u * (1.0 / 5 + u * (-1.0 / 7 + u * (1.0 / 9 + u * (-1.0 / 11 + u * (1.0 / 13 +
-           u * (-1.0 / 15 + u * (1.0 / 17))))))));
+    // constexpr so that the coefficients are folded even under -frounding-math (which CGAL
+    // imposes on the files that use it): otherwise each is a runtime division.
+    constexpr double c3 = -1.0 / 3, c5 = 1.0 / 5, c7 = -1.0 / 7, c9 = 1.0 / 9, c11 = -1.0 / 11, c13 = 1.0 / 13,
+                     c15 = -1.0 / 15, c17 = 1.0 / 17;
+    return 1 + u * (c3 + u * (c5 + u * (c7 + u * (c9 + u * (c11 + u * (c13 + u * (c15 + u * c17)))))));
 }
 
 /// atan2(y, x), through the series when x > 0 and |y| ≤ 0.1 x.
@@ -90,8 +94,10 @@ inline ChordRotation chord_rotation(const Vec3& n, const Vec3& a) {
     r.c = dot(n, a);
     const double s2 = norm2(r.w);
     if (r.c > 0 && s2 <= 0.01 * r.c * r.c) {
-        // θ/s = atan(t)/(t c) with t = s/c: no sqrt or atan2 needed for φ.
-        const double g = atan_over_t(s2 / (r.c * r.c)) / r.c;
+        // θ/s = atan(t)/(t c) with t = s/c: no sqrt or atan2 needed for φ. One reciprocal 1/c
+        // instead of two dependent divisions (round-off differs from s2/c²/c in the last bit).
+        const double ic = 1 / r.c;
+        const double g = atan_over_t(s2 * ic * ic) * ic;
         r.phi = r.w * g;
         r.angle = std::sqrt(s2) * g;
     } else {
@@ -113,7 +119,8 @@ inline BeamDeformation beam_deformation(const Vec3& x_i, const Vec3& x_j, const 
     BeamDeformation d;
     const Vec3 dx = x_j - x_i;
     d.L = norm(dx);
-    d.n = dx / d.L;
+    d.inv_L = 1 / d.L;
+    d.n = dx * d.inv_L;
     d.eps = (d.L - L0) / L0;
     const ChordRotation ci = chord_rotation(d.n, apply(r_i, frame.a_i));
     const ChordRotation cj = chord_rotation(d.n, apply(r_j, frame.a_j));
@@ -137,7 +144,7 @@ struct BeamRates {
 inline BeamRates beam_rates(const BeamDeformation& d, const Vec3& v_i, const Vec3& v_j,
                             const Vec3& w_i, const Vec3& w_j) {
     const Vec3 vr = v_j - v_i;
-    const Vec3 w_chord = cross(d.n, vr) / d.L;
+    const Vec3 w_chord = cross(d.n, vr) * d.inv_L;
     BeamRates r;
     r.L_dot = dot(d.n, vr);
     r.phi_i_dot = w_i - d.n * dot(w_i, d.n) - w_chord;
@@ -160,7 +167,7 @@ inline BeamLoads beam_loads(const BeamStiffness& k, const BeamDeformation& d, do
     const Vec3 pj = d.phi_j + r.phi_j_dot * beta;
     const double twist = k.k_t * (d.psi + beta * r.psi_dot);
     BeamLoads out;
-    out.f_j = d.n * (-k.k_a * stretch) + cross(pi + pj, d.n) * (k.ks6 / d.L);
+    out.f_j = d.n * (-k.k_a * stretch) + cross(pi + pj, d.n) * (k.ks6 * d.inv_L);
     out.t_i = pi * (-k.kb4) - pj * k.kb2 + d.n * twist;
     out.t_j = pi * (-k.kb2) - pj * k.kb4 - d.n * twist;
     return out;
@@ -195,14 +202,17 @@ struct BreakTerms {
 };
 
 inline BreakTerms break_terms(const BreakRule& rule, const BeamDeformation& d) {
-    const double e = rule.tension_only ? std::fmax(d.eps, 0.0) : d.eps;
+    const double e = rule.tension_only && d.eps < 0 ? 0.0 : d.eps;
     double ti = d.theta_i, tj = d.theta_j;
     if (rule.theta_includes_twist) {
         ti = std::sqrt(ti * ti + d.psi * d.psi);
         tj = std::sqrt(tj * tj + d.psi * d.psi);
     }
     const double s = e / rule.eps_th;
-    return {s * s, std::fmax(ti, tj) / rule.theta_th};
+    // A plain max, not std::fmax: fmax is a libm call that clobbers every vector register of
+    // the beam loop. (NaN angles cannot reach here unnoticed: the integrator's finiteness probe
+    // stops the run.)
+    return {s * s, (ti > tj ? ti : tj) / rule.theta_th};
 }
 
 }  // namespace rockdem

@@ -34,8 +34,12 @@ inline Quat exp_map(const Vec3& theta) {
     const double a2 = norm2(theta);
     const double h2 = 0.25 * a2;
     if (h2 <= 0.0025) {
-        const double c = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30 * (1 - h2 / 56)));
-        const double s = 0.5 * (1 - h2 / 6 * (1 - h2 / 20 * (1 - h2 / 42 * (1 - h2 / 72))));
+        // Products with the reciprocals 1/k (folded at compile time) instead of divisions by k:
+        // same series, last-bit round-off differs.
+        constexpr double r12 = 1.0 / 12, r30 = 1.0 / 30, r56 = 1.0 / 56;
+        constexpr double r6 = 1.0 / 6, r20 = 1.0 / 20, r42 = 1.0 / 42, r72 = 1.0 / 72;
+        const double c = 1 - h2 * 0.5 * (1 - h2 * r12 * (1 - h2 * r30 * (1 - h2 * r56)));
+        const double s = 0.5 * (1 - h2 * r6 * (1 - h2 * r20 * (1 - h2 * r42 * (1 - h2 * r72))));
         return {c, theta.x * s, theta.y * s, theta.z * s};
     }
     const double a = std::sqrt(a2);

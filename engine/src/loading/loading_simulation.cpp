@@ -6,6 +6,9 @@
 #include <string>
 #include <thread>
 
+#include <omp.h>
+#include <time.h>
+
 #include "dynamics/integrator.hpp"
 
 namespace rockdem {
@@ -15,6 +18,13 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// CPU time of the calling thread (a vDSO-free syscall, ~0.3 µs: called twice per lane and step).
+double this_thread_cpu_seconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 void require(bool ok, const std::string& field, double value, const std::string& range) {
@@ -88,7 +98,8 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
       contacts_(particles_, beams_, config.contacts, setup.dt),
       buffers_(setup.lanes, particles_.size()),
       lane_out_(setup.lanes),
-      lane_times_(setup.lanes) {
+      lane_times_(setup.lanes),
+      lane_cpu_(setup.lanes, 0.0) {
     platen_.strain_per_step = setup.strain_per_step;
     platen_.ramp_steps = setup.ramp_steps;
     platen_.height = clamps_.height();
@@ -111,8 +122,7 @@ void LoadingSimulation::step(EventSink& sink) {
     integrate_first_half();
     apply_clamp_kinematics();
     update_neighbors();
-    compute_forces(curve_step);
-    integrate_second_half();
+    forces_and_second_half(curve_step);
     measure_boundary();
     emit_events(sink, curve_step);
 }
@@ -120,33 +130,67 @@ void LoadingSimulation::step(EventSink& sink) {
 void LoadingSimulation::integrate_first_half() {
     const auto t0 = Clock::now();
     half_kick_and_drift(particles_, setup_.dt, setup_.lanes);
-    times_.integrate += seconds_since(t0);
+    first_half_time_ += seconds_since(t0);
+    times_.integrate = first_half_time_ + lane_times_[0].integrate;
 }
 
 void LoadingSimulation::apply_clamp_kinematics() {
     const auto t0 = Clock::now();
     impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
-    times_.integrate += seconds_since(t0);
+    const double dt = seconds_since(t0);
+    first_half_time_ += dt;
+    times_.integrate += dt;
+    times_.serial += dt;
 }
 
 void LoadingSimulation::update_neighbors() {
     if (!setup_.contacts) return;
     const auto t0 = Clock::now();
     contacts_.update_neighbors(particles_);
-    times_.neighbors += seconds_since(t0);
+    const double dt = seconds_since(t0);
+    times_.neighbors += dt;
+    times_.serial += dt;
 }
 
-void LoadingSimulation::compute_forces(bool want_energy) {
+void LoadingSimulation::forces_and_second_half(bool want_energy) {
     beam_settings_.want_energy = want_energy;
     const int lanes = setup_.lanes;
-#pragma omp parallel for num_threads(lanes) schedule(static, 1)
-    for (int lane = 0; lane < lanes; ++lane) {
-        clear_forces_lane(lane);
-        beam_forces_lane(lane);
-        contact_forces_lane(lane);
+    const std::size_t n = particles_.size();
+    // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
+    // here keeps absurd (finite) coordinates away from the neighbour grid.
+    const double max_step = 0.1 * clamps_.height();
+    int64_t bad = static_cast<int64_t>(n);
+    // One region for stages 4 and 5 with one barrier between them: every lane's buffer must be
+    // complete before any particle range is reduced. Lanes are dealt round-robin to the threads
+    // the runtime actually gives, so fewer threads than lanes still computes every lane (and the
+    // same sums: the lane partition, not the thread count, fixes the order of additions).
+#pragma omp parallel num_threads(lanes) reduction(min : bad)
+    {
+        const int threads = omp_get_num_threads(), tid = omp_get_thread_num();
+        const double cpu0 = this_thread_cpu_seconds();
+        for (int lane = tid; lane < lanes; lane += threads) {
+            clear_forces_lane(lane);
+            beam_forces_lane(lane);
+            contact_forces_lane(lane);
+        }
+#pragma omp barrier
+        const auto t0 = Clock::now();
+        for (int lane = tid; lane < lanes; lane += threads) {
+            const LaneRange r = lane_range(n, lanes, lane);
+            const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
+            if (b >= 0) bad = std::min(bad, b);
+        }
+        if (tid == 0) lane_times_[0].integrate += seconds_since(t0);
+        lane_cpu_[tid] += this_thread_cpu_seconds() - cpu0;
     }
     times_.beams = lane_times_[0].beams;
     times_.contacts = lane_times_[0].contacts;
+    times_.integrate = first_half_time_ + lane_times_[0].integrate;
+    if (bad < static_cast<int64_t>(n))
+        throw NonFiniteError(step_, sample_id_[bad],
+                             "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
+                                 std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.dt) +
+                                 " τ0 too large?)");
 }
 
 void LoadingSimulation::clear_forces_lane(int lane) {
@@ -168,28 +212,6 @@ void LoadingSimulation::contact_forces_lane(int lane) {
     lane_times_[lane].contacts += seconds_since(t0);
 }
 
-void LoadingSimulation::integrate_second_half() {
-    const auto t0 = Clock::now();
-    const int lanes = setup_.lanes;
-    const std::size_t n = particles_.size();
-    // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
-    // here keeps absurd (finite) coordinates away from the neighbour grid.
-    const double max_step = 0.1 * clamps_.height();
-    int64_t bad = static_cast<int64_t>(n);
-#pragma omp parallel for num_threads(lanes) schedule(static, 1) reduction(min : bad)
-    for (int lane = 0; lane < lanes; ++lane) {
-        const LaneRange r = lane_range(n, lanes, lane);
-        const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
-        if (b >= 0) bad = std::min(bad, b);
-    }
-    times_.integrate += seconds_since(t0);
-    if (bad < static_cast<int64_t>(n))
-        throw NonFiniteError(step_, sample_id_[bad],
-                             "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
-                                 std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.dt) +
-                                 " τ0 too large?)");
-}
-
 void LoadingSimulation::measure_boundary() {
     const auto t0 = Clock::now();
     // Forces exerted by the free particles on each clamp layer (clamp–clamp beams are not
@@ -199,7 +221,9 @@ void LoadingSimulation::measure_boundary() {
     for (const int32_t q : clamps_.bottom) f_bottom += particles_.f[q].z;
     stress_top_ = f_top / area_;
     stress_bottom_ = -f_bottom / area_;
-    times_.boundary += seconds_since(t0);
+    const double dt = seconds_since(t0);
+    times_.boundary += dt;
+    times_.serial += dt;
 }
 
 void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
@@ -254,7 +278,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         pr.fraction = last_fraction_;
         sink.on_progress(pr);
     }
-    times_.events += seconds_since(t0);
+    const double dt = seconds_since(t0);
+    times_.events += dt;
+    times_.serial += dt;
 }
 
 double LoadingSimulation::beam_energy() const {

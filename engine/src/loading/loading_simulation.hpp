@@ -7,11 +7,13 @@
 //   4 forces, per lane:        clear the lane's buffer, beams (§3.8: forces, breaking test,
 //                              breaks flagged), contacts (§4: unbonded and formerly bonded pairs)
 //   5 lane reduction + second half-kick (§5.3 step 5) + finiteness check, per particle range
+//     (stages 4 and 5 are one parallel region with one barrier between them)
 //   6 boundary                 (F_top, F_bot on the clamp layers → σ, §6.3)
 //   7 events                   (remove broken beams; breaks, curve point, progress → sink)
-// Stages 4 and 5 are one parallel region each (a lane's clear/beams/contacts need no barrier:
-// a lane writes only its own buffer), so a step has three fork-joins in all; on a machine
-// shared with other jobs every barrier costs a scheduler time slice when a thread is preempted.
+// Stage 1 is one parallel region, stages 4–5 another (a lane's clear/beams/contacts need no
+// barrier: a lane writes only its own buffer; one barrier before the reduction), so a step has
+// two fork-joins and one barrier; on a machine shared with other jobs every barrier costs a
+// scheduler time slice when a thread is preempted.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -66,6 +68,8 @@ public:
     int64_t first_break_step() const { return first_break_step_; }
     double first_break_strain() const { return first_break_strain_; }
     const StageTimes& stage_times() const { return times_; }
+    /// CPU seconds spent by OpenMP thread k inside the force + second-kick region (k < lanes).
+    const std::vector<double>& thread_cpu_seconds() const { return lane_cpu_; }
     /// Particle state in storage order; sample_id(k) is the sample id of storage index k.
     const ParticleState& particles() const { return particles_; }
     int32_t sample_id(std::size_t k) const { return sample_id_[k]; }
@@ -85,11 +89,10 @@ private:
     void integrate_first_half();
     void apply_clamp_kinematics();
     void update_neighbors();
-    void compute_forces(bool want_energy);
+    void forces_and_second_half(bool want_energy);
     void clear_forces_lane(int lane);
     void beam_forces_lane(int lane);
     void contact_forces_lane(int lane);
-    void integrate_second_half();
     void measure_boundary();
     void emit_events(EventSink& sink, bool curve_step);
 
@@ -104,7 +107,9 @@ private:
     PlatenSchedule platen_;
     BeamStageSettings beam_settings_;
     std::vector<BeamLaneOutput> lane_out_;
-    std::vector<StageTimes> lane_times_;  ///< beams/contacts time of each lane; lane 0 is reported
+    std::vector<StageTimes> lane_times_;  ///< beams/contacts/second-kick time of each lane; lane 0 is reported
+    std::vector<double> lane_cpu_;        ///< CPU seconds of each OpenMP thread inside the force region
+    double first_half_time_ = 0;          ///< wall time of stages 1–2
     std::vector<BreakEvent> step_breaks_;
     std::vector<int32_t> removed_slots_;
     double area_ = 1;  ///< A0 = π D0²/4

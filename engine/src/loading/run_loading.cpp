@@ -71,6 +71,8 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
     b.threads = setup.lanes;
     b.particle_steps_per_second = static_cast<double>(b.particles) * static_cast<double>(steps) / b.seconds;
     b.stages = sim.stage_times();
+    b.state_hash = sim.state_hash();
+    b.thread_cpu_seconds = sim.thread_cpu_seconds();
     return b;
 }
 
