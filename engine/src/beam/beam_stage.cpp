@@ -25,6 +25,21 @@ BreakEvent make_break_event(const BeamRecord& r, const BeamDeformation& d, const
     return e;
 }
 
+namespace {
+constexpr std::size_t kPrefetchAhead = 8;  // beams; 16 measured no better
+
+inline void prefetch_particle(int32_t q, const Vec3* x, const Vec3* v, const Vec3* w, const Mat3* rot, Vec3* f,
+                              Vec3* t) {
+    __builtin_prefetch(x + q);
+    __builtin_prefetch(v + q);
+    __builtin_prefetch(w + q);
+    __builtin_prefetch(rot + q);
+    __builtin_prefetch(reinterpret_cast<const char*>(rot + q) + 64);
+    __builtin_prefetch(f + q, 1);
+    __builtin_prefetch(t + q, 1);
+}
+}  // namespace
+
 void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers, int lane,
                       const BeamStageSettings& settings, BeamLaneOutput& out) {
     const auto active = beams.active();
@@ -38,6 +53,9 @@ void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buff
     out.breaks.clear();
     double energy = 0;
     for (std::size_t s = range.begin; s < range.end; ++s) {
+        // The partner j of a beam a few slots ahead is the one irregular access (beams are sorted
+        // by i, so the i data and the records stream): fetch its data while this beam computes.
+        if (s + kPrefetchAhead < range.end) prefetch_particle(active[s + kPrefetchAhead].j, x, v, w, rot, f, t);
         const BeamRecord& r = active[s];
         const BeamDeformation d = beam_deformation(x[r.i], x[r.j], rot[r.i], rot[r.j], r.frame, r.L0);
         if (settings.breaking) {
