@@ -61,13 +61,22 @@ int bench_command(const Args& args) {
     BenchResult r = bench_loading(sample, config, steps);
 
     const auto& st = r.stages;
+    // On a shared machine the wall time includes time the scheduler gave to others: the CPU
+    // figures are the ones to compare between runs.
+    const double per_cpu_second =
+        r.cpu_seconds > 0 ? static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.cpu_seconds : 0.0;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
     if (args.has("json")) {
         nlohmann::json out = {
             {"particles", r.particles}, {"beams", r.beams}, {"threads", r.threads}, {"steps", r.steps},
             {"seconds", r.seconds}, {"particle_steps_per_second", r.particle_steps_per_second},
             {"prepare_seconds", prepare_seconds}, {"sample_reused", reused},
+            {"cpu_seconds", r.cpu_seconds}, {"particle_steps_per_cpu_second", per_cpu_second},
+            {"thread_cpu_seconds", r.thread_cpu_seconds}, {"state_hash", hash},
             {"stages", {{"integrate", st.integrate}, {"neighbors", st.neighbors}, {"beams", st.beams},
-                        {"contacts", st.contacts}, {"boundary", st.boundary}, {"events", st.events}}}};
+                        {"contacts", st.contacts}, {"boundary", st.boundary}, {"events", st.events},
+                        {"serial", st.serial}}}};
         std::cout << out.dump() << "\n";
         return kOk;
     }
@@ -76,6 +85,8 @@ int bench_command(const Args& args) {
     std::printf("sample %s in %.2f s\n", config.sample.file.empty() ? (reused ? "reused" : "prepared") : "loaded",
                 prepare_seconds);
     std::printf("loading: %.3f s, %.3g particle-steps/s\n", r.seconds, r.particle_steps_per_second);
+    std::printf("CPU: %.3f s (%.2f cores busy), %.3g particle-steps per CPU-second; state hash %s\n", r.cpu_seconds,
+                r.seconds > 0 ? r.cpu_seconds / r.seconds : 0.0, per_cpu_second, hash);
     const double total = st.integrate + st.neighbors + st.beams + st.contacts + st.boundary + st.events;
     auto row = [&](const char* name, double s) {
         std::printf("  %-10s %8.3f s  %5.1f %%\n", name, s, total > 0 ? 100 * s / total : 0.0);
@@ -86,6 +97,7 @@ int bench_command(const Args& args) {
     row("contacts", st.contacts);
     row("boundary", st.boundary);
     row("events", st.events);
+    row("(serial)", st.serial);
     return kOk;
 }
 
