@@ -69,7 +69,13 @@ inline double atan_over_t(double u) {
     // imposes on the files that use it): otherwise each is a runtime division.
     constexpr double c3 = -1.0 / 3, c5 = 1.0 / 5, c7 = -1.0 / 7, c9 = 1.0 / 9, c11 = -1.0 / 11, c13 = 1.0 / 13,
                      c15 = -1.0 / 15, c17 = 1.0 / 17;
-    return 1 + u * (c3 + u * (c5 + u * (c7 + u * (c9 + u * (c11 + u * (c13 + u * (c15 + u * c17)))))));
+    // Estrin's scheme rather than Horner: the series sits on the longest dependency chain of the
+    // beam (it feeds φ, the transport of b and the twist), and Estrin halves its depth from
+    // eight dependent FMAs to four. Same polynomial; round-off differs in the last bit.
+    const double u2 = u * u, u4 = u2 * u2;
+    const double p01 = 1 + c3 * u, p23 = c5 + c7 * u, p45 = c9 + c11 * u, p67 = c13 + c15 * u;
+    const double p03 = p01 + u2 * p23, p47 = p45 + u2 * p67;
+    return p03 + u4 * (p47 + u4 * c17);
 }
 
 /// atan2(y, x), through the series when x > 0 and |y| ≤ 0.1 x.
