@@ -31,9 +31,10 @@ target_sources(rockdem_store PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/store_migration
 rockdem_service_library(rockdem_analysis analysis rockdem_store Eigen3::Eigen nlohmann_json::nlohmann_json)
 rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis)
 rockdem_service_library(rockdem_http     http     rockdem_jobs PkgConfig::HTTPLIB)
+rockdem_service_library(rockdem_export   export   rockdem_analysis rockdem_config rockdem_store)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rockdem ${CLI_SOURCES})
 target_link_libraries(rockdem PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
-                                      rockdem_analysis rockdem_engine)
+                                      rockdem_analysis rockdem_export rockdem_engine)
 target_compile_definitions(rockdem PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
