@@ -15,6 +15,7 @@
 #include "rockdem/prepare.hpp"
 #include "neighbor/hierarchical_grid.hpp"
 #include "sample/bonding.hpp"
+#include "sample/deposition.hpp"
 #include "sample/random.hpp"
 
 #include <chrono>
@@ -59,6 +60,8 @@ int main(int argc, char** argv) {
     BeamParams bp;
     uint64_t seed = 1;
     std::string out_prefix;
+    bool deposition_only = false;
+    DepositionControls ctl;
     for (int a = 1; a + 1 < argc; a += 2) {
         const std::string k = argv[a];
         const char* v = argv[a + 1];
@@ -71,6 +74,32 @@ int main(int argc, char** argv) {
         else if (k == "--sigma") sp.radius_sigma = std::atof(v);
         else if (k == "--threads") omp_set_num_threads(std::atoi(v));
         else if (k == "--out") out_prefix = v;
+        else if (k == "--rebond") {
+            // Re-bond a saved packing (PREFIX.particles, PREFIX.beams) with larger gap tolerances.
+            const std::string prefix = v;
+            Sample t = load_sample(prefix + ".particles", prefix + ".beams", bp);
+            for (double gap : {0.2, 0.25, 0.3, 0.35, 0.4, 0.5}) {
+                BeamParams b = bp;
+                b.gap_tolerance = gap;
+                t.bonds = bond_particles(t.position, t.radius, b, sp.radius_mode).bonds;
+                measure_sample(t, sp);
+                const auto& h = t.figures.contact_histogram;
+                std::printf("  contact  g_tol %.3f  beams %lld  <n_c> %.3f  tail rate %.3f  p(0..3) %.3f %.3f %.3f %.3f\n", gap,
+                            (long long)t.figures.beams, t.figures.mean_contacts, t.figures.contact_tail_rate,
+                            double(h[0]) / t.size(), double(h[1]) / t.size(), double(h[2]) / t.size(), double(h[3]) / t.size());
+            }
+            return 0;
+        }
+        else if (k == "--deposition-only") deposition_only = std::atoi(v) != 0;
+        else if (k == "--dt") ctl.dt = std::atof(v);
+        else if (k == "--insertion") ctl.insertion = std::string(v) == "slab" ? DepositionControls::Insertion::slab : DepositionControls::Insertion::surface;
+        else if (k == "--drop-max") ctl.drop_max = std::atof(v);
+        else if (k == "--rest") ctl.batch_rest_speed = std::atof(v);
+        else if (k == "--sleep-speed") ctl.sleep_speed = std::atof(v);
+        else if (k == "--relax-cap") ctl.max_relax_steps = std::atoll(v);
+        else if (k == "--wake") ctl.relax_wakes_sleepers = std::atoi(v) != 0;
+        else if (k == "--batch-cap") ctl.max_batch_steps = std::atoll(v);
+        else if (k == "--gravity") sp.deposition.gravity = std::atof(v);
         else if (k == "--grid-scaling") {
             grid_scaling();
             return 0;
@@ -83,7 +112,39 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    if (deposition_only) {
+        ContactParams c;
+        c.friction = sp.deposition.friction;
+        c.damping = 25.0;
+        Deposition d(sp, c, seed, ctl);
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        double shown = -1;
+        Packing p = d.run(
+            [&](int64_t step, double fraction) {
+                if (fraction - shown >= 0.1) {
+                    std::fprintf(stderr, "  step %lld  %.0f%%  %.1f s CPU\n", (long long)step, 100 * fraction,
+                                 double(std::clock() - c0) / CLOCKS_PER_SEC);
+                    shown = fraction;
+                }
+            },
+            nullptr);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const DepositionStats& st = p.stats;
+        std::printf("dt %.4f  inserted %lld  kept %zu  steps %lld (batches %lld: %lld steps %.1f s CPU; relax %lld steps %.1f s CPU, relaxed %d)\n",
+                    d.dt(), (long long)p.inserted, p.radius.size(), (long long)p.steps, (long long)st.batches,
+                    (long long)st.batch_steps, st.batch_cpu, (long long)st.relax_steps, st.relax_cpu, int(p.relaxed));
+        double vol = 0;
+        for (double r : p.radius) vol += 4.0 / 3.0 * M_PI * r * r * r;
+        const double vcyl = M_PI * 0.25 * sp.diameter() * sp.diameter() * sp.height();
+        std::printf("porosity %.4f  end E_kin %.3g  max contact speed %.3g\n", 1 - vol / vcyl, p.kinetic_energy, p.max_speed);
+        std::printf("mean active %.0f  mean pairs %.0f  builds %lld  wall %.1f s  CPU %.1f s\n",
+                    st.active_steps / double(p.steps), st.pair_steps / double(p.steps), (long long)d.neighbor_builds(),
+                    wall, double(std::clock() - c0) / CLOCKS_PER_SEC);
+        return 0;
+    }
     double last = -1;
+    const std::clock_t cpu_start = std::clock();
     const Sample s = prepare_sample(sp, bp, seed, [&](const Progress& p) {
         if (p.fraction - last >= 0.05 || p.phase == Phase::bonding) {
             std::fprintf(stderr, "  %s step %lld  %.0f%%\n", phase_name(p.phase), (long long)p.step, 100 * p.fraction);
@@ -101,7 +162,8 @@ int main(int argc, char** argv) {
     std::printf("max overlap       %.4f min(R_i,R_j)\n", f.max_overlap);
     std::printf("final height      %.2f\n", f.final_height);
     std::printf("deposition steps  %lld (relaxed: %s)\n", (long long)f.deposition_steps, f.relaxed ? "yes" : "no");
-    std::printf("wall time         %.1f s (threads %d)\n", f.wall_seconds, omp_get_max_threads());
+    std::printf("wall time         %.1f s, CPU %.1f s (threads %d)\n", f.wall_seconds,
+                double(std::clock() - cpu_start) / CLOCKS_PER_SEC, omp_get_max_threads());
     std::printf("p(n_c):");
     for (std::size_t k = 0; k < f.contact_histogram.size(); ++k)
         std::printf(" %zu:%.4f", k, double(f.contact_histogram[k]) / double(f.particles));

@@ -13,7 +13,10 @@ struct DepositionParams {
     double rolling_friction = 0.0;  ///< μ_r, rolling resistance during deposition (0 = none)
     double gravity = 1e-6;          ///< g_dep in E_b/(ρ R_min)
     double drag = 1e-3;             ///< γ_g global viscous drag in 1/τ0
-    int batch = 400;                ///< particles inserted per batch
+    /// Particles inserted per batch at the paper cross-section (N = 20000); a sample of scale s
+    /// (§2.5) inserts s² of it, so a batch is always the same number of layers. §2.2 says
+    /// 300–500 (one layer); 1000 (≈ 2.5 layers) with surface insertion, README prep.
+    int batch = 1000;
     std::string method = "dynamic"; ///< "dynamic" (particles fall and collide) or "geometric"
 };
 
@@ -22,7 +25,7 @@ struct SampleParams {
     int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
     double radius_ratio = 20;       ///< R_max/R_min
     double radius_mode = 5;         ///< R̄, mode of the seed's p(R)
-    double radius_sigma = 0.56;     ///< σ_R
+    double radius_sigma = 0.68;     ///< σ_R (physics.md §2.2 caveat (b): Φ ≈ 0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
     double density = 1;             ///< ρ
     DepositionParams deposition;
     std::string file;               ///< particles `id x y z r` to load instead of preparing
@@ -42,7 +45,9 @@ enum class BeamTheory { euler_bernoulli, timoshenko };
 /// Beams (physics.md §2.3, §3).
 struct BeamParams {
     BeamNetwork network = BeamNetwork::contact;
-    double gap_tolerance = 1e-3;    ///< g_tol / min(R_i, R_j)
+    /// g_tol / min(R_i, R_j). §2.3 allows tuning it for ⟨n_c⟩ ≈ 5.8: the N = 20000 default
+    /// packing gives ⟨n_c⟩ = 4.05 at 1e-3, 5.07 at 0.16, 5.83 at 0.35 (README prep).
+    double gap_tolerance = 0.35;
     double radius_factor = 1;       ///< λ: r_b = λ min(R_i, R_j)
     double youngs_modulus = 1;      ///< E_b
     double poisson = 0.3;           ///< ν_b

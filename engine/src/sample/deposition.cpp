@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -50,12 +51,15 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
         dt_ = ctl_.dt;
     } else {
         // The fastest dynamics: the smallest sphere (R = 1) hitting a rigid wall at the largest
-        // impact speed, falling from the top of the insertion slab onto the pile (5 R_max).
-        // Resolve that Hertz contact time with 12 steps (the typical collision is slower and
-        // bigger; Verlet is stable to ~3 steps per contact).
+        // impact speed: falling from the top of the insertion slab onto the pile (5 R_max), or
+        // after a surface drop, from at most 2 R_max (a stack of dropped spheres landing, or a
+        // sphere rolling off a big one). Resolve that Hertz contact time with 12 steps (the
+        // typical collision is slower and bigger; Verlet is stable to ~3 steps per contact).
         const double m = 4.0 / 3.0 * M_PI * sample.density;
         const double k = contact::wall_coefficients(contacts.youngs_modulus, contacts.poisson, 0, 0, 1.0).k_n;
-        const double v = std::sqrt(2.0 * d.gravity * 5.0 * r_max_);
+        const double fall = ctl_.insertion == DepositionControls::Insertion::slab ? 5.0 * r_max_
+                                                                                : std::max(2.0 * r_max_, ctl_.drop_max);
+        const double v = std::sqrt(2.0 * d.gravity * fall);
         const double xi_max = std::pow(5.0 * m * v * v / (4.0 * k), 0.4);
         dt_ = kHertzTimeFactor * xi_max / v / 12.0;
     }
@@ -73,18 +77,89 @@ double Deposition::pile_top() const {
 
 void Deposition::insert_batch() {
     z_top_ = pile_top();
-    double z_lo = z_top_ + r_max_, z_hi = z_top_ + 3.0 * r_max_;
-    std::vector<double> radii(sample_.deposition.batch);
+    // The batch knob counts spheres per batch at the paper's cross-section; a smaller container
+    // gets the same number of layers per batch (s² of it, §2.5), not a taller stack.
+    const double area_ratio = sample_.scale() * sample_.scale();
+    const auto batch = static_cast<std::size_t>(std::max(1.0, std::ceil(sample_.deposition.batch * area_ratio)));
+    std::vector<double> radii(batch);
     for (auto& r : radii) r = radii_.draw(rng_);
     // Largest first: random sequential insertion jams late for big spheres, not for small ones.
     std::sort(radii.begin(), radii.end(), std::greater<>());
+    batch_begin_ = r_.size();
+    if (ctl_.insertion == DepositionControls::Insertion::surface)
+        insert_on_surface(radii);
+    else
+        insert_in_slab(radii);
+    // New spheres start with zero force: gravity enters at the first force evaluation.
+    list_valid_ = false;
+}
 
+void Deposition::insert_on_surface(const std::vector<double>& radii) {
+    // Columns of edge 2 R_max: a sphere can only meet spheres of its own and the 8 neighbouring
+    // columns when it falls straight down (R + R_j ≤ 2 R_max).
+    const double cell = 2.0 * r_max_;
+    const int nc = static_cast<int>(std::ceil(2.0 * wall_radius_ / cell)) + 1;
+    auto column = [&](double c) { return std::clamp(static_cast<int>((c + wall_radius_) / cell), 0, nc - 1); };
+    std::vector<std::vector<int32_t>> pile(static_cast<std::size_t>(nc) * nc), fresh(pile.size());
+    auto add = [&](std::vector<std::vector<int32_t>>& cols, std::size_t i) {
+        cols[column(x_[i].x) * nc + column(x_[i].y)].push_back(static_cast<int32_t>(i));
+    };
+    for (std::size_t i = 0; i < r_.size(); ++i) add(pile, i);
+    // Height at which a sphere of radius r at (x, y) first touches a sphere of `cols` falling
+    // straight down (the floor: z = r).
+    auto hit_height = [&](const std::vector<std::vector<int32_t>>& cols, const Vec3& p, double r) {
+        double z_hit = r;
+        const int cx = column(p.x), cy = column(p.y);
+        for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
+            for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
+                for (int32_t j : cols[a * nc + b]) {
+                    const double dx = x_[j].x - p.x, dy = x_[j].y - p.y, s = r + r_[j];
+                    const double h2 = s * s - dx * dx - dy * dy;
+                    if (h2 > 0) z_hit = std::max(z_hit, x_[j].z + std::sqrt(h2));
+                }
+        return z_hit;
+    };
+    auto overlaps_fresh = [&](const Vec3& p, double r) {
+        const int cx = column(p.x), cy = column(p.y);
+        for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
+            for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
+                for (int32_t j : fresh[a * nc + b]) {
+                    const double s = r + r_[j];
+                    if (norm2(x_[j] - p) < s * s) return true;
+                }
+        return false;
+    };
+    for (double r : radii) {
+        const double reach = wall_radius_ - r;
+        Vec3 p;
+        for (int attempt = 0;; ++attempt) {
+            do {
+                p.x = rng_.uniform(-reach, reach);
+                p.y = rng_.uniform(-reach, reach);
+            } while (p.x * p.x + p.y * p.y > reach * reach);
+            // Above everything of the pile in its column (so it overlaps none of it), a drop
+            // height δ up. Spheres of this batch are avoided by rejection (they fall with it);
+            // after many rejections the layer is full and the sphere goes on top of them.
+            const double delta = rng_.uniform(ctl_.drop_min, ctl_.drop_max);
+            p.z = hit_height(pile, p, r) + delta;
+            if (!overlaps_fresh(p, r)) break;
+            if (attempt >= 200) {
+                p.z = std::max(p.z, hit_height(fresh, p, r) + delta);
+                break;
+            }
+        }
+        append_sphere(p, r);
+        add(fresh, r_.size() - 1);
+    }
+}
+
+void Deposition::insert_in_slab(const std::vector<double>& radii) {
+    double z_lo = z_top_ + r_max_, z_hi = z_top_ + 3.0 * r_max_;
     // Spheres already reaching into the slab (a few tall ones of the pile) must be avoided too.
     std::vector<std::size_t> obstacles;
     for (std::size_t i = 0; i < r_.size(); ++i)
         if (x_[i].z + r_[i] > z_lo) obstacles.push_back(i);
     const std::size_t first_new = r_.size();
-    batch_begin_ = first_new;
     for (double r : radii) {
         Vec3 p;
         for (int attempt = 0;; ++attempt) {
@@ -106,26 +181,28 @@ void Deposition::insert_batch() {
             }
             if (free) break;
         }
-        const double m = 4.0 / 3.0 * M_PI * sample_.density * r * r * r;
-        x_.push_back(p);
-        v_.push_back({});
-        w_.push_back({});
-        f_.push_back({});
-        t_.push_back({});
-        x_build_.push_back(p);
-        r_.push_back(r);
-        mass_.push_back(m);
-        inv_mass_.push_back(1.0 / m);
-        inv_inertia_.push_back(1.0 / (0.4 * m * r * r));
-        awake_.push_back(1);
-        slow_steps_.push_back(0);
-        touching_.push_back(0);
-        floor_spring_.push_back({});
-        wall_spring_.push_back({});
-        active_.push_back(static_cast<int32_t>(r_.size() - 1));
+        append_sphere(p, r);
     }
-    // New spheres start with zero force: gravity enters at the first force evaluation.
-    list_valid_ = false;
+}
+
+void Deposition::append_sphere(const Vec3& p, double r) {
+    const double m = 4.0 / 3.0 * M_PI * sample_.density * r * r * r;
+    x_.push_back(p);
+    v_.push_back({});
+    w_.push_back({});
+    f_.push_back({});
+    t_.push_back({});
+    x_build_.push_back(p);
+    r_.push_back(r);
+    mass_.push_back(m);
+    inv_mass_.push_back(1.0 / m);
+    inv_inertia_.push_back(1.0 / (0.4 * m * r * r));
+    awake_.push_back(1);
+    slow_steps_.push_back(0);
+    touching_.push_back(0);
+    floor_spring_.push_back({});
+    wall_spring_.push_back({});
+    active_.push_back(static_cast<int32_t>(r_.size() - 1));
 }
 
 void Deposition::half_kick() {
@@ -356,6 +433,8 @@ void Deposition::step() {
     gather();
     half_kick();
     update_sleep();
+    stats_.active_steps += double(active_.size());
+    stats_.pair_steps += double(pairs_.size());
     ++steps_;
 }
 
@@ -401,20 +480,26 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
     const double g = sample_.deposition.gravity;
     const int64_t max_batch_steps =
         ctl_.max_batch_steps > 0 ? ctl_.max_batch_steps
-                                 : static_cast<int64_t>(std::ceil(3.0 * std::sqrt(4.0 * r_max_ / g) / dt_));
+        : ctl_.insertion == DepositionControls::Insertion::slab
+            ? static_cast<int64_t>(std::ceil(3.0 * std::sqrt(4.0 * r_max_ / g) / dt_))
+            : static_cast<int64_t>(std::ceil(2.0 * std::sqrt(2.0 * ctl_.drop_max / g) / dt_));
     auto report = [&](double fraction) {
         if (progress) progress(steps_, std::clamp(fraction, 0.0, 1.0));
     };
 
     // Sedimentation, batch by batch, until the pile surface reaches H.
+    const std::clock_t cpu0 = std::clock();
     for (;;) {
         check_cancel(cancel);
         const double top = pile_top();
         report(0.9 * top / height_);
         if (top >= height_) break;
         insert_batch();
-        // The batch has certainly landed once it had the time to fall through the slab.
-        const int64_t min_steps = static_cast<int64_t>(std::ceil(std::sqrt(2.0 * 3.0 * r_max_ / g) / dt_));
+        ++stats_.batches;
+        // The batch has certainly landed once it had the time to fall through the slab (or
+        // its drop height).
+        const double drop = ctl_.insertion == DepositionControls::Insertion::slab ? 3.0 * r_max_ : ctl_.drop_max;
+        const int64_t min_steps = static_cast<int64_t>(std::ceil(std::sqrt(2.0 * drop / g) / dt_));
         for (int64_t s = 1; s <= max_batch_steps; ++s) {
             step();
             if (s % 256 == 0) {
@@ -424,14 +509,21 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
         }
     }
 
-    // Relaxation: everybody awake until the §2.2 item-7 criterion holds.
-    sleeping_enabled_ = false;
-    active_.clear();
-    for (std::size_t i = 0; i < r_.size(); ++i) {
-        awake_[i] = 1;
-        active_.push_back(static_cast<int32_t>(i));
+    stats_.batch_steps = steps_;
+    const std::clock_t cpu1 = std::clock();
+    stats_.batch_cpu = double(cpu1 - cpu0) / CLOCKS_PER_SEC;
+
+    // Relaxation until the §2.2 item-7 criterion holds (or the cap).
+    if (ctl_.relax_wakes_sleepers) {
+        // §2.2 item 7 literally: everybody awake.
+        sleeping_enabled_ = false;
+        active_.clear();
+        for (std::size_t i = 0; i < r_.size(); ++i) {
+            awake_[i] = 1;
+            active_.push_back(static_cast<int32_t>(i));
+        }
+        list_valid_ = false;
     }
-    list_valid_ = false;
     double weight_scale = 0;
     for (std::size_t i = 0; i < r_.size(); ++i) weight_scale += mass_[i] * g * r_[i];
     Packing out;
@@ -447,6 +539,8 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
         }
     }
     report(1.0);
+    stats_.relax_steps = steps_ - stats_.batch_steps;
+    stats_.relax_cpu = double(std::clock() - cpu1) / CLOCKS_PER_SEC;
 
     // Trim at H.
     out.inserted = static_cast<int64_t>(r_.size());
@@ -456,6 +550,7 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
             out.radius.push_back(r_[i]);
         }
     out.steps = steps_;
+    out.stats = stats_;
     return out;
 }
 

@@ -4,7 +4,8 @@
 // friction μ_dep, touch the floor and the cylindrical wall, and settle; buried settled spheres
 // sleep; at the end everything is woken and relaxed to rest.
 //
-// Drag γ_g acts on spheres in contact only (see gather()).
+// Drag γ_g acts on spheres in contact only (see gather()). Batches are inserted just above the
+// local pile surface by default (DepositionControls::insertion), not in the §2.2 slab.
 //
 // Stages of one step (velocity Verlet for x, v, ω; orientations are not tracked because bonding
 // resets them to identity):
@@ -33,16 +34,27 @@ namespace rockdem {
 /// Tunables of the deposition that are not in the run configuration (physics.md §2.2 values).
 struct DepositionControls {
     double dt = 0;                      ///< Δt_dep in τ0; 0 = derive from the softest-collision estimate
+    /// Where a batch is inserted. surface (default): each sphere at a random (x, y), a drop
+    /// height δ ∈ [drop_min, drop_max] above the highest sphere (or the floor) it would meet
+    /// falling straight down. slab: §2.2 item 3 literally, [z_top + R_max, z_top + 3 R_max].
+    /// Why not the slab: a 20–60 R_min fall takes ~1e4 τ0 per batch at g_dep = 1e-6, ~2/3 of
+    /// all sedimentation steps, and the spheres then hit the pile 3–10× faster than they
+    /// would after a short drop (denser packing, more overlap). README "Sample preparation (prep)".
+    enum class Insertion { surface, slab };
+    Insertion insertion = Insertion::surface;
+    double drop_min = 0.5;              ///< δ range in R_min (surface insertion)
+    double drop_max = 5.0;
     double skin = 1.5;                  ///< Verlet skin in R_min (large: spheres fall far between rebuilds)
     /// Next batch when 90 % of the last batch move slower than this. Not max|v| < 1e-4 (§2.2
     /// item 5): with 1:20 radii single fines keep trickling down pores and along the wall, and
     /// the slow tail of the settling (q90 from 1e-3 to 1e-4) costs as many steps as the fall.
     /// The next batch and the final relaxation finish the settling.
     double batch_rest_speed = 1e-3;
-    /// A buried sphere slower than this ... (§2.2 says 1e-6; buried spheres keep jittering at
-    /// ~1e-6 while batches land above them, so few would ever sleep and the active set would grow
-    /// to the whole pile.)
-    double sleep_speed = 1e-5;
+    /// A buried sphere slower than this ... (§2.2 says 1e-6. Buried spheres keep jittering while
+    /// batches land above them and fines sift down the pores; at 1e-5 the active set still
+    /// grew to most of the pile (28 CPU minutes at N = 20000). 1e-4 for 1000 steps means it
+    /// moved less than 0.1 R_min in 1000 τ0.)
+    double sleep_speed = 1e-4;
     int64_t sleep_steps = 1000;         ///< ... for this many steps falls asleep
     double sleep_depth_in_rmax = 3;     ///< buried = centre deeper than this · R_max below z_top
     double relax_energy = 1e-8;         ///< E_kin < relax_energy · Σ m g R ...
@@ -50,7 +62,25 @@ struct DepositionControls {
     /// Give up relaxing after this many steps (reported as Packing::relaxed = false): fines
     /// trickling through pores and along the wall keep E_kin above the §2.2 criterion for long.
     int64_t max_relax_steps = 20000;
-    int64_t max_batch_steps = 0;        ///< 0 = 3·sqrt(4 R_max / g)/Δt (§2.2 item 5)
+    /// 0 = 3·sqrt(4 R_max / g)/Δt (§2.2 item 5) for slab insertion, 2·sqrt(2 δ_max / g)/Δt
+    /// (twice the longest drop) for surface insertion: the next batch then lands on a pile
+    /// that is still settling, i.e. a continuous rain (README "Sample preparation (prep)").
+    int64_t max_batch_steps = 0;
+    /// true: §2.2 item 7 literally, the final relaxation wakes the sleepers. false (default):
+    /// sleepers stay frozen. Woken, they take up at once the overburden that accumulated on
+    /// them while they slept and start a compaction wave: at N = 20000 E_kin rose to
+    /// 0.025 Σ m g R within 5000 steps instead of decaying (README).
+    bool relax_wakes_sleepers = false;
+};
+
+/// Where the steps of a deposition went (for the benchmark and the README profile).
+struct DepositionStats {
+    int64_t batches = 0;
+    int64_t batch_steps = 0;      ///< steps while batches fall and settle
+    int64_t relax_steps = 0;      ///< steps of the final relaxation
+    double active_steps = 0;      ///< Σ over steps of integrated (awake) spheres
+    double pair_steps = 0;        ///< Σ over steps of listed pairs
+    double batch_cpu = 0, relax_cpu = 0;  ///< process CPU seconds per phase
 };
 
 /// Result of a deposition: the settled, trimmed packing (no beams yet).
@@ -62,6 +92,7 @@ struct Packing {
     double max_speed = 0;       ///< max |v| of touching spheres at the end of relaxation
     double kinetic_energy = 0;  ///< at the end of relaxation
     int64_t inserted = 0;       ///< spheres inserted before trimming
+    DepositionStats stats;
 };
 
 class Deposition {
@@ -78,6 +109,9 @@ public:
 
 private:
     void insert_batch();
+    void insert_on_surface(const std::vector<double>& radii);  ///< surface insertion (see controls)
+    void insert_in_slab(const std::vector<double>& radii);     ///< §2.2 item 3
+    void append_sphere(const Vec3& p, double r);
     double pile_top() const;  ///< 95th percentile of z + R, 0 for an empty container
     void step();
     void half_kick();
@@ -126,6 +160,7 @@ private:
     bool list_valid_ = false;
     int64_t steps_ = 0;
     int64_t builds_ = 0;
+    DepositionStats stats_;
 };
 
 }  // namespace rockdem

@@ -86,10 +86,11 @@ TEST_CASE("N = 2000 sample: inside the container, small overlaps, counts and con
     check_overlaps(s);
     const SampleFigures& f = s.figures;
     INFO("N " << f.particles << " beams " << f.beams << " <n_c> " << f.mean_contacts << " Phi " << f.porosity);
-    // N between the seed's Φ = 0.56 (N = 2000) and a dense frictional packing Φ = 0.35 (≈ 2900,
-    // §1.2 table scaled), with 10 % slack for the wall layer of a small container.
-    CHECK(f.particles >= 1800);
-    CHECK(f.particles <= 3200);
+    // N between the seed's Φ = 0.56 and a dense frictional packing Φ = 0.35 at the default
+    // σ_R = 0.68 (⟨R³⟩ = 1091, §1.2: N = 2000·(1−Φ)/0.44·800/1091 = 1470 … 2170), with 10 %
+    // slack for the wall layer of a small container.
+    CHECK(f.particles >= 1320);
+    CHECK(f.particles <= 2390);
     CHECK(f.porosity > 0.35);
     CHECK(f.porosity < 0.56);
     // Frictional sedimented packings: ⟨n_c⟩ between 3 (isostatic with friction, minus rattlers)
@@ -98,10 +99,11 @@ TEST_CASE("N = 2000 sample: inside the container, small overlaps, counts and con
     CHECK(f.mean_contacts <= 6.5);
     CHECK(f.beams == static_cast<int64_t>(s.bonds.size()));
     CHECK(f.beams <= f.triangulation_edges + f.added_contacts);
-    // Every beam joins a touching pair (contact network, g_tol = 1e-3 min R).
+    // Every beam joins a pair within the gap tolerance (contact network, default g_tol min R).
+    const double g_tol = BeamParams{}.gap_tolerance;
     int loose = 0;
     for (const auto& b : s.bonds)
-        loose += b.rest_length - (s.radius[b.i] + s.radius[b.j]) <= 1e-3 * std::min(s.radius[b.i], s.radius[b.j]) + 1e-12 ? 0 : 1;
+        loose += b.rest_length - (s.radius[b.i] + s.radius[b.j]) <= g_tol * std::min(s.radius[b.i], s.radius[b.j]) + 1e-12 ? 0 : 1;
     CHECK(loose == 0);
     // The sample's radii still follow the target (Kolmogorov–Smirnov, α = 0.001): trimming and
     // insertion order do not select sizes.
