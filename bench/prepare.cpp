@@ -88,6 +88,14 @@ int main(int argc, char** argv) {
                             (long long)t.figures.beams, t.figures.mean_contacts, t.figures.contact_tail_rate,
                             double(h[0]) / t.size(), double(h[1]) / t.size(), double(h[2]) / t.size(), double(h[3]) / t.size());
             }
+            if (!out_prefix.empty()) {  // --out before --rebond: beams at the current --gap / default g_tol
+                t.bonds = bond_particles(t.position, t.radius, bp, sp.radius_mode).bonds;
+                FILE* fb = std::fopen((out_prefix + ".beams").c_str(), "w");
+                if (!fb) return 1;
+                for (const auto& b : t.bonds) std::fprintf(fb, "%d %d\n", b.i, b.j);
+                std::fclose(fb);
+                std::printf("wrote %zu beams (g_tol %.3f) to %s.beams\n", t.bonds.size(), bp.gap_tolerance, out_prefix.c_str());
+            }
             return 0;
         }
         else if (k == "--deposition-only") deposition_only = std::atoi(v) != 0;
