@@ -25,7 +25,7 @@ struct SampleParams {
     int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
     double radius_ratio = 20;       ///< R_max/R_min
     double radius_mode = 5;         ///< R̄, mode of the seed's p(R)
-    double radius_sigma = 0.68;     ///< σ_R (physics.md §2.2 caveat (b): Φ ≈ 0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
+    double radius_sigma = 0.68;     ///< σ_R (physics.md §2.2 caveat (b): Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
     double density = 1;             ///< ρ
     DepositionParams deposition;
     std::string file;               ///< particles `id x y z r` to load instead of preparing
@@ -46,8 +46,8 @@ enum class BeamTheory { euler_bernoulli, timoshenko };
 struct BeamParams {
     BeamNetwork network = BeamNetwork::contact;
     /// g_tol / min(R_i, R_j). §2.3 allows tuning it for ⟨n_c⟩ ≈ 5.8: the N = 20000 default
-    /// packing gives ⟨n_c⟩ = 4.05 at 1e-3, 5.07 at 0.16, 5.83 at 0.35 (README prep).
-    double gap_tolerance = 0.35;
+    /// packing gives ⟨n_c⟩ = 4.41 at 1e-3, 5.46 at 0.16, 5.75 at 0.22, 5.84 at 0.24 (README prep).
+    double gap_tolerance = 0.23;
     double radius_factor = 1;       ///< λ: r_b = λ min(R_i, R_j)
     double youngs_modulus = 1;      ///< E_b
     double poisson = 0.3;           ///< ν_b

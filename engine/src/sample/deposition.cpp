@@ -81,8 +81,10 @@ void Deposition::insert_batch() {
     // gets the same number of layers per batch (s² of it, §2.5), not a taller stack.
     const double area_ratio = sample_.scale() * sample_.scale();
     const auto batch = static_cast<std::size_t>(std::max(1.0, std::ceil(sample_.deposition.batch * area_ratio)));
-    std::vector<double> radii(batch);
-    for (auto& r : radii) r = radii_.draw(rng_);
+    // Spheres deferred by the last surface insertion (its layer was full) come first.
+    std::vector<double> radii(std::move(deferred_));
+    deferred_.clear();
+    while (radii.size() < batch) radii.push_back(radii_.draw(rng_));
     // Largest first: random sequential insertion jams late for big spheres, not for small ones.
     std::sort(radii.begin(), radii.end(), std::greater<>());
     batch_begin_ = r_.size();
@@ -138,15 +140,18 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
                 p.y = rng_.uniform(-reach, reach);
             } while (p.x * p.x + p.y * p.y > reach * reach);
             // Above everything of the pile in its column (so it overlaps none of it), a drop
-            // height δ up. Spheres of this batch are avoided by rejection (they fall with it);
-            // after many rejections the layer is full and the sphere goes on top of them.
+            // height δ up. Spheres of this batch are avoided by rejection (they fall with it).
             const double delta = rng_.uniform(ctl_.drop_min, ctl_.drop_max);
             p.z = hit_height(pile, p, r) + delta;
             if (!overlaps_fresh(p, r)) break;
-            if (attempt >= 200) {
-                p.z = std::max(p.z, hit_height(fresh, p, r) + delta);
-                break;
-            }
+            if (attempt >= 200) break;
+        }
+        if (overlaps_fresh(p, r)) {
+            // The layer is full: this and the remaining (smaller) spheres wait for the next
+            // batch instead of stacking into towers that would still be falling when the pile
+            // top is measured (a small container holds only tens of spheres per layer).
+            deferred_.push_back(r);
+            continue;
         }
         append_sphere(p, r);
         add(fresh, r_.size() - 1);
@@ -200,6 +205,7 @@ void Deposition::append_sphere(const Vec3& p, double r) {
     awake_.push_back(1);
     slow_steps_.push_back(0);
     touching_.push_back(0);
+    landed_.push_back(0);
     floor_spring_.push_back({});
     wall_spring_.push_back({});
     active_.push_back(static_cast<int32_t>(r_.size() - 1));
@@ -396,6 +402,7 @@ void Deposition::gather() {
             f -= (drag * mass_[i]) * v_[i];
             t -= (drag / inv_inertia_[i]) * w_[i];
         }
+        if (touching) landed_[i] = 1;
         f_[i] = f;
         t_[i] = t;
     }
@@ -500,11 +507,19 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
         // its drop height).
         const double drop = ctl_.insertion == DepositionControls::Insertion::slab ? 3.0 * r_max_ : ctl_.drop_max;
         const int64_t min_steps = static_cast<int64_t>(std::ceil(std::sqrt(2.0 * drop / g) / dt_));
-        for (int64_t s = 1; s <= max_batch_steps; ++s) {
+        // Never end a batch while some of it is still in the air: in a small container a batch
+        // stacks several layers high and its top would otherwise count as pile surface. The
+        // hard limit is a fall through the whole container, thrice.
+        const int64_t hard_steps =
+            std::max(max_batch_steps, static_cast<int64_t>(std::ceil(3.0 * std::sqrt(2.0 * height_ / g) / dt_)));
+        for (int64_t s = 1; s <= hard_steps; ++s) {
             step();
             if (s % 256 == 0) {
                 check_cancel(cancel);
-                if (s >= min_steps && quantile_speed(batch_begin_, 0.9) < ctl_.batch_rest_speed) break;
+                const bool airborne = std::any_of(landed_.begin() + batch_begin_, landed_.end(), [](uint8_t l) { return !l; });
+                if (s >= min_steps && !airborne &&
+                    (s >= max_batch_steps || quantile_speed(batch_begin_, 0.9) < ctl_.batch_rest_speed))
+                    break;
             }
         }
     }

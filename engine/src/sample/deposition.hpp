@@ -105,10 +105,13 @@ public:
     Packing run(const std::function<void(int64_t, double)>& progress, const CancelFlag* cancel);
 
     double dt() const { return dt_; }
+    /// Inserts the next batch without stepping (run() calls it; public for tests).
+    void insert_batch();
+    const std::vector<Vec3>& positions() const { return x_; }
+    const std::vector<double>& radii() const { return r_; }
     int64_t neighbor_builds() const { return builds_; }
 
 private:
-    void insert_batch();
     void insert_on_surface(const std::vector<double>& radii);  ///< surface insertion (see controls)
     void insert_in_slab(const std::vector<double>& radii);     ///< §2.2 item 3
     void append_sphere(const Vec3& p, double r);
@@ -143,8 +146,10 @@ private:
     std::vector<int32_t> active_;  ///< ids of awake spheres, ascending
     std::vector<int32_t> slow_steps_;
     std::vector<uint8_t> touching_;  ///< touched a wall this step (drag applies)
+    std::vector<uint8_t> landed_;    ///< has touched a sphere or a wall since insertion
     std::vector<Vec3> floor_spring_, wall_spring_;
     std::size_t batch_begin_ = 0;  ///< first id of the current batch
+    std::vector<double> deferred_;  ///< radii that found no room in the last surface layer
     bool sleeping_enabled_ = true;
 
     // Neighbour list over the active window, in global ids, sorted by (i, j).

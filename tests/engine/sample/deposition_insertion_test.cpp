@@ -27,34 +27,28 @@ ContactParams deposition_contacts() {
 
 }  // namespace
 
-TEST_CASE("surface insertion: spheres start apart, at least drop_min above what is below them",
+TEST_CASE("surface insertion: spheres start apart, at least drop_min above the floor",
           "[engine][sample][deposition]") {
-    // One step per batch: batches pile up in the air, each inserted above the previous ones.
-    // After 100 relaxation steps from rest a sphere has fallen g t²/2 = 5e-3 R_min ≪ δ_min.
+    // Batches inserted one above the other without stepping: the later ones land on the
+    // earlier ones' column heights (a pile in the air), never inside them.
     DepositionControls ctl;
-    ctl.max_batch_steps = 1;
-    ctl.max_relax_steps = 100;
     ctl.drop_min = 0.5;
     ctl.drop_max = 2.0;
-    ctl.dt = 1.0;
     const SampleParams sp = small_sample();
     Deposition d(sp, deposition_contacts(), 5, ctl);
-    const Packing p = d.run({}, nullptr);
-    REQUIRE(p.radius.size() > 50);
-    const double fallen = 0.5 * sp.deposition.gravity * double(p.steps * p.steps);
-    REQUIRE(fallen < 0.1);
-    double min_gap = 1e300;
-    for (std::size_t i = 0; i < p.radius.size(); ++i) {
-        min_gap = std::min(min_gap, p.position[i].z - p.radius[i]);  // the floor
-        for (std::size_t j = i + 1; j < p.radius.size(); ++j)
-            min_gap = std::min(min_gap, norm(p.position[j] - p.position[i]) - p.radius[i] - p.radius[j]);
+    for (int b = 0; b < 4; ++b) d.insert_batch();
+    const auto& x = d.positions();
+    const auto& r = d.radii();
+    REQUIRE(r.size() > 100);
+    double min_gap = 1e300, min_floor_gap = 1e300, max_wall = -1e300;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        min_floor_gap = std::min(min_floor_gap, x[i].z - r[i]);
+        max_wall = std::max(max_wall, std::hypot(x[i].x, x[i].y) + r[i] - 0.5 * sp.diameter());
+        for (std::size_t j = i + 1; j < r.size(); ++j) min_gap = std::min(min_gap, norm(x[j] - x[i]) - r[i] - r[j]);
     }
-    // The closest approach of two spheres is along the vertical only if one sits straight above
-    // the other; a slanted pair is closer than δ in distance but never overlapping.
     CHECK(min_gap > 0.0);
-    double min_floor_gap = 1e300;
-    for (std::size_t i = 0; i < p.radius.size(); ++i) min_floor_gap = std::min(min_floor_gap, p.position[i].z - p.radius[i]);
-    CHECK(min_floor_gap >= ctl.drop_min - fallen - 1e-9);
+    CHECK(min_floor_gap >= ctl.drop_min);
+    CHECK(max_wall <= 0.0);
 }
 
 TEST_CASE("surface insertion takes fewer steps per batch than the slab fall", "[engine][sample][deposition]") {
@@ -76,4 +70,29 @@ TEST_CASE("surface insertion takes fewer steps per batch than the slab fall", "[
     // Both fill the container to H with a comparable number of spheres.
     CHECK(ps.radius.size() > 0.7 * pl.radius.size());
     CHECK(ps.radius.size() < 1.3 * pl.radius.size());
+}
+
+TEST_CASE("surface insertion fills a small container to H: a full layer defers its remaining spheres",
+          "[engine][sample][deposition]") {
+    // N = 300: D = 108 R_min holds only tens of spheres per layer. Stacking a whole batch there
+    // built towers still falling when the pile top was measured; deposition stopped after one
+    // batch with the pile at half height.
+    SampleParams sp;
+    sp.particles = 300;
+    DepositionControls ctl;
+    ctl.max_relax_steps = 2000;
+    Deposition d(sp, deposition_contacts(), 1, ctl);
+    const Packing p = d.run({}, nullptr);
+    double top = 0, volume = 0;
+    for (std::size_t i = 0; i < p.radius.size(); ++i) {
+        top = std::max(top, p.position[i].z + p.radius[i]);
+        volume += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+    }
+    INFO("N " << p.radius.size() << " top " << top << " H " << sp.height() << " batches " << p.stats.batches);
+    CHECK(top > sp.height() - 2.0 * sp.radius_ratio);
+    CHECK(top <= sp.height());
+    // Solid fraction of a sedimented frictional packing, not of a half-filled container.
+    const double solid = volume / (M_PI * 0.25 * sp.diameter() * sp.diameter() * sp.height());
+    CHECK(solid > 0.4);
+    CHECK(solid < 0.65);
 }
