@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
             // Re-bond a saved packing (PREFIX.particles, PREFIX.beams) with larger gap tolerances.
             const std::string prefix = v;
             Sample t = load_sample(prefix + ".particles", prefix + ".beams", bp);
-            for (double gap : {0.16, 0.2, 0.22, 0.24, 0.26, 0.3}) {
+            for (double gap : {0.001, 0.16, 0.2, 0.23, 0.26, 0.3}) {
                 BeamParams b = bp;
                 b.gap_tolerance = gap;
                 t.bonds = bond_particles(t.position, t.radius, b, sp.radius_mode).bonds;
