@@ -525,6 +525,7 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
     }
 
     stats_.batch_steps = steps_;
+    stats_.batch_active_steps = stats_.active_steps;
     const std::clock_t cpu1 = std::clock();
     stats_.batch_cpu = double(cpu1 - cpu0) / CLOCKS_PER_SEC;
 

@@ -79,6 +79,8 @@ struct DepositionStats {
     int64_t batch_steps = 0;      ///< steps while batches fall and settle
     int64_t relax_steps = 0;      ///< steps of the final relaxation
     double active_steps = 0;      ///< Σ over steps of integrated (awake) spheres
+    double batch_active_steps = 0;  ///< the same sum up to the end of the batches
+    double active_steps_before_relax() const { return batch_active_steps; }
     double pair_steps = 0;        ///< Σ over steps of listed pairs
     double batch_cpu = 0, relax_cpu = 0;  ///< process CPU seconds per phase
 };

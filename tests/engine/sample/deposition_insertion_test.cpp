@@ -96,3 +96,24 @@ TEST_CASE("surface insertion fills a small container to H: a full layer defers i
     CHECK(solid > 0.4);
     CHECK(solid < 0.65);
 }
+
+TEST_CASE("relax_wakes_sleepers integrates every sphere in the final relaxation, the default keeps sleepers frozen",
+          "[engine][sample][deposition]") {
+    const SampleParams sp = small_sample();
+    DepositionControls frozen;
+    frozen.max_relax_steps = 1000;
+    DepositionControls woken = frozen;
+    woken.relax_wakes_sleepers = true;
+    Deposition df(sp, deposition_contacts(), 9, frozen), dw(sp, deposition_contacts(), 9, woken);
+    const Packing pf = df.run({}, nullptr), pw = dw.run({}, nullptr);
+    // Identical sedimentation (same seed and controls up to the relaxation) ...
+    REQUIRE(pf.stats.batch_steps == pw.stats.batch_steps);
+    REQUIRE(pf.inserted == pw.inserted);
+    REQUIRE(pf.stats.relax_steps == 1000);
+    REQUIRE(pw.stats.relax_steps == 1000);
+    // ... then every inserted sphere is awake in each of the 1000 woken relaxation steps,
+    // while the default leaves the buried sleepers (§2.2 item 6) out.
+    const double relax_active_woken = pw.stats.active_steps - pw.stats.active_steps_before_relax();
+    CHECK(relax_active_woken == Approx(double(pw.inserted) * 1000.0));
+    CHECK(pf.stats.active_steps - pf.stats.active_steps_before_relax() < 0.9 * double(pf.inserted) * 1000.0);
+}
