@@ -16,7 +16,7 @@ const FIELDS = [
   { group: 'Loading', name: 'loading.strain_rate_per_step', label: 'ε̇Δt', hint: 'strain per step', placeholder: '1.8e-7', type: 'number' },
   { group: 'Loading', name: 'loading.dt', label: 'Δt [τ₀]', hint: 'number or "auto"', placeholder: '0.1', type: 'number-or-word' },
   { group: 'Loading', name: 'loading.max_strain', label: 'max strain', hint: 'safety cap', placeholder: '0.05', type: 'number' },
-  { group: 'Loading', name: 'loading.stop_stress_fraction', label: 'stop at σ/σ_c', hint: 'after the peak', placeholder: '0.01', type: 'number' },
+  { group: 'Loading', name: 'loading.stop_stress_fraction', label: 'stop at σ/σ_c', hint: 'after the peak', placeholder: '0.05', type: 'number' },
   { group: 'Loading', name: 'loading.time_mode', label: 'time mode', type: 'choice', choices: ['literal', 'physical'] },
 ];
 

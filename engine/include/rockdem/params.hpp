@@ -56,7 +56,10 @@ struct BeamParams {
 
 /// Hertz–Mindlin contacts between unbonded particles (physics.md §4).
 struct ContactParams {
-    double youngs_modulus = 1;      ///< E_p
+    /// E_p in E_b. Calibrated (README "Calibration (calib)", physics.md §11 item 5): grains
+    /// stiffer than the cement, so a pair whose beam broke in compression keeps carrying its
+    /// load through the Hertz contact; with E_p = E_b the solid was ductile.
+    double youngs_modulus = 20;
     double poisson = 0.3;           ///< ν_p
     double damping = 10;            ///< A in τ0 (Brilliantov viscoelastic constant)
     double friction = 0.5;          ///< μ
@@ -71,7 +74,9 @@ struct LoadingParams {
     double strain_rate_per_step = 1.8e-7;  ///< ε̇Δt
     double clamp_thickness = 15;        ///< h_cl in R_min
     int64_t ramp_steps = -1;            ///< platen ramp; -1 = measured 2H_s/c_L, 0 = none
-    double stop_stress_fraction = 0.01; ///< stop when σ < this · σ_c after the peak
+    /// Stop when σ < this · σ_c for 1000 steps after the peak (§6.4). Calibrated: the rubble
+    /// squeezed between the platens keeps 1–5 % of σ_c after the drop, so 0.01 was never met.
+    double stop_stress_fraction = 0.05;
     double max_strain = 0.05;           ///< safety cap
     TimeMode time_mode = TimeMode::literal;
     int curve_interval = 20;            ///< steps between curve points

@@ -1,0 +1,274 @@
+// Run to failure with the defaults (physics.md §6, §11.3): the calibration benchmark.
+//
+//   bench_failure [--particles N] [--seed S] [--threads T]
+//       prepares an N-particle sample (default 2000) with the default sample and beam
+//       parameters, compresses it to failure with the default loading and breaking rule and
+//       prints first-break strain, peak strain and stress, breaks, bursts at t_c = 25 steps,
+//       post-peak shares, break modes, steps, wall and CPU time and the load average.
+//   --file F --beams-file B      load the sample instead of preparing it (sample.file, §13);
+//   --peer N                     the shared peer sample N (2000, 5000, 20000) from shared/peer-samples;
+//   --save PREFIX                write the prepared sample to PREFIX.particles / PREFIX.beams.
+//   Sensitivity switches (§11 sweep): --network contact|delaunay, --lambda X, --gtol X,
+//   --tension-only, --compression, --beta X, --dt X, --friction X, --max-strain X,
+//   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
+//   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
+//   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
+//   (`RESULT label key=value ...`) used for the README sweep table.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "loading/loading_simulation.hpp"
+#include "loading/stress_monitor.hpp"
+#include "rockdem/prepare.hpp"
+#include "rockdem/simulation.hpp"
+
+using namespace rockdem;
+
+namespace {
+
+constexpr int kStressWindow = 1000;  ///< as run_loading: §6.3 smoothing window and §6.4 "consecutive steps"
+
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double load_average() {
+    double l[1] = {0};
+    return getloadavg(l, 1) == 1 ? l[0] : -1;
+}
+
+/// One break as the diagnostic needs it: when, and which term of §3.7 broke it.
+struct BreakRecord {
+    int64_t step;
+    enum Kind : int8_t { compressive, tensile, bend } kind;
+    bool clamped;
+};
+
+struct FailureSink final : EventSink {
+    std::vector<BreakRecord> breaks;
+    std::vector<CurvePoint> curve;
+    void on_breaks(std::span<const BreakEvent> events) override {
+        for (const auto& e : events) {
+            const auto kind = e.mode == BreakMode::bend ? BreakRecord::bend
+                              : e.axial_strain < 0       ? BreakRecord::compressive
+                                                         : BreakRecord::tensile;
+            breaks.push_back({e.step, kind, e.clamped});
+        }
+    }
+    void on_curve(const CurvePoint& p) override { curve.push_back(p); }
+    void on_progress(const Progress&) override {}
+};
+
+/// Bursts of §7.2 in one pass (consecutive breaks closer than t_c belong together, strict <),
+/// split at the peak step (§7.4: a burst is post-peak when its first break is).
+struct BurstCount {
+    int64_t bursts = 0, post_bursts = 0, post_breaks = 0;
+};
+
+BurstCount count_bursts(const std::vector<BreakRecord>& breaks, double tc, int64_t peak_step) {
+    BurstCount c;
+    for (std::size_t k = 0; k < breaks.size(); ++k) {
+        const bool starts = k == 0 || static_cast<double>(breaks[k].step - breaks[k - 1].step) >= tc;
+        if (starts) {
+            ++c.bursts;
+            if (breaks[k].step > peak_step) ++c.post_bursts;
+        }
+        if (breaks[k].step > peak_step) ++c.post_breaks;
+    }
+    return c;
+}
+
+/// Radial strain of the free particles: least-squares ρ = (1 + ε_r) ρ0 (lateral expansion).
+double radial_strain(const LoadingSimulation& sim, const Sample& sample) {
+    double num = 0, den = 0;
+    const ParticleState& p = sim.particles();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (p.clamped(k)) continue;
+        const Vec3& x0 = sample.position[static_cast<std::size_t>(sim.sample_id(k))];
+        const double r0 = std::hypot(x0.x, x0.y), r = std::hypot(p.x[k].x, p.x[k].y);
+        num += r * r0;
+        den += r0 * r0;
+    }
+    return den > 0 ? num / den - 1 : 0;
+}
+
+void write_sample(const Sample& s, const std::string& prefix) {
+    std::ofstream p(prefix + ".particles"), b(prefix + ".beams");
+    if (!p || !b) throw std::runtime_error("cannot write " + prefix + ".particles/.beams");
+    p.precision(17);
+    p << "# N " << s.size() << " D " << s.diameter << " H " << s.height << "\n";
+    for (std::size_t k = 0; k < s.size(); ++k)
+        p << k << ' ' << s.position[k].x << ' ' << s.position[k].y << ' ' << s.position[k].z << ' ' << s.radius[k] << '\n';
+    for (const Bond& bond : s.bonds) b << bond.i << ' ' << bond.j << '\n';
+}
+
+struct Options {
+    RunConfig config;
+    std::string file, beams_file, save, curve_file, label = "run";
+    bool contacts = true;
+};
+
+Options parse(int argc, char** argv) {
+    Options o;
+    o.config.sample.particles = 2000;
+    o.config.threads = 1;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        auto next = [&]() -> std::string {
+            if (k + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+            return argv[++k];
+        };
+        RunConfig& c = o.config;
+        if (a == "--particles") c.sample.particles = std::stoi(next());
+        else if (a == "--seed") c.seed = std::stoull(next());
+        else if (a == "--threads") c.threads = std::stoi(next());
+        else if (a == "--file") o.file = next();
+        else if (a == "--beams-file") o.beams_file = next();
+        else if (a == "--peer") {
+            const std::string n = next(), dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
+            o.file = dir + "sample_" + n + ".txt";
+            o.beams_file = dir + "bonds_" + n + ".txt";
+        } else if (a == "--save") o.save = next();
+        else if (a == "--curve") o.curve_file = next();
+        else if (a == "--label") o.label = next();
+        else if (a == "--network") {
+            const std::string n = next();
+            if (n == "contact") c.beams.network = BeamNetwork::contact;
+            else if (n == "delaunay") c.beams.network = BeamNetwork::delaunay;
+            else if (n == "regular") c.beams.network = BeamNetwork::regular;
+            else throw std::invalid_argument("--network " + n + ": expected contact, delaunay or regular");
+        } else if (a == "--lambda") c.beams.radius_factor = std::stod(next());
+        else if (a == "--gtol") c.beams.gap_tolerance = std::stod(next());
+        else if (a == "--tension-only") c.beams.tension_only = true;
+        else if (a == "--compression") c.beams.tension_only = false;
+        else if (a == "--beta") c.beams.damping = std::stod(next());
+        else if (a == "--dt") c.loading.dt = std::stod(next());
+        else if (a == "--friction") c.contacts.friction = std::stod(next());
+        else if (a == "--max-strain") c.loading.max_strain = std::stod(next());
+        else if (a == "--stop-fraction") c.loading.stop_stress_fraction = std::stod(next());
+        else if (a == "--ep") c.contacts.youngs_modulus = std::stod(next());
+        else if (a == "--twist") c.beams.theta_includes_twist = true;
+        else if (a == "--timoshenko") c.beams.theory = BeamTheory::timoshenko;
+        else if (a == "--no-contacts") o.contacts = false;
+        else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
+    }
+    return o;
+}
+
+/// The smoothed σ(ε) at `count` strains, with breaks and lateral strain (printed while running).
+struct CurveTable {
+    std::vector<double> strain, stress, radial;
+    std::vector<int64_t> broken;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+    const Options o = parse(argc, argv);
+    const RunConfig& config = o.config;
+    const auto t_prep = std::chrono::steady_clock::now();
+    const double cpu_prep = cpu_seconds();
+    const Sample sample = o.file.empty() ? prepare_sample(config.sample, config.beams, config.seed)
+                                         : load_sample(o.file, o.beams_file, config.beams);
+    const double prep_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
+    const double prep_cpu = cpu_seconds() - cpu_prep;
+    if (!o.save.empty()) write_sample(sample, o.save);
+    std::printf("sample: %s, %zu particles, %zu beams (%.2f per particle), D %.1f H %.1f; %.1f s wall, %.1f s CPU\n",
+                o.file.empty() ? "prepared" : o.file.c_str(), sample.size(), sample.bonds.size(),
+                2.0 * static_cast<double>(sample.bonds.size()) / static_cast<double>(sample.size()), sample.diameter,
+                sample.height, prep_wall, prep_cpu);
+
+    LoadingSetup setup = resolve_setup(sample, config);
+    setup.contacts = o.contacts;
+    LoadingSimulation sim(sample, config, setup);
+    StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
+                          setup.ramp_steps);
+    FailureSink sink;
+    const double load0 = load_average();
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = cpu_seconds();
+    std::string reason;
+    CurveTable table;
+    const int64_t table_every = 5000;
+    while (reason.empty()) {
+        sim.step(sink);
+        reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
+        if (sim.steps() % table_every == 0) {
+            table.strain.push_back(sim.strain());
+            table.stress.push_back(monitor.smoothed());
+            table.broken.push_back(sim.broken());
+            table.radial.push_back(radial_strain(sim, sample));
+        }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = cpu_seconds() - cpu0;
+
+    const int64_t peak_step = monitor.peak_step();
+    const BurstCount bursts = count_bursts(sink.breaks, config.analysis.tc, peak_step);
+    int64_t modes[2][3] = {{0, 0, 0}, {0, 0, 0}}, clamped = 0;
+    for (const auto& b : sink.breaks) {
+        ++modes[b.step > peak_step][b.kind];
+        clamped += b.clamped;
+    }
+    const double last_stress = sink.curve.empty() ? 0 : sink.curve.back().stress;
+
+    std::printf("config: network %s, lambda %.2f, tension_only %d, twist %d, beta %.3f, dt %.3f, stop fraction %.3f, "
+                "E_p %.1f, mu %.2f, contacts %d, threads %d\n",
+                config.beams.network == BeamNetwork::contact ? "contact" : "delaunay", config.beams.radius_factor,
+                config.beams.tension_only ? 1 : 0, config.beams.theta_includes_twist ? 1 : 0, config.beams.damping,
+                setup.dt, config.loading.stop_stress_fraction, config.contacts.youngs_modulus, config.contacts.friction,
+                o.contacts ? 1 : 0, setup.lanes);
+    std::printf("  strain     sigma_avg   broken  radial_strain\n");
+    for (std::size_t k = 0; k < table.strain.size(); ++k)
+        std::printf("  %.5f  %.4e  %7lld  %+.5f\n", table.strain[k], table.stress[k],
+                    static_cast<long long>(table.broken[k]), table.radial[k]);
+    std::printf("stop: %s at strain %.5f, sigma_end/sigma_c %.3f\n", reason.c_str(), sim.strain(),
+                monitor.peak_stress() > 0 ? last_stress / monitor.peak_stress() : 0.0);
+    std::printf("first break at strain %.5f; peak sigma_c %.4e at eps_c %.5f (step %lld)\n", sim.first_break_strain(),
+                monitor.peak_stress(), monitor.peak_strain(), static_cast<long long>(peak_step));
+    std::printf("breaks %lld of %zu beams (%lld next to a clamp); bursts (tc = %.0f) %lld\n",
+                static_cast<long long>(sim.broken()), sample.bonds.size(), static_cast<long long>(clamped),
+                config.analysis.tc, static_cast<long long>(bursts.bursts));
+    const double post_burst_share = bursts.bursts ? 100.0 * bursts.post_bursts / bursts.bursts : 0.0;
+    const double post_break_share = sim.broken() ? 100.0 * bursts.post_breaks / sim.broken() : 0.0;
+    std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams (seed: 3 %%, 12 %%)\n", post_burst_share,
+                post_break_share);
+    std::printf("break modes pre-peak:  stretch-compressive %lld, stretch-tensile %lld, bend %lld\n",
+                static_cast<long long>(modes[0][0]), static_cast<long long>(modes[0][1]),
+                static_cast<long long>(modes[0][2]));
+    std::printf("break modes post-peak: stretch-compressive %lld, stretch-tensile %lld, bend %lld\n",
+                static_cast<long long>(modes[1][0]), static_cast<long long>(modes[1][1]),
+                static_cast<long long>(modes[1][2]));
+    std::printf("steps %lld (ramp %lld), wall %.1f s, CPU %.1f s, %.2f M particle-steps/s wall, load average %.2f -> %.2f\n",
+                static_cast<long long>(sim.steps()), static_cast<long long>(setup.ramp_steps), wall, cpu,
+                static_cast<double>(sample.size()) * static_cast<double>(sim.steps()) / wall / 1e6, load0,
+                load_average());
+    std::printf("RESULT %s first_break=%.5f eps_c=%.5f sigma_c=%.4e breaks=%lld bursts=%lld post_bursts=%.1f "
+                "post_breaks=%.1f stop=%s end_ratio=%.3f steps=%lld wall=%.0f cpu=%.0f\n",
+                o.label.c_str(), sim.first_break_strain(), monitor.peak_strain(), monitor.peak_stress(),
+                static_cast<long long>(sim.broken()), static_cast<long long>(bursts.bursts), post_burst_share,
+                post_break_share, reason.c_str(),
+                monitor.peak_stress() > 0 ? last_stress / monitor.peak_stress() : 0.0,
+                static_cast<long long>(sim.steps()), wall, cpu);
+    if (!o.curve_file.empty()) {
+        std::ofstream out(o.curve_file);
+        out << "step,strain,stress,broken\n";
+        for (const auto& p : sink.curve) out << p.step << ',' << p.strain << ',' << p.stress << ',' << p.broken << '\n';
+    }
+    return 0;
+} catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_failure: %s\n", e.what());
+    return 1;
+}
