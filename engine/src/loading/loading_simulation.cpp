@@ -274,7 +274,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         pr.phase = Phase::loading;
         pr.step = step_;
         pr.strain = strain();
-        last_fraction_ = std::max(last_fraction_, std::min(1.0, strain() / setup_.expected_end_strain));
+        // 1 is reported once, by the caller, when the run has really ended.
+        last_fraction_ = std::max(last_fraction_, std::min(0.99, strain() / setup_.expected_end_strain));
         pr.fraction = last_fraction_;
         sink.on_progress(pr);
     }

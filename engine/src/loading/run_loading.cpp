@@ -12,6 +12,7 @@ namespace rockdem {
 
 namespace {
 constexpr int kStressWindow = 1000;  ///< moving-average window and "consecutive steps" of §6.3/§6.4
+constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain, for Progress::fraction only
 }
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
@@ -25,9 +26,12 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         sim.step(sink);
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
-        // The run ends at 3 ε_c at the latest (§6.4): use the running peak for the progress.
-        if (monitor.peak_strain() > 0)
-            sim.set_expected_end_strain(std::min(config.loading.max_strain, 3 * monitor.peak_strain()));
+        // Progress needs the end strain before it is known. Under the calibrated defaults the
+        // stop rule ends runs near 2 ε_c ≈ 0.02 (README "Calibration"); the running peak
+        // follows the current strain until the peak is passed, so it may only raise the guess.
+        // (3 × the running peak made the bar jump to 50 % during the ramp and then stall.)
+        sim.set_expected_end_strain(
+            std::min(config.loading.max_strain, std::max(kExpectedEndStrain, 2 * monitor.peak_strain())));
     }
     Progress done;
     done.phase = Phase::loading;

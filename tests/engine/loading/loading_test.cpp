@@ -121,6 +121,10 @@ TEST_CASE("disordered bonded sample: linear start, a peak, a drop", "[loading]")
     // Progress: phase loading, ends at 1.
     REQUIRE(!sink.progress.empty());
     CHECK(sink.progress.back().fraction == 1.0);
+    // ... and only there: the bar neither jumps ahead during the ramp nor claims the end early.
+    CHECK(sink.progress[sink.progress.size() - 2].fraction < 1.0);
+    for (const Progress& p : sink.progress)
+        if (p.strain <= peak.strain) CHECK(p.fraction <= 0.6);
     for (std::size_t k = 1; k < sink.progress.size(); ++k) {
         CHECK(sink.progress[k].fraction >= sink.progress[k - 1].fraction);
         CHECK(sink.progress[k].step > sink.progress[k - 1].step);
