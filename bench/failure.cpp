@@ -14,7 +14,6 @@
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
 //   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
 //   (`RESULT label key=value ...`) used for the README sweep table.
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
 #include "rockdem/prepare.hpp"
@@ -36,18 +36,6 @@ using namespace rockdem;
 namespace {
 
 constexpr int kStressWindow = 1000;  ///< as run_loading: §6.3 smoothing window and §6.4 "consecutive steps"
-
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double load_average() {
-    double l[1] = {0};
-    return getloadavg(l, 1) == 1 ? l[0] : -1;
-}
 
 /// One break as the diagnostic needs it: when, and which term of §3.7 broke it.
 struct BreakRecord {
@@ -179,11 +167,11 @@ int main(int argc, char** argv) try {
     const Options o = parse(argc, argv);
     const RunConfig& config = o.config;
     const auto t_prep = std::chrono::steady_clock::now();
-    const double cpu_prep = cpu_seconds();
+    const double cpu_prep = bench::process_cpu_seconds();
     const Sample sample = o.file.empty() ? prepare_sample(config.sample, config.beams, config.seed)
                                          : load_sample(o.file, o.beams_file, config.beams);
     const double prep_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
-    const double prep_cpu = cpu_seconds() - cpu_prep;
+    const double prep_cpu = bench::process_cpu_seconds() - cpu_prep;
     if (!o.save.empty()) write_sample(sample, o.save);
     std::printf("sample: %s, %zu particles, %zu beams (%.2f per particle), D %.1f H %.1f; %.1f s wall, %.1f s CPU\n",
                 o.file.empty() ? "prepared" : o.file.c_str(), sample.size(), sample.bonds.size(),
@@ -196,9 +184,9 @@ int main(int argc, char** argv) try {
     StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
                           setup.ramp_steps);
     FailureSink sink;
-    const double load0 = load_average();
+    const double load0 = bench::load_average();
     const auto t0 = std::chrono::steady_clock::now();
-    const double cpu0 = cpu_seconds();
+    const double cpu0 = bench::process_cpu_seconds();
     std::string reason;
     CurveTable table;
     const int64_t table_every = 5000;
@@ -213,7 +201,7 @@ int main(int argc, char** argv) try {
         }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu = cpu_seconds() - cpu0;
+    const double cpu = bench::process_cpu_seconds() - cpu0;
 
     const int64_t peak_step = monitor.peak_step();
     const BurstCount bursts = count_bursts(sink.breaks, config.analysis.tc, peak_step);
@@ -254,7 +242,7 @@ int main(int argc, char** argv) try {
     std::printf("steps %lld (ramp %lld), wall %.1f s, CPU %.1f s, %.2f M particle-steps/s wall, load average %.2f -> %.2f\n",
                 static_cast<long long>(sim.steps()), static_cast<long long>(setup.ramp_steps), wall, cpu,
                 static_cast<double>(sample.size()) * static_cast<double>(sim.steps()) / wall / 1e6, load0,
-                load_average());
+                bench::load_average());
     std::printf("RESULT %s first_break=%.5f eps_c=%.5f sigma_c=%.4e breaks=%lld bursts=%lld post_bursts=%.1f "
                 "post_breaks=%.1f stop=%s end_ratio=%.3f steps=%lld wall=%.0f cpu=%.0f\n",
                 o.label.c_str(), sim.first_break_strain(), monitor.peak_strain(), monitor.peak_stress(),

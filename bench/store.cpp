@@ -17,9 +17,9 @@
 #include <vector>
 
 #include <sqlite3.h>
-#include <sys/resource.h>
 #include <time.h>
 
+#include "bench_clock.hpp"
 #include "store/store.hpp"
 #include "store/store_writer.hpp"
 
@@ -53,14 +53,6 @@ Options parse(int argc, char** argv) {
 }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-/// CPU seconds of the whole process (all threads): robust to other jobs sharing the cores.
-double process_cpu() {
-    rusage r{};
-    getrusage(RUSAGE_SELF, &r);
-    return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) +
-           1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
-}
 
 /// CPU seconds of the calling thread: the stepping thread's own cost.
 double thread_cpu() {
@@ -119,14 +111,14 @@ void insert_rate(const Options& o) {
         std::vector<BreakEvent> batch;
         StoreWriter writer(path, rid);
         auto t0 = Clock::now();
-        double c0 = process_cpu();
+        double c0 = bench::process_cpu_seconds();
         for (int64_t k = 0; k < o.events;) {
             batch.clear();
             for (int c = 0; c < per_call && k < o.events; ++c, ++k) batch.push_back(event(k, k / per_call));
             writer.on_breaks(batch);
         }
         writer.close();
-        double s = seconds_since(t0), cpu = process_cpu() - c0;
+        double s = seconds_since(t0), cpu = bench::process_cpu_seconds() - c0;
         double wcpu = writer.writer_cpu_seconds();
         std::printf("insert rate, %3d events per on_breaks call: %7.0f events/s wall; %7.0f per writer-thread "
                     "CPU-second; %7.0f per process CPU-second (%lld events, %.2f s wall, %.2f s writer CPU, %.2f s "

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "analysis/fit_bounds.hpp"
 #include "analysis/nelder_mead.hpp"
 
 namespace rockdem::analysis {
@@ -127,11 +128,6 @@ double cutoff_log_likelihood(const TailCells& cells, const CutoffModel& m) {
 
 namespace {
 
-double logistic(double p) { return 1 / (1 + std::exp(-p)); }
-double logit(double y) {
-    y = std::clamp(y, 1e-9, 1 - 1e-9);
-    return std::log(y / (1 - y));
-}
 
 // The smooth map from the optimiser's unbounded coordinates to a model inside the bounds.
 struct Bounds {

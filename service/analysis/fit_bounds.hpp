@@ -3,11 +3,21 @@
 // parameters smoothly into their intervals, so an optimum "at" a bound is one within a small
 // margin of it: the likelihood still rose towards the bound, the parameter is not resolved by
 // the data, and the answer says so per fit instead of reporting the bound as an estimate.
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace rockdem::analysis {
+
+/// The smooth map of an unbounded optimiser coordinate into (0, 1), and its inverse (clamped
+/// so that a value on a bound maps to a finite coordinate).
+inline double logistic(double p) { return 1 / (1 + std::exp(-p)); }
+inline double logit(double y) {
+    y = std::clamp(y, 1e-9, 1 - 1e-9);
+    return std::log(y / (1 - y));
+}
 
 struct BoundHit {
     std::string parameter;   ///< the answer's name: "cutoff", "shape", "sigma"

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "analysis/fit_bounds.hpp"
 #include "analysis/nelder_mead.hpp"
 
 namespace rockdem::analysis {
@@ -68,11 +69,6 @@ std::vector<double> log_normal_log_pdfs(const TailCells& cells, const LogNormalM
 
 namespace {
 
-double logistic(double p) { return 1 / (1 + std::exp(-p)); }
-double logit(double y) {
-    y = std::clamp(y, 1e-9, 1 - 1e-9);
-    return std::log(y / (1 - y));
-}
 
 // The optimiser's coordinates (a0, s) ↔ (μ, σ): ln σ = lo + (hi − lo)·logistic(s),
 // μ = ln xmin − (a0 − 1)σ².
