@@ -12,6 +12,9 @@
 //   --tension-only, --compression, --beta X, --dt X, --friction X, --max-strain X,
 //   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
+//   Time: --physical (physical time mode, §6.5; t_c = the crossing time of D0/2), --rate X
+//   (ε̇Δt), --dt-auto; --tc T overrides the t_c bursts are cut with; --events out.csv writes every break
+//   (t, integration-free loading time, strain, beam) for catalogue comparisons.
 //   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
 //   (`RESULT label key=value ...`) used for the README sweep table.
 
@@ -25,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/power_law.hpp"
 #include "bench_clock.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
@@ -40,6 +44,8 @@ constexpr int kStressWindow = 1000;  ///< as run_loading: §6.3 smoothing window
 /// One break as the diagnostic needs it: when, and which term of §3.7 broke it.
 struct BreakRecord {
     int64_t step;
+    int32_t beam;
+    double strain;
     enum Kind : int8_t { compressive, tensile, bend } kind;
     bool clamped;
 };
@@ -52,7 +58,7 @@ struct FailureSink final : EventSink {
             const auto kind = e.mode == BreakMode::bend ? BreakRecord::bend
                               : e.axial_strain < 0       ? BreakRecord::compressive
                                                          : BreakRecord::tensile;
-            breaks.push_back({e.step, kind, e.clamped});
+            breaks.push_back({e.step, e.beam_id, e.strain, kind, e.clamped});
         }
     }
     void on_curve(const CurvePoint& p) override { curve.push_back(p); }
@@ -76,6 +82,57 @@ BurstCount count_bursts(const std::vector<BreakRecord>& breaks, double tc, int64
         if (breaks[k].step > peak_step) ++c.post_breaks;
     }
     return c;
+}
+
+/// The catalogue figures the time-mode study compares: pre-peak bursts, their mean and largest
+/// size, the coefficient of variation of the gaps between consecutive breaks, and the pure
+/// power-law exponent of the pre-peak burst sizes above the KS-chosen xmin.
+struct CatalogueFigures {
+    int64_t pre_bursts = 0, largest = 0;
+    double mean_size = 0, gap_cv = 0;
+    std::string tau_text = "—";
+};
+
+CatalogueFigures catalogue_figures(const std::vector<BreakRecord>& breaks, double tc, int64_t peak_step) {
+    CatalogueFigures f;
+    std::vector<double> sizes;
+    int64_t size = 0;
+    bool pre = true;
+    double gap_sum = 0, gap_sq = 0;
+    for (std::size_t k = 0; k <= breaks.size(); ++k) {
+        const bool starts = k == breaks.size() || k == 0 || static_cast<double>(breaks[k].step - breaks[k - 1].step) >= tc;
+        if (k > 0 && k < breaks.size()) {
+            const double g = static_cast<double>(breaks[k].step - breaks[k - 1].step);
+            gap_sum += g;
+            gap_sq += g * g;
+        }
+        if (starts && size > 0 && pre) sizes.push_back(static_cast<double>(size));
+        if (k == breaks.size()) break;
+        if (starts) {
+            size = 0;
+            pre = breaks[k].step <= peak_step;
+        }
+        ++size;
+    }
+    f.pre_bursts = static_cast<int64_t>(sizes.size());
+    for (double s : sizes) {
+        f.mean_size += s;
+        f.largest = std::max<int64_t>(f.largest, static_cast<int64_t>(s));
+    }
+    if (!sizes.empty()) f.mean_size /= static_cast<double>(sizes.size());
+    const double ng = static_cast<double>(breaks.size() > 1 ? breaks.size() - 1 : 1);
+    const double mean_gap = gap_sum / ng;
+    if (mean_gap > 0) f.gap_cv = std::sqrt(std::max(0.0, gap_sq / ng - mean_gap * mean_gap)) / mean_gap;
+    try {
+        const analysis::XminScan scan = analysis::scan_xmin(analysis::SortedSample(sizes, true), {20, 120});
+        char text[128];
+        std::snprintf(text, sizeof text, "%.2f ± %.2f (xmin %.0f, n %lld)", scan.best.alpha, scan.best.sigma,
+                      scan.best.xmin, static_cast<long long>(scan.best.n));
+        f.tau_text = text;
+    } catch (const std::invalid_argument&) {
+        // too few bursts for a tail: "—"
+    }
+    return f;
 }
 
 /// Radial strain of the free particles: least-squares ρ = (1 + ε_r) ρ0 (lateral expansion).
@@ -104,7 +161,8 @@ void write_sample(const Sample& s, const std::string& prefix) {
 
 struct Options {
     RunConfig config;
-    std::string file, beams_file, save, curve_file, label = "run";
+    std::string file, beams_file, save, curve_file, events_file, label = "run";
+    double tc = 0;  ///< 0: the run's own t_c
     bool contacts = true;
 };
 
@@ -150,6 +208,11 @@ Options parse(int argc, char** argv) {
         else if (a == "--twist") c.beams.theta_includes_twist = true;
         else if (a == "--timoshenko") c.beams.theory = BeamTheory::timoshenko;
         else if (a == "--no-contacts") o.contacts = false;
+        else if (a == "--physical") c.loading.time_mode = TimeMode::physical;
+        else if (a == "--rate") c.loading.strain_rate_per_step = std::stod(next());
+        else if (a == "--dt-auto") c.loading.dt_auto = true;
+        else if (a == "--tc") o.tc = std::stod(next());
+        else if (a == "--events") o.events_file = next();
         else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
     }
     return o;
@@ -164,6 +227,7 @@ struct CurveTable {
 }  // namespace
 
 int main(int argc, char** argv) try {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as the run goes, also into a file
     const Options o = parse(argc, argv);
     const RunConfig& config = o.config;
     const auto t_prep = std::chrono::steady_clock::now();
@@ -189,11 +253,13 @@ int main(int argc, char** argv) try {
     const double cpu0 = bench::process_cpu_seconds();
     std::string reason;
     CurveTable table;
-    const int64_t table_every = 5000;
+    const double table_every = 0.0005;  // strain between table rows
+    double next_row = table_every;
     while (reason.empty()) {
         sim.step(sink);
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
-        if (sim.steps() % table_every == 0) {
+        if (sim.strain() >= next_row) {
+            next_row += table_every;
             table.strain.push_back(sim.strain());
             table.stress.push_back(monitor.smoothed());
             table.broken.push_back(sim.broken());
@@ -204,7 +270,10 @@ int main(int argc, char** argv) try {
     const double cpu = bench::process_cpu_seconds() - cpu0;
 
     const int64_t peak_step = monitor.peak_step();
-    const BurstCount bursts = count_bursts(sink.breaks, config.analysis.tc, peak_step);
+    const TimeScale time_scale = resolve_time_scale(sample, config);
+    const double tc = o.tc > 0 ? o.tc : static_cast<double>(time_scale.tc_steps);
+    const BurstCount bursts = count_bursts(sink.breaks, tc, peak_step);
+    const CatalogueFigures fig = catalogue_figures(sink.breaks, tc, peak_step);
     int64_t modes[2][3] = {{0, 0, 0}, {0, 0, 0}}, clamped = 0;
     for (const auto& b : sink.breaks) {
         ++modes[b.step > peak_step][b.kind];
@@ -228,7 +297,16 @@ int main(int argc, char** argv) try {
                 monitor.peak_stress(), monitor.peak_strain(), static_cast<long long>(peak_step));
     std::printf("breaks %lld of %zu beams (%lld next to a clamp); bursts (tc = %.0f) %lld\n",
                 static_cast<long long>(sim.broken()), sample.bonds.size(), static_cast<long long>(clamped),
-                config.analysis.tc, static_cast<long long>(bursts.bursts));
+                tc, static_cast<long long>(bursts.bursts));
+    std::printf("time: dt %.4f tau0, strain per step %.3e, t_c %.0f steps, Q_H %.2e (strain per P-wave transit of H_s, "
+                "affine c_L %.4f)\n",
+                setup.dt, setup.strain_per_step, tc,
+                setup.strain_per_step / setup.dt * sim.clamps().height() / estimated_wave_speed(sample, config.beams, config.sample.density),
+                estimated_wave_speed(sample, config.beams, config.sample.density));
+    std::printf("catalogue: pre-peak bursts %lld (mean size %.2f, largest %lld), gap CV %.2f, "
+                "tau (pure power law above the KS xmin, pre-peak sizes) %s\n",
+                static_cast<long long>(fig.pre_bursts), fig.mean_size, static_cast<long long>(fig.largest), fig.gap_cv,
+                fig.tau_text.c_str());
     const double post_burst_share = bursts.bursts ? 100.0 * bursts.post_bursts / bursts.bursts : 0.0;
     const double post_break_share = sim.broken() ? 100.0 * bursts.post_breaks / sim.broken() : 0.0;
     std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams (seed: 3 %%, 12 %%)\n", post_burst_share,
@@ -244,12 +322,22 @@ int main(int argc, char** argv) try {
                 static_cast<double>(sample.size()) * static_cast<double>(sim.steps()) / wall / 1e6, load0,
                 bench::load_average());
     std::printf("RESULT %s first_break=%.5f eps_c=%.5f sigma_c=%.4e breaks=%lld bursts=%lld post_bursts=%.1f "
-                "post_breaks=%.1f stop=%s end_ratio=%.3f steps=%lld wall=%.0f cpu=%.0f\n",
+                "post_breaks=%.1f stop=%s end_ratio=%.3f steps=%lld tc=%.0f pre_bursts=%lld mean_size=%.2f "
+                "gap_cv=%.2f tau=\"%s\" wall=%.0f cpu=%.0f\n",
                 o.label.c_str(), sim.first_break_strain(), monitor.peak_strain(), monitor.peak_stress(),
                 static_cast<long long>(sim.broken()), static_cast<long long>(bursts.bursts), post_burst_share,
                 post_break_share, reason.c_str(),
                 monitor.peak_stress() > 0 ? last_stress / monitor.peak_stress() : 0.0,
-                static_cast<long long>(sim.steps()), wall, cpu);
+                static_cast<long long>(sim.steps()), tc,
+                static_cast<long long>(fig.pre_bursts), fig.mean_size, fig.gap_cv, fig.tau_text.c_str(), wall, cpu);
+    if (!o.events_file.empty()) {
+        std::ofstream out(o.events_file);
+        out.precision(10);
+        out << "# peak_step " << peak_step << " tc " << tc << " sigma_c " << monitor.peak_stress() << " eps_c "
+            << monitor.peak_strain() << "\n";
+        out << "t,beam,strain\n";
+        for (const auto& b : sink.breaks) out << b.step << ',' << b.beam << ',' << b.strain << '\n';
+    }
     if (!o.curve_file.empty()) {
         std::ofstream out(o.curve_file);
         out << "step,strain,stress,broken\n";

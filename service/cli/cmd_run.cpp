@@ -40,9 +40,13 @@ int run_command(const Args& args) {
     }
     const auto& r = out.loading;
     if (out.status == store::RunStatus::succeeded)
+    {
         std::cerr << "run " << out.run_id << " succeeded: " << r.steps << " steps, " << r.breaks << " breaks, peak stress "
                   << r.peak_stress << " at strain " << r.peak_strain << ", first break at strain "
                   << r.first_break_strain << ", " << r.wall_seconds << " s (" << r.stop_reason << ")\n";
+        std::cerr << "time: dt " << r.dt << " tau0, strain per step " << r.strain_per_step << ", t_c " << r.tc_steps
+                  << " steps\n";
+    }
     else
         std::cerr << "run " << out.run_id << " " << store::name(out.status) << ": " << out.reason << "\n";
     std::cout << out.run_id << "\n";
@@ -53,7 +57,8 @@ ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
     "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n\n"
-    "Reads a run configuration (shared/contract.md; every field optional), reuses the stored\n"
+    "Reads a run configuration (every field optional; {\"preset\": \"kun2014\"} is the paper's\n"
+    "set-up in physical time), reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
     "in the foreground with a progress bar on stderr. Break events, curve points and the run\n"
     "summary go into the SQLite store; the run id is printed on stdout. Ctrl-C cancels between\n"

@@ -1,5 +1,7 @@
 #include "config/run_config.hpp"
 
+#include "config/presets.hpp"
+
 #include <cmath>
 #include <limits>
 #include <set>
@@ -230,7 +232,14 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
         errors.push_back({"", std::string("the configuration must be a JSON object, got ") + type_name(doc)});
         throw ValidationError(std::move(errors));
     }
-    ObjectReader top(&doc, "", errors);
+    json expanded;
+    try {
+        expanded = expand_preset(doc);
+    } catch (const std::invalid_argument& e) {
+        errors.push_back({"preset", e.what()});
+        throw ValidationError(std::move(errors));
+    }
+    ObjectReader top(&expanded, "", errors);
     top.integer("seed", c.seed, 0, (int64_t{1} << 53));
     top.integer("threads", c.threads, 0, 256);
     read_sample(top.object("sample"), c.sample, limits);

@@ -50,6 +50,18 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
                        {"method", sample->figures.method},
                        {"reused", run.sample_reused}};
     }
+    nlohmann::json time_json = nullptr;
+    if (run.time_scale) {
+        const store::RunTimeScale& t = *run.time_scale;
+        time_json = {{"mode", t.time_mode},
+                     {"dt", t.dt},
+                     {"strain_per_step", t.strain_per_step},
+                     {"tc", t.tc},
+                     {"wave_speed", or_null(t.wave_speed)},
+                     {"wave_speed_affine", or_null(t.wave_speed_affine)},
+                     {"crossing_steps", or_null(t.crossing_steps)},
+                     {"q_h", or_null(t.q_h)}};
+    }
     const auto& p = run.provenance;
     return {{"id", run.id},
             {"kind", store::name(run.kind)},
@@ -69,6 +81,7 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
             {"final_strain", or_null(run.final_strain)},
             {"steps", run.steps},
             {"dt", or_null(run.dt)},
+            {"time", time_json},
             {"break_events", run.breaks},
             {"bursts", or_null(bursts)},
             {"timings", {{"prepare_seconds", or_null(run.prepare_seconds)},

@@ -99,6 +99,19 @@ std::string stored_sample_key(const RunConfig& config) {
     return key;
 }
 
+static store::RunTimeScale time_scale_record(const TimeScale& t) {
+    store::RunTimeScale r;
+    r.time_mode = t.mode == TimeMode::physical ? "physical" : "literal";
+    r.dt = t.dt;
+    r.strain_per_step = t.strain_per_step;
+    r.tc = static_cast<double>(t.tc_steps);
+    r.wave_speed = t.wave_speed;
+    r.wave_speed_affine = t.wave_speed_affine;
+    r.crossing_steps = t.crossing_steps;
+    r.q_h = t.q_h;
+    return r;
+}
+
 RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& config,
                        const std::string& config_json, const RunHooks& hooks) {
     const auto t0 = Clock::now();
@@ -146,7 +159,9 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     std::exception_ptr failure;
     const auto t_load = Clock::now();
     try {
-        out.loading = run_loading(sample.sample, effective, sink, hooks.cancel);
+        const TimeScale time_scale = resolve_time_scale(sample.sample, effective);
+        store.record_time_scale(out.run_id, time_scale_record(time_scale));
+        out.loading = run_loading(sample.sample, effective, time_scale, sink, hooks.cancel);
         writer.close();
         finish.status = store::RunStatus::succeeded;
         finish.reason = out.loading.stop_reason;

@@ -71,6 +71,18 @@ struct RunStart {
     std::optional<double> dt;           ///< Δt in τ0
 };
 
+/// How a simulated run keeps time, known once its loading is set up (mode, Δt, rate, t_c and
+/// the wave speed behind them). Recorded with Store::record_time_scale.
+struct RunTimeScale {
+    std::string time_mode = "literal";  ///< "literal" or "physical"
+    double dt = 0;                      ///< Δt in τ0
+    double strain_per_step = 0;         ///< ε̇Δt
+    double tc = 25;                     ///< the run's t_c in steps (becomes runs.tc)
+    std::optional<double> wave_speed, wave_speed_affine;  ///< c_L in R_min/τ0
+    std::optional<double> crossing_steps;                 ///< D0/2 over c_L, in steps
+    std::optional<double> q_h;                            ///< ε̇ H_s / c_L
+};
+
 /// Figures of a run known only at its end. Absent peak fields are computed by finish_run
 /// from the stored curve_points; breaks is always counted from break_events.
 struct RunFinish {
@@ -105,6 +117,7 @@ struct RunRecord {
     std::optional<double> first_break_strain, final_strain;
     int64_t breaks = 0;                 ///< break events stored (kept current while running)
     int64_t steps = 0;                  ///< last step reported (kept current while running)
+    std::optional<RunTimeScale> time_scale;  ///< absent for imported runs and runs before migration 2
 };
 
 /// A sample as listed (no particles or beams; load_sample gives those).

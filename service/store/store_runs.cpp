@@ -14,7 +14,8 @@ namespace {
 constexpr const char* kRunColumns =
     "id, sample_id, kind, config, tc, time_unit, status, reason, created_at, finished_at, sample_reused, "
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
-    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps";
+    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, "
+    "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -43,6 +44,18 @@ RunRecord read_run(const Stmt& s) {
     r.final_strain = s.opt_real(26);
     r.breaks = s.int64(27);
     r.steps = s.int64(28);
+    if (auto mode = s.opt_text(29)) {
+        RunTimeScale t;
+        t.time_mode = *mode;
+        t.dt = r.dt.value_or(0);
+        t.strain_per_step = s.opt_real(30).value_or(0);
+        t.tc = r.tc;
+        t.wave_speed = s.opt_real(31);
+        t.wave_speed_affine = s.opt_real(32);
+        t.crossing_steps = s.opt_real(33);
+        t.q_h = s.opt_real(34);
+        r.time_scale = t;
+    }
     return r;
 }
 
@@ -208,6 +221,34 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
         .bind(8, me.host)
         .bind(9, me.pid)
         .bind(10, me.token)
+        .run();
+    tx.commit();
+}
+
+void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("record_time_scale");
+    if (t.time_mode != "literal" && t.time_mode != "physical")
+        throw StoreError(impl_->path, "record_time_scale: time_mode '" + t.time_mode + "' is not literal or physical");
+    if (!(t.tc > 0)) throw StoreError(impl_->path, "record_time_scale: tc must be > 0");
+    Db& db = *impl_->db;
+    Tx tx(db);
+    std::string kind;
+    auto status = status_of(db, impl_->path, run_id, kind);
+    if (kind != "simulated" || status != RunStatus::running)
+        throw StoreError(impl_->path, "record_time_scale: run " + std::to_string(run_id) + " is not a running simulated run");
+    Stmt u(db,
+           "UPDATE runs SET time_mode = ?2, dt = ?3, strain_per_step = ?4, tc = ?5, wave_speed = ?6, "
+           "wave_speed_affine = ?7, crossing_steps = ?8, q_h = ?9 WHERE id = ?1");
+    u.bind(1, run_id)
+        .bind(2, t.time_mode)
+        .bind(3, t.dt)
+        .bind(4, t.strain_per_step)
+        .bind(5, t.tc)
+        .bind(6, t.wave_speed)
+        .bind(7, t.wave_speed_affine)
+        .bind(8, t.crossing_steps)
+        .bind(9, t.q_h)
         .run();
     tx.commit();
 }

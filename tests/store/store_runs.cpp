@@ -144,3 +144,40 @@ TEST_CASE("a catalogue with a non-finite value is refused and stores nothing", "
     no_tc.tc = 0;
     CHECK_THROWS_WITH(store.begin_run(no_tc), Catch::Contains("tc"));
 }
+
+TEST_CASE("a run records how it kept time", "[store][runs]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    auto run_id = begin_simulated_run(store);
+    CHECK_FALSE(store.get_run(run_id)->time_scale);  // not yet known
+    RunTimeScale t;
+    t.time_mode = "physical";
+    t.dt = 0.27;
+    t.strain_per_step = 3.1e-9;
+    t.tc = 1450;
+    t.wave_speed = 0.55;
+    t.wave_speed_affine = 0.71;
+    t.crossing_steps = 1449.6;
+    t.q_h = 2.2e-5;
+    store.record_time_scale(run_id, t);
+    RunFinish finish;
+    finish.steps = 900000;
+    store.finish_run(run_id, finish);
+    const auto run = store.get_run(run_id);
+    REQUIRE(run->time_scale);
+    CHECK(run->time_scale->time_mode == "physical");
+    CHECK(run->tc == 1450);  // the run's bursts are cut at its own t_c
+    CHECK(run->dt == 0.27);
+    CHECK(run->time_scale->strain_per_step == 3.1e-9);
+    CHECK(run->time_scale->wave_speed == 0.55);
+    CHECK(run->time_scale->wave_speed_affine == 0.71);
+    CHECK(run->time_scale->crossing_steps == 1449.6);
+    CHECK(run->time_scale->q_h == 2.2e-5);
+    CHECK(run->steps == 900000);
+    // Bad values are refused, and a finished run takes no time scale.
+    t.time_mode = "fast";
+    CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
+    t.time_mode = "literal";
+    CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
+}

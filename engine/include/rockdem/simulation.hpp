@@ -26,6 +26,8 @@ struct StageTimes {
 
 struct LoadingResult {
     int64_t steps = 0;              ///< loading steps taken
+    double strain_per_step = 0;     ///< ε̇Δt used
+    int64_t tc_steps = 0;           ///< t_c of the run in steps (analysis.tc literal, crossing time of D0/2 physical)
     double dt = 0;                  ///< Δt in τ0
     int64_t ramp_steps = 0;         ///< platen velocity ramp actually used (§6.2)
     double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
@@ -50,6 +52,24 @@ struct NonFiniteError : std::runtime_error {
     int64_t particle;  ///< the smallest particle id with a non-finite state
 };
 
+/// How a run keeps time (physics.md §6.5), resolved once from its sample and configuration:
+/// literal mode drives at the configured ε̇Δt and cuts bursts at analysis.tc; physical mode
+/// derives both from the sample's P-wave speed c_L (t_c = the crossing time of D0/2).
+struct TimeScale {
+    TimeMode mode = TimeMode::literal;
+    double dt = 0.1;                 ///< Δt in τ0
+    double strain_per_step = 0;      ///< ε̇Δt
+    int64_t tc_steps = 25;           ///< the run's t_c in steps
+    int64_t ramp_steps = 0;          ///< platen velocity ramp (§6.2)
+    double wave_speed = 0;           ///< c_L used, R_min/τ0
+    double wave_speed_affine = 0;    ///< the affine upper bound of c_L
+    double crossing_steps = 0;       ///< (D0/2)/c_L in steps
+    double q_h = 0;                  ///< ε̇ H_s / c_L: strain loaded while a wave crosses the height
+};
+
+/// Resolves the time scale; throws std::invalid_argument naming the offending field.
+TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config);
+
 /// Runs strain-controlled compression of `sample` to failure. Throws Cancelled, NonFiniteError,
 /// std::invalid_argument. Threads: OpenMP, config.threads lanes (0 = all cores), two fork-joins
 /// per step. On an oversubscribed machine run with OMP_WAIT_POLICY=PASSIVE: with libgomp's
@@ -57,6 +77,10 @@ struct NonFiniteError : std::runtime_error {
 /// instead of 1.4 ms at N = 2000 with 2 threads under load 10).
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink,
                           const CancelFlag* cancel = nullptr);
+/// The same with the time scale already resolved (by resolve_time_scale on this sample and
+/// configuration), so a caller that records it first does not resolve it twice.
+LoadingResult run_loading(const Sample& sample, const RunConfig& config, const TimeScale& time_scale,
+                          EventSink& sink, const CancelFlag* cancel = nullptr);
 
 struct BenchResult {
     int64_t particles = 0, beams = 0, steps = 0;

@@ -49,7 +49,7 @@ ParticleState clamped_particles(const Sample& sample, const RunConfig& config, C
 }
 }  // namespace
 
-LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
+TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config) {
     const LoadingParams& l = config.loading;
     require(l.strain_rate_per_step > 0 && l.strain_rate_per_step < 1e-2, "loading.strain_rate_per_step",
             l.strain_rate_per_step, "0 < x < 1e-2");
@@ -64,27 +64,45 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
     require(config.beams.theta_th_deg > 0, "beams.theta_th_deg", config.beams.theta_th_deg, "> 0");
     if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
 
-    LoadingSetup s;
+    TimeScale t;
+    t.mode = l.time_mode;
     // The §5.4 bound is computed for ρ = 1; it scales with √ρ.
-    s.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
-    require(s.dt > 0 && std::isfinite(s.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", s.dt, "> 0");
-    const double c_l = estimated_wave_speed(sample, config.beams, config.sample.density);
+    t.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
+    require(t.dt > 0 && std::isfinite(t.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", t.dt, "> 0");
+    t.wave_speed_affine = estimated_wave_speed(sample, config.beams, config.sample.density);
+    t.wave_speed = t.wave_speed_affine;
     double z_lo = 1e300, z_hi = -1e300;
     for (std::size_t p = 0; p < sample.size(); ++p) {
         z_lo = std::min(z_lo, sample.position[p].z - sample.radius[p]);
         z_hi = std::max(z_hi, sample.position[p].z + sample.radius[p]);
     }
     const double height = z_hi - z_lo;
-    s.strain_per_step = l.strain_rate_per_step;
+    t.crossing_steps = 0.5 * sample_diameter(sample) / (t.wave_speed * t.dt);
+    t.strain_per_step = l.strain_rate_per_step;
+    t.tc_steps = static_cast<int64_t>(std::ceil(config.analysis.tc));
     if (l.time_mode == TimeMode::physical) {
-        // ε̇ = 4.5e-6 / T_r with T_r = (D0/2)/c_L (§6.5).
-        s.strain_per_step = 4.5e-6 * s.dt * c_l / (0.5 * sample_diameter(sample));
+        // ε̇ = 4.5e-6 / T_r with T_r = (D0/2)/c_L, and t_c = T_r (§6.5).
+        t.strain_per_step = 4.5e-6 / t.crossing_steps;
+        t.tc_steps = static_cast<int64_t>(std::ceil(t.crossing_steps));
     }
-    s.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps
-                                     : static_cast<int64_t>(std::ceil(2 * height / c_l / s.dt));  // T_ramp = 2H_s/c_L
+    t.q_h = t.strain_per_step / t.dt * height / t.wave_speed;
+    t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps
+                                     : static_cast<int64_t>(std::ceil(2 * height / t.wave_speed / t.dt));  // T_ramp = 2H_s/c_L
+    return t;
+}
+
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
+    return resolve_setup(sample, config, resolve_time_scale(sample, config));
+}
+
+LoadingSetup resolve_setup(const Sample&, const RunConfig& config, const TimeScale& t) {
+    LoadingSetup s;
+    s.dt = t.dt;
+    s.strain_per_step = t.strain_per_step;
+    s.ramp_steps = t.ramp_steps;
     s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    s.curve_interval = l.curve_interval;
-    s.expected_end_strain = l.max_strain;
+    s.curve_interval = config.loading.curve_interval;
+    s.expected_end_strain = config.loading.max_strain;
     return s;
 }
 

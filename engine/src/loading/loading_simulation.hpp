@@ -51,6 +51,8 @@ struct LoadingSetup {
 /// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5) and
 /// the threads; throws std::invalid_argument naming the offending field.
 LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config);
+/// The same from a time scale already resolved for this sample and configuration.
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const TimeScale& time_scale);
 
 class LoadingSimulation {
 public:

@@ -16,8 +16,13 @@ constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain,
 }
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
+    return run_loading(sample, config, resolve_time_scale(sample, config), sink, cancel);
+}
+
+LoadingResult run_loading(const Sample& sample, const RunConfig& config, const TimeScale& time_scale, EventSink& sink,
+                          const CancelFlag* cancel) {
     const auto t0 = std::chrono::steady_clock::now();
-    const LoadingSetup setup = resolve_setup(sample, config);
+    const LoadingSetup setup = resolve_setup(sample, config, time_scale);
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
                           setup.ramp_steps);
@@ -42,6 +47,8 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
 
     LoadingResult r;
     r.steps = sim.steps();
+    r.strain_per_step = time_scale.strain_per_step;
+    r.tc_steps = time_scale.tc_steps;
     r.dt = setup.dt;
     r.ramp_steps = setup.ramp_steps;
     r.peak_stress = monitor.peak_stress();

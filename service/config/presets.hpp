@@ -1,0 +1,24 @@
+#pragma once
+// Named configurations: `{"preset": "kun2014"}` expands to explicit fields before validation,
+// and any field the user sets beside the preset overrides the preset's value. The expanded
+// configuration (never the name alone) is what a run stores, so a stored run says exactly
+// what it ran even if a preset changes later.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rockdem::config {
+
+/// Names of the known presets, in the order `rockdem run --help` lists them.
+std::vector<std::string> preset_names();
+
+/// The preset's fields as a configuration fragment; nullptr JSON when unknown.
+nlohmann::json preset_fields(const std::string& name);
+
+/// `doc` with its "preset" member replaced by the preset's fields (user fields win, objects
+/// merged member by member). Leaves `doc` unchanged when it names no preset; throws
+/// std::invalid_argument naming the preset when it is unknown or not a string.
+nlohmann::json expand_preset(const nlohmann::json& doc);
+
+}  // namespace rockdem::config

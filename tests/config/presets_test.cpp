@@ -1,0 +1,50 @@
+// Presets: a named configuration expands to explicit fields, which the user may override.
+#include <catch2/catch.hpp>
+
+#include "config/presets.hpp"
+#include "config/run_config.hpp"
+
+using namespace rockdem;
+using namespace rockdem::config;
+
+namespace {
+std::vector<FieldError> errors_of(const std::string& text) {
+    try {
+        parse_run_config_text(text);
+    } catch (const ValidationError& e) {
+        return e.errors;
+    }
+    return {};
+}
+}  // namespace
+
+TEST_CASE("the kun2014 preset expands to physical time at the stable time step, stored expanded", "[config][preset]") {
+    const RunConfig c = parse_run_config_text(R"({"preset": "kun2014"})");
+    CHECK(c.loading.time_mode == TimeMode::physical);
+    CHECK(c.loading.dt_auto);
+    // What a run stores names every field and no preset.
+    const nlohmann::json stored = to_json(c);
+    CHECK_FALSE(stored.contains("preset"));
+    CHECK(stored["loading"]["time_mode"] == "physical");
+    CHECK(stored["loading"]["dt"] == "auto");
+    CHECK(parse_run_config(stored).loading.time_mode == TimeMode::physical);
+}
+
+TEST_CASE("fields beside a preset override it member by member", "[config][preset]") {
+    const RunConfig c = parse_run_config_text(
+        R"({"preset": "kun2014", "sample": {"particles": 2000}, "loading": {"dt": 0.2}})");
+    CHECK(c.sample.particles == 2000);
+    CHECK_FALSE(c.loading.dt_auto);
+    CHECK(c.loading.dt == Approx(0.2));
+    CHECK(c.loading.time_mode == TimeMode::physical);  // kept from the preset
+}
+
+TEST_CASE("an unknown preset is named with the known ones", "[config][preset]") {
+    auto errs = errors_of(R"({"preset": "kun2015"})");
+    REQUIRE(errs.size() == 1);
+    CHECK(errs[0].field == "preset");
+    CHECK(errs[0].message.find("kun2014") != std::string::npos);
+    errs = errors_of(R"({"preset": 3})");
+    REQUIRE(errs.size() == 1);
+    CHECK(errs[0].field == "preset");
+}
