@@ -141,6 +141,7 @@ const std::vector<std::string> kNetworks = {"contact", "delaunay", "regular"};
 const std::vector<std::string> kTheories = {"euler-bernoulli", "timoshenko"};
 const std::vector<std::string> kTimeModes = {"literal", "physical"};
 const std::vector<std::string> kMethods = {"dynamic", "geometric"};
+const std::vector<std::string> kWaveSpeeds = {"measured", "affine"};
 
 void read_sample(ObjectReader r, SampleParams& s, const Limits& limits) {
     r.integer("particles", s.particles, 20, limits.max_particles);
@@ -195,6 +196,7 @@ void read_contacts(ObjectReader r, ContactParams& c) {
 }
 
 void read_loading(ObjectReader r, LoadingParams& l) {
+    const bool dt_given = r.peek("dt") != nullptr;
     if (r.take_auto("dt"))
         l.dt_auto = true;
     else
@@ -208,6 +210,10 @@ void read_loading(ObjectReader r, LoadingParams& l) {
     r.number("stop_stress_fraction", l.stop_stress_fraction, 0, true, 1, true);
     r.number("max_strain", l.max_strain, 0, true, 1, false);
     if (int k = r.choice("time_mode", kTimeModes); k >= 0) l.time_mode = static_cast<TimeMode>(k);
+    // In physical time Δt is purely numerical (§6.5): unless given, the largest stable one.
+    if (l.time_mode == TimeMode::physical && !dt_given) l.dt_auto = true;
+    r.number("strain_per_tc", l.strain_per_tc, 0, true, 1e-2, false);
+    if (int k = r.choice("wave_speed", kWaveSpeeds); k >= 0) l.wave_speed = static_cast<WaveSpeedSource>(k);
     r.integer("curve_interval", l.curve_interval, 1, 1000000);
     r.finish();
 }
@@ -239,7 +245,14 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
     read_loading(top.object("loading"), c.loading);
     {
         ObjectReader a = top.object("analysis");
-        a.number("tc", c.analysis.tc, 0, true, 1e12, false);
+        // "auto" = the run's own t_c: the crossing time of D0/2 in physical mode (the default
+        // there), the seed's 25 steps in literal mode.
+        const bool tc_given = a.peek("tc") != nullptr;
+        if (a.take_auto("tc"))
+            c.analysis.tc_auto = true;
+        else
+            a.number("tc", c.analysis.tc, 0, true, 1e12, false);
+        if (!tc_given && c.loading.time_mode == TimeMode::physical) c.analysis.tc_auto = true;
         a.finish();
     }
     top.finish();
@@ -293,8 +306,10 @@ nlohmann::json to_json(const RunConfig& c) {
                      {"ramp_steps", l.ramp_steps < 0 ? json("auto") : json(l.ramp_steps)},
                      {"stop_stress_fraction", l.stop_stress_fraction}, {"max_strain", l.max_strain},
                      {"time_mode", kTimeModes[static_cast<int>(l.time_mode)]},
+                     {"strain_per_tc", l.strain_per_tc},
+                     {"wave_speed", kWaveSpeeds[static_cast<int>(l.wave_speed)]},
                      {"curve_interval", l.curve_interval}}},
-        {"analysis", {{"tc", c.analysis.tc}}}};
+        {"analysis", {{"tc", c.analysis.tc_auto ? json("auto") : json(c.analysis.tc)}}}};
     return doc;
 }
 

@@ -109,3 +109,45 @@ TEST_CASE("the sample key changes with what shapes the sample and only with that
     CHECK(base != key(R"({"seed": 1, "sample": {"particles": 2001}})"));
     CHECK(base != key(R"({"seed": 1, "sample": {"particles": 2000}, "beams": {"gap_tolerance": 0.01}})"));
 }
+
+TEST_CASE("physical time mode defaults to the stable dt, the run's own tc and 4.5e-6 strain per tc", "[config]") {
+    const RunConfig c = parse_run_config_text(R"({"loading": {"time_mode": "physical"}})");
+    CHECK(c.loading.dt_auto);
+    CHECK(c.analysis.tc_auto);
+    CHECK(c.loading.strain_per_tc == Approx(4.5e-6));
+    CHECK(c.loading.wave_speed == WaveSpeedSource::measured);
+    auto doc = to_json(c);
+    CHECK(doc["loading"]["dt"] == "auto");
+    CHECK(doc["analysis"]["tc"] == "auto");
+    CHECK(doc["loading"]["wave_speed"] == "measured");
+    CHECK(to_json(parse_run_config(doc)) == doc);
+    // Literal mode keeps the seed's numbers: Δt 0.1 τ0 and t_c = 25 steps, written as numbers.
+    const RunConfig lit = parse_run_config_text("{}");
+    CHECK_FALSE(lit.loading.dt_auto);
+    CHECK_FALSE(lit.analysis.tc_auto);
+    CHECK(to_json(lit)["analysis"]["tc"] == 25);
+}
+
+TEST_CASE("physical time mode keeps a dt and tc that are given, and reads strain_per_tc and wave_speed", "[config]") {
+    const RunConfig c = parse_run_config_text(R"({"loading": {"time_mode": "physical", "dt": 0.05,
+        "strain_per_tc": 1e-6, "wave_speed": "affine"}, "analysis": {"tc": 600}})");
+    CHECK_FALSE(c.loading.dt_auto);
+    CHECK(c.loading.dt == Approx(0.05));
+    CHECK_FALSE(c.analysis.tc_auto);
+    CHECK(c.analysis.tc == Approx(600));
+    CHECK(c.loading.strain_per_tc == Approx(1e-6));
+    CHECK(c.loading.wave_speed == WaveSpeedSource::affine);
+    const auto doc = to_json(c);
+    CHECK(doc["loading"]["strain_per_tc"] == 1e-6);
+    CHECK(doc["loading"]["wave_speed"] == "affine");
+    CHECK(to_json(parse_run_config(doc)) == doc);
+    CHECK(parse_run_config_text(R"({"analysis": {"tc": "auto"}})").analysis.tc_auto);
+}
+
+TEST_CASE("bad strain_per_tc, wave_speed and tc are reported with their field", "[config]") {
+    auto errs = errors_of(R"({"loading": {"strain_per_tc": 0, "wave_speed": "guessed"}, "analysis": {"tc": "soon"}})");
+    CHECK(has_error(errs, "loading.strain_per_tc", "must be in (0, 0.01]"));
+    CHECK(has_error(errs, "loading.wave_speed", "must be one of \"measured\", \"affine\""));
+    CHECK(has_error(errs, "analysis.tc", "must be a number"));
+    CHECK(errs.size() == 3);
+}

@@ -71,6 +71,9 @@ struct ContactParams {
 };
 
 enum class TimeMode { literal, physical };
+/// Where the P-wave speed c_L of the time scales (§6.5) comes from: the pulse measurement on
+/// the bonded sample, or the affine upper bound (no measurement, cheaper, too fast).
+enum class WaveSpeedSource { measured, affine };
 
 /// Strain-controlled uniaxial compression (physics.md §5, §6).
 struct LoadingParams {
@@ -84,11 +87,18 @@ struct LoadingParams {
     double stop_stress_fraction = 0.05;
     double max_strain = 0.05;           ///< safety cap
     TimeMode time_mode = TimeMode::literal;
+    /// Physical mode: strain per crossing time T_r = (D0/2)/c_L, so ε̇ = strain_per_tc / T_r
+    /// (the seed's 25 × 1.8e-7, §6.5).
+    double strain_per_tc = 4.5e-6;
+    WaveSpeedSource wave_speed = WaveSpeedSource::measured;
     int curve_interval = 20;            ///< steps between curve points
 };
 
 struct AnalysisParams {
     double tc = 25;                 ///< correlation time in steps (§7.2)
+    /// t_c is the run's own: the crossing time of D0/2 in steps in physical mode, the seed's
+    /// 25 steps in literal mode (`tc` is then ignored).
+    bool tc_auto = false;
 };
 
 /// Everything one run needs. `threads` = 0 means all hardware threads.

@@ -24,10 +24,50 @@ struct StageTimes {
     double serial = 0;
 };
 
+/// The pulse of the wave-speed measurement (physics.md §6.5).
+struct WavePulse {
+    /// Duration of the top clamp's half-sine velocity pulse, τ0. On a sample shorter than
+    /// this many affine crossing times the pulse is shortened to one affine crossing, so the
+    /// pulse has left the top before its front reaches the bottom.
+    double duration = 200;
+    /// The top clamp's final displacement over H_s ("strain-equivalent"): linear, no breaking.
+    double amplitude = 1e-5;
+};
+
+/// The measured P-wave speed of a bonded, unloaded sample (physics.md §6.5, pulse method).
+struct WaveSpeed {
+    double c_l = 0;             ///< path / arrival_time, R_min/τ0
+    double arrival_time = 0;    ///< t_arrival = bottom_time − top_time, τ0
+    double arrival_steps = 0;   ///< t_arrival / dt
+    double height = 0;          ///< H_s = z_top − z_bottom of the sample
+    double path = 0;            ///< distance between the two clamp interfaces the wave crosses
+    double dt = 0;              ///< Δt of the measurement (the §5.4 bound), τ0
+    int64_t steps_run = 0;      ///< steps simulated (until the first peak at the bottom had passed)
+    double pulse_duration = 0;  ///< the pulse actually used, τ0
+    double top_time = 0;        ///< from pulse start to 10 % of the first peak of σ_top, τ0
+    double bottom_time = 0;     ///< from pulse start to 10 % of the first peak of σ_bottom, τ0
+    double top_peak = 0, bottom_peak = 0;  ///< those first peaks, E_b
+    double wall_seconds = 0;
+};
+
+/// Measures c_L by the pulse method of §6.5: breaking off, the top clamp moves by a half-sine
+/// velocity pulse, the bottom clamp records its force until its first peak has passed.
+/// Runs at the §5.4 stable Δt with config.threads lanes. Throws std::invalid_argument for a
+/// bad pulse or a sample whose bottom never feels the pulse, Cancelled when *cancel is set.
+WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, const WavePulse& pulse = {},
+                             const CancelFlag* cancel = nullptr);
+
 struct LoadingResult {
     int64_t steps = 0;              ///< loading steps taken
     double dt = 0;                  ///< Δt in τ0
     int64_t ramp_steps = 0;         ///< platen velocity ramp actually used (§6.2)
+    double strain_per_step = 0;     ///< ε̇Δt at full speed
+    double wave_speed = 0;          ///< c_L of the time scales (measured unless loading.wave_speed = affine)
+    double wave_speed_affine = 0;   ///< the affine upper bound, for comparison
+    double crossing_steps = 0;      ///< (D0/2) / (c_L Δt)
+    double tc_steps = 0;            ///< t_c the run's bursts are cut with, steps
+    double q_h = 0;                 ///< Q_H = ε̇ H_s / c_L: strain per P-wave transit of the height
+    WaveSpeed wave;                 ///< the measurement (c_l = 0 when not measured)
     double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
     double peak_strain = 0;         ///< ε_c
     int64_t peak_step = 0;

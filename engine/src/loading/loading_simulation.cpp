@@ -49,7 +49,7 @@ ParticleState clamped_particles(const Sample& sample, const RunConfig& config, C
 }
 }  // namespace
 
-LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const CancelFlag* cancel) {
     const LoadingParams& l = config.loading;
     require(l.strain_rate_per_step > 0 && l.strain_rate_per_step < 1e-2, "loading.strain_rate_per_step",
             l.strain_rate_per_step, "0 < x < 1e-2");
@@ -68,20 +68,33 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
     // The §5.4 bound is computed for ρ = 1; it scales with √ρ.
     s.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
     require(s.dt > 0 && std::isfinite(s.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", s.dt, "> 0");
-    const double c_l = estimated_wave_speed(sample, config.beams, config.sample.density);
+    const double c_affine = estimated_wave_speed(sample, config.beams, config.sample.density);
     double z_lo = 1e300, z_hi = -1e300;
     for (std::size_t p = 0; p < sample.size(); ++p) {
         z_lo = std::min(z_lo, sample.position[p].z - sample.radius[p]);
         z_hi = std::max(z_hi, sample.position[p].z + sample.radius[p]);
     }
     const double height = z_hi - z_lo;
+    s.wave_speed_affine = c_affine;
+    if (l.wave_speed == WaveSpeedSource::measured) s.wave = measure_wave_speed(sample, config, WavePulse{}, cancel);
+    const double c_l = l.wave_speed == WaveSpeedSource::measured ? s.wave.c_l : c_affine;
+    s.wave_speed = c_l;
+    const double crossing_time = 0.5 * sample_diameter(sample) / c_l;  // T_r = (D0/2)/c_L
+    s.crossing_steps = crossing_time / s.dt;
     s.strain_per_step = l.strain_rate_per_step;
+    s.tc_steps = config.analysis.tc_auto ? 25.0 : config.analysis.tc;
     if (l.time_mode == TimeMode::physical) {
-        // ε̇ = 4.5e-6 / T_r with T_r = (D0/2)/c_L (§6.5).
-        s.strain_per_step = 4.5e-6 * s.dt * c_l / (0.5 * sample_diameter(sample));
+        require(l.strain_per_tc > 0 && l.strain_per_tc < 1e-2, "loading.strain_per_tc", l.strain_per_tc,
+                "0 < x < 1e-2");
+        // ε̇ = strain_per_tc / T_r (§6.5); t_c = T_r unless analysis.tc fixes it.
+        s.strain_per_step = l.strain_per_tc * s.dt / crossing_time;
+        if (config.analysis.tc_auto) s.tc_steps = s.crossing_steps;
     }
-    s.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps
-                                     : static_cast<int64_t>(std::ceil(2 * height / c_l / s.dt));  // T_ramp = 2H_s/c_L
+    s.q_h = s.strain_per_step / s.dt * height / c_l;
+    // T_ramp = 2H_s/c_L. Literal mode keeps the affine bound here: the ramp only has to be slow
+    // against a crossing, and literal runs keep the loading history they were calibrated with.
+    const double c_ramp = l.time_mode == TimeMode::physical ? c_l : c_affine;
+    s.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps : static_cast<int64_t>(std::ceil(2 * height / c_ramp / s.dt));
     s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     s.curve_interval = l.curve_interval;
     s.expected_end_strain = l.max_strain;
@@ -136,7 +149,12 @@ void LoadingSimulation::integrate_first_half() {
 
 void LoadingSimulation::apply_clamp_kinematics() {
     const auto t0 = Clock::now();
-    impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+    if (top_override_) {
+        impose_clamps(particles_, clamps_, top_displacement_, top_speed_);
+        top_override_ = false;
+    } else {
+        impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+    }
     const double dt = seconds_since(t0);
     first_half_time_ += dt;
     times_.integrate += dt;

@@ -46,11 +46,19 @@ struct LoadingSetup {
     double expected_end_strain = 0.05;  ///< for Progress::fraction
     bool breaking = true;
     bool contacts = true;
+    // Time scales (§6.5), for the run's record; the loop itself needs only dt and the rate.
+    double wave_speed = 0;         ///< c_L used: measured, or the affine bound if so configured
+    double wave_speed_affine = 0;  ///< estimated_wave_speed (upper bound)
+    double crossing_steps = 0;     ///< (D0/2) / (c_L Δt)
+    double tc_steps = 25;          ///< the run's t_c in steps
+    double q_h = 0;                ///< ε̇ H_s / c_L
+    WaveSpeed wave;                ///< the measurement (c_l = 0 when not measured)
 };
 
-/// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5) and
-/// the threads; throws std::invalid_argument naming the offending field.
-LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config);
+/// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5), the
+/// wave speed and t_c, and the threads; throws std::invalid_argument naming the offending
+/// field. Measures c_L (measure_wave_speed) unless loading.wave_speed is affine.
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const CancelFlag* cancel = nullptr);
 
 class LoadingSimulation {
 public:
@@ -79,6 +87,13 @@ public:
     /// Updates the strain at which the run is expected to end (for Progress::fraction, which
     /// never decreases).
     void set_expected_end_strain(double strain) { setup_.expected_end_strain = strain; }
+    /// For the next step only, the top clamp layer sits at `displacement` (> 0 = down) and moves
+    /// at `speed` (down) instead of following the platen schedule: the wave-speed pulse (§6.5).
+    void prescribe_top_clamp(double displacement, double speed) {
+        top_override_ = true;
+        top_displacement_ = displacement;
+        top_speed_ = speed;
+    }
     /// Σ U of intact beams at the current configuration (recomputed, not cached).
     double beam_energy() const;
     /// FNV-1a hash of positions, velocities, orientations and the intact-beam set: equal hashes
@@ -119,6 +134,8 @@ private:
     double first_break_strain_ = 0;
     double last_fraction_ = 0;
     StageTimes times_;
+    bool top_override_ = false;  ///< prescribe_top_clamp() was called for the coming step
+    double top_displacement_ = 0, top_speed_ = 0;
 };
 
 }  // namespace rockdem

@@ -17,7 +17,7 @@ constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain,
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
     const auto t0 = std::chrono::steady_clock::now();
-    const LoadingSetup setup = resolve_setup(sample, config);
+    const LoadingSetup setup = resolve_setup(sample, config, cancel);
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
                           setup.ramp_steps);
@@ -44,6 +44,13 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
     r.steps = sim.steps();
     r.dt = setup.dt;
     r.ramp_steps = setup.ramp_steps;
+    r.strain_per_step = setup.strain_per_step;
+    r.wave_speed = setup.wave_speed;
+    r.wave_speed_affine = setup.wave_speed_affine;
+    r.crossing_steps = setup.crossing_steps;
+    r.tc_steps = setup.tc_steps;
+    r.q_h = setup.q_h;
+    r.wave = setup.wave;
     r.peak_stress = monitor.peak_stress();
     r.peak_strain = monitor.peak_strain();
     r.peak_step = monitor.peak_step();

@@ -238,8 +238,9 @@ TEST_CASE("wave-speed estimate of a simple-cubic lattice is the chain speed a sq
     const LoadingSetup setup = resolve_setup(s, config);
     const double H = (spec.nz - 1) * a + 2;
     CHECK(setup.ramp_steps == static_cast<int64_t>(std::ceil(2 * H / expected / config.loading.dt)));
-    // Physical time mode (§6.5): ε̇Δt = 4.5e-6 Δt c_L / (D0/2).
+    // Physical time mode (§6.5) on the affine c_L: ε̇Δt = 4.5e-6 Δt c_L / (D0/2).
     config.loading.time_mode = TimeMode::physical;
+    config.loading.wave_speed = WaveSpeedSource::affine;
     CHECK(resolve_setup(s, config).strain_per_step ==
           Approx(4.5e-6 * config.loading.dt * expected / (0.5 * s.diameter)).epsilon(1e-12));
 }
