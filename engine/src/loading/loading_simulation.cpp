@@ -62,6 +62,9 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const 
     require(config.beams.damping >= 0, "beams.damping", config.beams.damping, ">= 0");
     require(config.beams.eps_th > 0, "beams.eps_th", config.beams.eps_th, "> 0");
     require(config.beams.theta_th_deg > 0, "beams.theta_th_deg", config.beams.theta_th_deg, "> 0");
+    if (l.time_mode == TimeMode::physical)
+        require(l.strain_per_tc > 0 && l.strain_per_tc < 1e-2, "loading.strain_per_tc", l.strain_per_tc,
+                "0 < x < 1e-2");
     if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
 
     LoadingSetup s;
@@ -84,8 +87,6 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const 
     s.strain_per_step = l.strain_rate_per_step;
     s.tc_steps = config.analysis.tc_auto ? 25.0 : config.analysis.tc;
     if (l.time_mode == TimeMode::physical) {
-        require(l.strain_per_tc > 0 && l.strain_per_tc < 1e-2, "loading.strain_per_tc", l.strain_per_tc,
-                "0 < x < 1e-2");
         // ε̇ = strain_per_tc / T_r (§6.5); t_c = T_r unless analysis.tc fixes it.
         s.strain_per_step = l.strain_per_tc * s.dt / crossing_time;
         if (config.analysis.tc_auto) s.tc_steps = s.crossing_steps;

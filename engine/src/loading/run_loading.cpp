@@ -67,7 +67,10 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
 
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps) {
     if (steps < 1) throw std::invalid_argument("bench steps = " + std::to_string(steps) + " must be >= 1");
-    const LoadingSetup setup = resolve_setup(sample, config);
+    // The timed steps do not depend on c_L; measuring it would cost more than the bench at N = 20000.
+    RunConfig affine = config;
+    affine.loading.wave_speed = WaveSpeedSource::affine;
+    const LoadingSetup setup = resolve_setup(sample, affine);
     LoadingSimulation sim(sample, config, setup);
     NullSink sink;
     const auto t0 = std::chrono::steady_clock::now();

@@ -207,3 +207,13 @@ TEST_CASE("run_loading reports the time scales it ran with", "[loading][wave]") 
     CHECK(r.wave.arrival_steps == setup.wave.arrival_steps);
     CHECK(r.wave.c_l > 0);
 }
+
+TEST_CASE("physical mode rejects a strain per t_c out of range with the field name", "[loading][wave]") {
+    const Sample s = lattice_sample(column(2, 20));
+    RunConfig config = column_config();
+    config.loading.time_mode = TimeMode::physical;
+    config.loading.strain_per_tc = 0;
+    CHECK_THROWS_WITH(resolve_setup(s, config), Catch::Contains("loading.strain_per_tc"));
+    config.loading.strain_per_tc = 0.5;
+    CHECK_THROWS_WITH(resolve_setup(s, config), Catch::Contains("loading.strain_per_tc"));
+}
