@@ -242,7 +242,8 @@ int main(int argc, char** argv) try {
                 2.0 * static_cast<double>(sample.bonds.size()) / static_cast<double>(sample.size()), sample.diameter,
                 sample.height, prep_wall, prep_cpu);
 
-    LoadingSetup setup = resolve_setup(sample, config);
+    const TimeScale time_scale = resolve_time_scale(sample, config);
+    LoadingSetup setup = resolve_setup(sample, config, time_scale);
     setup.contacts = o.contacts;
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
@@ -270,7 +271,6 @@ int main(int argc, char** argv) try {
     const double cpu = bench::process_cpu_seconds() - cpu0;
 
     const int64_t peak_step = monitor.peak_step();
-    const TimeScale time_scale = resolve_time_scale(sample, config);
     const double tc = o.tc > 0 ? o.tc : static_cast<double>(time_scale.tc_steps);
     const BurstCount bursts = count_bursts(sink.breaks, tc, peak_step);
     const CatalogueFigures fig = catalogue_figures(sink.breaks, tc, peak_step);
@@ -298,11 +298,10 @@ int main(int argc, char** argv) try {
     std::printf("breaks %lld of %zu beams (%lld next to a clamp); bursts (tc = %.0f) %lld\n",
                 static_cast<long long>(sim.broken()), sample.bonds.size(), static_cast<long long>(clamped),
                 tc, static_cast<long long>(bursts.bursts));
-    std::printf("time: dt %.4f tau0, strain per step %.3e, t_c %.0f steps, Q_H %.2e (strain per P-wave transit of H_s, "
-                "affine c_L %.4f)\n",
-                setup.dt, setup.strain_per_step, tc,
-                setup.strain_per_step / setup.dt * sim.clamps().height() / estimated_wave_speed(sample, config.beams, config.sample.density),
-                estimated_wave_speed(sample, config.beams, config.sample.density));
+    std::printf("time: %s, dt %.4f tau0, strain per step %.3e, t_c %.0f steps, c_L %.4f (affine %.4f), D0/2 crossing "
+                "%.1f steps, Q_H %.2e\n",
+                time_scale.mode == TimeMode::physical ? "physical" : "literal", setup.dt, setup.strain_per_step, tc,
+                time_scale.wave_speed, time_scale.wave_speed_affine, time_scale.crossing_steps, time_scale.q_h);
     std::printf("catalogue: pre-peak bursts %lld (mean size %.2f, largest %lld), gap CV %.2f, "
                 "tau (pure power law above the KS xmin, pre-peak sizes) %s\n",
                 static_cast<long long>(fig.pre_bursts), fig.mean_size, static_cast<long long>(fig.largest), fig.gap_cv,

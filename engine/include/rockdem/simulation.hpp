@@ -24,12 +24,50 @@ struct StageTimes {
     double serial = 0;
 };
 
+/// The pulse of the wave-speed measurement (physics.md §6.5).
+struct WavePulse {
+    /// Duration of the top clamp's half-sine velocity pulse, τ0. On a sample shorter than
+    /// this many affine crossing times the pulse is shortened to one affine crossing, so the
+    /// pulse has left the top before its front reaches the bottom.
+    double duration = 200;
+    /// The top clamp's final displacement over H_s ("strain-equivalent"): linear, no breaking.
+    double amplitude = 1e-5;
+};
+
+/// The measured P-wave speed of a bonded, unloaded sample (physics.md §6.5, pulse method).
+struct WaveSpeed {
+    double c_l = 0;             ///< path / arrival_time, R_min/τ0
+    double arrival_time = 0;    ///< t_arrival = bottom_time − top_time, τ0
+    double arrival_steps = 0;   ///< t_arrival / dt
+    double height = 0;          ///< H_s = z_top − z_bottom of the sample
+    double path = 0;            ///< distance between the two clamp interfaces the wave crosses
+    double dt = 0;              ///< Δt of the measurement (the §5.4 bound), τ0
+    int64_t steps_run = 0;      ///< steps simulated (until the first peak at the bottom had passed)
+    double pulse_duration = 0;  ///< the pulse actually used, τ0
+    double top_time = 0;        ///< from pulse start to 10 % of the first peak of σ_top, τ0
+    double bottom_time = 0;     ///< from pulse start to 10 % of the first peak of σ_bottom, τ0
+    double top_peak = 0, bottom_peak = 0;  ///< those first peaks, E_b
+    double wall_seconds = 0;
+};
+
+/// Measures c_L by the pulse method of §6.5: breaking off, the top clamp moves by a half-sine
+/// velocity pulse, the bottom clamp records its force until its first peak has passed.
+/// Runs at the §5.4 stable Δt with config.threads lanes. Throws std::invalid_argument for a
+/// bad pulse or a sample whose bottom never feels the pulse, Cancelled when *cancel is set.
+WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, const WavePulse& pulse = {},
+                             const CancelFlag* cancel = nullptr);
+
 struct LoadingResult {
     int64_t steps = 0;              ///< loading steps taken
-    double strain_per_step = 0;     ///< ε̇Δt used
-    int64_t tc_steps = 0;           ///< t_c of the run in steps (analysis.tc literal, crossing time of D0/2 physical)
     double dt = 0;                  ///< Δt in τ0
     int64_t ramp_steps = 0;         ///< platen velocity ramp actually used (§6.2)
+    double strain_per_step = 0;     ///< ε̇Δt at full speed
+    double wave_speed = 0;          ///< c_L of the time scales (measured unless loading.wave_speed = affine)
+    double wave_speed_affine = 0;   ///< the affine upper bound, for comparison
+    double crossing_steps = 0;      ///< (D0/2) / (c_L Δt)
+    double tc_steps = 0;            ///< t_c the run's bursts are cut with, steps
+    double q_h = 0;                 ///< Q_H = ε̇ H_s / c_L: strain per P-wave transit of the height
+    WaveSpeed wave;                 ///< the measurement (c_l = 0 when not measured)
     double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
     double peak_strain = 0;         ///< ε_c
     int64_t peak_step = 0;
@@ -58,17 +96,19 @@ struct NonFiniteError : std::runtime_error {
 struct TimeScale {
     TimeMode mode = TimeMode::literal;
     double dt = 0.1;                 ///< Δt in τ0
-    double strain_per_step = 0;      ///< ε̇Δt
-    int64_t tc_steps = 25;           ///< the run's t_c in steps
+    double strain_per_step = 0;      ///< ε̇Δt at full speed
+    double tc_steps = 25;            ///< the run's t_c in steps
     int64_t ramp_steps = 0;          ///< platen velocity ramp (§6.2)
-    double wave_speed = 0;           ///< c_L used, R_min/τ0
+    double wave_speed = 0;           ///< c_L used: measured unless loading.wave_speed = affine, R_min/τ0
     double wave_speed_affine = 0;    ///< the affine upper bound of c_L
-    double crossing_steps = 0;       ///< (D0/2)/c_L in steps
+    double crossing_steps = 0;       ///< (D0/2)/(c_L Δt)
     double q_h = 0;                  ///< ε̇ H_s / c_L: strain loaded while a wave crosses the height
+    WaveSpeed wave;                  ///< the measurement (c_l = 0 when not measured)
 };
 
-/// Resolves the time scale; throws std::invalid_argument naming the offending field.
-TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config);
+/// Resolves the time scale, measuring c_L (measure_wave_speed) unless loading.wave_speed is
+/// affine; throws std::invalid_argument naming the offending field, Cancelled when *cancel is set.
+TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, const CancelFlag* cancel = nullptr);
 
 /// Runs strain-controlled compression of `sample` to failure. Throws Cancelled, NonFiniteError,
 /// std::invalid_argument. Threads: OpenMP, config.threads lanes (0 = all cores), two fork-joins
@@ -78,7 +118,7 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config);
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink,
                           const CancelFlag* cancel = nullptr);
 /// The same with the time scale already resolved (by resolve_time_scale on this sample and
-/// configuration), so a caller that records it first does not resolve it twice.
+/// configuration), so a caller that records it first does not measure c_L twice.
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, const TimeScale& time_scale,
                           EventSink& sink, const CancelFlag* cancel = nullptr);
 

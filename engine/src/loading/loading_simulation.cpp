@@ -49,7 +49,7 @@ ParticleState clamped_particles(const Sample& sample, const RunConfig& config, C
 }
 }  // namespace
 
-TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config) {
+TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, const CancelFlag* cancel) {
     const LoadingParams& l = config.loading;
     require(l.strain_rate_per_step > 0 && l.strain_rate_per_step < 1e-2, "loading.strain_rate_per_step",
             l.strain_rate_per_step, "0 < x < 1e-2");
@@ -62,6 +62,9 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config) {
     require(config.beams.damping >= 0, "beams.damping", config.beams.damping, ">= 0");
     require(config.beams.eps_th > 0, "beams.eps_th", config.beams.eps_th, "> 0");
     require(config.beams.theta_th_deg > 0, "beams.theta_th_deg", config.beams.theta_th_deg, "> 0");
+    if (l.time_mode == TimeMode::physical)
+        require(l.strain_per_tc > 0 && l.strain_per_tc < 1e-2, "loading.strain_per_tc", l.strain_per_tc,
+                "0 < x < 1e-2");
     if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
 
     TimeScale t;
@@ -69,30 +72,36 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config) {
     // The §5.4 bound is computed for ρ = 1; it scales with √ρ.
     t.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
     require(t.dt > 0 && std::isfinite(t.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", t.dt, "> 0");
-    t.wave_speed_affine = estimated_wave_speed(sample, config.beams, config.sample.density);
-    t.wave_speed = t.wave_speed_affine;
+    const double c_affine = estimated_wave_speed(sample, config.beams, config.sample.density);
     double z_lo = 1e300, z_hi = -1e300;
     for (std::size_t p = 0; p < sample.size(); ++p) {
         z_lo = std::min(z_lo, sample.position[p].z - sample.radius[p]);
         z_hi = std::max(z_hi, sample.position[p].z + sample.radius[p]);
     }
     const double height = z_hi - z_lo;
-    t.crossing_steps = 0.5 * sample_diameter(sample) / (t.wave_speed * t.dt);
+    t.wave_speed_affine = c_affine;
+    if (l.wave_speed == WaveSpeedSource::measured) t.wave = measure_wave_speed(sample, config, WavePulse{}, cancel);
+    const double c_l = l.wave_speed == WaveSpeedSource::measured ? t.wave.c_l : c_affine;
+    t.wave_speed = c_l;
+    const double crossing_time = 0.5 * sample_diameter(sample) / c_l;  // T_r = (D0/2)/c_L
+    t.crossing_steps = crossing_time / t.dt;
     t.strain_per_step = l.strain_rate_per_step;
-    t.tc_steps = static_cast<int64_t>(std::ceil(config.analysis.tc));
+    t.tc_steps = config.analysis.tc_auto ? 25.0 : config.analysis.tc;
     if (l.time_mode == TimeMode::physical) {
-        // ε̇ = 4.5e-6 / T_r with T_r = (D0/2)/c_L, and t_c = T_r (§6.5).
-        t.strain_per_step = 4.5e-6 / t.crossing_steps;
-        t.tc_steps = static_cast<int64_t>(std::ceil(t.crossing_steps));
+        // ε̇ = strain_per_tc / T_r (§6.5); t_c = T_r unless analysis.tc fixes it.
+        t.strain_per_step = l.strain_per_tc * t.dt / crossing_time;
+        if (config.analysis.tc_auto) t.tc_steps = t.crossing_steps;
     }
-    t.q_h = t.strain_per_step / t.dt * height / t.wave_speed;
-    t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps
-                                     : static_cast<int64_t>(std::ceil(2 * height / t.wave_speed / t.dt));  // T_ramp = 2H_s/c_L
+    t.q_h = t.strain_per_step / t.dt * height / c_l;
+    // T_ramp = 2H_s/c_L. Literal mode keeps the affine bound here: the ramp only has to be slow
+    // against a crossing, and literal runs keep the loading history they were calibrated with.
+    const double c_ramp = l.time_mode == TimeMode::physical ? c_l : c_affine;
+    t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps : static_cast<int64_t>(std::ceil(2 * height / c_ramp / t.dt));
     return t;
 }
 
-LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config) {
-    return resolve_setup(sample, config, resolve_time_scale(sample, config));
+LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const CancelFlag* cancel) {
+    return resolve_setup(sample, config, resolve_time_scale(sample, config, cancel));
 }
 
 LoadingSetup resolve_setup(const Sample&, const RunConfig& config, const TimeScale& t) {
@@ -100,6 +109,12 @@ LoadingSetup resolve_setup(const Sample&, const RunConfig& config, const TimeSca
     s.dt = t.dt;
     s.strain_per_step = t.strain_per_step;
     s.ramp_steps = t.ramp_steps;
+    s.wave_speed = t.wave_speed;
+    s.wave_speed_affine = t.wave_speed_affine;
+    s.crossing_steps = t.crossing_steps;
+    s.tc_steps = t.tc_steps;
+    s.q_h = t.q_h;
+    s.wave = t.wave;
     s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     s.curve_interval = config.loading.curve_interval;
     s.expected_end_strain = config.loading.max_strain;
@@ -154,7 +169,12 @@ void LoadingSimulation::integrate_first_half() {
 
 void LoadingSimulation::apply_clamp_kinematics() {
     const auto t0 = Clock::now();
-    impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+    if (top_override_) {
+        impose_clamps(particles_, clamps_, top_displacement_, top_speed_);
+        top_override_ = false;
+    } else {
+        impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+    }
     const double dt = seconds_since(t0);
     first_half_time_ += dt;
     times_.integrate += dt;

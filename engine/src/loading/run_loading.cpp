@@ -16,7 +16,7 @@ constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain,
 }
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
-    return run_loading(sample, config, resolve_time_scale(sample, config), sink, cancel);
+    return run_loading(sample, config, resolve_time_scale(sample, config, cancel), sink, cancel);
 }
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, const TimeScale& time_scale, EventSink& sink,
@@ -47,10 +47,15 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, const T
 
     LoadingResult r;
     r.steps = sim.steps();
-    r.strain_per_step = time_scale.strain_per_step;
-    r.tc_steps = time_scale.tc_steps;
     r.dt = setup.dt;
     r.ramp_steps = setup.ramp_steps;
+    r.strain_per_step = setup.strain_per_step;
+    r.wave_speed = setup.wave_speed;
+    r.wave_speed_affine = setup.wave_speed_affine;
+    r.crossing_steps = setup.crossing_steps;
+    r.tc_steps = setup.tc_steps;
+    r.q_h = setup.q_h;
+    r.wave = setup.wave;
     r.peak_stress = monitor.peak_stress();
     r.peak_strain = monitor.peak_strain();
     r.peak_step = monitor.peak_step();
@@ -67,7 +72,10 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, const T
 
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps) {
     if (steps < 1) throw std::invalid_argument("bench steps = " + std::to_string(steps) + " must be >= 1");
-    const LoadingSetup setup = resolve_setup(sample, config);
+    // The timed steps do not depend on c_L; measuring it would cost more than the bench at N = 20000.
+    RunConfig affine = config;
+    affine.loading.wave_speed = WaveSpeedSource::affine;
+    const LoadingSetup setup = resolve_setup(sample, affine);
     LoadingSimulation sim(sample, config, setup);
     NullSink sink;
     const auto t0 = std::chrono::steady_clock::now();
