@@ -1,4 +1,4 @@
-// Run to failure with the defaults (physics.md §6, §11.3): the calibration benchmark.
+// Run to failure with the defaults (docs/model.md §6, §11.3): the calibration benchmark.
 //
 //   bench_failure [--particles N] [--seed S] [--threads T]
 //       prepares an N-particle sample (default 2000) with the default sample and beam
@@ -6,7 +6,8 @@
 //       prints first-break strain, peak strain and stress, breaks, bursts at t_c = 25 steps,
 //       post-peak shares, break modes, steps, wall and CPU time and the load average.
 //   --file F --beams-file B      load the sample instead of preparing it (sample.file, §13);
-//   --peer N                     the shared peer sample N (2000, 5000, 20000) from shared/peer-samples;
+//   --peer N [--peer-dir DIR]    the peer sample N (2000 in tests/data; 5000, 20000 from DIR or
+//                                $ROCKDEM_PEER_SAMPLES, bench/peer_samples.hpp);
 //   --save PREFIX                write the prepared sample to PREFIX.particles / PREFIX.beams.
 //   Sensitivity switches (§11 sweep): --network contact|delaunay, --lambda X, --gtol X,
 //   --tension-only, --compression, --beta X, --dt X, --friction X, --max-strain X,
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "bench_clock.hpp"
+#include "peer_samples.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
 #include "rockdem/prepare.hpp"
@@ -105,6 +107,7 @@ void write_sample(const Sample& s, const std::string& prefix) {
 struct Options {
     RunConfig config;
     std::string file, beams_file, save, curve_file, label = "run";
+    std::string peer, peer_dir;  ///< --peer N, resolved after all arguments are read
     bool contacts = true;
 };
 
@@ -125,10 +128,8 @@ Options parse(int argc, char** argv) {
         else if (a == "--file") o.file = next();
         else if (a == "--beams-file") o.beams_file = next();
         else if (a == "--peer") {
-            const std::string n = next(), dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
-            o.file = dir + "sample_" + n + ".txt";
-            o.beams_file = dir + "bonds_" + n + ".txt";
-        } else if (a == "--save") o.save = next();
+            o.peer = next();
+        } else if (a == "--peer-dir") o.peer_dir = next(); else if (a == "--save") o.save = next();
         else if (a == "--curve") o.curve_file = next();
         else if (a == "--label") o.label = next();
         else if (a == "--network") {
@@ -152,6 +153,7 @@ Options parse(int argc, char** argv) {
         else if (a == "--no-contacts") o.contacts = false;
         else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
     }
+    if (!o.peer.empty()) std::tie(o.file, o.beams_file) = bench::peer_sample_files(o.peer, o.peer_dir);
     return o;
 }
 

@@ -1,4 +1,4 @@
-// Loading-phase throughput and full runs to failure (physics.md §6, §9).
+// Loading-phase throughput and full runs to failure (docs/model.md §6, §9).
 //
 //   bench_loading --particles N --threads T --steps S [--file F --beams-file B]
 //       times S loading steps (breaking on, from the intact sample) and prints particle-steps
@@ -7,7 +7,8 @@
 //       runs to failure and prints first-break strain, breaks, peak, bursts (t_c = 25 steps).
 //   Physics switches for sensitivity runs: --dt X | --dt-auto, --rate X, --ramp S, --max-strain X,
 //   --tension-only, --beta X, --friction X.
-// Without --file the peer sample closest to N from shared/peer-samples is used.
+// Without --file the peer sample closest to N is used (bench/peer_samples.hpp: tests/data holds
+// N = 2000; --peer-dir DIR or $ROCKDEM_PEER_SAMPLES names a directory with the larger ones).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "peer_samples.hpp"
 #include "rockdem/simulation.hpp"
 
 using namespace rockdem;
@@ -26,7 +28,7 @@ using namespace rockdem;
 namespace {
 
 /// Peer-sample files (`# N .. D d H h Rmin r` header, `id x y z r` rows; `i j` bonds), lengths
-/// rescaled so that the smallest radius is 1 (physics.md §13 `sample.file`).
+/// rescaled so that the smallest radius is 1 (docs/model.md §13 `sample.file`).
 Sample read_peer_sample(const std::string& file, const std::string& beams_file) {
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot open " + file);
@@ -121,7 +123,7 @@ int main(int argc, char** argv) {
     int particles = 2000, threads = 1;
     long steps = 2000;
     bool run = false;
-    std::string file, beams_file, curve_file;
+    std::string file, beams_file, curve_file, peer_dir;
     RunConfig config;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
         else if (a == "--steps") steps = std::stol(next());
         else if (a == "--file") file = next();
         else if (a == "--beams-file") beams_file = next();
+        else if (a == "--peer-dir") peer_dir = next();
         else if (a == "--run") run = true;
         else if (a == "--curve") curve_file = next();
         else if (a == "--dt") config.loading.dt = std::stod(next());
@@ -151,9 +154,7 @@ int main(int argc, char** argv) {
     }
     if (file.empty()) {
         const int n = particles >= 12000 ? 20000 : particles >= 3500 ? 5000 : 2000;
-        const std::string dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
-        file = dir + "sample_" + std::to_string(n) + ".txt";
-        beams_file = dir + "bonds_" + std::to_string(n) + ".txt";
+        std::tie(file, beams_file) = bench::peer_sample_files(std::to_string(n), peer_dir);
     }
     const Sample sample = read_peer_sample(file, beams_file);
     config.threads = threads;

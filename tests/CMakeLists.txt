@@ -16,7 +16,7 @@ function(rockdem_test_suite name folder)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine/src)
   target_compile_definitions(${name} PRIVATE
     ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    ROCKDEM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
     ROCKDEM_BINARY="$<TARGET_FILE:rockdem>"
     ROCKDEM_TEST_VERSION="${PROJECT_VERSION}")
   add_dependencies(${name} rockdem)

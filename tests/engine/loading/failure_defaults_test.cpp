@@ -1,4 +1,4 @@
-// The calibrated defaults (physics.md §11.3, README "Calibration (calib)") on a real packing: a
+// The calibrated defaults (docs/model.md §11.3, README "Calibration (calib)") on a real packing: a
 // core cut from the N = 2000 peer sample, compressed with the default beams, breaking rule,
 // damping and Δt, must show the seed's brittle life cycle — linear start, breaks before the
 // peak, a peak, a drop of σ to about zero, and the stop rule (§6.4) ending the run on the drop
@@ -56,7 +56,7 @@ Sample core_of(const Sample& s, double d, double h) {
 
 TEST_CASE("calibrated defaults: a core of the peer packing peaks, drops to zero and the stop rule ends the run",
           "[loading][calibration]") {
-    const std::string dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
+    const std::string dir = std::string(ROCKDEM_TEST_DATA_DIR) + "/";
     RunConfig config;  // the defaults under test
     const Sample core = core_of(load_sample(dir + "sample_2000.txt", dir + "bonds_2000.txt", config.beams), 120, 280);
     REQUIRE(core.size() > 300);

@@ -1,4 +1,4 @@
-// Loading a sample from files (the peer samples of shared/peer-samples/).
+// Loading a sample from files (the N = 2000 peer sample in tests/data/, see its README).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -19,7 +19,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }  // namespace
 
 TEST_CASE("peer sample N=2000 loads with min R = 1 and its 5.8 bonds per particle", "[engine][sample]") {
-    const std::string dir = std::string(ROCKDEM_SHARED_DIR) + "/peer-samples/";
+    const std::string dir = std::string(ROCKDEM_TEST_DATA_DIR) + "/";
     BeamParams b;
     b.radius_factor = 0.5;
     Sample s = load_sample(dir + "sample_2000.txt", dir + "bonds_2000.txt", b);
