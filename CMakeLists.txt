@@ -10,7 +10,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-option(ROCKDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(ROCKDEM_NATIVE "Compile for the build machine's CPU (-march=native); off = a portable binary" OFF)
 option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROCKDEM_BUILD_TESTS "Build the Catch2 test suite" ON)
 
@@ -32,13 +32,21 @@ find_package(PkgConfig REQUIRED)
 # Debian ships no CMake package for cpp-httplib, only a pkg-config file.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-# Provenance baked into the binary: the version, and the git commit when the tree is a checkout.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKDEM_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKDEM_GIT_COMMIT)
-  set(ROCKDEM_GIT_COMMIT "unknown")
-endif()
+# Provenance baked into the binary: the version, the git commit and the compiler flags, in one
+# generated header that only engine/src/version.cpp includes (cmake/build_info.cmake). Each run
+# stores them (runs.version, git_commit, build_flags).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ROCKDEM_BUILD_TYPE_UPPER)
+get_directory_property(ROCKDEM_COMPILE_OPTIONS COMPILE_OPTIONS)
+list(JOIN ROCKDEM_COMPILE_OPTIONS " " ROCKDEM_COMPILE_OPTIONS)
+string(STRIP "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ROCKDEM_BUILD_TYPE_UPPER}} ${ROCKDEM_COMPILE_OPTIONS}" ROCKDEM_BUILD_FLAGS)
+string(REGEX REPLACE "  +" " " ROCKDEM_BUILD_FLAGS "${ROCKDEM_BUILD_FLAGS}")
+set(ROCKDEM_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(rockdem_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          "-DBUILD_FLAGS=${ROCKDEM_BUILD_FLAGS}" -DOUTPUT=${ROCKDEM_GENERATED_DIR}/rockdem_build_info.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${ROCKDEM_GENERATED_DIR}/rockdem_build_info.h
+  COMMENT "Checking the version, commit and build flags" VERBATIM)
 
 add_subdirectory(engine)
 add_subdirectory(service)
@@ -57,5 +65,5 @@ foreach(src ${BENCH_SOURCES})
   target_include_directories(bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
   target_link_libraries(bench_${stem} PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
                                               rockdem_analysis rockdem_engine)
-  target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()

@@ -17,5 +17,6 @@ target_include_directories(rockdem_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 find_package(OpenMP REQUIRED)
 target_link_libraries(rockdem_engine PUBLIC Threads::Threads OpenMP::OpenMP_CXX
                       PRIVATE Eigen3::Eigen rockdem_engine_cgal)
-target_compile_definitions(rockdem_engine PUBLIC
-  ROCKDEM_VERSION="${PROJECT_VERSION}" ROCKDEM_GIT_COMMIT="${ROCKDEM_GIT_COMMIT}")
+# Version, commit and build flags: a generated header only src/version.cpp includes.
+target_include_directories(rockdem_engine PRIVATE ${ROCKDEM_GENERATED_DIR})
+add_dependencies(rockdem_engine rockdem_build_info)

@@ -4,11 +4,13 @@
 
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
+#include "rockdem_build_info.h"
 
 namespace rockdem {
 
 const char* version() { return ROCKDEM_VERSION; }
 const char* git_commit() { return ROCKDEM_GIT_COMMIT; }
+const char* build_flags() { return ROCKDEM_BUILD_FLAGS; }
 
 const char* phase_name(Phase p) {
     switch (p) {

@@ -4,4 +4,6 @@ namespace rockdem {
 const char* version();
 /// The git commit the binary was built from, or "unknown".
 const char* git_commit();
+/// The compiler, build type and flags the binary was built with (e.g. whether -march=native).
+const char* build_flags();
 }  // namespace rockdem
