@@ -15,7 +15,7 @@ namespace rockdem {
 
 enum class BreakMode : int8_t { stretch = 0, bend = 1 };  ///< which term of §3.7 dominated
 
-/// One beam breaking (physics.md §7.1).
+/// One beam breaking (docs/model.md §7.1).
 struct BreakEvent {
     int64_t step = 0;               ///< integration step (the event's time t)
     int32_t beam_id = 0;            ///< index into Sample::bonds
@@ -32,7 +32,7 @@ struct BreakEvent {
     double strain = 0;              ///< the sample's macroscopic strain at this step
 };
 
-/// One point of the constitutive curve (physics.md §6.3). Stress is compression-positive.
+/// One point of the constitutive curve (docs/model.md §6.3). Stress is compression-positive.
 struct CurvePoint {
     int64_t step = 0;
     double strain = 0;

@@ -1,13 +1,13 @@
 #pragma once
-// Plain parameter structs with the defaults of shared/physics.md §10/§13. The engine never
+// Plain parameter structs with the defaults of docs/model.md §10/§13. The engine never
 // parses JSON: service/config maps a run configuration onto these and validates it once.
-// Units: lengths in R_min, density in ρ, moduli in E_b, time in τ0 (physics.md §0).
+// Units: lengths in R_min, density in ρ, moduli in E_b, time in τ0 (docs/model.md §0).
 #include <cstdint>
 #include <string>
 
 namespace rockdem {
 
-/// Deposition (physics.md §2.2).
+/// Deposition (docs/model.md §2.2).
 struct DepositionParams {
     double friction = 0.5;          ///< μ_dep, Coulomb friction in deposition contacts
     double rolling_friction = 0.0;  ///< μ_r, rolling resistance during deposition (0 = none)
@@ -20,12 +20,12 @@ struct DepositionParams {
     std::string method = "dynamic"; ///< "dynamic" (particles fall and collide) or "geometric"
 };
 
-/// The specimen (physics.md §1, §2).
+/// The specimen (docs/model.md §1, §2).
 struct SampleParams {
     int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
     double radius_ratio = 20;       ///< R_max/R_min
     double radius_mode = 5;         ///< R̄, mode of the seed's p(R)
-    double radius_sigma = 0.68;     ///< σ_R (physics.md §2.2 caveat (b): Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
+    double radius_sigma = 0.68;     ///< σ_R (docs/model.md §2.2 caveat (b): Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
     double density = 1;             ///< ρ
     DepositionParams deposition;
     std::string file;               ///< particles `id x y z r` to load instead of preparing
@@ -42,7 +42,7 @@ struct SampleParams {
 enum class BeamNetwork { contact, delaunay, regular };
 enum class BeamTheory { euler_bernoulli, timoshenko };
 
-/// Beams (physics.md §2.3, §3).
+/// Beams (docs/model.md §2.3, §3).
 struct BeamParams {
     BeamNetwork network = BeamNetwork::contact;
     /// g_tol / min(R_i, R_j). §2.3 allows tuning it for ⟨n_c⟩ ≈ 5.8: the N = 20000 default
@@ -59,9 +59,9 @@ struct BeamParams {
     double damping = 0.1;           ///< β in τ0 (§3.6)
 };
 
-/// Hertz–Mindlin contacts between unbonded particles (physics.md §4).
+/// Hertz–Mindlin contacts between unbonded particles (docs/model.md §4).
 struct ContactParams {
-    /// E_p in E_b. Calibrated (README "Calibration (calib)", physics.md §11 item 5): grains
+    /// E_p in E_b. Calibrated (README "Calibration (calib)", docs/model.md §11 item 5): grains
     /// stiffer than the cement, so a pair whose beam broke in compression keeps carrying its
     /// load through the Hertz contact; with E_p = E_b the solid was ductile.
     double youngs_modulus = 20;
@@ -72,7 +72,7 @@ struct ContactParams {
 
 enum class TimeMode { literal, physical };
 
-/// Strain-controlled uniaxial compression (physics.md §5, §6).
+/// Strain-controlled uniaxial compression (docs/model.md §5, §6).
 struct LoadingParams {
     double dt = 0.1;                    ///< Δt in τ0
     bool dt_auto = false;               ///< pick the largest safe Δt (§5.4)

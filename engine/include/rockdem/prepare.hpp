@@ -1,5 +1,5 @@
 #pragma once
-// Sample preparation (physics.md §1, §2): radii, sedimentation, relaxation, trimming, bonding,
+// Sample preparation (docs/model.md §1, §2): radii, sedimentation, relaxation, trimming, bonding,
 // loading a sample from files, and the sample's figures. Everything returns a plain Sample.
 #include <cstdint>
 #include <functional>

@@ -9,14 +9,14 @@
 
 namespace rockdem {
 
-/// One cemented bond, i < j (physics.md §2.3, §3.1).
+/// One cemented bond, i < j (docs/model.md §2.3, §3.1).
 struct Bond {
     int32_t i = 0, j = 0;
     double rest_length = 0;  ///< L0 in R_min: centre distance at bonding
     double radius = 0;       ///< r_b in R_min: λ min(R_i, R_j)
 };
 
-/// Figures measured on the sample (physics.md §2.1/§2.2), for README, store and page.
+/// Figures measured on the sample (docs/model.md §2.1/§2.2), for README, store and page.
 struct SampleFigures {
     int64_t particles = 0;
     int64_t beams = 0;

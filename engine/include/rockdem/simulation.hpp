@@ -1,5 +1,5 @@
 #pragma once
-// The loading phase (physics.md §3–§6): strain-controlled uniaxial compression of a bonded
+// The loading phase (docs/model.md §3–§6): strain-controlled uniaxial compression of a bonded
 // sample between two clamped particle layers until it fails. Everything that happens leaves
 // through the EventSink (breaks sorted by beam id per step, curve points, progress); the
 // result summarises the run. Deterministic for a given sample, configuration and thread count.

@@ -1,6 +1,6 @@
 #pragma once
 // The beam between two bonded spheres as stateless inline functions of plain values
-// (physics.md §3.3–§3.7): co-rotational total kinematics, forces and torques (Euler–Bernoulli
+// (docs/model.md §3.3–§3.7): co-rotational total kinematics, forces and torques (Euler–Bernoulli
 // or Timoshenko), Rayleigh-β damping, elastic energy and the breaking rule. No world, no
 // arrays: the beam stage feeds it one beam at a time and the unit tests call it directly.
 #include <cmath>

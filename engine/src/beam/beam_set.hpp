@@ -1,5 +1,5 @@
 #pragma once
-// The intact beams as one dense array (physics.md §3.1–§3.4 constants precomputed per beam),
+// The intact beams as one dense array (docs/model.md §3.1–§3.4 constants precomputed per beam),
 // plus the bookkeeping that outlives a beam: which sample bond sits in which slot, each
 // particle's bonded partners and each bond's initial overlap ξ0 (§2.3 item 5, §4.1).
 // Broken beams are swap-removed after the force loop; `slot_of_bond` is the back-reference

@@ -1,5 +1,5 @@
 #pragma once
-// The per-step beam kernel of physics.md §3.8 over the dense beam array: every intact beam is
+// The per-step beam kernel of docs/model.md §3.8 over the dense beam array: every intact beam is
 // tested on the same configuration; a failing one is flagged (with its BreakEvent filled in)
 // and exerts no force this step; the others add elastic + damping loads into their lane's
 // force buffer. Removal happens afterwards (BeamSet::remove), never inside the loop.

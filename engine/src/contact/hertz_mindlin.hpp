@@ -1,5 +1,5 @@
 #pragma once
-// Hertz–Mindlin contact kernels (physics.md §4.2–§4.4): stateless inline functions of plain
+// Hertz–Mindlin contact kernels (docs/model.md §4.2–§4.4): stateless inline functions of plain
 // values, testable without a world, shared by deposition (§2.2) and loading (§6).
 //
 // API

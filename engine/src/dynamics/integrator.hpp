@@ -1,5 +1,5 @@
 #pragma once
-// Velocity Verlet with the exponential-map quaternion update (physics.md §5.3). Only free
+// Velocity Verlet with the exponential-map quaternion update (docs/model.md §5.3). Only free
 // particles are integrated; clamped ones follow the clamp kinematics (§6.1). Loops are split
 // over `lanes` threads with static chunks; each particle is touched by one thread only, so
 // the result does not depend on the thread count.

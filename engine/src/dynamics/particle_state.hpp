@@ -1,5 +1,5 @@
 #pragma once
-// Per-particle state as separate contiguous arrays (physics.md §1.3, §5). Indices are the
+// Per-particle state as separate contiguous arrays (docs/model.md §1.3, §5). Indices are the
 // sample's dense ids 0..N−1. Clamped particles (§6.1) carry their kind so the integrator
 // leaves them to the clamp kinematics.
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 // Unit quaternions (body → lab) and 3×3 rotation matrices for the particle orientations of
-// physics.md §5.2/§5.3. The hot loops never touch a quaternion directly: the integrator turns
+// docs/model.md §5.2/§5.3. The hot loops never touch a quaternion directly: the integrator turns
 // each particle's q into its rotation matrix once per step and the beam kernel multiplies the
 // frozen body-frame vectors by it (9 mul + 6 add instead of two quaternion products).
 #include <cmath>

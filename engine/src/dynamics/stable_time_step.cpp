@@ -1,4 +1,4 @@
-// The stiffness-based Δt bound of physics.md §5.4 and the affine wave-speed estimate used for
+// The stiffness-based Δt bound of docs/model.md §5.4 and the affine wave-speed estimate used for
 // the platen ramp (§6.2) and the physical time mode (§6.5).
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// The clamped top and bottom particle layers that act as loading platens (physics.md §6.1):
+// The clamped top and bottom particle layers that act as loading platens (docs/model.md §6.1):
 // bottom = particles with z − R < z_bot + h_cl, top = particles with z + R > z_top − h_cl.
 // Clamped particles move as rigid layers: no lateral motion, no rotation.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Hertz–Mindlin contacts during loading (physics.md §4.1–§4.3, §4.5): pairs that are not held
+// Hertz–Mindlin contacts during loading (docs/model.md §4.1–§4.3, §4.5): pairs that are not held
 // by an intact beam — never-bonded neighbours and pairs whose beam broke — interact when they
 // overlap. Candidates come from the Verlet list (bonded pairs excluded; a breaking beam's pair
 // is allowed into the list in the step it breaks). Per-pair data (coefficients, ξ0 of formerly

@@ -1,5 +1,5 @@
 #pragma once
-// One strain-controlled compression (physics.md §5.3, §6) as an object that advances one time
+// One strain-controlled compression (docs/model.md §5.3, §6) as an object that advances one time
 // step at a time. `step()` reads as the stages of the step, in order:
 //   1 half-kick + drift        (§5.3 steps 1–2)
 //   2 clamp kinematics         (§6.1/§6.2: top layer displaced, bottom fixed)

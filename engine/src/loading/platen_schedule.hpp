@@ -1,5 +1,5 @@
 #pragma once
-// Strain control of the top platen (physics.md §6.2): the speed rises linearly from rest to
+// Strain control of the top platen (docs/model.md §6.2): the speed rises linearly from rest to
 // its full value ε̇ H_s over `ramp_steps`, then stays constant. During step k (k = 1, 2, …)
 // the top layer moves by δ_k = ε̇Δt · H_s · min(1, k/ramp); the strain after step k is in
 // closed form, so it carries no accumulated round-off.

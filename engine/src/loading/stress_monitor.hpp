@@ -1,5 +1,5 @@
 #pragma once
-// Peak detection and the stop rule (physics.md §6.3, §6.4). σ is smoothed with a moving
+// Peak detection and the stop rule (docs/model.md §6.3, §6.4). σ is smoothed with a moving
 // average over `window` steps (trailing; the peak strain is read at the window's centre so
 // it matches the centred average of §6.3). Stop when, clearly after the peak, σ stays below
 // `stop_fraction`·σ_c for `window` consecutive steps, or ε ≥ 3 ε_c, or ε ≥ max_strain.

@@ -1,5 +1,5 @@
 #pragma once
-// Verlet neighbour list with skin (physics.md §4.5) over any PairSearch.
+// Verlet neighbour list with skin (docs/model.md §4.5) over any PairSearch.
 //
 // API
 //   VerletList list(std::make_unique<HierarchicalGrid>(), skin);

@@ -1,5 +1,5 @@
 #pragma once
-// Bonding (physics.md §2.3): which pairs of a packing at rest become beams.
+// Bonding (docs/model.md §2.3): which pairs of a packing at rest become beams.
 //   contact  (default): Delaunay edges with surface gap g_ij ≤ g_tol·min(R_i,R_j), plus every
 //            overlapping pair that is no Delaunay edge (with 1:20 radii a big–big contact can be
 //            "shadowed" by a small sphere's centre and miss the centre triangulation).

@@ -1,5 +1,5 @@
 #pragma once
-// Dynamic sedimentation (physics.md §2.2): batches of spheres fall under gravity into a
+// Dynamic sedimentation (docs/model.md §2.2): batches of spheres fall under gravity into a
 // cylinder, collide through the Hertz–Mindlin kernels of contact/hertz_mindlin.hpp with
 // friction μ_dep, touch the floor and the cylindrical wall, and settle; buried settled spheres
 // sleep; at the end everything is woken and relaxed to rest.
@@ -31,7 +31,7 @@
 
 namespace rockdem {
 
-/// Tunables of the deposition that are not in the run configuration (physics.md §2.2 values).
+/// Tunables of the deposition that are not in the run configuration (docs/model.md §2.2 values).
 struct DepositionControls {
     double dt = 0;                      ///< Δt_dep in τ0; 0 = derive from the softest-collision estimate
     /// Where a batch is inserted. surface (default): each sphere at a random (x, y), a drop

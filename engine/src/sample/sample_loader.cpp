@@ -1,5 +1,5 @@
 // load_sample: a packing and its bonds from text files (the peer samples YADE and ESyS-Particle
-// were timed on, shared/peer-samples/README.md), in any length unit, rescaled so min R = 1.
+// were timed on, tests/data/README.md), in any length unit, rescaled so min R = 1.
 #include <algorithm>
 #include <cmath>
 #include <fstream>

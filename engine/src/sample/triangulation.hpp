@@ -1,6 +1,6 @@
 #pragma once
 // Edges of the 3D Delaunay tetrahedrization of the particle centres, or of the regular
-// (weighted, power) triangulation with weights R_i² (physics.md §2.3). The only engine file
+// (weighted, power) triangulation with weights R_i² (docs/model.md §2.3). The only engine file
 // that includes CGAL is triangulation.cpp.
 #include <span>
 #include <vector>
