@@ -1,5 +1,5 @@
 #pragma once
-// The burst projection (physics.md §7.2–7.4, contract "Burst fields"): consecutive breaks closer
+// The burst projection (docs/model.md §7.2–7.4, contract "Burst fields"): consecutive breaks closer
 // in time than tc (strict <) form one burst. A pure function of the events, recomputable for
 // any tc.
 #include <cstdint>

@@ -6,7 +6,7 @@
 //
 // Bootstrap: xmin is held at its KS value (re-scanning it per replicate would dominate the
 // cost); each replicate resamples the whole sample (single run: the values; ensemble: whole
-// runs, physics.md §8.2) and refits α, the truncated law and the seed form from the point
+// runs, docs/model.md §8.2) and refits α, the truncated law and the seed form from the point
 // estimate. Errors are the replicates' standard deviations, ci68 their 16th–84th percentiles.
 #include <cstdint>
 #include <nlohmann/json.hpp>

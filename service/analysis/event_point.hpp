@@ -6,7 +6,7 @@
 
 namespace rockdem::analysis {
 
-/// One break event (physics.md §7.1), reduced to what bursts and statistics use.
+/// One break event (docs/model.md §7.1), reduced to what bursts and statistics use.
 struct EventPoint {
     double t = 0;           ///< time: integration step (simulated) or the catalogue's own unit
     double x = 0, y = 0, z = 0;  ///< position, R_min (simulated) or the catalogue's unit
@@ -15,7 +15,7 @@ struct EventPoint {
     double strain = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// One point of the constitutive curve (physics.md §6.3): stress compression-positive.
+/// One point of the constitutive curve (docs/model.md §6.3): stress compression-positive.
 struct CurveRow {
     int64_t step = 0;
     double strain = 0;

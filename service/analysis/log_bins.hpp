@@ -1,5 +1,5 @@
 #pragma once
-// Logarithmic binning (physics.md §8.2): the probability density p_k = n_k / (N w_k) of a
+// Logarithmic binning (docs/model.md §8.2): the probability density p_k = n_k / (N w_k) of a
 // sample, and the bin layout shared by the conditional averages. Continuous data use bins of
 // equal width in log10 x (bins_per_decade per decade); integer data use bins whose edges are
 // half-integers, w_k being the number of integers in the bin, so small sizes are not distorted.

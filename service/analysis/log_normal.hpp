@@ -1,5 +1,5 @@
 #pragma once
-// The log-normal alternative of physics.md §8.2 on the same tail as the power-law forms:
+// The log-normal alternative of docs/model.md §8.2 on the same tail as the power-law forms:
 // p(x) = g(x)/Z on x ≥ xmin with g(x) = (1/x) exp(−(ln x − μ)²/(2σ²)), the `powerlaw`
 // package's `lognormal` (parameters mu, sigma). Continuous: Z = σ√(2π) · ½ erfc((ln xmin − μ)/(σ√2)).
 // Integers: Z = Σ_{k ≥ xmin} g(k), the first 64 terms explicitly and the rest as

@@ -1,5 +1,5 @@
 #pragma once
-// The stress peak that splits pre- from post-peak bursts (physics.md §6.3, §7.4): the maximum of
+// The stress peak that splits pre- from post-peak bursts (docs/model.md §6.3, §7.4): the maximum of
 // the curve smoothed by a centred moving average, so that wave noise does not pick a spike.
 #include <optional>
 #include <span>

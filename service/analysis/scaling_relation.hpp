@@ -1,5 +1,5 @@
 #pragma once
-// Conditional averages ⟨y⟩(Δ) ∝ Δ^ν (physics.md §8.2): log bins in the size Δ (integer-aware),
+// Conditional averages ⟨y⟩(Δ) ∝ Δ^ν (docs/model.md §8.2): log bins in the size Δ (integer-aware),
 // mean and median of y per bin, and ν by weighted least squares of log10⟨y⟩ on log10 Δ with
 // weights = bin counts over the bins holding ≥ min_count bursts (the range is reported).
 // Cross-check: ordinary least squares of ln y on ln Δ over the individual bursts in that range.

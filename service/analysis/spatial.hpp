@@ -1,5 +1,5 @@
 #pragma once
-// Spatial statistics of the burst sequence (physics.md §8.4): the RMS distance between
+// Spatial statistics of the burst sequence (docs/model.md §8.4): the RMS distance between
 // consecutive bursts against strain, and the correlation integral C(r) of windows of
 // consecutive bursts with its log-log slope D2.
 #include <nlohmann/json.hpp>

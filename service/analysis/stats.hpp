@@ -22,7 +22,7 @@
 
 namespace rockdem::analysis {
 
-/// Breaks of beams with an end in a clamped layer (physics.md §6.3a, break_events.clamped):
+/// Breaks of beams with an end in a clamped layer (docs/model.md §6.3a, break_events.clamped):
 /// kept (the default) or removed from the events before the bursts are cut.
 enum class ClampedBreaks { include, exclude };
 const char* clamped_name(ClampedBreaks c);
@@ -47,7 +47,7 @@ struct RunBursts {
 
 struct StatsOptions {
     /// Bootstrap replicates per fit. 100 keeps a 10^6-event run within ~2 s on two cores;
-    /// raise it for publication figures (physics.md asks ≥ 1000).
+    /// raise it for publication figures (docs/model.md asks ≥ 1000).
     int bootstrap = 100;
     uint64_t seed = 1;
     int bins_per_decade = 10;

@@ -1,5 +1,5 @@
 #pragma once
-// The README's comparison "our exponents beside the seed's" (physics.md §8.1) as a Markdown
+// The README's comparison "our exponents beside the seed's" (docs/model.md §8.1) as a Markdown
 // table, read from a finished `stats` answer: nothing is recomputed, every number in the table
 // is a number of the answer (or a ratio of two: shares, cutoffs in units of tc).
 //

@@ -108,7 +108,7 @@ ROCKDEM_COMMAND(Command{
     "                     [--db PATH] [--file PARTICLES --beams-file BEAMS] [--seed K]\n\n"
     "Prepares a sample of N particles (default 20000; with --db the store's sample of the same\n"
     "seed and size is reused, or the prepared one saved), or loads one from files (e.g. the peer\n"
-    "samples of shared/peer-samples), then times S loading steps (default 1000) with breaking on.",
+    "samples: tests/data/ holds N = 2000), then times S loading steps (default 1000) with breaking on.",
     {{"particles", true, "target particle count (default 20000)"},
      {"threads", true, "engine threads (default 1)"},
      {"steps", true, "loading steps to time (default 1000)"},

@@ -53,7 +53,7 @@ ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
     "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n\n"
-    "Reads a run configuration (shared/contract.md; every field optional), reuses the stored\n"
+    "Reads a run configuration (docs/model.md; every field optional), reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
     "in the foreground with a progress bar on stderr. Break events, curve points and the run\n"
     "summary go into the SQLite store; the run id is printed on stdout. Ctrl-C cancels between\n"

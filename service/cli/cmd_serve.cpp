@@ -108,7 +108,7 @@ ROCKDEM_COMMAND(Command{
     "the HTTP service with its job queue and the static page",
     "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
     "                     [--max-particles N] [--max-body BYTES] [--web DIR]\n\n"
-    "Serves the HTTP API of shared/contract.md (GET /openapi.json describes it) and the page in web/\n"
+    "Serves the HTTP API of docs/model.md (GET /openapi.json describes it) and the page in web/\n"
     "at /. Jobs are stored in the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it:\n"
     "running jobs end at their next step as failed with an 'interrupted' error (their events stay).\n"
     "A job whose process died (SIGKILL, crash) is re-queued once when the service starts again and\n"

@@ -59,8 +59,8 @@ ROCKDEM_COMMAND({"stats",
                  "(e.g. --run 3,4,5, different seeds) the statistics are pooled and the bootstrap\n"
                  "resamples whole runs. Without --phase the answer holds the phases all, pre and post;\n"
                  "--phase X holds only X. --clamped exclude drops the breaks of beams with an end in a\n"
-                 "clamped layer before the bursts are cut (physics.md 6.3a). --format markdown prints,\n"
-                 "instead of the JSON, the table of our exponents beside the seed's (physics.md 8.1).",
+                 "clamped layer before the bursts are cut (docs/model.md 6.3a). --format markdown prints,\n"
+                 "instead of the JSON, the table of our exponents beside the seed's (docs/model.md 8.1).",
                  {{"run", true, "run id, or a comma-separated list of run ids to pool"},
                   {"db", true, "store file (default rockdem.sqlite)"},
                   {"tc", true, "correlation time (default: each run's tc)"},

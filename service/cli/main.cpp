@@ -1,4 +1,4 @@
-// `rockdem`: one binary, subcommands as shared/contract.md lists them. main only dispatches;
+// `rockdem`: one binary, subcommands as docs/model.md lists them. main only dispatches;
 // each subcommand is a cmd_*.cpp that registers itself.
 #include <algorithm>
 #include <cstdlib>

@@ -1,5 +1,5 @@
 #pragma once
-// The run configuration (shared/contract.md "Run configuration", physics.md §13): JSON in,
+// The run configuration (docs/model.md "Run configuration", docs/model.md §13): JSON in,
 // the engine's plain RunConfig out. Validation is written once here and shared by
 // `rockdem run` and `POST /jobs`: types, ranges and unknown fields, every error naming its
 // field, all errors of a document collected at once.
@@ -37,7 +37,7 @@ struct Limits {
     bool allow_sample_files = true;   ///< sample.file / sample.beams_file (off for untrusted callers)
 };
 
-/// Maps a configuration document onto RunConfig; absent fields keep physics.md's defaults.
+/// Maps a configuration document onto RunConfig; absent fields keep docs/model.md's defaults.
 /// Throws ValidationError listing every invalid field.
 RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits = {});
 /// Same, from text; throws SyntaxError when the text is not JSON.

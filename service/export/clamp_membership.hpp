@@ -1,5 +1,5 @@
 #pragma once
-// Which particles of a stored sample a run clamped (physics.md §6.1): bottom layer z − R <
+// Which particles of a stored sample a run clamped (docs/model.md §6.1): bottom layer z − R <
 // z_bot + h_cl, top layer z + R > z_top − h_cl, with h_cl the run's loading.clamp_thickness.
 // The same rule as the engine's select_clamp_layers (engine/src/loading/clamp_layers.cpp),
 // re-stated here because the service does not include engine internals; a test compares the two.
@@ -12,7 +12,7 @@
 
 namespace rockdem::exporter {
 
-/// h_cl of a stored run configuration (absent fields take physics.md's default); nullopt when
+/// h_cl of a stored run configuration (absent fields take docs/model.md's default); nullopt when
 /// the configuration does not parse (then clamping is not derivable).
 std::optional<double> clamp_thickness_of(const std::string& run_config_json);
 

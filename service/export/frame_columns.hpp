@@ -1,7 +1,7 @@
 #pragma once
 // The break events of a run formatted once, as they stream past, into one temporary file per
 // VTK array, remembering where each cumulative frame ends: frame k holds the events with
-// strain ≤ levels[k]. Because a run's strain never decreases in time (physics.md §6.2: the top
+// strain ≤ levels[k]. Because a run's strain never decreases in time (docs/model.md §6.2: the top
 // platen only moves down), those events are a prefix of the stream, so a frame is the first
 // bytes of every column file, copied into a .vtu without parsing or re-formatting. Memory is
 // O(levels × arrays), whatever the number of events.

@@ -1,5 +1,5 @@
 // GET /runs/<id>/stats: the analysis library's stats answer for one run and one phase;
-// query clamped=exclude drops the clamp-adjacent breaks first (physics.md §6.3a).
+// query clamped=exclude drops the clamp-adjacent breaks first (docs/model.md §6.3a).
 #include <limits>
 
 #include "analysis/run_projection.hpp"

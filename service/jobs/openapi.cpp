@@ -70,7 +70,7 @@ json schemas() {
                                 {"started_at", {{"type", {"string", "null"}}}}, {"finished_at", {{"type", {"string", "null"}}}},
                                 {"attempts", {{"type", "integer"}}}, {"cancel_requested", {{"type", "boolean"}}}}}};
     json run_config = {{"type", "object"},
-                       {"description", "the run configuration (shared/contract.md); every field optional, unknown fields rejected"},
+                       {"description", "the run configuration (docs/model.md); every field optional, unknown fields rejected"},
                        {"properties", {{"seed", {{"type", "integer"}}}, {"sample", {{"type", "object"}}}, {"beams", {{"type", "object"}}},
                                        {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}}}}};
     json run = {{"type", "object"},

@@ -1,4 +1,4 @@
-// Statistics with and without the clamp-adjacent breaks (physics.md §6.3a) of a stored run,
+// Statistics with and without the clamp-adjacent breaks (docs/model.md §6.3a) of a stored run,
 // and the Markdown table of the exponents read back against the answer it was made from.
 #include <catch2/catch.hpp>
 

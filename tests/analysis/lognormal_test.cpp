@@ -1,4 +1,4 @@
-// The log-normal alternative (physics.md §8.2): its normaliser against brute-force sums, its ML
+// The log-normal alternative (docs/model.md §8.2): its normaliser against brute-force sums, its ML
 // fit against the truth, and the likelihood-ratio tests against the power-law forms on samples
 // whose family is known; plus the per-fit flag of parameters that ended at a bound.
 #include <catch2/catch.hpp>

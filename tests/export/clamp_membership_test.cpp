@@ -35,6 +35,6 @@ TEST_CASE("clamp_membership is not derivable where the engine refuses the layers
     CHECK_FALSE(clamp_membership(s, 0).has_value());
     CHECK_FALSE(clamp_membership(s, 7).has_value());   // the middle rows would be in both clamps
     CHECK(clamp_thickness_of(R"({"loading":{"clamp_thickness":1.5}})") == 1.5);
-    CHECK(clamp_thickness_of("{}") == 15);             // physics.md's default
+    CHECK(clamp_thickness_of("{}") == 15);             // docs/model.md's default
     CHECK_FALSE(clamp_thickness_of(R"({"loading":{"clamp_thickness":"thick"}})").has_value());
 }

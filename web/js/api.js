@@ -1,4 +1,4 @@
-// The HTTP API of `rockdem serve` (shared/contract.md), as the page uses it. Every failure
+// The HTTP API of `rockdem serve` (docs/model.md), as the page uses it. Every failure
 // becomes an ApiError that carries the request, the status and the problem+json body, so the
 // page can say exactly what went wrong instead of showing an empty plot.
 

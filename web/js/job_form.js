@@ -5,7 +5,7 @@ import { ApiError, api } from './api.js';
 import { el, errorBox } from './format.js';
 import { jobFields } from './model.js';
 
-// name: the JSON path in the run configuration (physics.md §13).
+// name: the JSON path in the run configuration (docs/model.md §13).
 const FIELDS = [
   { group: 'Run and sample', name: 'seed', label: 'seed', hint: 'RNG seed of radii and insertion', placeholder: '1', type: 'int' },
   { group: 'Run and sample', name: 'sample.particles', label: 'particles N', hint: 'target count; geometry ∝ (N/20000)^⅓', placeholder: '20000', type: 'int' },

@@ -1,4 +1,4 @@
-// One beam against closed-form beam theory (physics.md §3.10): axial stiffness EA/L0,
+// One beam against closed-form beam theory (docs/model.md §3.10): axial stiffness EA/L0,
 // torsional stiffness GJ/L0, cantilever tip deflection PL³/3EI (and the Timoshenko shear term),
 // exact force and angular-momentum balance, objectivity under rigid motion, and breaking
 // exactly at f = 1.

@@ -1,4 +1,4 @@
-// Contact kernel (physics.md §4.2–§4.4) against closed-form Hertz results.
+// Contact kernel (docs/model.md §4.2–§4.4) against closed-form Hertz results.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -96,7 +96,7 @@ TEST_CASE("restitution falls as the damping constant grows", "[engine][contact]"
         previous = col.restitution;
     }
     // Small A: the Schwager–Pöschel series e ≈ 1 − C1 A α^{2/5} v^{1/5} + C2 A² α^{4/5} v^{2/5}
-    // (C1 = 1.153, C2 = 0.798, α = k_n/m_eff; physics.md §4.2) holds to a few 1e-3.
+    // (C1 = 1.153, C2 = 0.798, α = k_n/m_eff; docs/model.md §4.2) holds to a few 1e-3.
     {
         const double radius = 5, v0 = 1e-3, damping = 2;
         const double m_eff = 0.5 * 4.0 / 3.0 * M_PI * std::pow(radius, 3);

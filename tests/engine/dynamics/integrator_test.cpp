@@ -1,4 +1,4 @@
-// Velocity Verlet with quaternions (physics.md §5.3), the §5.4 time step bound, and energy
+// Velocity Verlet with quaternions (docs/model.md §5.3), the §5.4 time step bound, and energy
 // conservation of an undamped bonded sample (§3.10 iv).
 #include <catch2/catch.hpp>
 

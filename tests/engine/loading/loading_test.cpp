@@ -1,4 +1,4 @@
-// Strain-controlled compression (physics.md §6) on hand-built lattices: the closed-form
+// Strain-controlled compression (docs/model.md §6) on hand-built lattices: the closed-form
 // strength and stiffness of a simple-cubic lattice, the life cycle of a disordered sample
 // (linear start, peak, drop), the event stream, cancellation, non-finite detection, and
 // determinism per thread count (state hash).

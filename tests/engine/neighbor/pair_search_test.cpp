@@ -1,4 +1,4 @@
-// The hierarchical grid and the Verlet list against the brute-force oracle (physics.md §4.5).
+// The hierarchical grid and the Verlet list against the brute-force oracle (docs/model.md §4.5).
 #include <catch2/catch.hpp>
 
 #include <cmath>

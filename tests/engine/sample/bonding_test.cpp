@@ -1,4 +1,4 @@
-// Bonding networks (physics.md §2.3) on configurations with a known answer, and the figures.
+// Bonding networks (docs/model.md §2.3) on configurations with a known answer, and the figures.
 #include <catch2/catch.hpp>
 
 #include <cmath>

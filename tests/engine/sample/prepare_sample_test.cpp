@@ -1,4 +1,4 @@
-// Prepared samples (physics.md §2): sedimented by real dynamics, inside the container, barely
+// Prepared samples (docs/model.md §2): sedimented by real dynamics, inside the container, barely
 // overlapping, deterministic, with contact figures in stated bounds. Each preparation runs once
 // per test case (ctest runs each case in its own process).
 #include <catch2/catch.hpp>

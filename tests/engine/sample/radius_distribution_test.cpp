@@ -1,4 +1,4 @@
-// The radius sampler (physics.md §1.1) against the seed's density in closed form.
+// The radius sampler (docs/model.md §1.1) against the seed's density in closed form.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
