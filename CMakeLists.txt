@@ -50,6 +50,7 @@ add_custom_target(rockdem_build_info
 
 add_subdirectory(engine)
 add_subdirectory(service)
+add_subdirectory(web)
 
 if(ROCKDEM_BUILD_TESTS)
   enable_testing()
@@ -67,3 +68,35 @@ foreach(src ${BENCH_SOURCES})
                                               rockdem_analysis rockdem_engine)
   target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()
+
+# Installation: the binary, the page, the documentation and the systemd unit under the prefix.
+include(GNUInstallDirs)
+install(TARGETS rockdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/rockdem/web DESTINATION ${CMAKE_INSTALL_DATADIR}/rockdem)
+install(FILES README.md ARCHITECTURE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+install(FILES schema/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME schema.md)
+# The unit names the installed binary, so it is written at install time for the prefix then in
+# force (cmake --install --prefix, or /usr in the Debian package).
+install(CODE "
+  set(prefix \"\${CMAKE_INSTALL_PREFIX}\")
+  file(READ \"${CMAKE_SOURCE_DIR}/deploy/rockdem.service.in\" unit)
+  string(REPLACE \"@BINDIR@\" \"\${prefix}/${CMAKE_INSTALL_BINDIR}\" unit \"\${unit}\")
+  string(REPLACE \"@DOCDIR@\" \"\${prefix}/${CMAKE_INSTALL_DOCDIR}\" unit \"\${unit}\")
+  file(WRITE \"\$ENV{DESTDIR}\${prefix}/lib/systemd/system/rockdem.service\" \"\${unit}\")
+  message(STATUS \"Installing: \$ENV{DESTDIR}\${prefix}/lib/systemd/system/rockdem.service\")")
+
+# `cpack -G DEB` in the build tree: a Debian package of the same files. Its dependencies are
+# the shared libraries the binary links (computed by dpkg-shlibdeps) plus sqlite3 to query the
+# store. Build it from a portable build (no -DROCKDEM_NATIVE=ON) to ship it to other machines.
+set(CPACK_PACKAGE_NAME rockdem)
+set(CPACK_PACKAGE_VENDOR "rockdem")
+set(CPACK_PACKAGE_CONTACT "rockdem maintainers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "bonded-particle DEM of a porous rock under uniaxial compression, with its burst statistics")
+set(CPACK_PACKAGE_DESCRIPTION "rockdem simulates how a porous sedimentary rock breaks under uniaxial compression (bonded-sphere DEM), turns the cascade of beam breaks into burst catalogues and statistics, and serves them: SQLite store, HTTP API with job queue, a web page and the rockdem command line.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "sqlite3")
+include(CPack)

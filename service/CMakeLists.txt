@@ -37,4 +37,3 @@ file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rockdem ${CLI_SOURCES})
 target_link_libraries(rockdem PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
                                       rockdem_analysis rockdem_export rockdem_engine)
-target_compile_definitions(rockdem PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

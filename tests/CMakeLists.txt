@@ -18,7 +18,8 @@ function(rockdem_test_suite name folder)
     ROCKDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
     ROCKDEM_BINARY="$<TARGET_FILE:rockdem>"
-    ROCKDEM_TEST_VERSION="${PROJECT_VERSION}")
+    ROCKDEM_TEST_VERSION="${PROJECT_VERSION}"
+    ROCKDEM_TEST_NATIVE=$<BOOL:${ROCKDEM_NATIVE}>)
   add_dependencies(${name} rockdem)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        PROPERTIES TIMEOUT 900)
@@ -40,7 +41,7 @@ add_test(NAME test_names_are_ctest_safe
 
 # The page (web/) under node: its arithmetic (tests/web/units.test.mjs), and its browser test
 # (tests/web/browser.test.mjs): headless Chromium, driven by playwright-core from web/node_modules,
-# against a real `rockdem serve` with a small finished run. The browser test is registered only
+# against a real, installed `rockdem serve` with a small finished run. The browser test is registered only
 # once the HTTP layer has sources, so the tree tests green before the service lands.
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE)
@@ -51,8 +52,26 @@ if(ROCKDEM_HTTP_SOURCES)
   if(NOT NODE_EXECUTABLE)
     message(FATAL_ERROR "the web_browser test needs node (deploy/setup.sh installs nodejs)")
   endif()
+  # The browser test runs against an install into a temporary prefix (tests/install/installed_page.sh).
   add_test(NAME web_browser
-    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser.test.mjs
-            --binary $<TARGET_FILE:rockdem> --source ${CMAKE_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/web)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_page.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web)
   set_tests_properties(web_browser PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  # The page with a script or the plot library missing still lists the runs and shows the failure.
+  add_test(NAME web_page_survives_missing_scripts
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/page_failure.test.mjs
+            --binary $<TARGET_FILE:rockdem> --web ${ROCKDEM_WEB_OUT} --source ${CMAKE_SOURCE_DIR})
+  set_tests_properties(web_page_survives_missing_scripts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
+# The repository alone: no path outside it (tests/repo/self_contained.sh).
+add_test(NAME repository_is_self_contained_and_configures_alone
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/self_contained.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(repository_is_self_contained_and_configures_alone PROPERTIES TIMEOUT 300)
+# The Debian package built from this tree and inspected (tests/install/deb_package.sh).
+find_program(DPKG_DEB_EXECUTABLE dpkg-deb)
+if(DPKG_DEB_EXECUTABLE)
+  add_test(NAME debian_package_declares_its_dependencies_and_holds_the_page
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deb)
+  set_tests_properties(debian_package_declares_its_dependencies_and_holds_the_page PROPERTIES TIMEOUT 300)
 endif()

@@ -61,7 +61,7 @@ int run_serve(const Args& args) {
     std::optional<std::filesystem::path> web;
     if (auto w = args.get("web")) web = *w;
     try {
-        server.web_dir = http::find_web_dir(web, ROCKDEM_SOURCE_DIR);
+        server.web_dir = http::find_web_dir(web);
     } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
     }
@@ -108,11 +108,12 @@ ROCKDEM_COMMAND(Command{
     "the HTTP service with its job queue and the static page",
     "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
     "                     [--max-particles N] [--max-body BYTES] [--web DIR]\n\n"
-    "Serves the HTTP API of docs/model.md (GET /openapi.json describes it) and the page in web/\n"
-    "at /. Jobs are stored in the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it:\n"
-    "running jobs end at their next step as failed with an 'interrupted' error (their events stay).\n"
-    "A job whose process died (SIGKILL, crash) is re-queued once when the service starts again and\n"
-    "failed after a second death.",
+    "Serves the HTTP API (docs/model.md §15; GET /openapi.json describes it) and the page at /,\n"
+    "found beside the executable (../share/rockdem/web) unless --web names it. Jobs are stored in\n"
+    "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: running jobs end at\n"
+    "their next step as failed with an 'interrupted' error (their events stay). A job whose\n"
+    "process died (SIGKILL, crash) is re-queued once when the service starts again and failed\n"
+    "after a second death.",
     {{"db", true, "store file (default rockdem.sqlite)"},
      {"host", true, "address to listen on (default 127.0.0.1, loopback only)"},
      {"port", true, "TCP port (default 8080; 0 = any free port, printed on stderr)"},
@@ -120,7 +121,7 @@ ROCKDEM_COMMAND(Command{
      {"token", true, "require Authorization: Bearer TOKEN on POST (default $ROCKDEM_TOKEN)"},
      {"max-particles", true, "largest sample.particles a job may ask for (default 200000)"},
      {"max-body", true, "largest request body in bytes (default 1048576)"},
-     {"web", true, "directory of the page (default: web/ of the source tree or the install)"}},
+     {"web", true, "directory of the page (default $ROCKDEM_WEB_DIR, else ../share/rockdem/web beside the executable)"}},
     0,
     run_serve});
 

@@ -217,8 +217,7 @@ void HttpServer::serve() { impl_->server.listen_after_bind(); }
 
 void HttpServer::stop() { impl_->server.stop(); }
 
-std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& requested,
-                                   const std::filesystem::path& source_dir) {
+std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& requested) {
     namespace fs = std::filesystem;
     auto has_page = [](const fs::path& d) { return fs::is_regular_file(d / "index.html"); };
     if (requested) {
@@ -228,7 +227,6 @@ std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& r
     }
     std::vector<fs::path> candidates;
     if (const char* env = std::getenv("ROCKDEM_WEB_DIR")) candidates.emplace_back(env);
-    if (!source_dir.empty()) candidates.push_back(source_dir / "web");
     std::error_code ec;
     auto exe = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) candidates.push_back(exe.parent_path().parent_path() / "share" / "rockdem" / "web");

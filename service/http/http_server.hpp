@@ -44,10 +44,11 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// The page's directory: `requested` when given (must exist), else the first existing of
-/// $ROCKDEM_WEB_DIR, `<source_dir>/web` (a build tree) and `<binary>/../share/rockdem/web`
-/// (an installed tree, the Docker image). Empty when none exists.
-std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& requested,
-                                   const std::filesystem::path& source_dir);
+/// The page's directory: `requested` when given (must hold index.html), else the first of
+/// $ROCKDEM_WEB_DIR and `<directory of the executable>/../share/rockdem/web` that holds one —
+/// the build tree (build/service/rockdem, build/share/rockdem/web) and an install
+/// (<prefix>/bin/rockdem, <prefix>/share/rockdem/web) alike; never the source tree. Empty when
+/// none exists.
+std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& requested);
 
 }  // namespace rockdem::http

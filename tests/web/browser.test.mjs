@@ -4,6 +4,7 @@
 // the job form, saving a screenshot of each. No mock: every answer comes from the service.
 //
 //   node tests/web/browser.test.mjs --binary build/service/rockdem --source . --out build/tests/web
+//       [--expect-page-from DIR]   (the service must say it serves the page from DIR)
 //
 // Environment: ROCKDEM_WEB_TEST_CONFIG (JSON) replaces the small run's configuration;
 // CHROMIUM (default /usr/bin/chromium) names the browser.
@@ -25,6 +26,7 @@ function argument(name, fallback) {
 const SOURCE = resolve(argument('source', new URL('../..', import.meta.url).pathname));
 const BINARY = resolve(argument('binary', join(SOURCE, 'build/service/rockdem')));
 const OUT = resolve(argument('out', join(SOURCE, 'build/tests/web')));
+const EXPECT_PAGE_FROM = argument('expect-page-from', null);
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // N ≈ 300 prepares in seconds; the faster loading keeps the run short while it still fails by
 // the stress drop like a full-size sample.
@@ -51,7 +53,7 @@ function freePort() {
   });
 }
 
-const ctx = { server: null, exited: null, base: '', browser: null, page: null, job: null, runId: null, tmp: '', pageErrors: [] };
+const ctx = { server: null, exited: null, base: '', browser: null, page: null, job: null, runId: null, tmp: '', pageErrors: [], log: '' };
 
 async function api(method, path, body) {
   const r = await fetch(`${ctx.base}${path}`, {
@@ -95,11 +97,16 @@ before(async () => {
     { cwd: ctx.tmp, stdio: ['ignore', 'pipe', 'pipe'] });
   ctx.server.stdout.pipe(log);
   ctx.server.stderr.pipe(log);
+  ctx.server.stderr.on('data', (chunk) => { ctx.log += chunk; });
   ctx.server.on('exit', (code, signal) => { ctx.exited = signal ?? `code ${code}`; });
   // Never leave the service behind, also when ctest's timeout or ^C ends this process.
   process.on('exit', () => { if (!ctx.exited) ctx.server.kill('SIGKILL'); });
   for (const sig of ['SIGTERM', 'SIGINT']) process.on(sig, () => process.exit(1));
   await waitFor('GET /healthz → 200', async () => (await fetch(`${ctx.base}/healthz`)).status === 200, 30_000, 200);
+  if (EXPECT_PAGE_FROM) {
+    await waitFor('the service to name its page directory', async () => /page from |no web page found/.test(ctx.log), 10_000, 100);
+    assert.ok(ctx.log.includes(`page from ${resolve(EXPECT_PAGE_FROM)}`), `rockdem serve must serve the page from ${EXPECT_PAGE_FROM}: ${ctx.log}`);
+  }
 
   const require = createRequire(join(SOURCE, 'web/package.json'));
   const { chromium } = require('playwright-core');
@@ -124,12 +131,12 @@ after(async () => {
   if (ctx.tmp) rmSync(ctx.tmp, { recursive: true, force: true });
 });
 
-test('the service serves the page and uPlot from web/', async () => {
+test('the service serves the page and the uPlot copied at build time', async () => {
   const index = await fetch(`${ctx.base}/`);
   assert.equal(index.status, 200, 'GET /');
   assert.match(await index.text(), /<main id="view"/, 'GET / is web/index.html');
   const uplot = await fetch(`${ctx.base}/vendor/uplot/uPlot.esm.js`);
-  assert.equal(uplot.status, 200, 'GET /vendor/uplot/uPlot.esm.js (web/node_modules/uplot/dist)');
+  assert.equal(uplot.status, 200, 'GET /vendor/uplot/uPlot.esm.js (copied from web/node_modules/uplot/dist by the build)');
   assert.match(uplot.headers.get('content-type') ?? '', /javascript/, 'ES modules need a JavaScript content type');
 });
 
