@@ -1,14 +1,44 @@
 // One page, hash routes: #/runs (the list), #/runs/<id>[?tc=T] (one run), #/new (the job form).
 // Each view mounts into <main> and returns its cleanup (stopping its pollers) for the next route.
+// Only the runs list is imported statically: the run's page (with the plot library) and the form
+// are loaded when first shown, so a script that fails to load costs its own view, not the list.
 import { api } from './api.js';
 import { errorBox } from './format.js';
-import { mountJobForm } from './job_form.js';
-import { mountRunDetail } from './run_detail.js';
 import { mountRunsList } from './runs_list.js';
+
+const lazyViews = {
+  run: { path: 'js/run_detail.js', load: () => import('./run_detail.js'), mount: (m, view, r) => m.mountRunDetail(view, r) },
+  new: { path: 'js/job_form.js', load: () => import('./job_form.js'), mount: (m, view) => m.mountJobForm(view) },
+};
 
 const view = document.getElementById('view');
 const banner = document.getElementById('banner');
 let cleanup = () => {};
+let routeSerial = 0;
+
+function showFailure(error, context) {
+  banner.hidden = false;
+  banner.replaceChildren(errorBox(error, context));
+}
+
+// A view whose script is loaded on demand; a failed load shows what failed where the view would be.
+async function mountLazy(spec, r, serial) {
+  let module;
+  try {
+    module = await spec.load();
+  } catch (e) {
+    if (serial !== routeSerial) return;
+    view.replaceChildren(errorBox(new Error(`the script ${spec.path} failed to load (${e?.message ?? e}); the runs list still works`), 'This page failed'));
+    return;
+  }
+  if (serial !== routeSerial) return;  // the reader went elsewhere meanwhile
+  try {
+    cleanup = spec.mount(module, view, r);
+  } catch (e) {
+    view.replaceChildren(errorBox(e, 'This page failed'));
+    console.error(e);
+  }
+}
 
 export function parseRoute(hash) {
   const raw = hash.replace(/^#/, '') || '/runs';
@@ -30,10 +60,10 @@ function route() {
   }
   document.title = r.name === 'run' ? `rockdem — run #${r.id}` : r.name === 'new' ? 'rockdem — new run' : 'rockdem — runs';
   window.scrollTo(0, 0);
+  const serial = ++routeSerial;
   try {
     if (r.name === 'runs') cleanup = mountRunsList(view);
-    else if (r.name === 'run') cleanup = mountRunDetail(view, r);
-    else if (r.name === 'new') cleanup = mountJobForm(view);
+    else if (lazyViews[r.name]) mountLazy(lazyViews[r.name], r, serial);
     else view.replaceChildren(errorBox(new Error(`no page at #${r.path}; try #/runs`), 'Not found'));
   } catch (e) {
     view.replaceChildren(errorBox(e, 'This page failed'));
@@ -56,19 +86,23 @@ async function checkHealth() {
 }
 
 // Errors nobody caught still reach the researcher's eyes, not just the console.
-window.addEventListener('unhandledrejection', (ev) => {
-  banner.hidden = false;
-  banner.replaceChildren(errorBox(ev.reason, 'Unexpected error'));
-});
-window.addEventListener('error', (ev) => {
-  banner.hidden = false;
-  banner.replaceChildren(errorBox(ev.error ?? ev.message, 'Unexpected error'));
-});
+window.addEventListener('unhandledrejection', (ev) => showFailure(ev.reason, 'Unexpected error'));
+window.addEventListener('error', (ev) => showFailure(ev.error ?? ev.message, 'Unexpected error'));
+// A library that failed to load (plots.js reports uPlot) stays visible on every view.
+let loadFailure = null;
+window.addEventListener('rockdem:load-failure', (ev) => { loadFailure = ev.detail; showFailure(loadFailure, 'Not loaded'); });
 
 window.addEventListener('hashchange', () => {
   banner.hidden = true;
+  if (loadFailure) showFailure(loadFailure, 'Not loaded');
   route();
 });
+window.rockdemStarted = true;  // index.html's fallback checks it
 route();
+// Load the other views' scripts now, so a script or library that cannot load is reported while
+// the reader is still on the list, not only when a run is opened.
+for (const spec of Object.values(lazyViews)) {
+  spec.load().catch((e) => showFailure(new Error(`the script ${spec.path} failed to load (${e?.message ?? e})`), 'Not loaded'));
+}
 checkHealth();
 setInterval(checkHealth, 15000);

@@ -2,9 +2,31 @@
 // σ(ε) with burst sizes as bars at their strain (seed Fig. 2), log-log densities with the fits
 // (Fig. 3), and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Each builder fills one container, records how many
 // data points it drew in data-points (the browser test reads it), and follows the container's width.
-import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { COLORS } from './colors.js';
 import { logTick, num } from './format.js';
+
+// uPlot is loaded here, not imported statically: if it fails to load, this module (and the run's
+// page with its figures and tables) still works, and every plot says why it is missing.
+const UPLOT_PATH = '../vendor/uplot/uPlot.esm.js';
+export let plotLibraryError = null;
+const uPlot = await import(UPLOT_PATH).then((m) => m.default, (e) => {
+  plotLibraryError = new Error(`the plot library (vendor/uplot/uPlot.esm.js) failed to load: ${e?.message ?? e}`);
+  window.dispatchEvent(new CustomEvent('rockdem:load-failure', { detail: plotLibraryError }));
+  return null;
+});
+
+// A plot that cannot be drawn without uPlot: says so, and marks the container for the tests.
+function plotUnavailable(container) {
+  disposePlot(container);
+  container.dataset.points = '0';
+  container.dataset.state = 'failed';
+  container.replaceChildren();
+  const note = document.createElement('div');
+  note.className = 'plot-empty error-box';
+  note.setAttribute('role', 'alert');
+  note.textContent = `Plot not drawn: ${plotLibraryError.message}. The figures and tables beside it are unaffected.`;
+  container.append(note);
+}
 
 export { COLORS };
 
@@ -133,6 +155,7 @@ function averageWindowFor(n, seedWindow) {
 
 // Seed Fig. 2. curve: {strain, stress, broken}; bursts: [{strain, size}]; peakStrain marks ε_c.
 export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logSizes = false, averageWindow = 50 } = {}) {
+  if (!uPlot) return plotUnavailable(container);
   const burstRows = bursts
     .map((b) => [Number(b.strain), Number(b.size)])
     .filter(([e, s]) => Number.isFinite(e) && s > 0)
@@ -227,6 +250,7 @@ function annotate(labels) {
 // Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel}].
 // time: durations and waiting times, labelled in steps below and in t_c above.
 export function drawDensity(container, { symbol, unit, series, time = false, tc, timeUnit = 'step' }) {
+  if (!uPlot) return plotUnavailable(container);
   const shown = series.filter((s) => s.bins.length);
   if (!shown.length) {
     emptyPlot(container, `No ${symbol} values to bin for this run.`);
@@ -271,6 +295,7 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc,
 // Seed Fig. 4a: ⟨E⟩(Δ) on the left axis, ⟨T⟩(Δ) on the right, log-log, with the fitted lines.
 // series: [{label, color, axis: 'E'|'T', points: [{x, y}], line: [[x, y]], lineLabel, dash}]
 export function drawScaling(container, { series, tc, timeUnit = 'step' }) {
+  if (!uPlot) return plotUnavailable(container);
   const shown = series.filter((s) => s.points.length);
   if (!shown.length) {
     emptyPlot(container, 'No conditional averages ⟨E⟩(Δ), ⟨T⟩(Δ) for this run.');
