@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
         return kOk;
     }
     if (name == "--version") {
-        std::cout << "rockdem " << rockdem::version() << " (commit " << rockdem::git_commit() << ")\n";
+        std::cout << "rockdem " << rockdem::version() << " (commit " << rockdem::git_commit() << ")\n"
+                  << "built with " << rockdem::build_flags() << "\n";
         return kOk;
     }
     const Command* cmd = nullptr;

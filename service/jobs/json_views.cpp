@@ -75,7 +75,8 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
                          {"load_seconds", or_null(run.load_seconds)},
                          {"wall_seconds", or_null(run.wall_seconds)}}},
             {"provenance", {{"version", p.version}, {"git_commit", p.git_commit}, {"host", p.host},
-                            {"pid", p.pid}, {"threads", p.threads}}}};
+                            {"pid", p.pid}, {"threads", p.threads},
+                            {"build_flags", p.build_flags.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.build_flags)}}}};
 }
 
 nlohmann::json event_json(const store::StoredBreak& e) {

@@ -40,13 +40,14 @@ ProcessIdentity current_process();
 /// cannot be shared between hosts, so nothing elsewhere can still be writing to it.
 bool is_alive(const ProcessIdentity& who);
 
-/// Where a run's results came from (runs.version, git_commit, host, pid, threads).
+/// Where a run's results came from (runs.version, git_commit, host, pid, threads, build_flags).
 struct Provenance {
     std::string version;            ///< rockdem::version()
     std::string git_commit;         ///< rockdem::git_commit(), "unknown" outside a checkout
     std::string host;
     int64_t pid = 0;
     int threads = 0;                ///< engine threads (0 for imported runs)
+    std::string build_flags;        ///< rockdem::build_flags() of the writer; empty for older runs
 };
 
 /// What begin_run needs; the store adds the id, status 'running', timestamps and provenance.

@@ -14,7 +14,7 @@ namespace {
 constexpr const char* kRunColumns =
     "id, sample_id, kind, config, tc, time_unit, status, reason, created_at, finished_at, sample_reused, "
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
-    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps";
+    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -30,7 +30,8 @@ RunRecord read_run(const Stmt& s) {
     r.finished_at = s.opt_text(9);
     r.sample_reused = s.int64(10) != 0;
     r.source = s.opt_text(11).value_or("");
-    r.provenance = {s.text(12), s.text(13), s.text(14), s.int64(15), static_cast<int>(s.int64(17))};
+    r.provenance = {s.text(12), s.text(13), s.text(14), s.int64(15), static_cast<int>(s.int64(17)),
+                    s.opt_text(29).value_or("")};
     r.writer = {s.int64(15), s.text(14), s.text(16)};
     r.dt = s.opt_real(18);
     r.prepare_seconds = s.opt_real(19);
@@ -94,8 +95,8 @@ int64_t insert_run(Db& db, const NewRun& run, RunStatus status) {
     auto me = current_process();
     Stmt s(db,
            "INSERT INTO runs (sample_id, kind, config, tc, time_unit, status, sample_reused, source, version, "
-           "git_commit, host, pid, process_token, threads, dt) "
-           "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)");
+           "git_commit, host, pid, process_token, threads, dt, build_flags) "
+           "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16)");
     s.bind(1, run.sample_id)
         .bind(2, name(run.kind))
         .bind(3, run.config_json)
@@ -110,7 +111,8 @@ int64_t insert_run(Db& db, const NewRun& run, RunStatus status) {
         .bind(12, me.pid)
         .bind(13, me.token)
         .bind(14, run.threads)
-        .bind(15, run.dt);
+        .bind(15, run.dt)
+        .bind(16, std::string(build_flags()));
     s.run();
     return sqlite3_last_insert_rowid(db.handle());
 }
@@ -196,7 +198,7 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
     auto me = current_process();
     Stmt u(db,
            "UPDATE runs SET status = 'running', sample_id = ?2, sample_reused = ?3, threads = ?4, dt = ?5, "
-           "version = ?6, git_commit = ?7, host = ?8, pid = ?9, process_token = ?10 "
+           "version = ?6, git_commit = ?7, host = ?8, pid = ?9, process_token = ?10, build_flags = ?11 "
            "WHERE id = ?1 AND status = 'queued'");
     u.bind(1, run_id)
         .bind(2, start.sample_id)
@@ -208,6 +210,7 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
         .bind(8, me.host)
         .bind(9, me.pid)
         .bind(10, me.token)
+        .bind(11, std::string(build_flags()))
         .run();
     tx.commit();
 }

@@ -22,6 +22,10 @@ TEST_CASE("a run records its provenance and, at the end, its summary", "[store][
     CHECK(run->kind == RunKind::simulated);
     CHECK(run->provenance.version == version());
     CHECK(run->provenance.git_commit == git_commit());
+    // The build's flags are recorded with the run, and they say whether it is a native build.
+    CHECK(run->provenance.build_flags == build_flags());
+    CHECK(run->provenance.build_flags.find("-O") != std::string::npos);
+    CHECK((run->provenance.build_flags.find("-march=native") != std::string::npos) == bool(ROCKDEM_TEST_NATIVE));
     CHECK(run->provenance.pid == getpid());
     CHECK(run->provenance.threads == 1);
     CHECK_FALSE(run->provenance.host.empty());
