@@ -6,7 +6,8 @@
 # See deploy/README.md.
 
 # --- build: the binary (portable: no -march=native, since the image runs on other CPUs) and
-# the page's one runtime package (uPlot, pinned by web/package-lock.json).
+# the page with its one runtime package (uPlot, pinned by web/package-lock.json), installed
+# under /usr/local by cmake --install.
 FROM debian:12 AS build
 RUN apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
         build-essential cmake pkg-config git ca-certificates \
@@ -15,16 +16,21 @@ RUN apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq 
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # Only what the build reads (no build/ trees or node_modules from the host).
-COPY CMakeLists.txt /src/
+COPY CMakeLists.txt README.md ARCHITECTURE.md /src/
+COPY cmake /src/cmake
+COPY docs /src/docs
+COPY deploy/rockdem.service.in /src/deploy/
 COPY engine /src/engine
 COPY service /src/service
 COPY schema /src/schema
 COPY bench /src/bench
-COPY web/index.html web/style.css web/package.json web/package-lock.json /src/web/
+COPY web/CMakeLists.txt web/index.html web/style.css web/package.json web/package-lock.json /src/web/
 COPY web/js /src/web/js
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DROCKDEM_NATIVE=OFF -DROCKDEM_BUILD_TESTS=OFF \
-    && cmake --build /build -j"$(nproc)" --target rockdem
+# npm first: the build copies uPlot from web/node_modules into the page it installs.
 RUN cd web && npm ci --omit=dev --no-audit --no-fund --loglevel=error
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DROCKDEM_NATIVE=OFF -DROCKDEM_BUILD_TESTS=OFF \
+    && cmake --build /build -j"$(nproc)" --target rockdem rockdem_web \
+    && cmake --install /build --prefix /usr/local
 
 # --- run: the binary, the page under /usr/local/share/rockdem/web (where `rockdem serve` looks
 # next to an installed binary), runtime libraries only, an unprivileged user.
@@ -34,10 +40,9 @@ RUN apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq 
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --home-dir /data --shell /usr/sbin/nologin rockdem \
     && mkdir -p /data && chown rockdem:rockdem /data
-COPY --from=build /build/service/rockdem /usr/local/bin/rockdem
-COPY --from=build /src/web/index.html /src/web/style.css /usr/local/share/rockdem/web/
-COPY --from=build /src/web/js /usr/local/share/rockdem/web/js
-COPY --from=build /src/web/node_modules/uplot/dist /usr/local/share/rockdem/web/node_modules/uplot/dist
+COPY --from=build /usr/local/bin/rockdem /usr/local/bin/rockdem
+COPY --from=build /usr/local/share/rockdem /usr/local/share/rockdem
+COPY --from=build /usr/local/share/doc/rockdem /usr/local/share/doc/rockdem
 USER rockdem
 VOLUME /data
 WORKDIR /data

@@ -29,18 +29,12 @@ patterns=(
   "(^|[^/_a-z])contract\\.md"
 )
 self="tests/repo/self_contained.sh"
+args=()
+for p in "${patterns[@]}"; do args+=(-e "$p"); done
+existing=()
+for f in "${files[@]}"; do [ "$f" != "$self" ] && [ -f "$src/$f" ] && existing+=("$f"); done
 found=0
-for f in "${files[@]}"; do
-  [ "$f" = "$self" ] && continue
-  [ -f "$src/$f" ] || continue
-  for p in "${patterns[@]}"; do
-    if grep -I -n -E -- "$p" "$src/$f" >/tmp/self_contained_hit.$$ 2>/dev/null; then
-      sed "s|^|$f:|" /tmp/self_contained_hit.$$ >&2
-      found=1
-    fi
-  done
-done
-rm -f /tmp/self_contained_hit.$$
+if (cd "$src" && grep -I -n -E "${args[@]}" -- "${existing[@]}") >&2; then found=1; fi
 [ $found -eq 0 ] || fail "the lines above point outside the repository"
 
 # 2. A copy with nothing beside it configures, and every absolute path the build uses is inside
@@ -53,7 +47,7 @@ mkdir -p "$clone"
 [ -f "$clone/CMakeLists.txt" ] || fail "the copy has no CMakeLists.txt"
 cmake -S "$clone" -B "$clone/build" -DROCKDEM_BUILD_TESTS=ON >"$tmp/configure.log" 2>&1 \
   || { cat "$tmp/configure.log" >&2; fail "a copy of the repository alone does not configure"; }
-outside=$(grep -rhoE "$tmp/[^\" ;)'<>]*" "$clone/build" --include='*.make' --include='*.cmake' \
+outside=$(grep -rhoE "$tmp/[^\\\" ;)'<>]*" "$clone/build" --include='*.make' --include='*.cmake' \
             --include='Makefile' --include='*.txt' 2>/dev/null \
           | sort -u | while read -r p; do
               n=$(realpath -m "$p")
