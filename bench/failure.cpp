@@ -183,8 +183,8 @@ int main(int argc, char** argv) try {
     LoadingSetup setup = resolve_setup(sample, config);
     setup.contacts = o.contacts;
     LoadingSimulation sim(sample, config, setup);
-    StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
-                          setup.ramp_steps);
+    StressMonitor monitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
+                          config.loading.max_strain, setup.ramp_steps);
     FailureSink sink;
     const double load0 = bench::load_average();
     const auto t0 = std::chrono::steady_clock::now();

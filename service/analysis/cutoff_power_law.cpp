@@ -206,9 +206,11 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
     fit.log_likelihood = -r.value * n;
     fit.converged = r.converged;
     fit.evaluations = r.evaluations;
-    fit.cutoff_at_bound = fit.model.log_cutoff > bounds.v_hi - 0.05;
     check_bound(fit.at_bound, "cutoff", fit.model.log_cutoff, bounds.v_lo, bounds.v_hi, 0.05, std::exp(bounds.v_lo),
                 std::exp(bounds.v_hi));
+    // One answer: the flag is the bound list's, at either end (a cutoff at its lower bound is
+    // as unresolved as one at its upper bound).
+    fit.cutoff_at_bound = hits_parameter(fit.at_bound, "cutoff");
     if (opt.free_shape)
         check_bound(fit.at_bound, "shape", std::log(fit.model.shape), bounds.lc_lo, bounds.lc_hi, 0.02, 0.1, 5.0);
     return fit;

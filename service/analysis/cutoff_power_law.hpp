@@ -36,7 +36,7 @@ double cutoff_log_likelihood(const TailCells& cells, const CutoffModel& m);
 struct CutoffFit {
     CutoffModel model;
     double log_likelihood = 0;
-    bool cutoff_at_bound = false;   ///< ln x* ended at the upper bound: no cutoff resolved
+    bool cutoff_at_bound = false;   ///< ln x* ended at a bound (either; see at_bound): no cutoff resolved
     /// Every parameter that ended at a bound: "cutoff" (ln x* within 0.05 of either end) and,
     /// with a free shape, "shape" (ln c within 0.02 of ln 0.1 or ln 5). With the cutoff at its
     /// upper bound the shape is not constrained by the data at all.

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "analysis/cutoff_power_law.hpp"
 #include "analysis/likelihood_ratio.hpp"
@@ -98,6 +100,27 @@ private:
 
 }  // namespace
 
+json unreliable_reasons(const PowerLawFit& pl, const TailCells& cells, const CutoffFit& fit) {
+    // docs/model.md §8.5: too few values, too little range, or a cutoff form that degenerated.
+    json reasons = json::array();
+    auto text = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g", v);
+        return std::string(buf);
+    };
+    if (pl.n < kReliableMinTail)
+        reasons.push_back("only " + std::to_string(pl.n) + " values in the fitted tail (fewer than " +
+                          std::to_string(kReliableMinTail) + ")");
+    if (cells.max_x < kReliableMinSpan * pl.xmin)
+        reasons.push_back("the tail spans less than a decade (max/xmin = " + text(cells.max_x / pl.xmin) + ")");
+    const double cutoff = std::exp(fit.model.log_cutoff);
+    bool cutoff_low = cutoff < pl.xmin;
+    for (const auto& h : fit.at_bound)
+        if (h.parameter == "cutoff" && !h.upper) cutoff_low = true;
+    if (cutoff_low) reasons.push_back("the cutoff (" + text(cutoff) + ") lies below xmin (" + text(pl.xmin) + ")");
+    return reasons;
+}
+
 json analyse_distribution(std::span<const double> values, std::span<const int> group, int groups,
                           const DistributionOptions& opt) {
     json out;
@@ -180,6 +203,9 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
                   {"converged", seed_form.converged},
                   {"bootstrap", static_cast<int>(b_a.size())},
                   {"bootstrap_unit", groups >= 2 && !group.empty() ? "run" : "burst"}};
+    const auto reasons = unreliable_reasons(pl, cells, seed_form);
+    out["fit"]["reliable"] = reasons.empty();
+    out["fit"]["unreliable"] = reasons;
     out["power_law"] = {{"alpha", pl.alpha},
                         {"sigma", pl.sigma},
                         {"alpha_err_bootstrap", finite_or_null(e_alpha.sd)},

@@ -13,10 +13,19 @@
 #include <span>
 #include <vector>
 
+#include "analysis/cutoff_power_law.hpp"
 #include "analysis/power_law.hpp"
 #include "analysis/tail_cells.hpp"
 
 namespace rockdem::analysis {
+
+/// A fit is reliable (docs/model.md §8.5) with at least this many values in its tail ...
+inline constexpr int64_t kReliableMinTail = 50;
+/// ... spanning at least this factor above xmin (one decade) ...
+inline constexpr double kReliableMinSpan = 10;
+/// ... and a cutoff not below xmin nor at its lower bound. The reasons a fit falls short,
+/// as the answer's "unreliable" list (empty = reliable).
+nlohmann::json unreliable_reasons(const PowerLawFit& pl, const TailCells& cells, const CutoffFit& fit);
 
 struct DistributionOptions {
     bool discrete = false;

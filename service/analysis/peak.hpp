@@ -1,10 +1,11 @@
 #pragma once
-// The stress peak that splits pre- from post-peak bursts (docs/model.md §6.3, §7.4): the maximum of
-// the curve smoothed by a centred moving average, so that wave noise does not pick a spike.
+// The stress peak that splits pre- from post-peak bursts (docs/model.md §6.3, §7.4): rockdem's one
+// definition (rockdem/peak.hpp, the engine's), applied to a curve.
 #include <optional>
 #include <span>
 
 #include "analysis/event_point.hpp"
+#include "rockdem/peak.hpp"
 
 namespace rockdem::analysis {
 
@@ -14,12 +15,13 @@ struct Peak {
     double stress = 0;      ///< σ_c of the smoothed curve
 };
 
-/// Default smoothing window of §6.3: about 1000 steps.
-inline constexpr int64_t kPeakWindowSteps = 1000;
+/// The window of §6.3 (rockdem::kPeakWindowSteps, 1000 steps).
+inline constexpr int64_t kPeakWindowSteps = rockdem::kPeakWindowSteps;
 
-/// Peak of `curve` (rows sorted by step) smoothed with a centred moving average over all rows
-/// with |step_j − step_i| ≤ window_steps/2. Empty curve → nullopt. Throws std::invalid_argument
-/// when rows are not sorted by step or window_steps < 0.
+/// Peak of `curve` (rows sorted by step) as rockdem::PeakTracker defines it: the largest mean
+/// over the rows in a window (s − W, s] once s ≥ W, at the window's middle row. A curve shorter
+/// than the window → nullopt. Throws std::invalid_argument when rows are not sorted by step or
+/// window_steps < 1.
 std::optional<Peak> find_peak(std::span<const CurveRow> curve, int64_t window_steps = kPeakWindowSteps);
 
 }  // namespace rockdem::analysis

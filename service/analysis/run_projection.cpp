@@ -66,6 +66,10 @@ std::vector<EventPoint> load_event_points(const store::Store& store, int64_t run
 }
 
 std::optional<Peak> load_peak(const store::Store& store, int64_t run_id) {
+    // The stored peak when the run has one (the engine's, or the store's from the same
+    // definition); a run still going is split at the peak of its curve so far.
+    if (auto run = store.get_run(run_id); run && run->peak_step && run->peak_strain && run->peak_stress)
+        return Peak{*run->peak_step, *run->peak_strain, *run->peak_stress};
     auto stored = store.load_curve(run_id);
     std::vector<CurveRow> curve;
     curve.reserve(stored.size());

@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace rockdem::analysis {
@@ -68,8 +69,31 @@ struct QuantityRows {
     bool in_tc;
 };
 
-void distribution_rows(std::vector<Row>& rows, const json& phase, const QuantityRows& q, std::optional<double> tc) {
+// A fit the answer marks unreliable (docs/model.md §8.5) stays out of the table; its numbers
+// and reasons go to the notes under it.
+bool unreliable(const json& fit) { return at(fit, {"reliable"}).is_boolean() && !fit["reliable"].get<bool>(); }
+
+std::string reasons_of(const json& fit) {
+    std::string r;
+    for (const auto& x : at(fit, {"unreliable"}))
+        if (x.is_string()) r += (r.empty() ? "" : "; ") + x.get<std::string>();
+    return r;
+}
+
+void distribution_rows(std::vector<Row>& rows, std::vector<std::string>& notes, const json& phase, const char* phase_name,
+                       const QuantityRows& q, std::optional<double> tc) {
     const json& fit = at(phase, {q.quantity, "fit"});
+    if (unreliable(fit)) {
+        const std::string n = fmt(number(at(fit, {"n"})), "%.0f");
+        for (auto [label, seed] : {std::pair{q.exponent, q.seed_exponent}, std::pair{q.shape, q.seed_shape},
+                                   std::pair{q.cutoff, q.seed_cutoff}})
+            rows.push_back({label, "— (unreliable fit)", kNone, fmt(number(at(fit, {"xmin"}))), n, seed});
+        notes.push_back(std::string(phase_name) + " " + q.quantity + ": " + q.exponent + " = " +
+                        fmt(number(at(fit, {"exponent"}))) + " ± " + fmt_err(number(at(fit, {"exponent_err"}))) +
+                        ", cutoff " + fmt(number(at(fit, {"cutoff"}))) + ", shape " + fmt(number(at(fit, {"shape"}))) +
+                        " — not shown: " + reasons_of(fit));
+        return;
+    }
     const std::string xmin = fmt(number(at(fit, {"xmin"})));
     const std::string n = fmt(number(at(fit, {"n"})), "%.0f");
     auto mark = [&](std::string s, const char* parameter) {
@@ -114,7 +138,10 @@ std::string d2_of(const json& phase) {
 std::string stats_markdown(const json& s) {
     const json& phases = at(s, {"phases"});
     const bool has_pre = at(phases, {"pre"}).is_object();
-    const char* main_phase = has_pre ? "pre" : "all";
+    // The table's phase: pre-peak as the seed reports, else the one phase the answer holds
+    // (`--phase post`), else all.
+    const bool only_post = !has_pre && !at(phases, {"all"}).is_object() && at(phases, {"post"}).is_object();
+    const char* main_phase = has_pre ? "pre" : only_post ? "post" : "all";
     const json& P = at(phases, {main_phase});
     const json& all = at(phases, {"all"});
     const json& post = at(phases, {"post"});
@@ -122,6 +149,7 @@ std::string stats_markdown(const json& s) {
     const std::size_t runs = at(s, {"runs"}).is_array() ? s["runs"].size() : 0;
 
     std::vector<Row> rows;
+    std::vector<std::string> notes;
     std::optional<double> bursts_all = number(at(all, {"bursts"}));
     rows.push_back({"bursts per sample (all phases)", runs && bursts_all ? fmt(*bursts_all / runs) : kNone, kNone, kNone,
                     fmt(bursts_all, "%.0f"), "2000–2200"});
@@ -130,20 +158,25 @@ std::string stats_markdown(const json& s) {
     rows.push_back({"post-peak share of broken beams",
                     percent(number(at(post, {"breaks"})), number(at(all, {"breaks"}))), kNone, kNone, kNone,
                     "≈ 12 %"});
-    distribution_rows(rows, P, {"size", "size exponent τ", "size shape c", "size cutoff Δ*", "2.22", "1.5", "1200", false}, tc);
-    distribution_rows(rows, P, {"energy", "energy exponent α", "energy shape c_E", "energy cutoff E* (code units)", "2.02",
+    distribution_rows(rows, notes, P, main_phase, {"size", "size exponent τ", "size shape c", "size cutoff Δ*", "2.22", "1.5", "1200", false}, tc);
+    distribution_rows(rows, notes, P, main_phase, {"energy", "energy exponent α", "energy shape c_E", "energy cutoff E* (code units)", "2.02",
                                 "1.0", "1.1e7 (not comparable)", false}, tc);
-    distribution_rows(rows, P, {"duration", "duration exponent β", "duration shape c_T", "duration cutoff T*/t_c", "2.4",
+    distribution_rows(rows, notes, P, main_phase, {"duration", "duration exponent β", "duration shape c_T", "duration cutoff T*/t_c", "2.4",
                                 "1.5", "170", true}, tc);
-    distribution_rows(rows, P, {"waiting", "waiting-time exponent z", "waiting-time shape c_w", "waiting cutoff t_w*/t_c",
+    distribution_rows(rows, notes, P, main_phase, {"waiting", "waiting-time exponent z", "waiting-time shape c_w", "waiting cutoff t_w*/t_c",
                                 "2.0", "1.2", "1600", true}, tc);
     scaling_row(rows, P, "energy_vs_size", "ν_E, ⟨E⟩ ∝ Δ^ν_E", "1.15");
-    if (post.is_object()) scaling_row(rows, post, "energy_vs_size", "ν_E post-peak", "1.0");
+    if (post.is_object() && !only_post) scaling_row(rows, post, "energy_vs_size", "ν_E post-peak", "1.0");
     scaling_row(rows, P, "duration_vs_size", "ν_T, ⟨T⟩ ∝ Δ^ν_T", "0.8");
     scaling_row(rows, P, "wait_after_vs_size", "ν_w, ⟨t_w^a⟩ ∝ Δ^ν_w", "1.37 (large Δ)");
     for (auto [key, label, seed] : {std::tuple{"alpha", "α predicted (τ + ν_E − 1)/ν_E", "2.06"},
                                     std::tuple{"beta", "β predicted (τ + ν_T − 1)/ν_T", "2.53"}}) {
         const json& c = at(P, {"scaling_checks", key});
+        // The prediction rests on τ: an unreliable size fit keeps it out too.
+        if (unreliable(at(P, {"size", "fit"}))) {
+            rows.push_back({label, "— (τ unreliable)", kNone, kNone, kNone, seed});
+            continue;
+        }
         std::string z = number(at(c, {"z"})) ? " (z = " + fmt(number(c["z"]), "%.2g") + ")" : "";
         rows.push_back({label, fmt(number(at(c, {"predicted"}))) + z, fmt_err(number(at(c, {"predicted_err"}))), kNone,
                         kNone, seed});
@@ -162,6 +195,10 @@ std::string stats_markdown(const json& s) {
     for (const auto& r : rows)
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
             << r.seed << " |\n";
+    if (!notes.empty()) {
+        out << "\nUnreliable fits (too few values, too little range or a degenerate cutoff; docs/model.md §8.5):\n\n";
+        for (const auto& n : notes) out << "- " << n << "\n";
+    }
     return out.str();
 }
 

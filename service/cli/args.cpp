@@ -2,11 +2,21 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "command.hpp"
 
 namespace rockdem::cli {
+
+namespace {
+/// A range bound as a reader writes it: 1e+300, 0.5, 1024 — not 301 digits of std::to_string.
+std::string compact(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return buf;
+}
+}  // namespace
 
 Args Args::parse(const std::vector<std::string>& argv, const std::vector<OptionSpec>& specs,
                  int max_positionals) {
@@ -60,8 +70,7 @@ long long Args::get_int(const std::string& name, long long fallback, long long l
     if (v->empty() || *end != '\0' || errno == ERANGE)
         throw UsageError("--" + name + ": '" + *v + "' is not an integer");
     if (x < lo || x > hi)
-        throw UsageError("--" + name + ": " + *v + " is out of range [" + std::to_string(lo) + ", " +
-                         std::to_string(hi) + "]");
+        throw UsageError("--" + name + ": " + *v + " is out of range [" + compact(lo) + ", " + compact(hi) + "]");
     return x;
 }
 
@@ -73,8 +82,7 @@ double Args::get_double(const std::string& name, double fallback, double lo, dou
     if (v->empty() || *end != '\0' || !std::isfinite(x))
         throw UsageError("--" + name + ": '" + *v + "' is not a number");
     if (x < lo || x > hi)
-        throw UsageError("--" + name + ": " + *v + " is out of range [" + std::to_string(lo) + ", " +
-                         std::to_string(hi) + "]");
+        throw UsageError("--" + name + ": " + *v + " is out of range [" + compact(lo) + ", " + compact(hi) + "]");
     return x;
 }
 

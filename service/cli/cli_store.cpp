@@ -1,5 +1,6 @@
 #include "cli_store.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -9,7 +10,12 @@
 
 namespace rockdem::cli {
 
-std::string db_path(const Args& args) { return args.get_or("db", "rockdem.sqlite"); }
+std::string db_path(const Args& args) {
+    std::string path = args.get_or("db", "rockdem.sqlite");
+    // A directory is bad input like a missing file, not a failure of the store.
+    if (std::filesystem::is_directory(path)) throw UsageError("--db: '" + path + "' is a directory, not a store file");
+    return path;
+}
 
 store::Store open_existing_store(const Args& args) {
     const std::string path = db_path(args);
@@ -41,7 +47,11 @@ std::vector<int64_t> required_run_ids(const Args& args) {
     std::size_t start = 0;
     while (true) {
         std::size_t comma = v->find(',', start);
-        ids.push_back(parse_run_id(v->substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+        const int64_t id = parse_run_id(v->substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+        // Pooling a run with itself would count its bursts twice and shrink the errors.
+        if (std::find(ids.begin(), ids.end(), id) != ids.end())
+            throw UsageError("--run: run " + std::to_string(id) + " is listed twice; an ensemble pools each run once");
+        ids.push_back(id);
         if (comma == std::string::npos) break;
         start = comma + 1;
     }
@@ -50,8 +60,8 @@ std::vector<int64_t> required_run_ids(const Args& args) {
 
 std::optional<double> optional_tc(const Args& args) {
     if (!args.has("tc")) return std::nullopt;
-    double tc = args.get_double("tc", 0, 0, 1e300);
-    if (!(tc > 0)) throw UsageError("--tc: " + *args.get("tc") + " must be > 0");
+    double tc = args.get_double("tc", 0, -HUGE_VAL, HUGE_VAL);
+    if (!(tc > 0)) throw UsageError("--tc: " + *args.get("tc") + " must be a number > 0 (the correlation time)");
     return tc;
 }
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_store.hpp"
 #include "command.hpp"
 #include "config/run_config.hpp"
 #include "jobs/run_pipeline.hpp"
@@ -28,8 +29,8 @@ Sample bench_sample(const Args& args, const RunConfig& config, bool& reused, dou
     } else {
         ProgressBar bar;
         auto progress = [&bar](const Progress& p) { bar.update(p); };
-        if (auto db = args.get("db")) {
-            store::Store store = store::Store::open(*db);
+        if (args.has("db")) {
+            store::Store store = store::Store::open(db_path(args));
             const std::string key = jobs::stored_sample_key(config);
             if (auto found = store.find_sample(key)) {
                 s = store.load_sample(found->id);

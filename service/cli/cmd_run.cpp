@@ -3,6 +3,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "cli_store.hpp"
 #include "command.hpp"
 #include "config_file.hpp"
 #include "jobs/run_pipeline.hpp"
@@ -19,7 +20,7 @@ int run_command(const Args& args) {
     if (args.positionals().size() != 1) throw UsageError("expects one CONFIG.json (see rockdem run --help)");
     LoadedConfig loaded = load_config_file(args.positionals()[0]);
     if (args.has("threads")) loaded.config.threads = static_cast<int>(args.get_int("threads", 0, 0, 256));
-    const std::string db = args.get_or("db", "rockdem.sqlite");
+    const std::string db = db_path(args);
 
     // Ctrl-C or SIGTERM ends the run cleanly between two steps: stored events stay a prefix.
     std::signal(SIGINT, request_cancel);

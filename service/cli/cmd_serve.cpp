@@ -8,6 +8,7 @@
 #include <pthread.h>
 #include <thread>
 
+#include "cli_store.hpp"
 #include "command.hpp"
 #include "http/http_server.hpp"
 #include "jobs/api.hpp"
@@ -44,7 +45,7 @@ sigset_t stop_signals() {
 }
 
 int run_serve(const Args& args) {
-    std::filesystem::path db = args.get_or("db", "rockdem.sqlite");
+    std::filesystem::path db = db_path(args);
     http::ServerOptions server;
     server.host = args.get_or("host", "127.0.0.1");
     server.port = static_cast<int>(args.get_int("port", 8080, 0, 65535));

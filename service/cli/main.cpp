@@ -74,6 +74,15 @@ int main(int argc, char** argv) {
         return kUsage;
     }
     const std::string& name = args[0];
+    if (name == "help" && args.size() > 1) {  // `rockdem help CMD` = `rockdem CMD --help`
+        for (const auto& c : registry())
+            if (c.name == args[1]) {
+                print_command_help(c, std::cout);
+                return kOk;
+            }
+        std::cerr << "rockdem help: unknown command '" << args[1] << "' (see rockdem --help)\n";
+        return kUsage;
+    }
     if (name == "--help" || name == "-h" || name == "help") {
         print_help(std::cout);
         return kOk;

@@ -151,9 +151,11 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
         finish.status = store::RunStatus::succeeded;
         finish.reason = out.loading.stop_reason;
         finish.steps = out.loading.steps;
-        finish.peak_stress = out.loading.peak_stress;
-        finish.peak_strain = out.loading.peak_strain;
-        finish.peak_step = out.loading.peak_step;
+        if (out.loading.peak_step > 0) {  // else the run was shorter than the peak window: no peak
+            finish.peak_stress = out.loading.peak_stress;
+            finish.peak_strain = out.loading.peak_strain;
+            finish.peak_step = out.loading.peak_step;
+        }
     } catch (const Cancelled&) {
         if (hooks.stopping && hooks.stopping->load()) {
             finish.status = store::RunStatus::interrupted;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "rockdem/peak.hpp"
 #include "rockdem/version.hpp"
 #include "store/store_impl.hpp"
 
@@ -227,16 +228,19 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
     if (status != RunStatus::running)
         throw StoreError(impl_->path, "finish_run: run " + std::to_string(run_id) + " is '" + name(status) +
                                           "', not 'running'");
-    // The peak is the curve point of highest stress (ties: the earliest); explicit values win.
+    // Explicit values (the engine's) win; otherwise the peak of the stored curve by the same
+    // definition (rockdem/peak.hpp), e.g. for a run whose loading ended in an error.
     std::optional<double> peak_stress = f.peak_stress, peak_strain = f.peak_strain;
     std::optional<int64_t> peak_step = f.peak_step;
     if (!peak_stress) {
-        Stmt p(db, "SELECT stress, strain, step FROM curve_points WHERE run_id = ?1 ORDER BY stress DESC, step LIMIT 1");
+        Stmt p(db, "SELECT step, strain, stress FROM curve_points WHERE run_id = ?1 ORDER BY step");
         p.bind(1, run_id);
-        if (p.step()) {
-            peak_stress = p.real(0);
-            if (!peak_strain) peak_strain = p.real(1);
-            if (!peak_step) peak_step = p.int64(2);
+        PeakTracker tracker;
+        while (p.step()) tracker.push(p.int64(0), p.real(1), p.real(2));
+        if (const auto& found = tracker.peak()) {
+            peak_stress = found->stress;
+            if (!peak_strain) peak_strain = found->strain;
+            if (!peak_step) peak_step = found->step;
         }
     }
     Stmt u(db,

@@ -116,7 +116,7 @@ TEST_CASE("find_bursts rejects tc ≤ 0 and returns nothing for no events", "[an
     CHECK(find_bursts(std::span<const EventPoint>{}, 25).empty());
 }
 
-TEST_CASE("peak: a centred moving average ignores a one-row spike", "[analysis][peak]") {
+TEST_CASE("peak: the 1000-step moving average ignores a one-row spike and sits on a curve row", "[analysis][peak]") {
     // Triangle peaking at step 5000 (stress 1) plus a spike of 1.5 at step 2000; rows every 10.
     std::vector<CurveRow> c;
     for (int64_t s = 0; s <= 10000; s += 10) {
@@ -126,11 +126,15 @@ TEST_CASE("peak: a centred moving average ignores a one-row spike", "[analysis][
     }
     auto p = find_peak(c, 1000);
     REQUIRE(p);
-    CHECK(p->step == 5000);
-    CHECK(p->strain == Approx(0.005));
+    // The two windows symmetric about the tip tie; the earlier one's middle row is 4990.
+    CHECK(p->step == 4990);
+    CHECK(p->strain == Approx(0.00499));
     CHECK(p->stress == Approx(1 - 0.05).margin(0.002));  // mean of a triangle's tip over ±500
-    auto raw = find_peak(c, 0);
+    auto raw = find_peak(c, 1);  // a one-step window is the raw maximum
     CHECK(raw->step == 2000);
+    CHECK_THROWS_AS(find_peak(c, 0), std::invalid_argument);
+    // Shorter than the window: no peak yet.
+    CHECK_FALSE(find_peak(std::span<const CurveRow>(c.data(), 50), 1000).has_value());
     CHECK_FALSE(find_peak(std::span<const CurveRow>{}).has_value());
 }
 

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "analysis/distribution_fit.hpp"
@@ -11,6 +12,7 @@
 #include "analysis/scaling_relation.hpp"
 #include "analysis/spatial.hpp"
 #include "analysis/stats.hpp"
+#include "analysis/stats_table.hpp"
 #include "synthetic.hpp"
 
 using namespace rockdem::analysis;
@@ -281,4 +283,88 @@ TEST_CASE("a sample of one repeated value gets bins but no fit, with a note", "[
     // Two values: the tail at the smaller one is fittable.
     v.resize(600, 9.0);
     CHECK_FALSE(analyse_distribution(v, {}, 1, DistributionOptions{.discrete = true, .bootstrap = 5})["fit"].is_null());
+}
+
+namespace {
+bool lists_cutoff(const nlohmann::json& fit) {
+    for (const auto& h : fit["at_bound"])
+        if (h["parameter"] == "cutoff") return true;
+    return false;
+}
+}  // namespace
+
+TEST_CASE("a fit's bound flags agree, and a fit with too few points or too little range is flagged unreliable",
+          "[analysis][stats][fits]") {
+    using rockdem::analysis::test::DiscreteSampler;
+    DistributionOptions opt;
+    opt.discrete = true;
+    opt.bootstrap = 0;
+    // A clean, large sample of the seed form: reliable, no reasons.
+    std::mt19937_64 rng(11);
+    auto big = DiscreteSampler(2.2, 1, 1200, 1.5).draw(20000, rng);
+    auto good = analyse_distribution(big, {}, 1, opt);
+    REQUIRE(good["fit"].is_object());
+    CHECK(good["fit"]["reliable"] == true);
+    CHECK(good["fit"]["unreliable"].empty());
+    CHECK(good["fit"]["cutoff_at_bound"].get<bool>() == lists_cutoff(good["fit"]));
+
+    // Small runs like a few hundred beams give: a handful of sizes 1–4. Every such fit is
+    // flagged, with its reasons, and its cutoff flag says what its bound list says.
+    int flagged = 0, few = 0, short_range = 0, low_cutoff = 0;
+    for (uint64_t seed = 1; seed <= 12; ++seed) {
+        std::mt19937_64 r(seed);
+        auto small = DiscreteSampler(1.5, 1, 2, 2).draw(30 + 3 * seed, r);
+        auto j = analyse_distribution(small, {}, 1, opt);
+        if (!j["fit"].is_object()) continue;
+        const auto& fit = j["fit"];
+        INFO("seed " << seed << ": " << fit.dump());
+        CHECK(fit["cutoff_at_bound"].get<bool>() == lists_cutoff(fit));
+        CHECK(fit["reliable"] == false);
+        CHECK_FALSE(fit["unreliable"].empty());
+        flagged += fit["reliable"] == false;
+        for (const auto& reason : fit["unreliable"]) {
+            const std::string text = reason.get<std::string>();
+            few += text.find("values in the fitted tail") != std::string::npos;
+            short_range += text.find("less than a decade") != std::string::npos;
+            low_cutoff += text.find("below xmin") != std::string::npos;
+        }
+        if (fit["cutoff"].get<double>() < fit["xmin"].get<double>()) CHECK(low_cutoff > 0);
+    }
+    CHECK(flagged >= 10);
+    CHECK(few >= 10);
+    CHECK(short_range >= 10);
+}
+
+TEST_CASE("the Markdown table keeps an unreliable fit out of its rows and says why; --phase post fills its rows",
+          "[analysis][stats][table]") {
+    // One quantity per phase, as analyse_distribution builds it.
+    DistributionOptions opt;
+    opt.discrete = true;
+    opt.bootstrap = 0;
+    std::mt19937_64 rng(5);
+    auto big = rockdem::analysis::test::DiscreteSampler(2.2, 1, 1200, 1.5).draw(20000, rng);
+    auto small = rockdem::analysis::test::DiscreteSampler(1.5, 1, 2, 2).draw(40, rng);
+    nlohmann::json reliable = analyse_distribution(big, {}, 1, opt);
+    nlohmann::json unreliable = analyse_distribution(small, {}, 1, opt);
+    REQUIRE(unreliable["fit"]["reliable"] == false);
+    auto answer = [&](const char* phase, const nlohmann::json& size) {
+        nlohmann::json p = {{"bursts", 100}, {"breaks", 300}, {"size", size}};
+        return nlohmann::json{{"tc", 25}, {"runs", {{{"run", 1}}}}, {"bootstrap", 0}, {"bootstrap_unit", "burst"},
+                              {"phases", {{phase, p}}}};
+    };
+    // --phase post: the table's rows are the post-peak phase's, not "—".
+    const std::string post = stats_markdown(answer("post", reliable));
+    CHECK(post.find("phase post unless stated") != std::string::npos);
+    char tau[32];
+    std::snprintf(tau, sizeof tau, "%.4g", reliable["fit"]["exponent"].get<double>());
+    CHECK(post.find("| size exponent τ | " + std::string(tau) + " |") != std::string::npos);
+    // An unreliable τ: no number in its row, the reason under the table, and no prediction
+    // built on it.
+    const std::string pre = stats_markdown(answer("pre", unreliable));
+    std::snprintf(tau, sizeof tau, "%.4g", unreliable["fit"]["exponent"].get<double>());
+    CHECK(pre.find("| size exponent τ | — (unreliable fit) |") != std::string::npos);
+    CHECK(pre.find("| size exponent τ | " + std::string(tau)) == std::string::npos);
+    CHECK(pre.find("Unreliable fits") != std::string::npos);
+    CHECK(pre.find(unreliable["fit"]["unreliable"][0].get<std::string>()) != std::string::npos);
+    CHECK(pre.find("α predicted (τ + ν_E − 1)/ν_E | — (τ unreliable)") != std::string::npos);
 }

@@ -174,3 +174,37 @@ TEST_CASE("import, bursts and stats reject bad input with exit 2 and say where",
     CHECK(nlohmann::json::parse(few.out)["phases"]["all"]["size"]["fit"].is_null());
     for (auto cmd : {"import", "bursts", "stats"}) CHECK(s.run(std::string(cmd) + " --help").code == 0);
 }
+
+TEST_CASE("one answer per question on the command line: duplicates, ranges, help and --db kinds", "[cli][stats]") {
+    Scratch s;
+    std::ofstream(s / "good.csv") << "t,x,y,z,energy\n1,0,0,0,1\n5,0,0,0,2\n";
+    REQUIRE(s.run("import good.csv --tc 1 --db x.sqlite").code == 0);
+    // A run listed twice would be pooled twice: refused, naming it.
+    auto twice = s.run("stats --run 1,1 --db x.sqlite");
+    CHECK(twice.code == 2);
+    CHECK(twice.err.find("run 1 is listed twice") != std::string::npos);
+    // A negative tc is refused in a line a reader can read, not a 301-digit range.
+    auto tc = s.run("stats --run 1 --tc -1 --db x.sqlite");
+    CHECK(tc.code == 2);
+    CHECK(tc.err.find("--tc: -1 must be a number > 0") != std::string::npos);
+    CHECK(tc.err.size() < 200);
+    auto btc = s.run("bursts --run 1 --tc -1 --db x.sqlite");
+    CHECK(btc.code == 2);
+    CHECK(btc.err.size() < 200);
+    // `rockdem help CMD` is the command's own help, the same text as `rockdem CMD --help`.
+    for (auto cmd : {"bursts", "stats", "run", "serve"}) {
+        auto help = s.run(std::string("help ") + cmd);
+        CHECK(help.code == 0);
+        CHECK(help.out == s.run(std::string(cmd) + " --help").out);
+        CHECK(help.out.find(std::string("usage: rockdem ") + cmd) == 0);
+    }
+    CHECK(s.run("help frobnicate").code == 2);
+    // A directory where the store should be is bad input (2), like a missing file (2).
+    std::filesystem::create_directory(s / "adir");
+    for (auto cmd : {"stats --run 1", "bursts --run 1", "export --run 1 --vtk out", "import good.csv --tc 1"}) {
+        auto dir = s.run(std::string(cmd) + " --db adir");
+        CHECK(dir.code == 2);
+        CHECK(dir.err.find("'adir' is a directory") != std::string::npos);
+        CHECK(s.run(std::string(cmd) + " --db missing.sqlite").code == (std::string(cmd).rfind("import", 0) == 0 ? 0 : 2));
+    }
+}

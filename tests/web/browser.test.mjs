@@ -233,7 +233,15 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   const sizeFit = model.fitOf(model.statsQuantity(pre, 'pre', model.QUANTITIES[0]));
   if (sizeFit) {
     const shown = await page.locator('#fig-size table.fit-table tbody tr').first().locator('td.exponent').textContent();
-    assert.equal(shown, format.withError(sizeFit.exponent, sizeFit.exponentErr), 'τ shown as GET /stats?phase=pre says');
+    if (sizeFit.reliable) {
+      assert.equal(shown, format.withError(sizeFit.exponent, sizeFit.exponentErr), 'τ shown as GET /stats?phase=pre says');
+    } else {
+      // The service flags the fit unreliable: the page keeps its number out and says why.
+      assert.ok(sizeFit.unreliable.length > 0, 'an unreliable fit names its reasons');
+      assert.equal(shown, 'unreliable', 'an unreliable τ is not shown as a number');
+      const note = await page.locator('#fig-size table.fit-table tfoot').first().textContent();
+      assert.ok(note.includes(sizeFit.unreliable[0]), `the page gives the reason: ${note}`);
+    }
   }
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });

@@ -143,6 +143,10 @@ export function fitOf(quantity) {
     discrete: Boolean(first(f, 'discrete') ?? quantity?.discrete),
     // The fit's cutoff ran to its upper bound: the data resolve no cutoff in their range.
     cutoffAtBound: Boolean(first(f, 'cutoff_at_bound')),
+    // Too few values, too little range or a degenerate cutoff (docs/model.md §8.5): the
+    // service says so, and the page keeps the numbers out of its tables.
+    reliable: first(f, 'reliable') !== false,
+    unreliable: Array.isArray(f.unreliable) ? f.unreliable.map(String) : [],
     curve: Array.isArray(f.curve) ? f.curve : undefined,
   };
   return Number.isFinite(fit.exponent) ? fit : undefined;

@@ -28,13 +28,20 @@ function summaryItem(label, value, title) {
   return el('div', { class: 'summary-item', title }, el('div', { class: 'summary-label' }, label), el('div', { class: 'summary-value' }, value));
 }
 
+// An unreliable fit's numbers stay out of the table; its row says why (the raw values in the title).
+function unreliableCell(fit) {
+  return el('td', { class: 'num exponent unreliable', title: `${fit.unreliable.join('; ')} (fitted ${num(fit.exponent, 3)})` }, 'unreliable');
+}
+
 function fitTable(q, perPhase) {
+  const notes = perPhase.filter(({ fit }) => fit && !fit.reliable).map(({ phase, fit }) => el('tr', { class: 'unreliable-note' },
+    el('td', { colspan: 7 }, `${phase.label}: unreliable fit, not shown — ${fit.unreliable.join('; ')}`)));
   const rows = perPhase.map(({ phase, fit, pl, nTotal }) => el('tr', {},
     el('th', { scope: 'row' }, el('span', { class: 'swatch', style: `background:${phase.color}` }), phase.label),
-    el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—'),
+    fit && !fit.reliable ? unreliableCell(fit) : el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—'),
     el('td', { class: 'num', title: fit?.cutoffAtBound ? `the fit's cutoff reached its bound (${num(fit.cutoff, 3)}): none within the data` : null },
-      fit ? (fit.cutoffAtBound ? 'not resolved' : withError(fit.cutoff, fit.cutoffErr)) : '—'),
-    el('td', { class: 'num' }, fit ? withError(fit.shape, fit.shapeErr) : '—'),
+      fit && fit.reliable ? (fit.cutoffAtBound ? 'not resolved' : withError(fit.cutoff, fit.cutoffErr)) : '—'),
+    el('td', { class: 'num' }, fit && fit.reliable ? withError(fit.shape, fit.shapeErr) : '—'),
     el('td', { class: 'num' }, fit ? num(fit.xmin, 3) : '—'),
     el('td', { class: 'num' }, fit ? `${int(fit.n)}${nTotal ? ` / ${int(nTotal)}` : ''}` : nTotal ? `— / ${int(nTotal)}` : '—'),
     el('td', { class: 'num', title: pl ? `x_min = ${num(pl.xmin, 3)}, KS distance D = ${num(pl.D, 3)}` : null }, pl ? withError(pl.alpha, pl.sigma) : '—')));
@@ -42,7 +49,8 @@ function fitTable(q, perPhase) {
     el('thead', {}, el('tr', {}, el('th', {}, 'phase'), el('th', { class: 'num' }, q.exponent), el('th', { class: 'num' }, q.cutoff),
       el('th', { class: 'num' }, q.shape), el('th', { class: 'num' }, 'x_min'), el('th', { class: 'num', title: 'fitted (x ≥ x_min) / all' }, 'n fitted'),
       el('th', { class: 'num', title: 'pure power law, as the Python powerlaw package: alpha ± sigma, KS distance D' }, 'pure PL α'))),
-    el('tbody', {}, ...rows));
+    el('tbody', {}, ...rows),
+    notes.length ? el('tfoot', {}, ...notes) : '');
 }
 
 export function mountRunDetail(view, { id, params }) {
@@ -196,8 +204,8 @@ export function mountRunDetail(view, { id, params }) {
         series.push({
           label: `${phase.label} (${int(nTotal)})`, color: phase.color, bins: b,
           fitPoints: fittedDensity(fit, b), fitColor: phase.color, dash: phase.dash,
-          fitLabel: fit ? `fit ${phase.label}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : '',
-          fitText: fit ? `${f.q.exponent} = ${num(fit.exponent, 3)}` : '',
+          fitLabel: fit ? (fit.reliable ? `fit ${phase.label}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : `fit ${phase.label} (unreliable)`) : '',
+          fitText: fit && fit.reliable ? `${f.q.exponent} = ${num(fit.exponent, 3)}` : '',
         });
       });
       if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');

@@ -11,7 +11,7 @@
 namespace rockdem {
 
 namespace {
-constexpr int kStressWindow = 1000;  ///< moving-average window and "consecutive steps" of §6.3/§6.4
+constexpr int kStressWindow = static_cast<int>(kPeakWindowSteps);  ///< peak window and "consecutive steps" of §6.3/§6.4
 constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain, for Progress::fraction only
 }
 
@@ -19,8 +19,8 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSi
     const auto t0 = std::chrono::steady_clock::now();
     const LoadingSetup setup = resolve_setup(sample, config);
     LoadingSimulation sim(sample, config, setup);
-    StressMonitor monitor(kStressWindow, config.loading.stop_stress_fraction, config.loading.max_strain,
-                          setup.ramp_steps);
+    StressMonitor monitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
+                          config.loading.max_strain, setup.ramp_steps);
     std::string reason;
     while (reason.empty()) {
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rockdem/prepare.hpp"
+#include "rockdem/peak.hpp"
 #include "rockdem/simulation.hpp"
 
 using namespace rockdem;
@@ -81,6 +82,16 @@ TEST_CASE("calibrated defaults: a core of the peer packing peaks, drops to zero 
     CHECK(r.first_break_strain > 0);
     CHECK(r.first_break_strain < r.peak_strain);
     CHECK(r.peak_step > r.ramp_steps);
+    // One peak: the engine's σ_c, ε_c and step are rockdem's definition (rockdem/peak.hpp)
+    // applied to the curve points it emitted, so the store, the statistics and the page, which
+    // read that curve, find the same numbers; the step is one of the curve's.
+    PeakTracker tracker;
+    for (const auto& c : sink.curve) tracker.push(c.step, c.strain, c.stress);
+    REQUIRE(tracker.peak());
+    CHECK(r.peak_step % config.loading.curve_interval == 0);
+    CHECK(r.peak_step == tracker.peak()->step);
+    CHECK(r.peak_stress == tracker.peak()->stress);
+    CHECK(r.peak_strain == tracker.peak()->strain);
     // Linear start: elastic up to the first break (secant moduli at half and full first-break
     // strain agree within 5 %), and no early plateau: the secant modulus at the peak keeps
     // more than 0.45 of the initial one (measured 0.6; the seed's curve is nearly linear).
