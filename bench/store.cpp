@@ -2,7 +2,7 @@
 //  1. Sustained insert rate of break events through StoreWriter (queue + writer thread +
 //     batched transactions), from the first on_breaks to close() returning (all durable).
 //  2. The slowdown of a stepping loop that streams into StoreWriter instead of a NullSink.
-//     The engine's loading is not on this branch, so the stepping loop is synthetic: a fixed
+//     The stepping loop is synthetic, independent of the engine: a fixed
 //     amount of arithmetic per step over a particle-sized array, emitting breaks on a bursty
 //     schedule, a curve point every 20 steps and progress every step, as the engine would.
 // usage: bench_store [--events N] [--steps S] [--work W] [--dir DIR]
