@@ -24,6 +24,7 @@ function showFailure(error, context) {
 // A view whose script is loaded on demand; a failed load shows what failed where the view would be.
 async function mountLazy(spec, r, serial) {
   let module;
+  view.replaceChildren(document.createTextNode('Loading…'));
   try {
     module = await spec.load();
   } catch (e) {
