@@ -5,7 +5,8 @@
 set(ROCKDEM_WEB_OUT ${CMAKE_BINARY_DIR}/share/rockdem/web PARENT_SCOPE)
 set(out ${CMAKE_BINARY_DIR}/share/rockdem/web)
 
-file(GLOB_RECURSE page_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+# Not recursive: web/node_modules must not be copied wholesale.
+file(GLOB page_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*.html ${CMAKE_CURRENT_SOURCE_DIR}/*.css ${CMAKE_CURRENT_SOURCE_DIR}/js/*.js)
 # The vendored packages: npm package, files the page loads (at /vendor/<package>/<file name>).
 set(vendor_files
