@@ -153,12 +153,22 @@ TEST_CASE("the Markdown table holds the answer's own numbers beside the seed's",
     CHECK(cell_number(tau[3]) == Approx(pre["size"]["fit"]["xmin"].get<double>()).epsilon(5e-4));
     CHECK(cell_number(tau[4]) == pre["size"]["fit"]["n"].get<double>());
     CHECK(tau[5] == "2.22");
-    CHECK(cell_number(rows["energy exponent α"][1]) == Approx(pre["energy"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
-    CHECK(cell_number(rows["duration exponent β"][1]) == Approx(pre["duration"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
-    CHECK(cell_number(rows["waiting-time exponent z"][1]) == Approx(pre["waiting"]["fit"]["exponent"].get<double>()).epsilon(5e-4));
+    // A reliable fit's exponent is in its row; an unreliable one's is not (docs/model.md §8.5).
+    auto exponent_row = [&](const char* row, const char* quantity) {
+        const json& fit = pre[quantity]["fit"];
+        INFO(quantity << ": " << fit.dump());
+        if (fit["reliable"].get<bool>())
+            CHECK(cell_number(rows[row][1]) == Approx(fit["exponent"].get<double>()).epsilon(5e-4));
+        else
+            CHECK(rows[row][1] == "— (unreliable fit)");
+    };
+    exponent_row("energy exponent α", "energy");
+    exponent_row("duration exponent β", "duration");
+    exponent_row("waiting-time exponent z", "waiting");
     // Cutoffs of times in units of tc, as the seed states them.
-    CHECK(cell_number(rows["duration cutoff T*/t_c"][1]) ==
-          Approx(pre["duration"]["fit"]["cutoff"].get<double>() / 25).epsilon(5e-4));
+    if (pre["waiting"]["fit"]["reliable"].get<bool>())
+        CHECK(cell_number(rows["waiting cutoff t_w*/t_c"][1]) ==
+              Approx(pre["waiting"]["fit"]["cutoff"].get<double>() / 25).epsilon(5e-4));
     CHECK(cell_number(rows["ν_E, ⟨E⟩ ∝ Δ^ν_E"][1]) == Approx(pre["energy_vs_size"]["exponent"].get<double>()).epsilon(5e-4));
     CHECK(cell_number(rows["ν_E post-peak"][1]) ==
           Approx(s["phases"]["post"]["energy_vs_size"]["exponent"].get<double>()).epsilon(5e-4));

@@ -85,7 +85,7 @@ TEST_CASE("one peak everywhere, and schema/README.md's burst and curve queries r
           "[analysis][peak][docs]") {
     TempDir dir;
     const auto path = dir / "s.sqlite";
-    std::vector<CurveRow> curve;
+    std::vector<analysis::CurveRow> curve;
     {
         auto store = Store::open(path);
         const int64_t run_id = begin_simulated_run(store);

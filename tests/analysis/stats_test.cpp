@@ -308,31 +308,55 @@ TEST_CASE("a fit's bound flags agree, and a fit with too few points or too littl
     CHECK(good["fit"]["unreliable"].empty());
     CHECK(good["fit"]["cutoff_at_bound"].get<bool>() == lists_cutoff(good["fit"]));
 
-    // Small runs like a few hundred beams give: a handful of sizes 1–4. Every such fit is
-    // flagged, with its reasons, and its cutoff flag says what its bound list says.
-    int flagged = 0, few = 0, short_range = 0, low_cutoff = 0;
-    for (uint64_t seed = 1; seed <= 12; ++seed) {
+    // Small runs give a handful of sizes 1–5: every such fit spans less than a decade, is
+    // flagged with its reasons, and its cutoff flag says what its bound list says.
+    int flagged = 0;
+    for (uint64_t seed = 1; seed <= 8; ++seed) {
         std::mt19937_64 r(seed);
-        auto small = DiscreteSampler(1.5, 1, 2, 2).draw(30 + 3 * seed, r);
+        auto small = DiscreteSampler(1.5, 1, 2, 2).draw(60 + 10 * seed, r);
         auto j = analyse_distribution(small, {}, 1, opt);
-        if (!j["fit"].is_object()) continue;
+        REQUIRE(j["fit"].is_object());
         const auto& fit = j["fit"];
         INFO("seed " << seed << ": " << fit.dump());
         CHECK(fit["cutoff_at_bound"].get<bool>() == lists_cutoff(fit));
         CHECK(fit["reliable"] == false);
-        CHECK_FALSE(fit["unreliable"].empty());
+        bool short_range = false;
+        for (const auto& reason : fit["unreliable"])
+            short_range |= reason.get<std::string>().find("less than a decade") != std::string::npos;
+        CHECK(short_range);
         flagged += fit["reliable"] == false;
-        for (const auto& reason : fit["unreliable"]) {
-            const std::string text = reason.get<std::string>();
-            few += text.find("values in the fitted tail") != std::string::npos;
-            short_range += text.find("less than a decade") != std::string::npos;
-            low_cutoff += text.find("below xmin") != std::string::npos;
-        }
-        if (fit["cutoff"].get<double>() < fit["xmin"].get<double>()) CHECK(low_cutoff > 0);
     }
-    CHECK(flagged >= 10);
-    CHECK(few >= 10);
-    CHECK(short_range >= 10);
+    CHECK(flagged == 8);
+}
+
+TEST_CASE("the unreliable-fit criteria: tail size, range, and a cutoff below xmin or at its lower bound",
+          "[analysis][stats][fits]") {
+    PowerLawFit pl;
+    pl.xmin = 2;
+    pl.n = 500;
+    TailCells cells;
+    cells.max_x = 400;
+    CutoffFit fit;
+    fit.model.log_cutoff = std::log(100.0);
+    CHECK(unreliable_reasons(pl, cells, fit).empty());
+    pl.n = 49;
+    CHECK(unreliable_reasons(pl, cells, fit).size() == 1);
+    CHECK(unreliable_reasons(pl, cells, fit)[0].get<std::string>().find("only 49 values") != std::string::npos);
+    pl.n = 50;
+    cells.max_x = 19.9;
+    CHECK(unreliable_reasons(pl, cells, fit)[0].get<std::string>().find("less than a decade (max/xmin = 9.95)") !=
+          std::string::npos);
+    cells.max_x = 400;
+    fit.model.log_cutoff = std::log(1.5);
+    CHECK(unreliable_reasons(pl, cells, fit)[0].get<std::string>().find("cutoff (1.5) lies below xmin (2)") !=
+          std::string::npos);
+    // A cutoff at its upper bound only means none is resolved: the exponent stands.
+    fit.model.log_cutoff = std::log(1e6);
+    fit.at_bound = {{"cutoff", true, 1e6}};
+    CHECK(unreliable_reasons(pl, cells, fit).empty());
+    fit.model.log_cutoff = std::log(3.0);
+    fit.at_bound = {{"cutoff", false, 3.0}};
+    CHECK(unreliable_reasons(pl, cells, fit).size() == 1);
 }
 
 TEST_CASE("the Markdown table keeps an unreliable fit out of its rows and says why; --phase post fills its rows",
@@ -343,7 +367,7 @@ TEST_CASE("the Markdown table keeps an unreliable fit out of its rows and says w
     opt.bootstrap = 0;
     std::mt19937_64 rng(5);
     auto big = rockdem::analysis::test::DiscreteSampler(2.2, 1, 1200, 1.5).draw(20000, rng);
-    auto small = rockdem::analysis::test::DiscreteSampler(1.5, 1, 2, 2).draw(40, rng);
+    auto small = rockdem::analysis::test::DiscreteSampler(1.5, 1, 2, 2).draw(80, rng);
     nlohmann::json reliable = analyse_distribution(big, {}, 1, opt);
     nlohmann::json unreliable = analyse_distribution(small, {}, 1, opt);
     REQUIRE(unreliable["fit"]["reliable"] == false);

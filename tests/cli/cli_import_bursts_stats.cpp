@@ -116,7 +116,13 @@ TEST_CASE("rockdem import stores a catalogue, bursts and stats read it back", "[
     REQUIRE(md.code == 0);
     char tau[32];
     std::snprintf(tau, sizeof tau, "%.4g", only_all["phases"]["all"]["size"]["fit"]["exponent"].get<double>());
-    CHECK(md.out.find(std::string("| size exponent τ | ") + tau + " | ") != std::string::npos);
+    // Sizes 1–5 span less than a decade: the fit is flagged unreliable, its number leaves the
+    // table's row for the notes under it.
+    const auto& size_fit = only_all["phases"]["all"]["size"]["fit"];
+    REQUIRE(size_fit["reliable"] == false);
+    CHECK(md.out.find("| size exponent τ | — (unreliable fit) | ") != std::string::npos);
+    CHECK(md.out.find(std::string("τ = ") + tau + " ±") != std::string::npos);
+    CHECK(md.out.find("less than a decade") != std::string::npos);
     CHECK(md.out.find("phase all") != std::string::npos);
     // --clamped exclude: an imported catalogue has no platens, nothing is removed.
     auto ex = nlohmann::json::parse(s.run("stats --run 1 --db ae.sqlite --phase all --bootstrap 0 --clamped exclude").out);

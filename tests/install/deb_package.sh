@@ -23,7 +23,7 @@ depends=$(field Depends)
 # The shared libraries the binary links, as Debian 12 names their packages, and sqlite3 for
 # querying the store.
 for p in libc6 libstdc++6 libgomp1 libsqlite3-0 libcpp-httplib0.11 sqlite3; do
-  echo "$depends" | grep -Eq "(^|, )$p( |,|$)" || fail "Depends lacks $p: $depends"
+  echo "$depends" | tr ',' '\n' | sed 's/^ *//; s/ .*//' | grep -qxF "$p" || fail "Depends lacks $p: $depends"
 done
 for f in ./usr/bin/rockdem ./usr/share/rockdem/web/index.html ./usr/share/rockdem/web/js/app.js \
          ./usr/share/rockdem/web/vendor/uplot/uPlot.esm.js ./usr/share/doc/rockdem/README.md \

@@ -35,7 +35,7 @@ TEST_CASE("a run records its provenance and, at the end, its summary", "[store][
 
     {
         StoreWriter writer(path, run_id);
-        // A curve rising to 3.0 at step 40, then falling; breaks begin at step 20.
+        // A curve rising to 3.0 at step 60, then falling; breaks begin at step 20.
         const double stress[] = {0.0, 1.0, 2.5, 3.0, 2.0, 0.5};
         for (int k = 0; k < 6; ++k) {
             CurvePoint p;
@@ -56,9 +56,11 @@ TEST_CASE("a run records its provenance and, at the end, its summary", "[store][
     store.finish_run(run_id, finish);
     run = store.get_run(run_id);
     CHECK(run->status == RunStatus::succeeded);
-    CHECK(run->peak_stress == 3.0);
-    CHECK(run->peak_step == 60);
-    CHECK(run->peak_strain == Approx(3e-4));
+    // 100 steps are shorter than the 1000-step peak window (docs/model.md §6.3): no peak, not
+    // the raw maximum (tests/analysis/schema_queries_test.cpp has a run long enough for one).
+    CHECK_FALSE(run->peak_stress);
+    CHECK_FALSE(run->peak_step);
+    CHECK_FALSE(run->peak_strain);
     CHECK(run->final_strain == Approx(5e-4));
     CHECK(run->steps == 100);
     CHECK(run->breaks == 1);

@@ -66,8 +66,9 @@ async function serveBroken(name, remove) {
     await sleep(100);
   }
   const r = await fetch(`${base}/runs/import?tc=5`, { method: 'POST', headers: { 'Content-Type': 'text/csv' }, body: catalogue() });
-  assert.equal(r.status, 201, `POST /runs/import: ${await r.text()}`);
-  const run = await r.json();
+  const text = await r.text();
+  assert.equal(r.status, 201, `POST /runs/import: ${text}`);
+  const run = JSON.parse(text);
   return { base, runId: run.id ?? run.run?.id };
 }
 
