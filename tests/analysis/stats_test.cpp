@@ -359,7 +359,7 @@ TEST_CASE("the unreliable-fit criteria: tail size, range, and a cutoff below xmi
     CHECK(unreliable_reasons(pl, cells, fit).size() == 1);
 }
 
-TEST_CASE("the Markdown table keeps an unreliable fit out of its rows and says why; --phase post fills its rows",
+TEST_CASE("the Markdown table keeps an unreliable fit out of its rows and says why, and --phase post fills its rows",
           "[analysis][stats][table]") {
     // One quantity per phase, as analyse_distribution builds it.
     DistributionOptions opt;
