@@ -88,7 +88,12 @@ async function checkHealth() {
 
 // Errors nobody caught still reach the researcher's eyes, not just the console.
 window.addEventListener('unhandledrejection', (ev) => showFailure(ev.reason, 'Unexpected error'));
-window.addEventListener('error', (ev) => showFailure(ev.error ?? ev.message, 'Unexpected error'));
+window.addEventListener('error', (ev) => {
+  // The browser's note that a resize observer (the plots follow their width) skipped a frame
+  // is not a failure of the page.
+  if (!ev.error && /ResizeObserver loop/.test(ev.message ?? '')) return;
+  showFailure(ev.error ?? ev.message, 'Unexpected error');
+});
 // A library that failed to load (plots.js reports uPlot) stays visible on every view.
 let loadFailure = null;
 window.addEventListener('rockdem:load-failure', (ev) => { loadFailure = ev.detail; showFailure(loadFailure, 'Not loaded'); });
