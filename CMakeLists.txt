@@ -10,7 +10,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-option(ROCKDEM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(ROCKDEM_NATIVE "Compile for the build machine's CPU (-march=native); off = a portable binary" OFF)
 option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROCKDEM_BUILD_TESTS "Build the Catch2 test suite" ON)
 
@@ -32,16 +32,25 @@ find_package(PkgConfig REQUIRED)
 # Debian ships no CMake package for cpp-httplib, only a pkg-config file.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-# Provenance baked into the binary: the version, and the git commit when the tree is a checkout.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKDEM_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKDEM_GIT_COMMIT)
-  set(ROCKDEM_GIT_COMMIT "unknown")
-endif()
+# Provenance baked into the binary: the version, the git commit and the compiler flags, in one
+# generated header that only engine/src/version.cpp includes (cmake/build_info.cmake). Each run
+# stores them (runs.version, git_commit, build_flags).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ROCKDEM_BUILD_TYPE_UPPER)
+get_directory_property(ROCKDEM_COMPILE_OPTIONS COMPILE_OPTIONS)
+list(JOIN ROCKDEM_COMPILE_OPTIONS " " ROCKDEM_COMPILE_OPTIONS)
+string(STRIP "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ROCKDEM_BUILD_TYPE_UPPER}} ${ROCKDEM_COMPILE_OPTIONS}" ROCKDEM_BUILD_FLAGS)
+string(REGEX REPLACE "  +" " " ROCKDEM_BUILD_FLAGS "${ROCKDEM_BUILD_FLAGS}")
+set(ROCKDEM_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(rockdem_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          "-DBUILD_FLAGS=${ROCKDEM_BUILD_FLAGS}" -DOUTPUT=${ROCKDEM_GENERATED_DIR}/rockdem_build_info.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${ROCKDEM_GENERATED_DIR}/rockdem_build_info.h
+  COMMENT "Checking the version, commit and build flags" VERBATIM)
 
 add_subdirectory(engine)
 add_subdirectory(service)
+add_subdirectory(web)
 
 if(ROCKDEM_BUILD_TESTS)
   enable_testing()
@@ -57,5 +66,37 @@ foreach(src ${BENCH_SOURCES})
   target_include_directories(bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
   target_link_libraries(bench_${stem} PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
                                               rockdem_analysis rockdem_engine)
-  target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()
+
+# Installation: the binary, the page, the documentation and the systemd unit under the prefix.
+include(GNUInstallDirs)
+install(TARGETS rockdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/rockdem/web DESTINATION ${CMAKE_INSTALL_DATADIR}/rockdem)
+install(FILES README.md ARCHITECTURE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+install(FILES schema/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME schema.md)
+# The unit names the installed binary, so it is written at install time for the prefix then in
+# force (cmake --install --prefix, or /usr in the Debian package).
+install(CODE "
+  set(prefix \"\${CMAKE_INSTALL_PREFIX}\")
+  file(READ \"${CMAKE_SOURCE_DIR}/deploy/rockdem.service.in\" unit)
+  string(REPLACE \"@BINDIR@\" \"\${prefix}/${CMAKE_INSTALL_BINDIR}\" unit \"\${unit}\")
+  string(REPLACE \"@DOCDIR@\" \"\${prefix}/${CMAKE_INSTALL_DOCDIR}\" unit \"\${unit}\")
+  file(WRITE \"\$ENV{DESTDIR}\${prefix}/lib/systemd/system/rockdem.service\" \"\${unit}\")
+  message(STATUS \"Installing: \$ENV{DESTDIR}\${prefix}/lib/systemd/system/rockdem.service\")")
+
+# `cpack -G DEB` in the build tree: a Debian package of the same files. Its dependencies are
+# the shared libraries the binary links (computed by dpkg-shlibdeps) plus sqlite3 to query the
+# store. Build it from a portable build (no -DROCKDEM_NATIVE=ON) to ship it to other machines.
+set(CPACK_PACKAGE_NAME rockdem)
+set(CPACK_PACKAGE_VENDOR "rockdem")
+set(CPACK_PACKAGE_CONTACT "rockdem maintainers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "bonded-particle DEM of a porous rock under uniaxial compression, with its burst statistics")
+set(CPACK_PACKAGE_DESCRIPTION "rockdem simulates how a porous sedimentary rock breaks under uniaxial compression (bonded-sphere DEM), turns the cascade of beam breaks into burst catalogues and statistics, and serves them: SQLite store, HTTP API with job queue, a web page and the rockdem command line.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "sqlite3")
+include(CPack)

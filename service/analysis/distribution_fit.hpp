@@ -6,17 +6,26 @@
 //
 // Bootstrap: xmin is held at its KS value (re-scanning it per replicate would dominate the
 // cost); each replicate resamples the whole sample (single run: the values; ensemble: whole
-// runs, physics.md §8.2) and refits α, the truncated law and the seed form from the point
+// runs, docs/model.md §8.2) and refits α, the truncated law and the seed form from the point
 // estimate. Errors are the replicates' standard deviations, ci68 their 16th–84th percentiles.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
 
+#include "analysis/cutoff_power_law.hpp"
 #include "analysis/power_law.hpp"
 #include "analysis/tail_cells.hpp"
 
 namespace rockdem::analysis {
+
+/// A fit is reliable (docs/model.md §8.5) with at least this many values in its tail ...
+inline constexpr int64_t kReliableMinTail = 50;
+/// ... spanning at least this factor above xmin (one decade) ...
+inline constexpr double kReliableMinSpan = 10;
+/// ... and a cutoff not below xmin nor at its lower bound. The reasons a fit falls short,
+/// as the answer's "unreliable" list (empty = reliable).
+nlohmann::json unreliable_reasons(const PowerLawFit& pl, const TailCells& cells, const CutoffFit& fit);
 
 struct DistributionOptions {
     bool discrete = false;

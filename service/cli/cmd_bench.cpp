@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_store.hpp"
 #include "command.hpp"
 #include "config/run_config.hpp"
 #include "jobs/run_pipeline.hpp"
@@ -28,8 +29,8 @@ Sample bench_sample(const Args& args, const RunConfig& config, bool& reused, dou
     } else {
         ProgressBar bar;
         auto progress = [&bar](const Progress& p) { bar.update(p); };
-        if (auto db = args.get("db")) {
-            store::Store store = store::Store::open(*db);
+        if (args.has("db")) {
+            store::Store store = store::Store::open(db_path(args));
             const std::string key = jobs::stored_sample_key(config);
             if (auto found = store.find_sample(key)) {
                 s = store.load_sample(found->id);
@@ -108,7 +109,7 @@ ROCKDEM_COMMAND(Command{
     "                     [--db PATH] [--file PARTICLES --beams-file BEAMS] [--seed K]\n\n"
     "Prepares a sample of N particles (default 20000; with --db the store's sample of the same\n"
     "seed and size is reused, or the prepared one saved), or loads one from files (e.g. the peer\n"
-    "samples of shared/peer-samples), then times S loading steps (default 1000) with breaking on.",
+    "samples: tests/data/ holds N = 2000), then times S loading steps (default 1000) with breaking on.",
     {{"particles", true, "target particle count (default 20000)"},
      {"threads", true, "engine threads (default 1)"},
      {"steps", true, "loading steps to time (default 1000)"},

@@ -3,6 +3,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "cli_store.hpp"
 #include "command.hpp"
 #include "config_file.hpp"
 #include "jobs/run_pipeline.hpp"
@@ -19,7 +20,7 @@ int run_command(const Args& args) {
     if (args.positionals().size() != 1) throw UsageError("expects one CONFIG.json (see rockdem run --help)");
     LoadedConfig loaded = load_config_file(args.positionals()[0]);
     if (args.has("threads")) loaded.config.threads = static_cast<int>(args.get_int("threads", 0, 0, 256));
-    const std::string db = args.get_or("db", "rockdem.sqlite");
+    const std::string db = db_path(args);
 
     // Ctrl-C or SIGTERM ends the run cleanly between two steps: stored events stay a prefix.
     std::signal(SIGINT, request_cancel);
@@ -57,8 +58,8 @@ ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
     "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n\n"
-    "Reads a run configuration (every field optional; {\"preset\": \"kun2014\"} is the paper's\n"
-    "set-up in physical time), reuses the stored\n"
+    "Reads a run configuration (docs/model.md; every field optional; {\"preset\": \"kun2014\"}\n"
+    "is the paper's set-up in physical time), reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
     "in the foreground with a progress bar on stderr. Break events, curve points and the run\n"
     "summary go into the SQLite store; the run id is printed on stdout. Ctrl-C cancels between\n"

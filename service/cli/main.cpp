@@ -1,4 +1,4 @@
-// `rockdem`: one binary, subcommands as shared/contract.md lists them. main only dispatches;
+// `rockdem`: one binary, subcommands as docs/model.md lists them. main only dispatches;
 // each subcommand is a cmd_*.cpp that registers itself.
 #include <algorithm>
 #include <cstdlib>
@@ -74,12 +74,22 @@ int main(int argc, char** argv) {
         return kUsage;
     }
     const std::string& name = args[0];
+    if (name == "help" && args.size() > 1) {  // `rockdem help CMD` = `rockdem CMD --help`
+        for (const auto& c : registry())
+            if (c.name == args[1]) {
+                print_command_help(c, std::cout);
+                return kOk;
+            }
+        std::cerr << "rockdem help: unknown command '" << args[1] << "' (see rockdem --help)\n";
+        return kUsage;
+    }
     if (name == "--help" || name == "-h" || name == "help") {
         print_help(std::cout);
         return kOk;
     }
     if (name == "--version") {
-        std::cout << "rockdem " << rockdem::version() << " (commit " << rockdem::git_commit() << ")\n";
+        std::cout << "rockdem " << rockdem::version() << " (commit " << rockdem::git_commit() << ")\n"
+                  << "built with " << rockdem::build_flags() << "\n";
         return kOk;
     }
     const Command* cmd = nullptr;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "rockdem/peak.hpp"
 #include "rockdem/version.hpp"
 #include "store/store_impl.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 constexpr const char* kRunColumns =
     "id, sample_id, kind, config, tc, time_unit, status, reason, created_at, finished_at, sample_reused, "
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
-    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, "
+    "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags, "
     "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h";
 
 RunRecord read_run(const Stmt& s) {
@@ -31,7 +32,8 @@ RunRecord read_run(const Stmt& s) {
     r.finished_at = s.opt_text(9);
     r.sample_reused = s.int64(10) != 0;
     r.source = s.opt_text(11).value_or("");
-    r.provenance = {s.text(12), s.text(13), s.text(14), s.int64(15), static_cast<int>(s.int64(17))};
+    r.provenance = {s.text(12), s.text(13), s.text(14), s.int64(15), static_cast<int>(s.int64(17)),
+                    s.opt_text(29).value_or("")};
     r.writer = {s.int64(15), s.text(14), s.text(16)};
     r.dt = s.opt_real(18);
     r.prepare_seconds = s.opt_real(19);
@@ -44,16 +46,16 @@ RunRecord read_run(const Stmt& s) {
     r.final_strain = s.opt_real(26);
     r.breaks = s.int64(27);
     r.steps = s.int64(28);
-    if (auto mode = s.opt_text(29)) {
+    if (auto mode = s.opt_text(30)) {
         RunTimeScale t;
         t.time_mode = *mode;
         t.dt = r.dt.value_or(0);
-        t.strain_per_step = s.opt_real(30).value_or(0);
+        t.strain_per_step = s.opt_real(31).value_or(0);
         t.tc = r.tc;
-        t.wave_speed = s.opt_real(31);
-        t.wave_speed_affine = s.opt_real(32);
-        t.crossing_steps = s.opt_real(33);
-        t.q_h = s.opt_real(34);
+        t.wave_speed = s.opt_real(32);
+        t.wave_speed_affine = s.opt_real(33);
+        t.crossing_steps = s.opt_real(34);
+        t.q_h = s.opt_real(35);
         r.time_scale = t;
     }
     return r;
@@ -107,8 +109,8 @@ int64_t insert_run(Db& db, const NewRun& run, RunStatus status) {
     auto me = current_process();
     Stmt s(db,
            "INSERT INTO runs (sample_id, kind, config, tc, time_unit, status, sample_reused, source, version, "
-           "git_commit, host, pid, process_token, threads, dt) "
-           "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)");
+           "git_commit, host, pid, process_token, threads, dt, build_flags) "
+           "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16)");
     s.bind(1, run.sample_id)
         .bind(2, name(run.kind))
         .bind(3, run.config_json)
@@ -123,7 +125,8 @@ int64_t insert_run(Db& db, const NewRun& run, RunStatus status) {
         .bind(12, me.pid)
         .bind(13, me.token)
         .bind(14, run.threads)
-        .bind(15, run.dt);
+        .bind(15, run.dt)
+        .bind(16, std::string(build_flags()));
     s.run();
     return sqlite3_last_insert_rowid(db.handle());
 }
@@ -209,7 +212,7 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
     auto me = current_process();
     Stmt u(db,
            "UPDATE runs SET status = 'running', sample_id = ?2, sample_reused = ?3, threads = ?4, dt = ?5, "
-           "version = ?6, git_commit = ?7, host = ?8, pid = ?9, process_token = ?10 "
+           "version = ?6, git_commit = ?7, host = ?8, pid = ?9, process_token = ?10, build_flags = ?11 "
            "WHERE id = ?1 AND status = 'queued'");
     u.bind(1, run_id)
         .bind(2, start.sample_id)
@@ -221,6 +224,7 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
         .bind(8, me.host)
         .bind(9, me.pid)
         .bind(10, me.token)
+        .bind(11, std::string(build_flags()))
         .run();
     tx.commit();
 }
@@ -265,16 +269,19 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
     if (status != RunStatus::running)
         throw StoreError(impl_->path, "finish_run: run " + std::to_string(run_id) + " is '" + name(status) +
                                           "', not 'running'");
-    // The peak is the curve point of highest stress (ties: the earliest); explicit values win.
+    // Explicit values (the engine's) win; otherwise the peak of the stored curve by the same
+    // definition (rockdem/peak.hpp), e.g. for a run whose loading ended in an error.
     std::optional<double> peak_stress = f.peak_stress, peak_strain = f.peak_strain;
     std::optional<int64_t> peak_step = f.peak_step;
     if (!peak_stress) {
-        Stmt p(db, "SELECT stress, strain, step FROM curve_points WHERE run_id = ?1 ORDER BY stress DESC, step LIMIT 1");
+        Stmt p(db, "SELECT step, strain, stress FROM curve_points WHERE run_id = ?1 ORDER BY step");
         p.bind(1, run_id);
-        if (p.step()) {
-            peak_stress = p.real(0);
-            if (!peak_strain) peak_strain = p.real(1);
-            if (!peak_step) peak_step = p.int64(2);
+        PeakTracker tracker;
+        while (p.step()) tracker.push(p.int64(0), p.real(1), p.real(2));
+        if (const auto& found = tracker.peak()) {
+            peak_stress = found->stress;
+            if (!peak_strain) peak_strain = found->strain;
+            if (!peak_step) peak_step = found->step;
         }
     }
     Stmt u(db,
