@@ -1,4 +1,4 @@
-// The P-wave speed of a bonded sample by the pulse method (physics.md §6.5) and the time scales
+// The P-wave speed of a bonded sample by the pulse method (docs/model.md §6.5) and the time scales
 // of both time modes built on it.
 //
 //   bench_wave_speed [--particles N] [--seed S] [--threads T] [--pulse T0] [--amplitude A]

@@ -24,7 +24,7 @@ struct StageTimes {
     double serial = 0;
 };
 
-/// The pulse of the wave-speed measurement (physics.md §6.5).
+/// The pulse of the wave-speed measurement (docs/model.md §6.5).
 struct WavePulse {
     /// Duration of the top clamp's half-sine velocity pulse, τ0. On a sample shorter than
     /// this many affine crossing times the pulse is shortened to one affine crossing, so the
@@ -34,7 +34,7 @@ struct WavePulse {
     double amplitude = 1e-5;
 };
 
-/// The measured P-wave speed of a bonded, unloaded sample (physics.md §6.5, pulse method).
+/// The measured P-wave speed of a bonded, unloaded sample (docs/model.md §6.5, pulse method).
 struct WaveSpeed {
     double c_l = 0;             ///< path / arrival_time, R_min/τ0
     double arrival_time = 0;    ///< t_arrival = bottom_time − top_time, τ0
@@ -90,7 +90,7 @@ struct NonFiniteError : std::runtime_error {
     int64_t particle;  ///< the smallest particle id with a non-finite state
 };
 
-/// How a run keeps time (physics.md §6.5), resolved once from its sample and configuration:
+/// How a run keeps time (docs/model.md §6.5), resolved once from its sample and configuration:
 /// literal mode drives at the configured ε̇Δt and cuts bursts at analysis.tc; physical mode
 /// derives both from the sample's P-wave speed c_L (t_c = the crossing time of D0/2).
 struct TimeScale {

@@ -1,4 +1,4 @@
-// The pulse measurement of the P-wave speed c_L (physics.md §6.5). The bonded, unloaded sample
+// The pulse measurement of the P-wave speed c_L (docs/model.md §6.5). The bonded, unloaded sample
 // sits between its clamps; the top clamp makes one half-sine velocity pulse (a smooth step of
 // its displacement), which launches a compressive stress pulse σ ≈ ρ_eff c_L v(t) downwards;
 // the bottom clamp's force is recorded until the pulse's first peak there has passed.

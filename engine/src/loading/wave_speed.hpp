@@ -1,5 +1,5 @@
 #pragma once
-// Pieces of the pulse measurement of c_L (physics.md §6.5), apart so tests can check them:
+// Pieces of the pulse measurement of c_L (docs/model.md §6.5), apart so tests can check them:
 // the half-sine pulse of the top clamp, where the wave enters and leaves the free part of the
 // sample, and the 10 % crossing time of a recorded force.
 #include <cmath>

@@ -1,4 +1,4 @@
-// The time step of physical mode (physics.md §5.4, §6.5): Δt is purely numerical there, so the
+// The time step of physical mode (docs/model.md §5.4, §6.5): Δt is purely numerical there, so the
 // run takes the largest stable one, the §5.4 bound. Checked the way §5.4 asks: the bonded,
 // unloaded sample (no damping, no breaking) with small random velocities keeps kinetic + beam
 // elastic energy to 1e-3 over 1e4 steps at that Δt — and a Δt three times the bound does not,

@@ -1,4 +1,4 @@
-// The pulse measurement of c_L (physics.md §6.5) against the closed-form wave speed of a
+// The pulse measurement of c_L (docs/model.md §6.5) against the closed-form wave speed of a
 // simple-cubic lattice, and the physical time mode built on it: t_c = (D0/2)/c_L in steps and
 // ε̇ = strain_per_tc / t_c from the measured c_L.
 #include <catch2/catch.hpp>
