@@ -29,7 +29,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp
   COMMENT "Embedding schema/*.sql migrations" VERBATIM)
 target_sources(rockdem_store PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp)
 rockdem_service_library(rockdem_analysis analysis rockdem_store Eigen3::Eigen nlohmann_json::nlohmann_json)
-rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis)
+rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis rockdem_export)
 rockdem_service_library(rockdem_http     http     rockdem_jobs PkgConfig::HTTPLIB)
 rockdem_service_library(rockdem_export   export   rockdem_analysis rockdem_config rockdem_store)
 

@@ -44,7 +44,8 @@ void send_problem(httplib::Response& res, const jobs::Problem& p) {
 void send(httplib::Response& res, const jobs::Reply& r) {
     res.status = r.status;
     for (const auto& [k, v] : r.headers) res.set_header(k, v);
-    res.set_content(r.body.dump(), "application/json");
+    if (!r.content_type.empty()) res.set_content(r.raw_body, r.content_type);
+    else res.set_content(r.body.dump(), "application/json");
 }
 
 /// Compares without an early exit, so the token cannot be guessed from response times.
@@ -141,13 +142,22 @@ struct HttpServer::Impl {
         s.Get(R"(/runs/(\d+)/events)", wrap([&a](auto& r) { return a.run_events(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/bursts)", wrap([&a](auto& r) { return a.run_bursts(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/stats)", wrap([&a](auto& r) { return a.run_stats(r.matches[1], r.params); }, false));
+        s.Get(R"(/runs/(\d+)/paraview)", wrap([&a](auto& r) { return a.run_paraview(r.matches[1], r.params); }, false));
     }
 
     void add_static() {
         if (options.web_dir.empty()) return;
-        // The specific mount first: httplib tries mount points in order.
-        auto uplot = options.web_dir / "node_modules" / "uplot" / "dist";
-        if (std::filesystem::is_directory(uplot)) server.set_mount_point("/vendor/uplot", uplot.string());
+        // The page's third-party modules (web/package.json), each from its folder under
+        // node_modules; nothing else there is served. The specific mounts first: httplib
+        // tries mount points in order.
+        static const std::pair<const char*, const char*> vendor[] = {
+            {"/vendor/uplot", "uplot/dist"},   // uPlot.esm.js, uPlot.min.css
+            {"/vendor/three", "three/build"},  // three.module.js, three.core.js
+        };
+        for (const auto& [at, folder] : vendor) {
+            auto dir = options.web_dir / "node_modules" / folder;
+            if (std::filesystem::is_directory(dir)) server.set_mount_point(at, dir.string());
+        }
         server.set_mount_point("/", options.web_dir.string());
         server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
         server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");

@@ -1,13 +1,18 @@
 #include "jobs/api.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <limits>
+#include <random>
+#include <sstream>
 
 #include "jobs/catalogue_csv.hpp"
 #include "jobs/json_views.hpp"
 #include "jobs/problem.hpp"
 #include "analysis/burst_io.hpp"
 #include "analysis/run_projection.hpp"
+#include "export/run_export.hpp"
+#include "jobs/tar_archive.hpp"
 
 namespace rockdem::jobs {
 
@@ -40,6 +45,37 @@ void check_idempotency_key(const std::string& key, std::size_t max_length) {
                             {{"Idempotency-Key", "must be 1 to " + std::to_string(max_length) +
                                                      " printable ASCII characters without spaces"}});
 }
+
+/// A body to save, named for the browser's download.
+Reply download(std::string bytes, const std::string& content_type, const std::string& filename) {
+    Reply r;
+    r.content_type = content_type;
+    r.raw_body = std::move(bytes);
+    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + filename + "\"");
+    return r;
+}
+
+/// A fresh private directory under the system's temporary one, removed with its files when
+/// this goes out of scope (also when the export throws half-way).
+class ScratchDir {
+public:
+    ScratchDir() {
+        std::random_device rd;
+        path_ = std::filesystem::temp_directory_path() /
+                ("rockdem-export-" + std::to_string(rd()) + "-" + std::to_string(rd()));
+        std::filesystem::create_directory(path_);
+    }
+    ~ScratchDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
 
 store::Page page_of(Query& q) {
     store::Page page;
@@ -223,7 +259,8 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
 }
 
 Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
-    Query q(query, {"tc", "phase", "min_size", "limit", "offset"});
+    Query q(query, {"tc", "phase", "min_size", "limit", "offset", "format"});
+    auto format = q.choice("format", "json", {"json", "csv"});
     auto tc_arg = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     auto min_size = q.integer("min_size", 1, 1, std::numeric_limits<int64_t>::max());
@@ -244,8 +281,39 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     auto first = std::min<int64_t>(offset, total);
     auto last = first + std::min<int64_t>(limit, total - first);
     std::span<const analysis::Burst> page(selected.data() + first, static_cast<std::size_t>(last - first));
+    if (format == "csv") {
+        // The same columns as `rockdem bursts --format csv`; the JSON answer's envelope fields
+        // (tc, total) travel as headers.
+        std::ostringstream csv;
+        analysis::write_bursts_csv(csv, page);
+        Reply r = download(csv.str(), "text/csv; charset=utf-8", "run-" + std::to_string(run.id) + "-bursts.csv");
+        r.headers.emplace_back("X-Total-Count", std::to_string(total));
+        return r;
+    }
     return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"phase", phase}, {"min_size", min_size},
                             {"offset", offset}, {"total", total}, {"bursts", analysis::bursts_to_json(page)}});
+}
+
+Reply Api::run_paraview(const std::string& id, const QueryParams& query) {
+    Query q(query, {"frames"});
+    // Fewer frames than the CLI's default: each frame repeats the events before it, and the
+    // archive is built in memory.
+    const int frames = static_cast<int>(q.integer("frames", 20, 1, exporter::kMaxFrames));
+    q.finish();
+    auto reader = readers_.acquire();
+    auto run = find_run(*reader, id);
+    ScratchDir dir;
+    exporter::ExportSummary summary;
+    try {
+        summary = exporter::export_run_vtk(*reader, run.id, dir.path(), {.frames = frames});
+    } catch (const exporter::ExportInputError& e) {
+        throw unprocessable(std::string("run ") + id + " has no ParaView export: " + e.what(), {{"run", e.what()}});
+    }
+    const std::string folder = "run-" + std::to_string(run.id) + "-paraview";
+    std::vector<TarMember> members;
+    for (const auto& f : summary.files) members.push_back({folder + "/" + f.filename().string(), f});
+    const auto now = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    return download(tar_archive(members, static_cast<long long>(now)), "application/x-tar", folder + ".tar");
 }
 
 Reply Api::import_run(const std::string& body, const QueryParams& query) {

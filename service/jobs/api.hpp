@@ -24,6 +24,10 @@ struct Reply {
     int status = 200;
     nlohmann::json body;
     std::vector<std::pair<std::string, std::string>> headers;
+    /// A download that is not JSON (CSV, a tar archive): sent as `raw_body` with this media
+    /// type when set, and `body` is ignored.
+    std::string content_type;
+    std::string raw_body;
 };
 
 struct ApiOptions {
@@ -54,6 +58,8 @@ public:
     Reply run_events(const std::string& id, const QueryParams& query);
     Reply run_bursts(const std::string& id, const QueryParams& query);
     Reply run_stats(const std::string& id, const QueryParams& query);
+    /// GET /runs/<id>/paraview?frames=K: the ParaView files of `rockdem export` as one tar.
+    Reply run_paraview(const std::string& id, const QueryParams& query);
     /// POST /runs/import?tc=T with a CSV body.
     Reply import_run(const std::string& body, const QueryParams& query);
 

@@ -1,5 +1,7 @@
 #include "jobs/json_views.hpp"
 
+#include "export/clamp_membership.hpp"
+
 namespace rockdem::jobs {
 
 namespace {
@@ -47,10 +49,16 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
                        {"mean_contacts", sample->figures.mean_contacts},
                        {"diameter", sample->diameter},
                        {"height", sample->height},
+                       {"final_height", sample->figures.final_height},
                        {"method", sample->figures.method},
                        {"reused", run.sample_reused}};
     }
     const auto& p = run.provenance;
+    // The clamped layers' thickness h_cl the run loaded with (its configuration's value or the
+    // default): the page draws them; null when there is no sample.
+    nlohmann::json clamp = nullptr;
+    if (sample)
+        if (auto h = exporter::clamp_thickness_of(run.config_json)) clamp = *h;
     return {{"id", run.id},
             {"kind", store::name(run.kind)},
             {"status", store::name(run.status)},
@@ -62,6 +70,7 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
             {"created_at", run.created_at},
             {"finished_at", or_null(run.finished_at)},
             {"sample", sample_json},
+            {"clamp_thickness", clamp},
             {"peak_stress", or_null(run.peak_stress)},
             {"peak_strain", or_null(run.peak_strain)},
             {"peak_step", or_null(run.peak_step)},

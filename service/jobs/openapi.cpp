@@ -133,7 +133,9 @@ json paths() {
     json burst_params = json::array({id_param("run id"), tc_param(), phase_param(),
                                      query_param("min_size", {{"type", "integer"}, {"minimum", 1}, {"default", 1}}, "smallest size"),
                                      query_param("limit", {{"type", "integer"}, {"minimum", 1}}, "bursts per page (default all)"),
-                                     query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "bursts skipped")});
+                                     query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "bursts skipped"),
+                                     query_param("format", {{"type", "string"}, {"enum", {"json", "csv"}}, {"default", "json"}},
+                                                 "csv: the columns of `rockdem bursts --format csv`, total in X-Total-Count")});
     p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"parameters", burst_params},
                                      {"responses", common_errors({{"200", json_response("{run_id, tc, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
     p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"},
@@ -141,6 +143,11 @@ json paths() {
                                                                 query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
                                                                             "keep or drop the breaks of beams with an end in a clamped layer")})},
                                     {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
+    p["/runs/{id}/paraview"]["get"] = {{"summary", "the ParaView files of `rockdem export` (sample.vtu, beams.vtu, breaks_NNNN.vtu, breaks.pvd) as one tar"},
+                                       {"parameters", json::array({id_param("run id"),
+                                                                   query_param("frames", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}, {"default", 20}},
+                                                                               "break frames at evenly spaced strains")})},
+                                       {"responses", common_errors({{"200", {{"description", "application/x-tar, one folder run-<id>-paraview"}}}}, true, false)}};
     p["/runs/import"]["post"] = {{"summary", "store an external event catalogue as a run"},
                                  {"parameters", json::array({query_param("tc", {{"type", "number"}, {"exclusiveMinimum", 0}}, "correlation time, catalogue unit", true),
                                                              query_param("source", {{"type", "string"}, {"maxLength", 200}}, "the catalogue's name")})},

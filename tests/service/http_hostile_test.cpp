@@ -197,6 +197,6 @@ TEST_CASE("GET /openapi.json describes every route", "[service][http]") {
     auto doc = server.get_json("/openapi.json");
     CHECK(doc["openapi"] == "3.1.0");
     for (const char* path : {"/jobs", "/jobs/{id}", "/jobs/{id}/cancel", "/runs", "/runs/{id}", "/runs/{id}/curve",
-                             "/runs/{id}/events", "/runs/{id}/bursts", "/runs/{id}/stats", "/runs/import", "/healthz"})
+                             "/runs/{id}/events", "/runs/{id}/bursts", "/runs/{id}/stats", "/runs/{id}/paraview", "/runs/import", "/healthz"})
         CHECK(doc["paths"].contains(path));
 }

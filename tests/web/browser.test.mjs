@@ -1,7 +1,9 @@
 // Browser test of the page at / against the real service: starts `rockdem serve` on a fresh
 // store and a free loopback port, runs one small simulation through POST /jobs to the end, then
-// drives Debian's headless Chromium (playwright-core) over the runs list, the run's detail and
-// the job form, saving a screenshot of each. No mock: every answer comes from the service.
+// drives Debian's headless Chromium (playwright-core) over the runs list, the run's detail (its
+// plots, the 3D view of the cascade in Chromium's software WebGL, the downloads), two runs side
+// by side, the job form, and the run page with WebGL off, saving a screenshot of each. No mock:
+// every answer comes from the service.
 //
 //   node tests/web/browser.test.mjs --binary build/service/rockdem --source . --out build/tests/web
 //
@@ -31,7 +33,14 @@ const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const SMALL_RUN = process.env.ROCKDEM_WEB_TEST_CONFIG
   ? JSON.parse(process.env.ROCKDEM_WEB_TEST_CONFIG)
   : { seed: 1, sample: { particles: 300 }, loading: { strain_rate_per_step: 1e-6 }, analysis: { tc: 25 } };
+// A second run of the same sample (reused from the store, so it starts loading at once) at a
+// faster rate, for the compare view.
+const SECOND_RUN = { ...SMALL_RUN, loading: { ...(SMALL_RUN.loading ?? {}), strain_rate_per_step: 2 * (SMALL_RUN.loading?.strain_rate_per_step ?? 1e-6) } };
 const RUN_TIMEOUT_MS = 300_000;
+// Headless Chromium in this sandbox: no sandbox, no GPU, no traffic to anything but loopback,
+// and a fresh profile every time; WebGL through SwiftShader, the software renderer.
+const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync', '--no-first-run', '--disable-quic', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
 
 // The page's own readers and formatters, so the test compares what the page shows with what
 // the service answered, through the same field names.
@@ -51,7 +60,7 @@ function freePort() {
   });
 }
 
-const ctx = { server: null, exited: null, base: '', browser: null, page: null, job: null, runId: null, tmp: '', pageErrors: [] };
+const ctx = { server: null, exited: null, base: '', browser: null, page: null, job: null, runId: null, secondRunId: null, tmp: '', pageErrors: [] };
 
 async function api(method, path, body) {
   const r = await fetch(`${ctx.base}${path}`, {
@@ -102,13 +111,9 @@ before(async () => {
   await waitFor('GET /healthz → 200', async () => (await fetch(`${ctx.base}/healthz`)).status === 200, 30_000, 200);
 
   const require = createRequire(join(SOURCE, 'web/package.json'));
-  const { chromium } = require('playwright-core');
-  // Headless Chromium in this sandbox: no sandbox, no GPU, no traffic to anything but loopback,
-  // and a fresh profile every time.
-  ctx.browser = await chromium.launchPersistentContext(join(ctx.tmp, 'chromium-profile'), {
-    executablePath: CHROMIUM, headless: true, viewport: { width: 1360, height: 900 },
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--disable-sync', '--no-first-run', '--disable-quic'],
+  ctx.chromium = require('playwright-core').chromium;
+  ctx.browser = await ctx.chromium.launchPersistentContext(join(ctx.tmp, 'chromium-profile'), {
+    executablePath: CHROMIUM, headless: true, viewport: { width: 1360, height: 900 }, acceptDownloads: true, args: CHROMIUM_ARGS,
   });
   ctx.page = await ctx.browser.newPage();
   ctx.page.on('pageerror', (e) => ctx.pageErrors.push(e.message));
@@ -131,6 +136,11 @@ test('the service serves the page and uPlot from web/', async () => {
   const uplot = await fetch(`${ctx.base}/vendor/uplot/uPlot.esm.js`);
   assert.equal(uplot.status, 200, 'GET /vendor/uplot/uPlot.esm.js (web/node_modules/uplot/dist)');
   assert.match(uplot.headers.get('content-type') ?? '', /javascript/, 'ES modules need a JavaScript content type');
+  for (const file of ['three.module.js', 'three.core.js']) {
+    const three = await fetch(`${ctx.base}/vendor/three/${file}`);
+    assert.equal(three.status, 200, `GET /vendor/three/${file} (web/node_modules/three/build)`);
+    assert.match(three.headers.get('content-type') ?? '', /javascript/);
+  }
 });
 
 test('a small run submitted through POST /jobs succeeds', async () => {
@@ -144,6 +154,11 @@ test('a small run submitted through POST /jobs succeeds', async () => {
     return ['succeeded', 'failed', 'cancelled'].includes(model.jobFields.state(j)) ? j : null;
   }, RUN_TIMEOUT_MS, 1000);
   assert.equal(model.jobFields.state(final), 'succeeded', `job ${ctx.job}: ${JSON.stringify(final)}`);
+  // The compare view's second run queues behind it now and runs while the page is tested.
+  const second = await api('POST', '/jobs', SECOND_RUN);
+  assert.equal(second.status, 202, `POST /jobs: ${JSON.stringify(second.json)}`);
+  ctx.secondJob = model.jobFields.id(second.json);
+  ctx.secondRunId = model.jobFields.runId(second.json);
 });
 
 test('the runs list shows the run with its figures, linked to its detail', async () => {
@@ -231,6 +246,142 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 
+// Every break event of a run, read from the API in pages.
+async function allEvents(runId) {
+  const out = [];
+  let after = 0;
+  for (;;) {
+    const page = (await api('GET', `/runs/${runId}/events?after=${after}&limit=100000`)).json;
+    out.push(...page.events);
+    if (page.next_after === null) return out;
+    after = page.next_after;
+  }
+}
+
+async function setSlider(page, value) {
+  await page.locator('#cascade-slider').fill(String(value));
+  // Each change renders on the next animation frame; pointPixels renders again before reading.
+  return page.evaluate(() => ({ pixels: document.getElementById('cascade').__cascade.pointPixels(),
+    drawn: Number(document.getElementById('cascade').dataset.drawn) }));
+}
+
+test('the 3D view draws the break events, more of them at a later strain, and the σ(ε) cursor follows its slider', async () => {
+  const { page } = ctx;
+  const { COLORS: colours } = await import(pathToFileURL(join(SOURCE, 'web/js/colors.js')));
+  const cascade = page.locator('#cascade');
+  await page.waitForFunction(() => ['drawn', 'empty', 'error', 'nowebgl'].includes(document.getElementById('cascade')?.dataset.state),
+    null, { timeout: 60_000 });
+  assert.equal(await cascade.getAttribute('data-state'), 'drawn', await page.locator('#fig-cascade').textContent());
+  const events = await allEvents(ctx.runId);
+  assert.equal(Number(await cascade.getAttribute('data-loaded')), events.length, 'the view read every event of GET /runs/<id>/events');
+  const strains = events.map((e) => e.strain).sort((a, b) => a - b);
+  assert.ok(strains.length >= 10, `the small run has ${strains.length} break events`);
+
+  const none = await setSlider(page, 0);
+  assert.equal(none.drawn, strains.filter((e) => e <= 0).length);
+  assert.ok(none.pixels < 10, `no points before the first break: ${none.pixels} coloured pixels`);
+  const early = strains[Math.floor(strains.length / 4)];
+  const some = await setSlider(page, early);
+  assert.equal(some.drawn, strains.filter((e) => e <= early).length, 'events drawn = events with strain ≤ the slider');
+  assert.ok(some.pixels > 30, `points appear at ε = ${early}: ${some.pixels} coloured pixels`);
+  assert.equal(Number(await page.locator('#plot-curve').getAttribute('data-cursor')), early, 'the σ(ε) cursor is at the slider’s strain');
+  assert.ok(await pixelsOfColour(page, 'plot-curve', colours.cursor) > 20, 'the cursor line is on the σ(ε) canvas');
+  await page.locator('#fig-cascade').screenshot({ path: join(OUT, 'cascade-3d-early.png') });
+  const late = strains[strains.length - 1];
+  const all = await setSlider(page, late);
+  assert.equal(all.drawn, strains.length);
+  assert.ok(all.pixels > some.pixels, `more points at the last break (ε = ${late}): ${all.pixels} vs ${some.pixels} pixels`);
+  await page.locator('#fig-cascade').screenshot({ path: join(OUT, 'cascade-3d.png') });
+
+  // Orbit and reset: a drag turns the picture, reset brings back the same one.
+  const canvas = page.locator('#cascade-canvas');
+  const box = await canvas.boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 180, box.y + box.height / 2 + 40, { steps: 6 });
+  await page.mouse.up();
+  const turned = await page.evaluate(() => document.getElementById('cascade').__cascade.pointPixels());
+  await page.click('#cascade-reset');
+  const back = await page.evaluate(() => document.getElementById('cascade').__cascade.pointPixels());
+  assert.equal(back, all.pixels, `reset restores the first view (turned: ${turned})`);
+
+  // Colour by burst and by phase keep every point drawn.
+  for (const mode of ['burst', 'phase']) {
+    await page.selectOption('#cascade-colour', mode);
+    const px = await page.evaluate(() => document.getElementById('cascade').__cascade.pointPixels());
+    assert.ok(px > some.pixels, `colour by ${mode}: ${px} coloured pixels`);
+  }
+  await page.selectOption('#cascade-colour', 'strain');
+
+  // Play grows the cloud from the start, and the cursor moves with it.
+  await setSlider(page, 0);
+  await page.click('#cascade-play');
+  await page.waitForFunction(() => Number(document.getElementById('cascade').dataset.drawn) > 0, null, { timeout: 15_000 });
+  await page.click('#cascade-play');  // pause
+  const limit = Number(await cascade.getAttribute('data-limit'));
+  assert.ok(limit > 0 && Number(await page.locator('#plot-curve').getAttribute('data-cursor')) === limit, `played to ε = ${limit}`);
+  assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
+});
+
+test('the run’s downloads: events and bursts as CSV, stats as JSON, the ParaView files as a tar', async () => {
+  const { page } = ctx;
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-events-csv')]);
+  assert.equal(download.suggestedFilename(), `run-${ctx.runId}-events.csv`);
+  const { readFileSync } = await import('node:fs');
+  const csv = readFileSync(await download.path(), 'utf8').trim().split('\n');
+  const events = await allEvents(ctx.runId);
+  assert.equal(csv.length, events.length + 1, 'a header and one row per break event');
+  assert.equal(csv[0], 'seq,t,beam_id,i,j,x,y,z,energy,axial_strain,stretch_term,bend_term,mode,clamped,strain');
+  assert.equal(Number(csv.at(-1).split(',')[0]), events.at(-1).seq);
+
+  const hrefs = await page.locator('#downloads a.download').evaluateAll((as) => as.map((a) => [a.textContent, a.getAttribute('href')]));
+  const byText = Object.fromEntries(hrefs);
+  const bursts = await fetch(`${ctx.base}/${byText['burst catalogue (CSV)']}`);
+  assert.match(bursts.headers.get('content-type'), /^text\/csv/);
+  const burstRows = (await bursts.text()).trim().split('\n');
+  assert.equal(burstRows.length - 1, model.runFields.bursts((await api('GET', `/runs/${ctx.runId}`)).json), 'one CSV row per burst');
+  const stats = await fetch(`${ctx.base}/${byText.pre}`);
+  assert.equal(stats.status, 200);
+  assert.ok(model.statsQuantity(await stats.json(), 'pre', model.QUANTITIES[0]), 'the pre-peak stats download holds p(Δ)');
+  const tar = await fetch(`${ctx.base}/${byText['ParaView files (tar)']}`);
+  assert.equal(tar.status, 200);
+  assert.equal(tar.headers.get('content-type'), 'application/x-tar');
+  const bytes = Buffer.from(await tar.arrayBuffer());
+  assert.equal(bytes.subarray(0, 100).toString('latin1').replace(/\0.*$/s, ''), `run-${ctx.runId}-paraview/sample.vtu`);
+  await page.locator('#downloads').screenshot({ path: join(OUT, 'downloads.png') });
+});
+
+test('two runs side by side: σ(ε) and the densities overlaid in their colours, with a table of their exponents', async () => {
+  const { page } = ctx;
+  const { RUN_COLORS } = await import(pathToFileURL(join(SOURCE, 'web/js/colors.js')));
+  const final = await waitFor(`job ${ctx.secondJob} to finish`, async () => {
+    const j = (await api('GET', `/jobs/${ctx.secondJob}`)).json;
+    return ['succeeded', 'failed', 'cancelled'].includes(model.jobFields.state(j)) ? j : null;
+  }, RUN_TIMEOUT_MS, 1000);
+  assert.equal(model.jobFields.state(final), 'succeeded', JSON.stringify(final));
+  await page.goto(`${ctx.base}/#/runs`);
+  for (const id of [ctx.runId, ctx.secondRunId]) {
+    await page.locator(`#runs-table tr[data-run="${id}"] input.pick-run`).check();
+  }
+  await page.click('#compare-selected');
+  await page.waitForURL(/#\/compare\?runs=/);
+  const plots = ['curve', ...model.QUANTITIES.map((q) => q.key)];
+  await page.waitForFunction((ids) => ids.every((id) => ['drawn', 'empty'].includes(document.getElementById(`cmp-plot-${id}`)?.dataset.state))
+    && document.getElementById('compare-table')?.dataset.state === 'drawn', plots, { timeout: 30_000 });
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(OUT, 'compare.png'), fullPage: true });
+  assert.deepEqual(await page.locator('.error-box').allTextContents(), [], 'no endpoint failed');
+  for (const [k, id] of [ctx.runId, ctx.secondRunId].entries()) {
+    assert.ok(await pixelsOfColour(page, 'cmp-plot-curve', RUN_COLORS[k]) > 100, `run ${id}'s σ(ε) is on the overlay`);
+    assert.ok(await pixelsOfColour(page, 'cmp-plot-size', RUN_COLORS[k]) > 10, `run ${id}'s p(Δ) is on the overlay`);
+    const pre = (await api('GET', `/runs/${id}/stats?phase=pre`)).json;
+    const fit = model.fitOf(model.statsQuantity(pre, 'pre', model.QUANTITIES[0]));
+    const cell = await page.locator(`#compare-exponents tr[data-run="${id}"] td.exponent`).first().textContent();
+    assert.equal(cell, fit ? format.withError(fit.exponent, fit.exponentErr) : '—', `τ of run ${id} as its stats answer says`);
+  }
+  assert.equal(await page.locator('#compare-exponents tbody tr').count(), 2);
+});
+
 test('the job form shows the service’s validation error beside the field, submits, and its job is cancelled from the page', async () => {
   const { page } = ctx;
   await page.goto(`${ctx.base}/#/new`);
@@ -272,4 +423,27 @@ test('the job form shows the service’s validation error beside the field, subm
   assert.equal(await jobState(), 'cancelled', 'the page cancelled the job');
   await page.waitForFunction(() => document.querySelector('.panel-head .badge')?.textContent !== 'running'
     && document.querySelector('.panel-head .badge')?.textContent !== 'queued', null, { timeout: 10_000 });
+});
+
+test('with WebGL off the run page says so where the 3D view would be, and draws everything else', async () => {
+  const browser = await ctx.chromium.launch({ executablePath: CHROMIUM, headless: true,
+    args: [...CHROMIUM_ARGS, '--disable-webgl', '--disable-3d-apis'] });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1360, height: 900 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(`${ctx.base}/#/runs/${ctx.runId}`);
+    const message = page.locator('#cascade-nowebgl');
+    await message.waitFor({ timeout: 15_000 });
+    assert.match(await message.textContent(), /WebGL 2 is not available.*Everything else on this page works/s);
+    await page.waitForFunction(() => ['curve', 'size', 'energy', 'duration', 'waiting', 'scaling']
+      .every((id) => ['drawn', 'empty'].includes(document.getElementById(`plot-${id}`)?.dataset.state)), null, { timeout: 30_000 });
+    assert.equal(await page.locator('#plot-curve').getAttribute('data-state'), 'drawn', 'σ(ε) is drawn without WebGL');
+    assert.equal(await page.locator('#downloads a.download').count() > 0, true, 'the downloads are there');
+    assert.deepEqual(await page.locator('.error-box').allTextContents(), []);
+    assert.deepEqual(errors, [], 'no uncaught errors in the page');
+    await page.screenshot({ path: join(OUT, 'cascade-nowebgl.png'), fullPage: true });
+  } finally {
+    await browser.close();
+  }
 });

@@ -83,3 +83,59 @@ test('an exponent is shown with two significant digits of its uncertainty', () =
   assert.equal(withError(2.2234, 0.47), '2.22 ± 0.47');
   assert.equal(withError(1200, 310), '1200 ± 310');
 });
+
+// ---- the 3D view's data (web/js/cascade_data.js) ------------------------------------------
+const cascade = await import('../../web/js/cascade_data.js');
+
+test('events stream in pages after the last seq until next_after is null, and the cloud holds them all', async () => {
+  const all = Array.from({ length: 45 }, (_, k) => ({ seq: k + 1, t: 10 * k, x: k, y: -k, z: 2 * k, energy: k + 1, strain: k / 1000 }));
+  const asked = [];
+  const fetchPage = async (after, limit) => {
+    asked.push(after);
+    const events = all.filter((e) => e.seq > after).slice(0, limit);
+    return { events, next_after: events.length === limit ? events.at(-1).seq : null, total: all.length };
+  };
+  const cloud = new cascade.EventCloud(4);
+  const loaded = await cascade.streamEvents(fetchPage, (events) => cloud.append(events, 'strain'), { pageSize: 20 });
+  assert.equal(loaded, 45);
+  assert.deepEqual(asked, [0, 20, 40]);
+  assert.equal(cloud.n, 45);
+  assert.deepEqual([...cloud.position.subarray(3 * 44, 3 * 45)], [44, -44, 88]);
+  assert.equal(cloud.countUpTo(0.0095), 10, 'strains 0 … 0.009 are ≤ 0.0095');
+  assert.equal(cloud.countUpTo(Infinity), 45);
+  assert.equal(cloud.countUpTo(-1), 0);
+  const imported = new cascade.EventCloud();
+  imported.append(all.slice(0, 5).map(({ strain, ...e }) => e), 't');
+  assert.equal(imported.countUpTo(25), 3, 'imported catalogues grow along t');
+});
+
+test('each event takes the burst whose [first_t, last_t] holds its time', () => {
+  const times = Float64Array.from([1, 2, 2, 30, 31, 80, 200]);
+  const bursts = [{ index: 0, first_t: 1, last_t: 2 }, { index: 1, first_t: 30, last_t: 31 }, { index: 2, first_t: 80, last_t: 80 },
+    { index: 3, first_t: 200, last_t: 200 }];
+  assert.deepEqual([...cascade.burstOfEvents(times, times.length, bursts)], [0, 0, 0, 1, 1, 2, 3]);
+  assert.deepEqual([...cascade.burstOfEvents(times, 3, [])], [-1, -1, -1]);
+});
+
+test('point colours: viridis ends for the first and last strain, the phase colours on either side of the peak', () => {
+  const cloud = new cascade.EventCloud();
+  cloud.append([0, 0.5, 1].map((s, k) => ({ x: 0, y: 0, z: 0, energy: 1, t: k, strain: s })), 'strain');
+  const byStrain = cascade.colourEvents(cloud, 'strain');
+  assert.deepEqual([...byStrain.subarray(0, 3)].map((v) => +v.toFixed(3)), [0.267, 0.005, 0.329]);
+  assert.deepEqual([...byStrain.subarray(6, 9)].map((v) => +v.toFixed(3)), [0.993, 0.906, 0.144]);
+  const byPhase = cascade.colourEvents(cloud, 'phase', { peak: 0.5, pre: '#ff0000', post: '#0000ff' });
+  assert.deepEqual([...byPhase], [1, 0, 0, 1, 0, 0, 0, 0, 1]);
+});
+
+test('point sizes grow with log energy from the smallest to the largest diameter', () => {
+  const cloud = new cascade.EventCloud();
+  cloud.append([1, 10, 100].map((e, k) => ({ x: 0, y: 0, z: 0, energy: e, t: k, strain: 0 })), 'strain');
+  assert.deepEqual([...cascade.sizeEvents(cloud, { smallest: 2, largest: 8 })], [2, 5, 8]);
+});
+
+test('events CSV rows follow the events answer’s columns, nulls empty, booleans 0/1', () => {
+  const row = cascade.eventsCsvRows([{ seq: 3, t: 120, beam_id: 7, i: 1, j: 2, x: 0.5, y: -1, z: 3, energy: 0.25, axial_strain: null,
+    stretch_term: 0.1, bend_term: 0.9, mode: 'bend', clamped: false, strain: 0.002 }]);
+  assert.equal(row, '3,120,7,1,2,0.5,-1,3,0.25,,0.1,0.9,bend,0,0.002');
+  assert.equal(cascade.EVENT_COLUMNS.length, row.split(',').length);
+});

@@ -87,6 +87,7 @@ export const api = {
   cancelJob: (id) => request('POST', `jobs/${encodeURIComponent(id)}/cancel`),
   curve: async (id) => listOf(await getJson(`runs/${encodeURIComponent(id)}/curve`), 'points', `/runs/${id}/curve`),
   burstsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/bursts${query(params)}`),
+  eventsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/events${query(params)}`),
   stats: (id, params) => getJson(`runs/${encodeURIComponent(id)}/stats${query(params)}`),
 };
 

@@ -194,10 +194,56 @@ export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logS
           ctx.fillText(' ε_c', x, u.bbox.top + 14 * devicePixelRatio);
           ctx.restore();
         },
+        (u) => drawStrainCursor(u, container.__strainCursor),
       ],
     },
   };
   mount(container, opts, joined, curve.strain.length + burstRows.length);
+}
+
+// The 3D view's strain as a vertical line on σ(ε), with the stress there.
+function drawStrainCursor(u, strain) {
+  if (!Number.isFinite(strain)) return;
+  const x = u.valToPos(strain, 'x', true);
+  if (!(x >= u.bbox.left && x <= u.bbox.left + u.bbox.width)) return;
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.strokeStyle = COLORS.cursor;
+  ctx.lineWidth = 2 * devicePixelRatio;
+  ctx.beginPath();
+  ctx.moveTo(x, u.bbox.top);
+  ctx.lineTo(x, u.bbox.top + u.bbox.height);
+  ctx.stroke();
+  ctx.fillStyle = COLORS.cursor;
+  ctx.font = FONT.replace('12px', `${Math.round(12 * devicePixelRatio)}px`);
+  ctx.fillText(` ε = ${num(strain, 3)}`, x, u.bbox.top + u.bbox.height - 6 * devicePixelRatio);
+  ctx.restore();
+}
+
+// Moves the cursor of a σ(ε) plot drawn by drawCurveWithBursts (NaN or Infinity hides it).
+export function setStrainCursor(container, strain) {
+  container.__strainCursor = strain;
+  container.dataset.cursor = Number.isFinite(strain) ? String(strain) : '';
+  container.__uplot?.redraw(false, false);
+}
+
+// Several runs' σ(ε) on one plot: curves [{label, color, strain: [], stress: []}].
+export function drawCurves(container, curves) {
+  const shown = curves.filter((c) => c.strain.length);
+  if (!shown.length) {
+    emptyPlot(container, 'None of these runs has a constitutive curve (imported catalogues have none).');
+    return;
+  }
+  const data = uPlot.join(shown.map((c) => [c.strain, c.stress]));
+  const opts = {
+    height: 360,
+    cursor: { drag: { x: true, y: false }, points: { size: 6 } },
+    scales: { x: { time: false }, y: { auto: true, range: (u, min, max) => [Math.min(0, min), max > 0 ? max * 1.05 : 1] } },
+    axes: [axis({ label: 'axial strain ε', values: linValues(3) }), axis({ label: 'axial stress σ [E_b]', values: linValues(3), size: 60 })],
+    series: [{ label: 'ε', value: (u, v) => (v === null ? '—' : num(v, 4)) },
+      ...shown.map((c) => ({ ...lineSeries(c.label, c.color, { width: 2 }), value: (u, v) => (v === null ? '—' : num(v, 4)) }))],
+  };
+  mount(container, opts, data, shown.reduce((n, c) => n + c.strain.length, 0));
 }
 
 // Writes each label beside its point (data coordinates) in its colour: the exponents beside

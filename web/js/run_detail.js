@@ -8,7 +8,9 @@ import {
   ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
   powerLawOf, runFields, scalingOf, statsQuantity,
 } from './model.js';
-import { COLORS, disposePlot, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot } from './plots.js';
+import { mountCascade } from './cascade3d.js';
+import { downloadsPanel } from './downloads.js';
+import { COLORS, disposePlot, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot, setStrainCursor } from './plots.js';
 import { poll } from './poller.js';
 import { jobProgress, stateBadge } from './progress.js';
 
@@ -83,15 +85,23 @@ export function mountRunDetail(view, { id, params }) {
     ...[['run', `runs/${id}`], ['curve', `runs/${id}/curve`], ['bursts', `runs/${id}/bursts${tcParam ? `?tc=${tcParam}` : ''}`],
       ['stats', `runs/${id}/stats${tcParam ? `?tc=${tcParam}` : ''}`]].flatMap(([t, href], i) => [i ? ' · ' : '', el('a', { href }, t)]));
 
+  const cascadeSlot = el('div', { class: 'cascade', id: 'cascade' });
+  const downloadsSlot = el('section', { class: 'panel', id: 'downloads' });
+  let cascade = null;
+
   view.replaceChildren(
     el('p', { class: 'crumbs' }, el('a', { href: '#/runs' }, '← all runs')),
     el('section', { class: 'panel' }, header, headerErr, progressSlot, summary, configBox, tcForm, rawLinks),
     el('section', { class: 'panel' }, fig2.node),
+    el('section', { class: 'panel', id: 'fig-cascade' }, el('h2', {}, 'The cascade in 3D'),
+      el('p', { class: 'muted' }, 'Every break event at its position in the sample (the midpoint of its beam), inside the outline of the cylinder and its clamped layers (shaded). Move the slider or press play to grow the cloud as the loading proceeds; the σ(ε) plot above follows with its cursor.'),
+      cascadeSlot),
     el('section', { class: 'panel' }, el('h2', {}, 'Burst statistics'),
       el('p', { class: 'muted' }, 'Log-binned probability densities before and after the stress peak, with maximum-likelihood fits of p(x) ∝ x^−a exp[−(x/x*)^c] on x ≥ x_min (cf. seed Fig. 3). Durations and waiting times in steps (bottom axis) and in units of t_c (top axis).'),
       statsErrors,
       el('div', { class: 'grid2' }, ...fig3.map((f) => f.node))),
     el('section', { class: 'panel' }, fig4.node),
+    downloadsSlot,
   );
 
   let curve = null;
@@ -169,6 +179,7 @@ export function mountRunDetail(view, { id, params }) {
     const [c, b] = await Promise.allSettled([isImported() ? [] : api.curve(id), allBursts(id, { tc: tcParam ? tc : undefined })]);
     if (c.status === 'fulfilled') { curve = curveColumns(c.value); curveError = null; } else curveError = c.reason;
     if (b.status === 'fulfilled') { bursts = b.value; burstsError = null; } else burstsError = b.reason;
+    if (bursts) cascade?.setBursts(bursts);
     lastCurveDraw = Date.now();
     drawFig2();
     renderSummary();
@@ -268,6 +279,11 @@ export function mountRunDetail(view, { id, params }) {
     }
     await refreshJob();
     renderSummary();
+    if (state.stopped) return;
+    // Mounted anew whenever the whole run is (re)read: a finished job brings its sample and events.
+    cascade?.dispose();
+    cascade = mountCascade(cascadeSlot, { runId: id, run: state.run, onProgress: (v) => setStrainCursor(fig2.plot, v) });
+    downloadsSlot.replaceChildren(...downloadsPanel(id, state.run, { tc: tcParam ? tcValue() : undefined }));
     await Promise.all([loadCurveAndBursts(), loadStats()]);
   }
 
@@ -287,6 +303,7 @@ export function mountRunDetail(view, { id, params }) {
   return () => {
     state.stopped = true;
     poller.stop();
+    cascade?.dispose();
     for (const p of [fig2.plot, fig4.plot, ...fig3.map((f) => f.plot)]) disposePlot(p);
   };
 }

@@ -1,6 +1,7 @@
 // #/runs — every run with its sample figures, peak, counts and (for queued or running jobs) a
 // live progress bar; columns sort on click; GET /jobs is polled while any job is active.
 import { api } from './api.js';
+import { compareHash } from './compare.js';
 import { el, errorBox, int, num } from './format.js';
 import { ACTIVE_STATES, jobFields, latestJobByRun, runFields } from './model.js';
 import { poll } from './poller.js';
@@ -59,6 +60,17 @@ export function mountRunsList(view) {
   let runsError = null;
   let cancelError = null;
 
+  const selected = new Set();  // run ids ticked for the compare view, in ticking order
+  const compareButton = el('a', { class: 'button', id: 'compare-selected', href: '#/compare', 'aria-disabled': 'true' }, 'Compare selected');
+  const updateCompare = () => {
+    compareButton.textContent = `Compare selected (${selected.size})`;
+    compareButton.href = compareHash([...selected]);
+    compareButton.setAttribute('aria-disabled', String(selected.size < 2));
+    compareButton.classList.toggle('disabled', selected.size < 2);
+    compareButton.title = selected.size < 2 ? 'tick two runs or more in the last column' : '';
+  };
+  compareButton.addEventListener('click', (ev) => { if (selected.size < 2) ev.preventDefault(); });
+  updateCompare();
   const status = el('p', { class: 'muted list-status' }, 'Loading runs…');
   const table = el('table', { class: 'runs', id: 'runs-table' });
   const errors = el('div');
@@ -66,7 +78,7 @@ export function mountRunsList(view) {
     el('section', { class: 'panel' },
       el('div', { class: 'panel-head' },
         el('h1', {}, 'Runs'),
-        el('a', { href: '#/new', class: 'button' }, 'New run…')),
+        el('a', { href: '#/new', class: 'button' }, 'New run…'), compareButton),
       errors, status, el('div', { class: 'table-scroll' }, table)));
 
   const onCancel = async (job) => {
@@ -111,15 +123,26 @@ export function mountRunsList(view) {
         sort.key = c.key;
         render();
       } }, c.title, el('span', { class: 'sort-mark' }, active ? (sort.dir > 0 ? ' ▲' : ' ▼') : '')));
-    }));
+    }), el('th', { scope: 'col', class: 'pick' }, 'Compare'));
     const list = rows();
     const body = el('tbody', {}, ...list.map((r) => el('tr', { dataset: { run: runFields.id(r.run) } },
-      ...COLUMNS.map((c) => el('td', { class: [c.numeric ? 'num' : '', c.wide ? 'wide' : ''].join(' ').trim() }, c.show(r))))));
+      ...COLUMNS.map((c) => el('td', { class: [c.numeric ? 'num' : '', c.wide ? 'wide' : ''].join(' ').trim() }, c.show(r))),
+      el('td', { class: 'pick' }, pickBox(String(runFields.id(r.run)))))));
     table.replaceChildren(el('thead', {}, head), body);
     const active = jobs.filter((j) => ACTIVE_STATES.has(jobFields.state(j))).length;
     status.textContent = runsError ? '' : list.length === 0
       ? 'No runs yet. Submit one with “New run…”, or `rockdem run CONFIG.json` on the command line.'
       : `${list.length} run${list.length === 1 ? '' : 's'}${active ? ` · ${active} job${active === 1 ? '' : 's'} active, refreshing every 1.5 s` : ''}`;
+  }
+
+  function pickBox(id) {
+    const box = el('input', { type: 'checkbox', class: 'pick-run', value: id, checked: selected.has(id), 'aria-label': `compare run ${id}` });
+    box.addEventListener('change', () => {
+      if (box.checked) selected.add(id);
+      else selected.delete(id);
+      updateCompare();
+    });
+    return box;
   }
 
   async function refresh() {
