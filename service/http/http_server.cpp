@@ -122,7 +122,7 @@ struct HttpServer::Impl {
         auto& s = server;
         auto& a = api;
         s.Get("/healthz", wrap([&a](auto&) { return a.health(); }, false));
-        s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}}; }, false));
+        s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}, {}, {}}; }, false));
         s.Post("/jobs", wrap([&a](const httplib::Request& r) {
                    require_media_type(r, {"application/json"});
                    std::optional<std::string> key;
@@ -173,6 +173,16 @@ struct HttpServer::Impl {
         server.set_write_timeout(options.write_timeout);
         server.set_keep_alive_timeout(options.keep_alive_timeout.count());
         server.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Cache-Control", "no-store"}});
+        // No response compression. Browsers ask for brotli first, and Debian's httplib
+        // compresses at brotli's top quality: a 4 MB page of events took 40 s on the shared
+        // two-core machine instead of 1.5 s uncompressed, and three.js's 1.5 MB module 17 s.
+        // The service listens on loopback or a local network, where bytes are cheap. The
+        // request is httplib's own non-const object; dropping its Accept-Encoding before
+        // routing turns compression off for routes and static files alike.
+        server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+            const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+            return httplib::Server::HandlerResponse::Unhandled;
+        });
         // Errors httplib answers itself (no route, 413, a malformed request) get a problem body
         // too; answers that already have one pass through.
         server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {

@@ -154,3 +154,19 @@ TEST_CASE("GET /runs/<id> carries what the page draws the sample's outline with"
     CHECK(summary["sample"]["final_height"] == 12.02);
     CHECK(summary["clamp_thickness"] == exporter::test::kClampThickness);
 }
+
+TEST_CASE("answers go out uncompressed even to a client that accepts brotli and gzip", "[service][http]") {
+    test::TestServer server;
+    const int64_t run = exporter::test::make_planted_store(server.db());
+    auto c = server.client();
+    c.set_decompress(false);
+    const httplib::Headers accept = {{"Accept-Encoding", "gzip, deflate, br"}};
+    auto events = c.Get(("/runs/" + std::to_string(run) + "/events?limit=100").c_str(), accept);
+    REQUIRE(events);
+    CHECK_FALSE(events->has_header("Content-Encoding"));
+    CHECK(nlohmann::json::parse(events->body)["events"].size() == 14);  // readable as sent
+    auto csv = c.Get(("/runs/" + std::to_string(run) + "/bursts?format=csv").c_str(), accept);
+    REQUIRE(csv);
+    CHECK_FALSE(csv->has_header("Content-Encoding"));
+    CHECK(csv->body.rfind("index,first_t,", 0) == 0);
+}

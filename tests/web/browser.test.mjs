@@ -137,9 +137,11 @@ test('the service serves the page and uPlot from web/', async () => {
   assert.equal(uplot.status, 200, 'GET /vendor/uplot/uPlot.esm.js (web/node_modules/uplot/dist)');
   assert.match(uplot.headers.get('content-type') ?? '', /javascript/, 'ES modules need a JavaScript content type');
   for (const file of ['three.module.js', 'three.core.js']) {
-    const three = await fetch(`${ctx.base}/vendor/three/${file}`);
+    const three = await fetch(`${ctx.base}/vendor/three/${file}`, { headers: { 'Accept-Encoding': 'gzip, deflate, br' } });
     assert.equal(three.status, 200, `GET /vendor/three/${file} (web/node_modules/three/build)`);
     assert.match(three.headers.get('content-type') ?? '', /javascript/);
+    // Served as stored: compressing megabytes at brotli's top quality stalls the page for seconds.
+    assert.equal(three.headers.get('content-encoding'), null, `GET /vendor/three/${file} is not compressed`);
   }
 });
 

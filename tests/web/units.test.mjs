@@ -117,11 +117,13 @@ test('each event takes the burst whose [first_t, last_t] holds its time', () => 
   assert.deepEqual([...cascade.burstOfEvents(times, 3, [])], [-1, -1, -1]);
 });
 
-test('point colours: viridis ends for the first and last strain, the phase colours on either side of the peak', () => {
+test('point colours: viridis from 0.15 for the first strain to its end for the last, the phase colours on either side of the peak', () => {
   const cloud = new cascade.EventCloud();
   cloud.append([0, 0.5, 1].map((s, k) => ({ x: 0, y: 0, z: 0, energy: 1, t: k, strain: s })), 'strain');
+  assert.deepEqual(cascade.viridis(0).map((v) => +v.toFixed(3)), [0.267, 0.005, 0.329]);
   const byStrain = cascade.colourEvents(cloud, 'strain');
-  assert.deepEqual([...byStrain.subarray(0, 3)].map((v) => +v.toFixed(3)), [0.267, 0.005, 0.329]);
+  // The first strain sits at 0.15 of viridis: 0.6 of the way from its first stop to its second.
+  assert.deepEqual([...byStrain.subarray(0, 3)].map((v) => +v.toFixed(4)), [0.2454, 0.1952, 0.4586]);
   assert.deepEqual([...byStrain.subarray(6, 9)].map((v) => +v.toFixed(3)), [0.993, 0.906, 0.144]);
   const byPhase = cascade.colourEvents(cloud, 'phase', { peak: 0.5, pre: '#ff0000', post: '#0000ff' });
   assert.deepEqual([...byPhase], [1, 0, 0, 1, 0, 0, 0, 0, 1]);

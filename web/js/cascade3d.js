@@ -11,7 +11,7 @@ import { COLORS } from './colors.js';
 import { el, errorBox, int, num } from './format.js';
 import { runFields } from './model.js';
 
-const BACKGROUND = 0x15181d;
+const BACKGROUND = 0x1d2128;
 const OUTLINE = 0x8a9099;
 const PLAY_SECONDS = 8;
 
@@ -253,7 +253,7 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     state.limit = value;
     // The whole cloud as a finite float: GLSL has no portable infinity literal.
     if (gfx) gfx.material.uniforms.limit.value = Number.isFinite(value) ? value : 3e38;
-    if (!fromSlider) slider.value = String(value);
+    if (!fromSlider) slider.value = Number.isFinite(value) ? String(value) : slider.max;
     updateCount();
     onProgress(value);
     requestRender();
@@ -263,6 +263,7 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     if (!gfx) return;
     const { THREE } = gfx;
     const g = gfx.geometry;
+    g.dispose();  // frees the GPU buffers of the attributes replaced below; the geometry stays usable
     g.setAttribute('position', new THREE.BufferAttribute(cloud.position.subarray(0, 3 * cloud.n), 3));
     g.setAttribute('progress', new THREE.BufferAttribute(new Float32Array(cloud.progress.subarray(0, cloud.n)), 1));
     g.setAttribute('colour', new THREE.BufferAttribute(colourEvents(cloud, state.mode, { peak, bursts: state.bursts, pre: COLORS.pre, post: COLORS.post }), 3));
@@ -315,17 +316,28 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     return true;
   }
 
+  // The events stream in while three.js loads; whichever comes second draws. Times in the
+  // dataset are milliseconds since the page's navigation (performance.now()).
   async function start() {
+    const events = load();
+    const ready = await createRenderer();
+    const loaded = await events;
+    if (ready && loaded && !state.stopped) finish();
+  }
+
+  async function createRenderer() {
     const THREE = await import('../vendor/three/three.module.js');
-    if (state.stopped) return;
+    if (state.stopped) return false;
     let renderer;
     try {
-      renderer = new THREE.WebGLRenderer({ antialias: true, alpha: false });
+      // No multisampling: round points come from the fragment shader, and with software
+      // WebGL four samples per pixel cost more than the smoother outline is worth.
+      renderer = new THREE.WebGLRenderer({ antialias: false, alpha: false });
     } catch (e) {
       container.dataset.state = 'nowebgl';
       stage.replaceChildren(el('div', { class: 'plot-empty cascade-nowebgl', id: 'cascade-nowebgl' },
         `WebGL could not start (${e.message}), so the 3D view is off; everything else on this page works.`));
-      return;
+      return false;
     }
     renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     renderer.setClearColor(BACKGROUND, 1);
@@ -341,21 +353,34 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     const points = new THREE.Points(geometry, material);
     points.frustumCulled = false;
     scene.add(points);
-    gfx = { THREE, renderer, scene, camera, geometry, material, points, outline: null };
+    gfx = { THREE, renderer, scene, camera, geometry, material, points, outline: null, framed: false };
     gfx.orbit = new Orbit(THREE, camera, renderer.domElement, requestRender);
     gfx.resizeObserver = new ResizeObserver(resize);
     gfx.resizeObserver.observe(stage);
     resize();
     container.__cascade = api3d();
-    await load();
+    show();
+    return true;
   }
 
-  // Times in the dataset are milliseconds since the page's navigation (performance.now()).
+  // Draws what has arrived so far (once three.js is there).
+  function show() {
+    if (!gfx || state.stopped) return;
+    gfx.framed = gfx.framed || frameIfKnown();
+    rebuildAttributes();
+    if (!Number.isFinite(state.limit)) setLimit(Infinity);
+    else updateCount();
+    if (cloud.n > 0 && container.dataset.firstPictureMs === undefined) {
+      render();
+      container.dataset.firstPictureMs = String(Math.round(performance.now()));
+    }
+  }
+
+  // Reads every event into the cloud; false when it failed or the view was closed.
   async function load() {
     cloud.n = 0;
     status.textContent = 'Loading events…';
     container.dataset.state = 'loading';
-    let framed = false;
     try {
       await streamEvents(
         (after, limit) => api.eventsPage(runId, { after, limit }),
@@ -364,26 +389,23 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
           cloud.append(events, variable);
           container.dataset.loaded = String(cloud.n);
           status.textContent = total !== undefined && loaded < total ? `loading events ${int(loaded)} / ${int(total)}…` : '';
-          framed = framed || frameIfKnown();
-          rebuildAttributes();
-          if (!Number.isFinite(state.limit) || state.limit >= Number(slider.max)) setLimit(Infinity);
-          else updateCount();
-          if (cloud.n > 0 && container.dataset.firstPictureMs === undefined) {
-            render();
-            container.dataset.firstPictureMs = String(Math.round(performance.now()));
-          }
+          show();
         },
         { shouldStop: () => state.stopped });
     } catch (e) {
       container.dataset.state = 'error';
       status.replaceChildren(errorBox(e, 'Events'));
-      return;
+      return false;
     }
-    if (state.stopped) return;
-    if (!framed) frameIfKnown();
+    return !state.stopped;
+  }
+
+  function finish() {
+    show();
+    if (gfx && !gfx.framed) gfx.framed = frameIfKnown();
     container.dataset.allLoadedMs = String(Math.round(performance.now()));
     status.textContent = cloud.n ? '' : 'This run has no break events yet.';
-    for (const c of [slider, play, reset]) c.disabled = cloud.n === 0;
+    for (const c of [slider, play]) c.disabled = cloud.n === 0;
     reset.disabled = false;
     setLimit(Infinity);
     slider.value = slider.max;
@@ -441,7 +463,7 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
         for (let i = 0; i < px.length; i += 4) {
           const hi = Math.max(px[i], px[i + 1], px[i + 2]);
           const lo = Math.min(px[i], px[i + 1], px[i + 2]);
-          if (hi - lo > 60) n++;
+          if (hi - lo > 40) n++;
         }
         return n;
       },
@@ -477,7 +499,9 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
       state.bursts = bursts;
       if (state.mode === 'burst') rebuildAttributes();
     },
-    reload() { if (gfx) load(); },
+    reload() {
+      if (gfx) load().then((ok) => { if (ok && !state.stopped) finish(); });
+    },
     dispose() {
       state.stopped = true;
       stopPlaying();

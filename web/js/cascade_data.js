@@ -146,6 +146,9 @@ export function burstColour(index) {
   return [f(0), f(8), f(4)];
 }
 
+// The darkest part of viridis is dropped: near-black purple vanishes on the view's dark ground.
+export const STRAIN_FLOOR = 0.15;
+
 // Per-event colours (Float32Array, rgb) for a mode: 'strain' (viridis over the loading
 // variable), 'phase' (pre / post the peak), 'burst' (one colour per burst).
 export function colourEvents(cloud, mode, { peak, bursts, pre, post } = {}) {
@@ -159,7 +162,7 @@ export function colourEvents(cloud, mode, { peak, bursts, pre, post } = {}) {
     let c;
     if (mode === 'phase') c = cloud.progress[k] <= peak ? preRgb : postRgb;
     else if (mode === 'burst') c = burstColour(burstIndex[k]);
-    else c = viridis((cloud.progress[k] - lo) / span);
+    else c = viridis(STRAIN_FLOOR + (1 - STRAIN_FLOOR) * ((cloud.progress[k] - lo) / span));
     out[3 * k] = c[0];
     out[3 * k + 1] = c[1];
     out[3 * k + 2] = c[2];
