@@ -135,6 +135,12 @@ test('point sizes grow with log energy from the smallest to the largest diameter
   assert.deepEqual([...cascade.sizeEvents(cloud, { smallest: 2, largest: 8 })], [2, 5, 8]);
 });
 
+test('a dense cloud gets finer points: diameters shrink as 1/√n past 20 000 events, down to 1.5 px', () => {
+  assert.deepEqual(cascade.sizeRangeFor(288), { smallest: 2.5, largest: 9 });
+  assert.deepEqual(cascade.sizeRangeFor(80000), { smallest: 1.5, largest: 4.5 });
+  assert.deepEqual(cascade.sizeRangeFor(2e7), { smallest: 1.5, largest: 3 });
+});
+
 test('events CSV rows follow the events answer’s columns, nulls empty, booleans 0/1', () => {
   const row = cascade.eventsCsvRows([{ seq: 3, t: 120, beam_id: 7, i: 1, j: 2, x: 0.5, y: -1, z: 3, energy: 0.25, axial_strain: null,
     stretch_term: 0.1, bend_term: 0.9, mode: 'bend', clamped: false, strain: 0.002 }]);

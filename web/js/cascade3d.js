@@ -6,7 +6,7 @@
 // One THREE.Points draw call with a small shader: the slider only changes a uniform, so 10⁵
 // events stay interactive.
 import { api } from './api.js';
-import { EventCloud, colourEvents, sizeEvents, streamEvents } from './cascade_data.js';
+import { EventCloud, colourEvents, sizeEvents, sizeRangeFor, streamEvents } from './cascade_data.js';
 import { COLORS } from './colors.js';
 import { el, errorBox, int, num } from './format.js';
 import { runFields } from './model.js';
@@ -228,6 +228,8 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
 
   let gfx = null;  // three.js objects, once the module is loaded
   const cloud = new EventCloud();
+  let total;  // the run's event count, from the first page: point sizes do not change as pages arrive
+  const expected = () => Math.max(cloud.n, total ?? 0);
 
   function updateCount() {
     const drawn = cloud.countUpTo(state.limit);
@@ -267,7 +269,7 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     g.setAttribute('position', new THREE.BufferAttribute(cloud.position.subarray(0, 3 * cloud.n), 3));
     g.setAttribute('progress', new THREE.BufferAttribute(new Float32Array(cloud.progress.subarray(0, cloud.n)), 1));
     g.setAttribute('colour', new THREE.BufferAttribute(colourEvents(cloud, state.mode, { peak, bursts: state.bursts, pre: COLORS.pre, post: COLORS.post }), 3));
-    g.setAttribute('diameter', new THREE.BufferAttribute(sizeEvents(cloud), 1));
+    g.setAttribute('diameter', new THREE.BufferAttribute(sizeEvents(cloud, sizeRangeFor(expected())), 1));
     g.setDrawRange(0, cloud.n);
     g.computeBoundingSphere();
     const { lo, hi } = cloud.range();
@@ -384,7 +386,8 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
     try {
       await streamEvents(
         (after, limit) => api.eventsPage(runId, { after, limit }),
-        (events, { loaded, total }) => {
+        (events, { loaded, total: all }) => {
+          total = all;
           if (total !== undefined) cloud.reserve(total);
           cloud.append(events, variable);
           container.dataset.loaded = String(cloud.n);

@@ -170,6 +170,14 @@ export function colourEvents(cloud, mode, { peak, bursts, pre, post } = {}) {
   return out;
 }
 
+// The diameter range for a cloud of n events: a dense cloud gets finer points (diameters
+// shrink as 1/√n past `dense` events, so the inked area stays about the same), which keeps it
+// legible and its frames cheap.
+export function sizeRangeFor(n, { smallest = 2.5, largest = 9, dense = 20000 } = {}) {
+  const k = n > dense ? Math.sqrt(dense / n) : 1;
+  return { smallest: Math.max(1.5, smallest * k), largest: Math.max(3, largest * k) };
+}
+
 // Point diameters in CSS pixels, growing with log energy from `smallest` (the weakest break)
 // to `largest` (the strongest).
 export function sizeEvents(cloud, { smallest = 2.5, largest = 9 } = {}) {
