@@ -12,7 +12,10 @@ file(GLOB page_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
 set(vendor_files
   "uplot dist/uPlot.esm.js"
   "uplot dist/uPlot.min.css"
-  "uplot LICENSE")
+  "uplot LICENSE"
+  "three build/three.module.js"
+  "three build/three.core.js"
+  "three LICENSE")
 
 set(outputs)
 foreach(f ${page_files})

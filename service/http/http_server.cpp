@@ -44,7 +44,8 @@ void send_problem(httplib::Response& res, const jobs::Problem& p) {
 void send(httplib::Response& res, const jobs::Reply& r) {
     res.status = r.status;
     for (const auto& [k, v] : r.headers) res.set_header(k, v);
-    res.set_content(r.body.dump(), "application/json");
+    if (!r.content_type.empty()) res.set_content(r.raw_body, r.content_type);
+    else res.set_content(r.body.dump(), "application/json");
 }
 
 /// Compares without an early exit, so the token cannot be guessed from response times.
@@ -121,7 +122,7 @@ struct HttpServer::Impl {
         auto& s = server;
         auto& a = api;
         s.Get("/healthz", wrap([&a](auto&) { return a.health(); }, false));
-        s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}}; }, false));
+        s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}, {}, {}}; }, false));
         s.Post("/jobs", wrap([&a](const httplib::Request& r) {
                    require_media_type(r, {"application/json"});
                    std::optional<std::string> key;
@@ -141,13 +142,22 @@ struct HttpServer::Impl {
         s.Get(R"(/runs/(\d+)/events)", wrap([&a](auto& r) { return a.run_events(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/bursts)", wrap([&a](auto& r) { return a.run_bursts(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/stats)", wrap([&a](auto& r) { return a.run_stats(r.matches[1], r.params); }, false));
+        s.Get(R"(/runs/(\d+)/paraview)", wrap([&a](auto& r) { return a.run_paraview(r.matches[1], r.params); }, false));
     }
 
     void add_static() {
         if (options.web_dir.empty()) return;
-        // The specific mount first: httplib tries mount points in order.
-        auto uplot = options.web_dir / "node_modules" / "uplot" / "dist";
-        if (std::filesystem::is_directory(uplot)) server.set_mount_point("/vendor/uplot", uplot.string());
+        // The page's third-party modules (web/package.json), each from its folder under
+        // node_modules; nothing else there is served. The specific mounts first: httplib
+        // tries mount points in order.
+        static const std::pair<const char*, const char*> vendor[] = {
+            {"/vendor/uplot", "uplot/dist"},   // uPlot.esm.js, uPlot.min.css
+            {"/vendor/three", "three/build"},  // three.module.js, three.core.js
+        };
+        for (const auto& [at, folder] : vendor) {
+            auto dir = options.web_dir / "node_modules" / folder;
+            if (std::filesystem::is_directory(dir)) server.set_mount_point(at, dir.string());
+        }
         server.set_mount_point("/", options.web_dir.string());
         server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
         server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
@@ -163,6 +173,16 @@ struct HttpServer::Impl {
         server.set_write_timeout(options.write_timeout);
         server.set_keep_alive_timeout(options.keep_alive_timeout.count());
         server.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Cache-Control", "no-store"}});
+        // No response compression. Browsers ask for brotli first, and Debian's httplib
+        // compresses at brotli's top quality: a 4 MB page of events took 40 s on the shared
+        // two-core machine instead of 1.5 s uncompressed, and three.js's 1.5 MB module 17 s.
+        // The service listens on loopback or a local network, where bytes are cheap. The
+        // request is httplib's own non-const object; dropping its Accept-Encoding before
+        // routing turns compression off for routes and static files alike.
+        server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+            const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+            return httplib::Server::HandlerResponse::Unhandled;
+        });
         // Errors httplib answers itself (no route, 413, a malformed request) get a problem body
         // too; answers that already have one pass through.
         server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {

@@ -1,4 +1,5 @@
-// One page, hash routes: #/runs (the list), #/runs/<id>[?tc=T] (one run), #/new (the job form).
+// One page, hash routes: #/runs (the list), #/runs/<id>[?tc=T] (one run), #/compare?runs=1,2
+// (runs side by side), #/new (the job form).
 // Each view mounts into <main> and returns its cleanup (stopping its pollers) for the next route.
 // Only the runs list is imported statically: the run's page (with the plot library) and the form
 // are loaded when first shown, so a script that fails to load costs its own view, not the list.
@@ -9,6 +10,7 @@ import { mountRunsList } from './runs_list.js';
 const lazyViews = {
   run: { path: 'js/run_detail.js', load: () => import('./run_detail.js'), mount: (m, view, r) => m.mountRunDetail(view, r) },
   new: { path: 'js/job_form.js', load: () => import('./job_form.js'), mount: (m, view) => m.mountJobForm(view) },
+  compare: { path: 'js/compare.js', load: () => import('./compare.js'), mount: (m, view, r) => m.mountCompare(view, r) },
 };
 
 const view = document.getElementById('view');
@@ -47,6 +49,7 @@ export function parseRoute(hash) {
   const params = new URLSearchParams(queryString);
   const parts = path.split('/').filter(Boolean);
   if (parts[0] === 'runs' && parts.length === 2) return { name: 'run', id: decodeURIComponent(parts[1]), params };
+  if (parts[0] === 'compare' && parts.length === 1) return { name: 'compare', params };
   if (parts[0] === 'new' || (parts[0] === 'jobs' && parts[1] === 'new')) return { name: 'new', params };
   if (parts.length === 0 || (parts[0] === 'runs' && parts.length === 1)) return { name: 'runs', params };
   return { name: 'unknown', path, params };
@@ -59,7 +62,8 @@ function route() {
   for (const a of document.querySelectorAll('[data-nav]')) {
     a.classList.toggle('active', a.dataset.nav === (r.name === 'run' ? 'runs' : r.name));
   }
-  document.title = r.name === 'run' ? `rockdem — run #${r.id}` : r.name === 'new' ? 'rockdem — new run' : 'rockdem — runs';
+  document.title = r.name === 'run' ? `rockdem — run #${r.id}` : r.name === 'new' ? 'rockdem — new run'
+    : r.name === 'compare' ? 'rockdem — runs side by side' : 'rockdem — runs';
   window.scrollTo(0, 0);
   const serial = ++routeSerial;
   try {
