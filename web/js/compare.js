@@ -3,6 +3,7 @@
 // exponents. Each run keeps one colour throughout; imported catalogues have no curve and no
 // peak, so they always contribute all their bursts.
 import { api } from './api.js';
+import { compareHash, parseRunIds } from './compare_route.js';
 import { RUN_COLORS } from './colors.js';
 import { el, errorBox, int, num, withError } from './format.js';
 import { fittedDensity } from './fitcurve.js';
@@ -11,13 +12,7 @@ import { disposePlot, drawCurves, drawDensity, emptyPlot } from './plots.js';
 
 const PHASES = { pre: 'pre-peak', post: 'post-peak', all: 'all bursts' };
 
-export function compareHash(ids, phase) {
-  return `#/compare?runs=${ids.map(encodeURIComponent).join(',')}${phase && phase !== 'pre' ? `&phase=${phase}` : ''}`;
-}
-
-export function parseRunIds(text) {
-  return [...new Set(String(text ?? '').split(',').map((s) => s.trim()).filter((s) => /^\d+$/.test(s)))];
-}
+export { compareHash, parseRunIds } from './compare_route.js';
 
 function figure(id, title) {
   const plot = el('div', { class: 'plot', id: `cmp-plot-${id}`, dataset: { state: 'loading' } }, el('div', { class: 'plot-empty' }, 'Loading…'));

@@ -1,7 +1,7 @@
 // #/runs — every run with its sample figures, peak, counts and (for queued or running jobs) a
 // live progress bar; columns sort on click; GET /jobs is polled while any job is active.
 import { api } from './api.js';
-import { compareHash } from './compare.js';
+import { compareHash } from './compare_route.js';
 import { el, errorBox, int, num } from './format.js';
 import { ACTIVE_STATES, jobFields, latestJobByRun, runFields } from './model.js';
 import { poll } from './poller.js';
