@@ -1,9 +1,14 @@
 // `rockdem serve`: the HTTP service (service/http) over the job queue (service/jobs) and the
 // store. SIGTERM and SIGINT stop it gracefully: the listener closes, requests in progress
 // finish, running jobs are interrupted at their next step boundary and settled (JobQueue).
+#include <arpa/inet.h>
+#include <sys/stat.h>
+
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <pthread.h>
 #include <thread>
@@ -33,6 +38,42 @@ void report_recovery(const store::RecoveryReport& r) {
     if (!r.cancelled_jobs.empty()) say("jobs of a dead process whose cancel was requested, now cancelled: " + join_ids(r.cancelled_jobs));
 }
 
+/// 127.0.0.0/8, ::1 and "localhost": addresses no other machine can reach.
+bool is_loopback(const std::string& host) {
+    if (host == "localhost") return true;
+    in_addr v4{};
+    if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+    in6_addr v6{};
+    if (inet_pton(AF_INET6, host.c_str(), &v6) == 1) return IN6_IS_ADDR_LOOPBACK(&v6);
+    return false;
+}
+
+/// The first line of the token file, without trailing white space.
+std::string read_token_file(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) throw UsageError("--token-file " + path.string() + ": cannot be read");
+    std::string token;
+    std::getline(in, token);
+    while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
+    if (token.empty()) throw UsageError("--token-file " + path.string() + ": the first line is empty");
+    struct stat st{};
+    if (stat(path.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)))
+        say("warning: the token file " + path.string() + " is readable by other users (chmod 600 it)");
+    return token;
+}
+
+/// --token-file, --token, then $ROCKDEM_TOKEN; nullopt when none is given.
+std::optional<std::string> token_of(const Args& args) {
+    if (args.has("token-file") && args.has("token")) throw UsageError("give --token-file or --token, not both");
+    if (auto f = args.get("token-file")) return read_token_file(*f);
+    if (auto t = args.get("token")) {
+        if (t->empty()) throw UsageError("--token: the token must not be empty");
+        return *t;
+    }
+    if (const char* env = std::getenv("ROCKDEM_TOKEN"); env && *env) return std::string(env);
+    return std::nullopt;
+}
+
 /// The signals that stop the service are blocked in every thread and taken by sigwait in one:
 /// no async-signal-safety concerns, and the stop runs as ordinary code.
 sigset_t stop_signals() {
@@ -55,9 +96,20 @@ int run_serve(const Args& args) {
     api_options.limits.max_particles = args.get_int("max-particles", 200000, 20, 100000000);
     api_options.limits.allow_sample_files = false;
     queue_options.limits = api_options.limits;
-    if (auto t = args.get("token")) server.token = *t;
-    else if (const char* env = std::getenv("ROCKDEM_TOKEN"); env && *env) server.token = std::string(env);
-    if (server.token && server.token->empty()) throw UsageError("--token: the token must not be empty");
+    server.threads = static_cast<int>(args.get_int("threads", 16, 1, 1024));
+    server.max_connections = static_cast<std::size_t>(args.get_int("max-connections", 2048, 16, 1000000));
+    server.head_timeout = std::chrono::milliseconds(1000 * args.get_int("head-timeout", 10, 1, 3600));
+    server.request_timeout = std::chrono::milliseconds(1000 * args.get_int("request-timeout", 30, 1, 3600));
+    queue_options.sweep_interval = std::chrono::milliseconds(1000 * args.get_int("sweep-interval", 10, 1, 86400));
+    server.token = token_of(args);
+    if (!is_loopback(server.host) && !server.token) {
+        if (!args.has("no-token"))
+            throw UsageError("--host " + server.host +
+                             " is reachable from other machines: give a token (--token-file FILE or $ROCKDEM_TOKEN) "
+                             "so that only its holders can submit, cancel or import, or --no-token to allow anyone");
+        say("WARNING: listening on " + server.host + " without a token: anyone who reaches this port can submit, "
+            "cancel and import");
+    }
     std::optional<std::filesystem::path> web;
     if (auto w = args.get("web")) web = *w;
     try {
@@ -67,6 +119,7 @@ int run_serve(const Args& args) {
     }
 
     std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not end the service
+    std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes the write fail (reported), not the process die
     sigset_t signals = stop_signals();
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts, so all inherit it
 
@@ -106,18 +159,26 @@ int run_serve(const Args& args) {
 ROCKDEM_COMMAND(Command{
     "serve",
     "the HTTP service with its job queue and the static page",
-    "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token T]\n"
-    "                     [--max-particles N] [--max-body BYTES] [--web DIR]\n\n"
+    "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token-file FILE]\n"
+    "                     [--max-particles N] [--max-body BYTES] [--web DIR] [--threads N]\n"
+    "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]\n\n"
     "Serves the HTTP API of shared/contract.md (GET /openapi.json describes it) and the page in web/\n"
     "at /. Jobs are stored in the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it:\n"
     "running jobs end at their next step as failed with an 'interrupted' error (their events stay).\n"
-    "A job whose process died (SIGKILL, crash) is re-queued once when the service starts again and\n"
-    "failed after a second death.",
+    "A job whose process died (SIGKILL, crash) is re-queued once (by this service's periodic sweep or\n"
+    "at its start) and failed after a second death. A host other than loopback needs a token.",
     {{"db", true, "store file (default rockdem.sqlite)"},
      {"host", true, "address to listen on (default 127.0.0.1, loopback only)"},
      {"port", true, "TCP port (default 8080; 0 = any free port, printed on stderr)"},
      {"workers", true, "simulations run at once (default 1)"},
-     {"token", true, "require Authorization: Bearer TOKEN on POST (default $ROCKDEM_TOKEN)"},
+     {"token-file", true, "require Authorization: Bearer <first line of FILE> on POST (default $ROCKDEM_TOKEN)"},
+     {"token", true, "the token itself (visible to other users in the process list: prefer --token-file)"},
+     {"no-token", false, "allow a non-loopback --host without a token (anyone reaching it may submit)"},
+     {"threads", true, "request threads (default 16; slow or idle connections hold none)"},
+     {"head-timeout", true, "seconds a client has to send a request's head (default 10)"},
+     {"request-timeout", true, "seconds a client has to send a request's body (default 30)"},
+     {"max-connections", true, "open connections at once; more are answered 503 (default 2048)"},
+     {"sweep-interval", true, "seconds between sweeps for jobs of dead processes and unrecorded ends (default 10)"},
      {"max-particles", true, "largest sample.particles a job may ask for (default 200000)"},
      {"max-body", true, "largest request body in bytes (default 1048576)"},
      {"web", true, "directory of the page (default: web/ of the source tree or the install)"}},

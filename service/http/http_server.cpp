@@ -5,9 +5,12 @@
 #include <stdexcept>
 #include <algorithm>
 #include <cctype>
+#include <regex>
 
 #include <httplib.h>
 
+#include "http/static_files.hpp"
+#include "http/transport.hpp"
 #include "jobs/openapi.hpp"
 #include "jobs/problem.hpp"
 
@@ -36,15 +39,21 @@ const char* title_of(int status) {
     }
 }
 
+/// Serialises without throwing: a string that is not UTF-8 (it should never reach here: the
+/// transport refuses such requests) is written with U+FFFD rather than ending the process.
+std::string dump_safely(const nlohmann::json& j) {
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void send_problem(httplib::Response& res, const jobs::Problem& p) {
     res.status = p.status;
-    res.set_content(jobs::problem_json(p).dump(), kProblemType);
+    res.set_content(dump_safely(jobs::problem_json(p)), kProblemType);
 }
 
 void send(httplib::Response& res, const jobs::Reply& r) {
     res.status = r.status;
     for (const auto& [k, v] : r.headers) res.set_header(k, v);
-    res.set_content(r.body.dump(), "application/json");
+    res.set_content(dump_safely(r.body), "application/json");
 }
 
 /// Compares without an early exit, so the token cannot be guessed from response times.
@@ -80,23 +89,66 @@ void require_media_type(const httplib::Request& req, std::initializer_list<const
                         {{"Content-Type", "must be one of " + list}});
 }
 
+/// `Authorization: Bearer <token>` with the scheme in any case (RFC 9110 §11.1).
+bool bearer_matches(const std::string& header, const std::string& token) {
+    auto space = header.find(' ');
+    if (space == std::string::npos || !iequals(std::string_view(header).substr(0, space), "Bearer")) return false;
+    auto credentials = header.substr(header.find_first_not_of(' ', space) == std::string::npos
+                                         ? header.size()
+                                         : header.find_first_not_of(' ', space));
+    return !credentials.empty() && same_secret(credentials, token);
+}
+
+const char* kTokenDetail = "this request changes the store: send Authorization: Bearer <token>";
+
+/// A method that may change the store (everything but reads) needs the token.
+bool mutating_method(const std::string& method) { return method != "GET" && method != "HEAD"; }
+
+/// httplib's router and response writer, fed one request at a time by the transport.
+struct Router : httplib::Server {
+    bool serve_one(httplib::Stream& strm, bool close_connection, bool& connection_closed) {
+        return process_request(strm, close_connection, connection_closed, nullptr);
+    }
+};
+
+/// A route the API serves: its path pattern and methods, for 405 answers.
+struct KnownRoute {
+    std::regex pattern;
+    std::string methods;
+};
+
 }  // namespace
 
 struct HttpServer::Impl {
     jobs::Api& api;
     ServerOptions options;
-    httplib::Server server;
+    Router server;
+    std::unique_ptr<Transport> transport;
+    StaticFiles files;
+    std::vector<KnownRoute> known;
     int port = -1;
 
     Impl(jobs::Api& a, ServerOptions o) : api(a), options(std::move(o)) {}
 
     void check_token(const httplib::Request& req) const {
         if (!options.token) return;
-        const std::string prefix = "Bearer ";
-        std::string header = req.get_header_value("Authorization");
-        bool ok = header.size() > prefix.size() && header.compare(0, prefix.size(), prefix) == 0 &&
-                  same_secret(header.substr(prefix.size()), *options.token);
-        if (!ok) throw jobs::Problem(401, title_of(401), "this request changes the store: send Authorization: Bearer <token>");
+        if (!bearer_matches(req.get_header_value("Authorization"), *options.token))
+            throw jobs::Problem(401, title_of(401), kTokenDetail);
+    }
+
+    /// Before the body is read: a mutating request without the token is refused unread.
+    std::optional<EarlyAnswer> admit(const RequestHead& head) const {
+        if (!options.token || !mutating_method(head.method)) return std::nullopt;
+        if (bearer_matches(head.header("Authorization").value_or(""), *options.token)) return std::nullopt;
+        return EarlyAnswer{401, kTokenDetail, "Authorization", {{"WWW-Authenticate", "Bearer realm=\"rockdem\""}}};
+    }
+
+    /// The methods a path is served with ("" when it is no known path).
+    std::string allowed_methods(const std::string& path) const {
+        for (const auto& r : known)
+            if (std::regex_match(path, r.pattern)) return r.methods;
+        if (files.find(path)) return "GET, HEAD";
+        return {};
     }
 
     using Route = std::function<jobs::Reply(const httplib::Request&)>;
@@ -120,6 +172,13 @@ struct HttpServer::Impl {
     void add_routes() {
         auto& s = server;
         auto& a = api;
+        for (auto [pattern, methods] : std::initializer_list<std::pair<const char*, const char*>>{
+                 {"/healthz", "GET, HEAD"}, {"/openapi.json", "GET, HEAD"}, {"/jobs", "GET, HEAD, POST"},
+                 {R"(/jobs/(\d+))", "GET, HEAD"}, {R"(/jobs/(\d+)/cancel)", "POST"}, {"/runs", "GET, HEAD"},
+                 {"/runs/import", "POST"}, {R"(/runs/(\d+))", "GET, HEAD"}, {R"(/runs/(\d+)/curve)", "GET, HEAD"},
+                 {R"(/runs/(\d+)/events)", "GET, HEAD"}, {R"(/runs/(\d+)/bursts)", "GET, HEAD"},
+                 {R"(/runs/(\d+)/stats)", "GET, HEAD"}})
+            known.push_back({std::regex(pattern), methods});
         s.Get("/healthz", wrap([&a](auto&) { return a.health(); }, false));
         s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}}; }, false));
         s.Post("/jobs", wrap([&a](const httplib::Request& r) {
@@ -143,30 +202,58 @@ struct HttpServer::Impl {
         s.Get(R"(/runs/(\d+)/stats)", wrap([&a](auto& r) { return a.run_stats(r.matches[1], r.params); }, false));
     }
 
+    /// The page's own files only (static_files.hpp), after every API route.
     void add_static() {
         if (options.web_dir.empty()) return;
-        // The specific mount first: httplib tries mount points in order.
-        auto uplot = options.web_dir / "node_modules" / "uplot" / "dist";
-        if (std::filesystem::is_directory(uplot)) server.set_mount_point("/vendor/uplot", uplot.string());
-        server.set_mount_point("/", options.web_dir.string());
-        server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
-        server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-        server.set_file_extension_and_mimetype_mapping("css", "text/css");
-        server.set_file_extension_and_mimetype_mapping("html", "text/html");
+        files = StaticFiles::scan(options.web_dir);
+        server.Get(".*", [this](const httplib::Request& req, httplib::Response& res) {
+            auto file = files.find(req.path);
+            std::string content;
+            if (!file || !read_whole_file(file->path, content)) {
+                send_problem(res, jobs::Problem(404, title_of(404), "no resource at GET " + req.path));
+                return;
+            }
+            res.set_content(std::move(content), file->media_type.c_str());
+        });
     }
 
     void configure() {
-        const int threads = options.threads;
-        server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+        TransportLimits limits;
+        limits.max_body_bytes = options.max_body_bytes;
+        limits.head_timeout = options.head_timeout;
+        limits.request_timeout = options.request_timeout;
+        limits.idle_timeout = options.keep_alive_timeout;
+        limits.write_timeout = options.write_timeout;
+        limits.max_connections = options.max_connections;
+        limits.backlog = options.backlog;
+        limits.workers = options.threads;
+        transport = std::make_unique<Transport>(
+            limits, [this](const RequestHead& h) { return admit(h); },
+            [this](httplib::Stream& strm, bool close, bool& closed) { return server.serve_one(strm, close, closed); },
+            [](const EarlyAnswer& a) {
+                std::vector<config::FieldError> errors;
+                if (!a.field.empty()) errors.push_back({a.field, a.detail});
+                return dump_safely(jobs::problem_json(jobs::Problem(a.status, title_of(a.status), a.detail, errors)));
+            });
         server.set_payload_max_length(options.max_body_bytes);
-        server.set_read_timeout(options.read_timeout);
-        server.set_write_timeout(options.write_timeout);
-        server.set_keep_alive_timeout(options.keep_alive_timeout.count());
+        // What httplib writes in Keep-Alive headers: the transport's policy.
+        server.set_keep_alive_timeout(std::max<long>(1, static_cast<long>(options.keep_alive_timeout.count() / 1000)));
+        server.set_keep_alive_max_count(limits.max_requests_per_connection);
         server.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Cache-Control", "no-store"}});
         // Errors httplib answers itself (no route, 413, a malformed request) get a problem body
         // too; answers that already have one pass through.
-        server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        server.set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
             if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+            if (res.status == 404) {
+                // No handler for this method: a known path answers 405 and says what it serves.
+                std::string allow = allowed_methods(req.path);
+                if (!allow.empty()) {
+                    res.set_header("Allow", allow);
+                    send_problem(res, jobs::Problem(405, title_of(405),
+                                                    req.method + " is not served at " + req.path + "; use " + allow));
+                    return httplib::Server::HandlerResponse::Handled;
+                }
+            }
             std::string detail = res.status == 404   ? "no resource at " + req.method + " " + req.path
                                  : res.status == 413 ? "the request body is larger than this server accepts"
                                  : res.status == 400 ? "malformed request (a POST needs a Content-Length, 0 for no body)"
@@ -188,8 +275,8 @@ struct HttpServer::Impl {
             if (req.method == "GET" && res.status < 400) return;  // polling would flood the log
             std::cerr << ("rockdem serve: " + req.method + " " + req.path + " -> " + std::to_string(res.status) + "\n");
         });
-        add_static();
         add_routes();
+        add_static();  // its catch-all GET comes after every API route
     }
 };
 
@@ -199,23 +286,13 @@ HttpServer::HttpServer(jobs::Api& api, ServerOptions options) : impl_(std::make_
 
 HttpServer::~HttpServer() = default;
 
-void HttpServer::bind() {
-    auto& o = impl_->options;
-    if (o.port == 0) {
-        impl_->port = impl_->server.bind_to_any_port(o.host);
-    } else if (impl_->server.bind_to_port(o.host, o.port)) {
-        impl_->port = o.port;
-    }
-    if (impl_->port <= 0)
-        throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
-                                 " (address in use, not local, or not permitted)");
-}
+void HttpServer::bind() { impl_->port = impl_->transport->bind(impl_->options.host, impl_->options.port); }
 
 int HttpServer::bound_port() const { return impl_->port; }
 
-void HttpServer::serve() { impl_->server.listen_after_bind(); }
+void HttpServer::serve() { impl_->transport->serve(); }
 
-void HttpServer::stop() { impl_->server.stop(); }
+void HttpServer::stop() { impl_->transport->stop(); }
 
 std::filesystem::path find_web_dir(const std::optional<std::filesystem::path>& requested,
                                    const std::filesystem::path& source_dir) {

@@ -1,7 +1,8 @@
 #pragma once
-// `rockdem serve`'s transport: cpp-httplib routes mapped onto jobs::Api, the static page,
-// request limits, bearer-token authorisation of mutating requests, and problem+json for every
-// error httplib itself answers (unknown route, body too large, bad request line).
+// `rockdem serve`'s HTTP layer: cpp-httplib routes mapped onto jobs::Api, the page's own files,
+// bearer-token authorisation of mutating requests (decided before their body is read), 405
+// with Allow for a known path asked with the wrong method, and problem+json for every error.
+// Sockets, limits and threads are the transport's (transport.hpp), not httplib's.
 #include <chrono>
 #include <cstddef>
 #include <filesystem>
@@ -20,10 +21,13 @@ struct ServerOptions {
     std::optional<std::string> token;
     /// The page (web/); empty = serve the API only.
     std::filesystem::path web_dir;
-    std::size_t max_body_bytes = 1 << 20;           ///< larger bodies get 413
-    std::chrono::seconds read_timeout{10};          ///< a client that stalls this long is dropped
-    std::chrono::seconds write_timeout{30};
-    std::chrono::seconds keep_alive_timeout{5};
+    std::size_t max_body_bytes = 1 << 20;           ///< larger bodies get 413, whatever the framing
+    std::chrono::milliseconds head_timeout{10000};  ///< to send a request's head, from connect
+    std::chrono::milliseconds request_timeout{30000};  ///< to send its body, after the head
+    std::chrono::milliseconds write_timeout{30000};  ///< a client that reads nothing this long is dropped
+    std::chrono::milliseconds keep_alive_timeout{5000};  ///< an idle connection is closed after this
+    std::size_t max_connections = 2048;             ///< open connections at once; more get 503
+    int backlog = 1024;                             ///< connections the kernel queues before accept
     int threads = 16;                               ///< request threads (never run simulations)
 };
 

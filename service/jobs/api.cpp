@@ -6,6 +6,7 @@
 #include "jobs/catalogue_csv.hpp"
 #include "jobs/json_views.hpp"
 #include "jobs/problem.hpp"
+#include "jobs/text_checks.hpp"
 #include "analysis/burst_io.hpp"
 #include "analysis/run_projection.hpp"
 
@@ -72,16 +73,28 @@ void check_json_depth(const std::string& text, int max_depth) {
 }
 
 Api::Api(std::filesystem::path db_path, JobQueue* queue, ApiOptions options)
-    : db_path_(db_path), queue_(queue), options_(options), readers_(db_path), writer_(store::Store::open(db_path)) {}
+    : db_path_(db_path),
+      queue_(queue),
+      options_(options),
+      readers_(db_path),
+      bursts_(options.burst_cache_entries, options.burst_cache_bursts),
+      writer_(store::Store::open(db_path)) {}
 
 Reply Api::health() {
     try {
         auto reader = readers_.acquire();
-        nlohmann::json body = {{"status", "ok"},
+        nlohmann::json unrecorded = nlohmann::json::array();
+        if (queue_)
+            for (const auto& e : queue_->unrecorded_ends())
+                unrecorded.push_back({{"id", e.job_id}, {"state", store::name(e.state)},
+                                      {"error", e.error ? nlohmann::json(*e.error) : nlohmann::json(nullptr)},
+                                      {"store_error", e.store_error}});
+        nlohmann::json body = {{"status", unrecorded.empty() ? "ok" : "degraded"},
                                {"schema_version", reader->schema_version()},
                                {"jobs", reader->count_jobs()},
                                {"runs", reader->count_runs()},
-                               {"running_jobs", queue_ ? nlohmann::json(queue_->running_jobs()) : nlohmann::json::array()}};
+                               {"running_jobs", queue_ ? nlohmann::json(queue_->running_jobs()) : nlohmann::json::array()},
+                               {"unrecorded_job_ends", unrecorded}};
         return json_reply(200, std::move(body));
     } catch (const std::exception& e) {
         throw Problem(503, "Service Unavailable", std::string("the store is not reachable: ") + e.what());
@@ -97,11 +110,17 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
     // Raw NUL never occurs in JSON text; nlohmann's parser would stop at it and accept the rest.
     if (body.find('\0') != std::string::npos)
         throw bad_request("the body is not JSON: it contains a NUL byte", {{"body", "contains a NUL byte"}});
+    if (!valid_utf8(body))
+        throw bad_request("the body is not JSON: it is not valid UTF-8", {{"body", "is not valid UTF-8"}});
     check_json_depth(body, options_.max_json_depth);
+    check_json_keys_and_numbers(body);
     std::string canonical;
     double tc = 0;
+    nlohmann::json effective;
     try {
-        tc = config::parse_run_config_text(body, options_.limits).analysis.tc;
+        auto parsed = config::parse_run_config_text(body, options_.limits);
+        tc = parsed.analysis.tc;
+        effective = config::to_json(parsed);
         canonical = nlohmann::json::parse(body).dump();
     } catch (const config::SyntaxError& e) {
         throw bad_request(std::string("the body is not JSON: ") + e.what(), {{"body", e.what()}});
@@ -115,9 +134,11 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
                                                      " with a different configuration"}});
     if (enqueued.created && queue_) queue_->wake();
     const auto& job = enqueued.job;
+    // The configuration it will run, defaults filled in: `{}` says what it asked for here.
     Reply r = json_reply(202, {{"id", job.id},
                                {"run_id", job.run_id ? nlohmann::json(*job.run_id) : nlohmann::json(nullptr)},
-                               {"state", store::name(job.state)}});
+                               {"state", store::name(job.state)},
+                               {"config", effective}});
     r.headers.emplace_back("Location", "/jobs/" + std::to_string(job.id));
     if (!enqueued.created) r.headers.emplace_back("Idempotent-Replayed", "true");
     return r;
@@ -145,6 +166,13 @@ Reply Api::get_job(const std::string& id, const QueryParams& query) {
 Reply Api::cancel_job(const std::string& id, const QueryParams& query) {
     Query(query, {}).finish();
     int64_t job_id = parse_id("job", id);
+    if (queue_)
+        if (auto end = queue_->unrecorded_end(job_id))
+            throw Problem(409, "Conflict",
+                          "job " + id + " has already ended (" + store::name(end->state) +
+                              (end->error ? ": " + *end->error : std::string()) +
+                              ") but the store could not record it yet (" + end->store_error +
+                              "); it is retried, and a cancel changes nothing");
     auto job = writer_.request_cancel(job_id);
     if (!job) throw not_found("job", id);
     if (queue_) queue_->cancel(job_id);
@@ -160,19 +188,23 @@ store::RunRecord Api::find_run(const store::Store& reader, const std::string& id
     return *run;
 }
 
-store::Store& Api::projection_store(store::Store& reader, const store::RunRecord& run, double tc) {
-    // A finished run's projection is cached once, through the one writable connection; all
-    // else (cache hits, running runs) is read on the caller's own connection.
+std::shared_ptr<const analysis::RunBursts> Api::bursts_for(store::Store& reader, const store::RunRecord& run,
+                                                           double tc) {
+    // The reader is read-only, so run_bursts uses a stored catalogue but never stores one;
+    // finished runs' catalogues are kept in memory instead (bounded).
     bool finished = run.status != store::RunStatus::running && run.status != store::RunStatus::queued;
-    if (finished && !reader.count_bursts(run.id, tc)) return writer_;
-    return reader;
+    if (finished)
+        if (auto hit = bursts_.find(run.id, tc)) return hit;
+    auto computed = std::make_shared<const analysis::RunBursts>(analysis::run_bursts(reader, run.id, tc));
+    if (finished) bursts_.put(computed);
+    return computed;
 }
 
 std::optional<int64_t> Api::burst_count(store::Store& reader, const store::RunRecord& run) {
-    // Only final runs have a fixed count; it is computed once and then read from the cache.
+    // Only final runs have a fixed count: the stored catalogue's, else computed (and kept in memory).
     if (run.status == store::RunStatus::queued || run.status == store::RunStatus::running) return std::nullopt;
     if (auto n = reader.count_bursts(run.id, run.tc)) return n;
-    return static_cast<int64_t>(analysis::run_bursts(writer_, run.id).bursts.size());
+    return static_cast<int64_t>(bursts_for(reader, run, run.tc)->bursts.size());
 }
 
 nlohmann::json Api::run_summary(store::Store& reader, const store::RunRecord& run) {
@@ -233,9 +265,9 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
     double tc = tc_arg.value_or(run.tc);
-    auto all = analysis::run_bursts(projection_store(*reader, run, tc), run.id, tc).bursts;
+    auto all = bursts_for(*reader, run, tc);
     std::vector<analysis::Burst> selected;
-    for (const auto& b : all) {
+    for (const auto& b : all->bursts) {
         if (b.size < min_size) continue;
         if (phase != "all" && (!b.phase || analysis::phase_name(*b.phase) != phase)) continue;
         selected.push_back(b);
@@ -254,6 +286,7 @@ Reply Api::import_run(const std::string& body, const QueryParams& query) {
     auto tc = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto source = q.text("source", "upload", 200);
     q.finish();
+    if (!valid_utf8(body)) throw bad_request("the catalogue is not valid UTF-8 text", {{"body", "is not valid UTF-8"}});
     auto rows = parse_catalogue_csv(body);
     store::NewRun run;
     run.kind = store::RunKind::imported;
@@ -262,6 +295,8 @@ Reply Api::import_run(const std::string& body, const QueryParams& query) {
     run.source = source;
     run.time_unit = "catalogue";
     int64_t run_id = writer_.create_imported_run(run, rows);
+    // Its catalogue for its own tc is stored with it (a write of this POST, not of later reads).
+    analysis::run_bursts(writer_, run_id);
     auto reader = readers_.acquire();
     Reply r = json_reply(201, run_summary(*reader, *reader->get_run(run_id)));
     r.headers.emplace_back("Location", "/runs/" + std::to_string(run_id));

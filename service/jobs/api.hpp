@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/run_config.hpp"
+#include "jobs/burst_cache.hpp"
 #include "jobs/job_queue.hpp"
 #include "jobs/query.hpp"
 #include "jobs/reader_pool.hpp"
@@ -33,6 +34,9 @@ struct ApiOptions {
     int max_json_depth = 32;
     /// Longest Idempotency-Key accepted.
     std::size_t max_idempotency_key = 200;
+    /// In-memory burst catalogues computed for reads (burst_cache.hpp): catalogues and bursts.
+    std::size_t burst_cache_entries = 32;
+    std::size_t burst_cache_bursts = 2'000'000;
 };
 
 class Api {
@@ -61,13 +65,16 @@ private:
     store::RunRecord find_run(const store::Store& reader, const std::string& id) const;
     std::optional<int64_t> burst_count(store::Store& reader, const store::RunRecord& run);
     nlohmann::json run_summary(store::Store& reader, const store::RunRecord& run);
-    store::Store& projection_store(store::Store& reader, const store::RunRecord& run, double tc);
+    /// The bursts of `run` for `tc` without writing: the stored catalogue, the in-memory cache
+    /// (finished runs), or computed from the events on the reader's connection.
+    std::shared_ptr<const analysis::RunBursts> bursts_for(store::Store& reader, const store::RunRecord& run, double tc);
 
     std::filesystem::path db_path_;
     JobQueue* queue_;
     ApiOptions options_;
     ReaderPool readers_;
-    /// The one writable connection of the request side (enqueue, cancel, import, bursts cache).
+    BurstCache bursts_;
+    /// The one writable connection of the request side (enqueue, cancel, import). Reads never use it.
     store::Store writer_;
 };
 

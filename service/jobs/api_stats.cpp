@@ -21,7 +21,7 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     options.clamped = analysis::parse_clamped(clamped);
     const int64_t ids[] = {run.id};
     Reply r;
-    r.body = analysis::run_stats(projection_store(*reader, run, tc), ids, tc, options);
+    r.body = analysis::run_stats(*reader, ids, tc, options);  // read-only: computes, never stores
     return r;
 }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "analysis/run_projection.hpp"
 #include "store/store_error.hpp"
 
 namespace rockdem::jobs {
@@ -16,10 +17,35 @@ void log_line(const std::string& text) {
     std::cerr << ("rockdem serve: " + text + "\n") << std::flush;
 }
 
+std::string join_ids(const std::vector<int64_t>& ids) {
+    std::string s;
+    for (auto id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+    return s;
+}
+
+void log_recovery(const store::RecoveryReport& r) {
+    if (!r.interrupted_runs.empty()) log_line("sweep: runs left running by a dead process, now interrupted: " + join_ids(r.interrupted_runs));
+    if (!r.requeued_jobs.empty()) log_line("sweep: jobs of a dead process put back in the queue: " + join_ids(r.requeued_jobs));
+    if (!r.failed_jobs.empty()) log_line("sweep: jobs of a dead process failed (second attempt died too): " + join_ids(r.failed_jobs));
+    if (!r.cancelled_jobs.empty()) log_line("sweep: jobs of a dead process whose cancel was requested, now cancelled: " + join_ids(r.cancelled_jobs));
+}
+
 std::string config_error_text(const config::ValidationError& e) {
     std::string text = "the stored configuration is no longer valid:";
     for (const auto& f : e.errors) text += " " + f.field + ": " + f.message + ";";
     return text;
+}
+
+/// Stores a finished run's bursts for its own tc, so that reads find them; best effort (a read
+/// computes them when they are missing).
+void store_catalogue(store::Store& store, int64_t run_id) {
+    try {
+        auto run = store.get_run(run_id);
+        if (run && run->status != store::RunStatus::running && run->status != store::RunStatus::queued)
+            analysis::run_bursts(store, run_id);
+    } catch (const std::exception& e) {
+        log_line("run " + std::to_string(run_id) + ": its burst catalogue was not stored: " + e.what());
+    }
 }
 
 }  // namespace
@@ -36,6 +62,7 @@ void JobQueue::start() {
     if (!threads_.empty()) return;
     stopping_ = false;
     for (int w = 0; w < options_.workers; ++w) threads_.emplace_back([this, w] { work_loop(w); });
+    sweeper_ = std::thread([this] { sweep_loop(); });
 }
 
 void JobQueue::wake() {
@@ -64,9 +91,18 @@ void JobQueue::stop() {
             r->flag = true;
         }
         threads.swap(threads_);
+        if (sweeper_.joinable()) threads.push_back(std::move(sweeper_));
     }
     wake_.notify_all();
     for (auto& t : threads) t.join();
+    // Ends still unrecorded get one last try; what fails now is settled by the next start's recovery.
+    if (unrecorded_ends().empty()) return;
+    try {
+        auto store = store::Store::open(db_path_);
+        for (auto& end : unrecorded_ends()) record_end(store, end);
+    } catch (const std::exception& e) {
+        log_line(std::string("stop: the store is not usable: ") + e.what());
+    }
 }
 
 std::vector<int64_t> JobQueue::running_jobs() const {
@@ -74,6 +110,73 @@ std::vector<int64_t> JobQueue::running_jobs() const {
     std::vector<int64_t> ids;
     for (const auto& [id, r] : running_) ids.push_back(id);
     return ids;
+}
+
+std::vector<UnrecordedEnd> JobQueue::unrecorded_ends() const {
+    std::lock_guard lock(mutex_);
+    std::vector<UnrecordedEnd> out;
+    for (const auto& [id, e] : unrecorded_) out.push_back(e);
+    return out;
+}
+
+std::optional<UnrecordedEnd> JobQueue::unrecorded_end(int64_t job_id) const {
+    std::lock_guard lock(mutex_);
+    auto it = unrecorded_.find(job_id);
+    if (it == unrecorded_.end()) return std::nullopt;
+    return it->second;
+}
+
+bool JobQueue::record_end(store::Store& store, UnrecordedEnd end) {
+    try {
+        if (end.run_id) {
+            // The run could not be finished either: it ends failed, saying why.
+            auto run = store.get_run(*end.run_id);
+            if (run && run->status == store::RunStatus::running) {
+                store::RunFinish f;
+                f.status = store::RunStatus::failed;
+                f.reason = end.error.value_or("the run's end could not be recorded when it happened");
+                store.finish_run(*end.run_id, f);
+            }
+        }
+        store.finish_job(end.job_id, end.state, end.error);
+        {
+            std::lock_guard lock(mutex_);
+            unrecorded_.erase(end.job_id);
+        }
+        log_line("job " + std::to_string(end.job_id) + " " + store::name(end.state) + (end.error ? ": " + *end.error : ""));
+        return true;
+    } catch (const std::exception& e) {
+        end.store_error = e.what();
+        log_line("job " + std::to_string(end.job_id) + ": cannot record its end (" + store::name(end.state) +
+                 "): " + e.what() + "; retried every " + std::to_string(options_.sweep_interval.count()) + " ms");
+        std::lock_guard lock(mutex_);
+        unrecorded_[end.job_id] = std::move(end);
+        return false;
+    }
+}
+
+void JobQueue::sweep_loop() {
+    std::optional<store::Store> store;
+    while (true) {
+        {
+            std::unique_lock lock(mutex_);
+            if (wake_.wait_for(lock, options_.sweep_interval, [this] { return stopping_; })) return;
+        }
+        sweep(store);
+    }
+}
+
+void JobQueue::sweep(std::optional<store::Store>& store) {
+    try {
+        if (!store) store.emplace(store::Store::open(db_path_));
+        for (auto& end : unrecorded_ends()) record_end(*store, end);
+        auto report = store->recover();
+        log_recovery(report);
+        if (!report.requeued_jobs.empty()) wake();
+    } catch (const std::exception& e) {
+        log_line(std::string("sweep: the store is not usable now: ") + e.what());
+        store.reset();
+    }
 }
 
 std::shared_ptr<JobQueue::Running> JobQueue::enter(int64_t job_id) {
@@ -123,15 +226,9 @@ void JobQueue::work_loop(int worker) {
 
 void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     auto running = enter(job.id);
+    std::optional<int64_t> run_id = job.run_id;
     auto settle = [&](store::JobState state, const std::optional<std::string>& error) {
-        try {
-            store.finish_job(job.id, state, error);
-            log_line("job " + std::to_string(job.id) + " " + store::name(state) + (error ? ": " + *error : ""));
-        } catch (const std::exception& e) {
-            // Left 'running': the next start's recovery settles it (schema/README.md).
-            log_line("job " + std::to_string(job.id) + ": cannot record its end (" + store::name(state) +
-                     "): " + e.what());
-        }
+        record_end(store, {job.id, run_id, state, error, {}});
     };
 
     RunConfig config;
@@ -177,6 +274,10 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     };
     try {
         RunOutcome out = run_(db_path_, config, job.config_json, hooks);
+        if (out.run_id > 0) {
+            run_id = out.run_id;
+            store_catalogue(store, out.run_id);
+        }
         std::string run_text = out.run_id > 0 ? " (run " + std::to_string(out.run_id) + ")" : " (before its run began)";
         switch (out.status) {
         case store::RunStatus::succeeded: settle(store::JobState::succeeded, std::nullopt); break;

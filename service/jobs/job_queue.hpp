@@ -12,8 +12,14 @@
 // already written (a consistent prefix), and the job ends `failed` with an error that says it
 // was interrupted by the shutdown. It is not re-queued: a stop is an operator's decision, and
 // re-running hours of simulation nobody asked for again is worse than a clear final state.
-// (A process that dies without stopping — SIGKILL, a crash — leaves its job 'running'; the next
-// Store::open re-queues it once and fails it after a second death, schema/README.md.)
+// (A process that dies without stopping — SIGKILL, a crash — leaves its job 'running'; the
+// store's recovery re-queues it once and fails it after a second death, schema/README.md. The
+// pool runs that recovery every `sweep_interval`, so a live server takes over the jobs of a dead
+// one on the same store without waiting for a restart or a new job.)
+//
+// A job whose end cannot be recorded (the disk is full, the store locked past its timeout) is
+// not forgotten: its outcome is kept in memory, shown by unrecorded_ends(), and recorded at the
+// next sweep that succeeds — the job's run, if still 'running', ends 'failed' with the reason.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -23,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +49,17 @@ struct QueueOptions {
     std::chrono::milliseconds cancel_poll{250};
     /// Bounds applied again when a job is taken (its configuration was validated on submit).
     config::Limits limits{200000, false};
+    /// How often the pool retries unrecorded job ends and sweeps for jobs of dead processes.
+    std::chrono::milliseconds sweep_interval{10000};
+};
+
+/// A job that ended here whose end the store has not taken yet.
+struct UnrecordedEnd {
+    int64_t job_id = 0;
+    std::optional<int64_t> run_id;
+    store::JobState state = store::JobState::failed;  ///< the outcome to record
+    std::optional<std::string> error;                 ///< the job's error to record
+    std::string store_error;                          ///< why recording failed (the last try)
 };
 
 /// execute_run's signature: the pool runs jobs through it (tests may pass their own).
@@ -68,6 +86,9 @@ public:
 
     /// Ids of the jobs the workers are running now.
     std::vector<int64_t> running_jobs() const;
+    /// Jobs that ended but whose end is not recorded yet (retried every sweep_interval).
+    std::vector<UnrecordedEnd> unrecorded_ends() const;
+    std::optional<UnrecordedEnd> unrecorded_end(int64_t job_id) const;
 
 private:
     struct Running {
@@ -78,6 +99,11 @@ private:
 
     void work_loop(int worker);
     void run_job(store::Store& store, const store::JobRecord& job);
+    void sweep_loop();
+    /// One sweep: retry unrecorded ends, then recover jobs of dead processes.
+    void sweep(std::optional<store::Store>& store);
+    /// Records a job's end; on failure keeps it for the sweep. Returns whether it was recorded.
+    bool record_end(store::Store& store, UnrecordedEnd end);
     std::shared_ptr<Running> enter(int64_t job_id);
     void leave(int64_t job_id);
 
@@ -90,7 +116,9 @@ private:
     bool stopping_ = false;
     bool woken_ = false;
     std::map<int64_t, std::shared_ptr<Running>> running_;
+    std::map<int64_t, UnrecordedEnd> unrecorded_;
     std::vector<std::thread> threads_;
+    std::thread sweeper_;
 };
 
 }  // namespace rockdem::jobs

@@ -106,7 +106,7 @@ public:
         h.port = 0;
         h.token = setup.token;
         h.max_body_bytes = setup.max_body_bytes;
-        h.read_timeout = std::chrono::seconds(2);
+        h.head_timeout = std::chrono::seconds(2);
         http_ = std::make_unique<http::HttpServer>(*api_, h);
         http_->bind();
         queue_->start();

@@ -1,0 +1,220 @@
+// bench_service_load: `rockdem serve` under many concurrent readers while a small job runs.
+// Starts the real binary on a loopback port with a fresh store, runs the job once to prepare its
+// sample and once alone (the baseline), then runs it again while R reader threads fetch the API's
+// read routes for D seconds, once with keep-alive connections and once with a new connection
+// per request. Prints per mode: requests served, errors (transport failures and non-200
+// answers), p50/p99/max latency, and the job's wall time against the baseline (its slowdown).
+// usage: bench_service_load [--readers 200] [--seconds 20] [--particles 300]
+//                           [--strain-rate 1e-6] [--binary build/service/rockdem]
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Options {
+    int readers = 200;
+    int seconds = 20;
+    int particles = 300;
+    std::string strain_rate = "1e-6";
+    fs::path binary;
+};
+
+Options parse(int argc, char** argv) {
+    Options o;
+    o.binary = fs::read_symlink("/proc/self/exe").parent_path() / "service" / "rockdem";
+    for (int k = 1; k + 1 < argc; k += 2) {
+        std::string a = argv[k];
+        if (a == "--readers") o.readers = std::atoi(argv[k + 1]);
+        else if (a == "--seconds") o.seconds = std::atoi(argv[k + 1]);
+        else if (a == "--particles") o.particles = std::atoi(argv[k + 1]);
+        else if (a == "--strain-rate") o.strain_rate = argv[k + 1];
+        else if (a == "--binary") o.binary = argv[k + 1];
+        else {
+            std::fprintf(stderr, "bench_service_load: unknown option %s\n", a.c_str());
+            std::exit(2);
+        }
+    }
+    return o;
+}
+
+int free_port() {
+    httplib::Server s;
+    int p = s.bind_to_any_port("127.0.0.1");
+    return p;
+}
+
+struct Child {
+    pid_t pid = -1;
+    ~Child() {
+        if (pid > 0) {
+            kill(pid, SIGTERM);
+            waitpid(pid, nullptr, 0);
+        }
+    }
+};
+
+nlohmann::json get(int port, const std::string& path) {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(30s);
+    auto r = c.Get(path.c_str());
+    if (!r) throw std::runtime_error("GET " + path + " failed");
+    return nlohmann::json::parse(r->body);
+}
+
+/// Submits the job and waits for it to end; returns {job id, run id, wall seconds}.
+struct JobTime {
+    int64_t job = 0, run = 0;
+    double seconds = 0;
+};
+
+JobTime run_job(int port, const std::string& config) {
+    httplib::Client c("127.0.0.1", port);
+    auto t0 = Clock::now();
+    auto r = c.Post("/jobs", config, "application/json");
+    if (!r || r->status != 202) throw std::runtime_error("POST /jobs failed");
+    auto a = nlohmann::json::parse(r->body);
+    JobTime out{a["id"].get<int64_t>(), a["run_id"].get<int64_t>(), 0};
+    while (true) {
+        auto j = get(port, "/jobs/" + std::to_string(out.job));
+        std::string s = j["state"];
+        if (s != "queued" && s != "running") {
+            if (s != "succeeded") throw std::runtime_error("the job ended " + s);
+            break;
+        }
+        std::this_thread::sleep_for(50ms);
+    }
+    out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+}
+
+struct Load {
+    std::vector<double> latencies_ms;
+    int64_t errors = 0;
+};
+
+Load readers(int port, int count, int seconds, bool keep_alive, const std::vector<std::string>& paths) {
+    std::vector<Load> per(static_cast<std::size_t>(count));
+    std::vector<std::thread> threads;
+    auto end = Clock::now() + std::chrono::seconds(seconds);
+    for (int t = 0; t < count; ++t) {
+        threads.emplace_back([&, t] {
+            auto& mine = per[static_cast<std::size_t>(t)];
+            std::size_t k = static_cast<std::size_t>(t);
+            std::unique_ptr<httplib::Client> shared;
+            while (Clock::now() < end) {
+                if (!keep_alive || !shared) {
+                    shared = std::make_unique<httplib::Client>("127.0.0.1", port);
+                    shared->set_keep_alive(keep_alive);
+                    shared->set_connection_timeout(10s);
+                    shared->set_read_timeout(30s);
+                }
+                const auto& path = paths[k++ % paths.size()];
+                auto t0 = Clock::now();
+                auto r = shared->Get(path.c_str());
+                double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                if (!r || r->status != 200) {
+                    ++mine.errors;
+                    shared.reset();
+                } else {
+                    mine.latencies_ms.push_back(ms);
+                }
+            }
+        });
+    }
+    for (auto& th : threads) th.join();
+    Load all;
+    for (auto& p : per) {
+        all.errors += p.errors;
+        all.latencies_ms.insert(all.latencies_ms.end(), p.latencies_ms.begin(), p.latencies_ms.end());
+    }
+    std::sort(all.latencies_ms.begin(), all.latencies_ms.end());
+    return all;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+    if (sorted.empty()) return 0;
+    return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o = parse(argc, argv);
+    std::signal(SIGPIPE, SIG_IGN);
+    std::random_device rd;
+    fs::path dir = fs::temp_directory_path() / ("rockdem-bench-load-" + std::to_string(rd()));
+    fs::create_directories(dir);
+    const int port = free_port();
+    Child serve;
+    serve.pid = fork();
+    if (serve.pid == 0) {
+        std::string p = std::to_string(port), db = (dir / "rockdem.sqlite").string(), log = (dir / "serve.log").string();
+        std::freopen(log.c_str(), "w", stderr);
+        execl(o.binary.c_str(), o.binary.c_str(), "serve", "--db", db.c_str(), "--port", p.c_str(), "--workers", "1",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    for (int k = 0; k < 300; ++k) {
+        httplib::Client c("127.0.0.1", port);
+        if (auto r = c.Get("/healthz"); r && r->status == 200) break;
+        std::this_thread::sleep_for(100ms);
+    }
+    const std::string config = R"({"seed":1,"sample":{"particles":)" + std::to_string(o.particles) +
+                               R"(},"loading":{"strain_rate_per_step":)" + o.strain_rate + R"(},"analysis":{"tc":25}})";
+    auto first = run_job(port, config);  // prepares and stores the sample
+    auto alone = run_job(port, config);  // the baseline: sample reused, no readers
+    std::printf("rockdem serve under load: %d readers, %d s per mode, job N=%d strain rate %s\n", o.readers, o.seconds,
+                o.particles, o.strain_rate.c_str());
+    std::printf("job alone: %.2f s (run %lld; first run with preparation %.2f s)\n", alone.seconds,
+                static_cast<long long>(alone.run), first.seconds);
+    std::printf("| mode | requests | errors | req/s | p50 ms | p99 ms | max ms | job s | slowdown |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    for (bool keep_alive : {true, false}) {
+        JobTime loaded;
+        std::thread job([&] { loaded = run_job(port, config); });
+        std::this_thread::sleep_for(200ms);  // the job is queued and claimed
+        auto running = get(port, "/jobs?limit=1")["jobs"][0];
+        std::string job_id = std::to_string(running["id"].get<int64_t>());
+        std::string run_id = std::to_string(running["run_id"].get<int64_t>());
+        std::string done = std::to_string(alone.run);
+        std::vector<std::string> paths = {"/healthz",
+                                          "/jobs/" + job_id,
+                                          "/runs?limit=20",
+                                          "/runs/" + done,
+                                          "/runs/" + done + "/bursts?limit=50",
+                                          "/runs/" + done + "/curve",
+                                          "/runs/" + run_id + "/events?limit=100",
+                                          "/jobs?limit=20"};
+        auto load = readers(port, o.readers, o.seconds, keep_alive, paths);
+        job.join();
+        double served = static_cast<double>(load.latencies_ms.size());
+        std::printf("| %s | %zu | %lld | %.0f | %.1f | %.1f | %.1f | %.2f | %.2fx |\n",
+                    keep_alive ? "keep-alive" : "new connection each", load.latencies_ms.size(),
+                    static_cast<long long>(load.errors), served / o.seconds, quantile(load.latencies_ms, 0.5),
+                    quantile(load.latencies_ms, 0.99), load.latencies_ms.empty() ? 0.0 : load.latencies_ms.back(),
+                    loaded.seconds, loaded.seconds / alone.seconds);
+        std::fflush(stdout);
+    }
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    return 0;
+}
