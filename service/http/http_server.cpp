@@ -210,7 +210,7 @@ struct HttpServer::Impl {
             auto file = files.find(req.path);
             std::string content;
             if (!file || !read_whole_file(file->path, content)) {
-                send_problem(res, jobs::Problem(404, title_of(404), "no resource at GET " + req.path));
+                res.status = 404;  // the error handler answers (405 for a known path, else 404)
                 return;
             }
             res.set_content(std::move(content), file->media_type.c_str());

@@ -168,7 +168,11 @@ void JobQueue::sweep_loop() {
 
 void JobQueue::sweep(std::optional<store::Store>& store) {
     try {
-        if (!store) store.emplace(store::Store::open(db_path_));
+        if (!store) {
+            store.emplace(store::Store::open(db_path_));  // opening recovers too: say what it did
+            log_recovery(store->recovery());
+            if (!store->recovery().requeued_jobs.empty()) wake();
+        }
         for (auto& end : unrecorded_ends()) record_end(*store, end);
         auto report = store->recover();
         log_recovery(report);

@@ -33,6 +33,13 @@ inline int free_port() {
     return ntohs(a.sin_port);
 }
 
+/// The binary under test: this build's, or $ROCKDEM_TEST_BINARY (to run these tests against
+/// another build, e.g. to see which of them an older one fails).
+inline std::string serve_binary() {
+    const char* other = std::getenv("ROCKDEM_TEST_BINARY");
+    return other && *other ? other : ROCKDEM_BINARY;
+}
+
 inline std::string read_text(const std::filesystem::path& p) {
     std::ifstream in(p);
     std::stringstream ss;
@@ -47,7 +54,8 @@ public:
     ServeChild(const std::filesystem::path& db, const std::filesystem::path& log, std::vector<std::string> args = {},
                std::vector<std::string> env = {}, bool wait_healthy = true, std::string host = "127.0.0.1")
         : port_(free_port()), log_(log) {
-        std::vector<std::string> argv = {ROCKDEM_BINARY, "serve", "--db", db.string(), "--port", std::to_string(port_),
+        const std::string binary = serve_binary();
+        std::vector<std::string> argv = {binary, "serve", "--db", db.string(), "--port", std::to_string(port_),
                                          "--host", host};
         argv.insert(argv.end(), args.begin(), args.end());
         pid_ = fork();
@@ -59,7 +67,7 @@ public:
             std::vector<char*> cargv;
             for (auto& a : argv) cargv.push_back(a.data());
             cargv.push_back(nullptr);
-            execv(ROCKDEM_BINARY, cargv.data());
+            execv(binary.c_str(), cargv.data());
             _exit(127);
         }
         if (!wait_healthy) return;

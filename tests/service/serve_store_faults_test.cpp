@@ -106,7 +106,8 @@ TEST_CASE("reads never write: bursts for 40 different tc leave the store's catal
     CHECK(catalogues == 1);  // the import stored its own tc's
     const int64_t rows_before = query_int(db, "SELECT count(*) FROM bursts");
     for (int k = 0; k < 40; ++k) {
-        double tc = 0.25 + k * 0.05;  // 0.25 .. 2.2: below 1 every event is a burst, above 1 every group
+        // Below 1 (the gap inside a group) every event is a burst; between 1 and 50, every group.
+        double tc = k < 20 ? 0.2 + 0.03 * k : 1.5 + 0.1 * (k - 20);
         auto j = serve.get("/runs/" + std::to_string(run) + "/bursts?tc=" + std::to_string(tc) + "&limit=1");
         INFO("tc " << tc);
         CHECK(j["total"] == (tc < 1 ? static_cast<int64_t>(rows.size()) : 30));
@@ -149,7 +150,7 @@ TEST_CASE("on a full disk reads still answer, a job that cannot record its end s
 
     // Reads need no space, including a run whose catalogue was never stored.
     auto c = serve.client();
-    for (const std::string path : {"/runs", "/runs/" + std::to_string(bare), "/runs/" + std::to_string(bare) + "/bursts?tc=7",
+    for (const std::string& path : std::vector<std::string>{"/runs", "/runs/" + std::to_string(bare), "/runs/" + std::to_string(bare) + "/bursts?tc=7",
                                    "/jobs/" + std::to_string(job)}) {
         INFO(path);
         auto res = c.Get(path.c_str());
