@@ -6,7 +6,9 @@
 // answers), p50/p99/max latency, and the job's wall time against the baseline (its slowdown).
 // usage: bench_service_load [--readers 200] [--seconds 20] [--particles 300]
 //                           [--strain-rate 1e-6] [--binary build/service/rockdem]
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,10 +58,17 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
+/// A port that was free a moment ago (the kernel's choice for port 0).
 int free_port() {
-    httplib::Server s;
-    int p = s.bind_to_any_port("127.0.0.1");
-    return p;
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    close(fd);
+    return ntohs(a.sin_port);
 }
 
 struct Child {
@@ -173,9 +182,13 @@ int main(int argc, char** argv) {
               static_cast<char*>(nullptr));
         _exit(127);
     }
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0;; ++k) {
         httplib::Client c("127.0.0.1", port);
         if (auto r = c.Get("/healthz"); r && r->status == 200) break;
+        if (k == 300 || waitpid(serve.pid, nullptr, WNOHANG) != 0) {
+            std::fprintf(stderr, "bench_service_load: rockdem serve did not start (%s)\n", o.binary.c_str());
+            return 1;
+        }
         std::this_thread::sleep_for(100ms);
     }
     const std::string config = R"({"seed":1,"sample":{"particles":)" + std::to_string(o.particles) +

@@ -35,7 +35,7 @@ std::vector<std::string> curl_commands(const std::filesystem::path& doc) {
 /// Runs `command` under /bin/sh with ROCKDEM_TOKEN set; the HTTP status curl saw (0 on failure).
 int run_curl(std::string command, int port, const std::string& token) {
     command = std::regex_replace(command, std::regex("localhost:8080"), "127.0.0.1:" + std::to_string(port));
-    std::string full = "ROCKDEM_TOKEN='" + token + "' " + command + " -o /dev/null -w '%{http_code}'";
+    std::string full = "export ROCKDEM_TOKEN='" + token + "'; " + command + " -o /dev/null -w '%{http_code}'";
     std::FILE* p = ::popen(full.c_str(), "r");
     if (!p) return 0;
     char buf[64] = {};
