@@ -212,7 +212,7 @@ TEST_CASE("200 keep-alive connections left idle hold no request thread: a new cl
     CHECK(again == 10);
 }
 
-TEST_CASE("only the page's own files are served; NUL and encoded separators are refused; wrong methods get 405 with Allow",
+TEST_CASE("only the page's own files are served, NUL and encoded separators are refused, wrong methods get 405 with Allow",
           "[service][process][hardening]") {
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
@@ -256,7 +256,7 @@ TEST_CASE("only the page's own files are served; NUL and encoded separators are 
     check_problem(test::exchange(port, "PUT /nothing HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"), 404);
 }
 
-TEST_CASE("duplicate JSON keys are refused naming the field; a POST without a body is an empty body; the 202 shows the configuration",
+TEST_CASE("duplicate JSON keys are refused naming the field, a POST without a body is an empty body, the 202 shows the configuration",
           "[service][process][hardening]") {
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
@@ -284,7 +284,7 @@ TEST_CASE("duplicate JSON keys are refused naming the field; a POST without a bo
     CHECK(job["state"] == "cancelled");
 }
 
-TEST_CASE("a non-loopback host needs a token; the token comes from a file or the environment; the bearer scheme is case-insensitive",
+TEST_CASE("a non-loopback host needs a token, the token comes from a file or the environment, the bearer scheme is case-insensitive",
           "[service][process][hardening]") {
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
