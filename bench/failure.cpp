@@ -209,7 +209,11 @@ Options parse(int argc, char** argv) {
         else if (a == "--twist") c.beams.theta_includes_twist = true;
         else if (a == "--timoshenko") c.beams.theory = BeamTheory::timoshenko;
         else if (a == "--no-contacts") o.contacts = false;
-        else if (a == "--physical") c.loading.time_mode = TimeMode::physical;
+        else if (a == "--physical") {
+            // As a configuration with "time_mode": "physical" reads: t_c is the run's crossing time.
+            c.loading.time_mode = TimeMode::physical;
+            c.analysis.tc_auto = true;
+        }
         else if (a == "--rate") c.loading.strain_rate_per_step = std::stod(next());
         else if (a == "--dt-auto") c.loading.dt_auto = true;
         else if (a == "--tc") o.tc = std::stod(next());

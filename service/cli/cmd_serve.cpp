@@ -160,23 +160,14 @@ int run_serve(const Args& args) {
 ROCKDEM_COMMAND(Command{
     "serve",
     "the HTTP service with its job queue and the static page",
-    "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token-file FILE]
-"
-    "                     [--max-particles N] [--max-body BYTES] [--web DIR] [--threads N]
-"
-    "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]
-
-"
-    "Serves the HTTP API (docs/model.md §15; GET /openapi.json describes it) and the page at /,
-"
-    "found beside the executable (../share/rockdem/web) unless --web names it. Jobs are stored in
-"
-    "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: running jobs end at
-"
-    "their next step as failed with an 'interrupted' error (their events stay). A job whose
-"
-    "process died (SIGKILL, crash) is re-queued once (by this service's periodic sweep or at its
-"
+    "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token-file FILE]\n"
+    "                     [--max-particles N] [--max-body BYTES] [--web DIR] [--threads N]\n"
+    "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]\n\n"
+    "Serves the HTTP API (docs/model.md §15; GET /openapi.json describes it) and the page at /,\n"
+    "found beside the executable (../share/rockdem/web) unless --web names it. Jobs are stored in\n"
+    "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: running jobs end at\n"
+    "their next step as failed with an 'interrupted' error (their events stay). A job whose\n"
+    "process died (SIGKILL, crash) is re-queued once (by this service's periodic sweep or at its\n"
     "start) and failed after a second death. A host other than loopback needs a token.",
     {{"db", true, "store file (default rockdem.sqlite)"},
      {"host", true, "address to listen on (default 127.0.0.1, loopback only)"},
