@@ -159,7 +159,7 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     std::exception_ptr failure;
     const auto t_load = Clock::now();
     try {
-        const TimeScale time_scale = resolve_time_scale(sample.sample, effective);
+        const TimeScale time_scale = resolve_time_scale(sample.sample, effective, hooks.cancel);
         store.record_time_scale(out.run_id, time_scale_record(time_scale));
         out.loading = run_loading(sample.sample, effective, time_scale, sink, hooks.cancel);
         writer.close();
