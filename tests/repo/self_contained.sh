@@ -38,7 +38,7 @@ if (cd "$src" && grep -I -n -E "${args[@]}" -- "${existing[@]}") >&2; then found
 [ $found -eq 0 ] || fail "the lines above point outside the repository"
 
 # 2. A copy with nothing beside it configures, and every absolute path the build uses is inside
-# the copy (e.g. a data directory spelled <source>/../shared would show up here).
+# the copy (a data directory reached through <source>/.. would show up here).
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 clone="$tmp/repo"
