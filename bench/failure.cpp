@@ -14,8 +14,9 @@
 //   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
 //   Time: --physical (physical time mode, §6.5; t_c = the crossing time of D0/2), --rate X
-//   (ε̇Δt), --dt-auto; --tc T overrides the t_c bursts are cut with; --events out.csv writes every break
-//   (t, integration-free loading time, strain, beam) for catalogue comparisons.
+//   (ε̇Δt), --strain-per-tc X (the physical mode's strain per t_c), --dt-auto; --tc T overrides
+//   the t_c bursts are cut with; --events out.csv writes every break (t, integration-free
+//   loading time, strain, beam) for catalogue comparisons.
 //   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
 //   (`RESULT label key=value ...`) used for the README sweep table.
 
@@ -215,6 +216,7 @@ Options parse(int argc, char** argv) {
             c.analysis.tc_auto = true;
         }
         else if (a == "--rate") c.loading.strain_rate_per_step = std::stod(next());
+        else if (a == "--strain-per-tc") c.loading.strain_per_tc = std::stod(next());
         else if (a == "--dt-auto") c.loading.dt_auto = true;
         else if (a == "--tc") o.tc = std::stod(next());
         else if (a == "--events") o.events_file = next();
