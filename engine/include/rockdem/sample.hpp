@@ -30,7 +30,7 @@ struct SampleFigures {
     int64_t deposition_steps = 0;
     double wall_seconds = 0;        ///< preparation wall time
     std::string method;             ///< "dynamic", "geometric" or "file"
-    // Added by sample preparation (issue 3):
+    // Added by sample preparation:
     int64_t triangulation_edges = 0;  ///< edges of the triangulation the beams were chosen from
     int64_t added_contacts = 0;     ///< contact network: overlapping pairs that were no Delaunay edge
     double max_overlap = 0;         ///< max over overlapping pairs of ξ/min(R_i, R_j)
