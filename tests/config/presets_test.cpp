@@ -22,6 +22,10 @@ TEST_CASE("the kun2014 preset expands to physical time at the stable time step, 
     const RunConfig c = parse_run_config_text(R"({"preset": "kun2014"})");
     CHECK(c.loading.time_mode == TimeMode::physical);
     CHECK(c.loading.dt_auto);
+    // Ended by the drop, not by the cap: the physical-time rubble keeps more than 5 % of σ_c.
+    CHECK(c.loading.stop_stress_fraction == Approx(0.3));
+    CHECK(c.loading.max_strain == Approx(0.02));
+    CHECK(RunConfig{}.loading.stop_stress_fraction == Approx(0.05));  // a bare configuration keeps the default
     // What a run stores names every field and no preset.
     const nlohmann::json stored = to_json(c);
     CHECK_FALSE(stored.contains("preset"));
