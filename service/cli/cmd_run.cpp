@@ -1,6 +1,9 @@
 // `rockdem run CONFIG.json [--db PATH]`: prepares (or reuses) the sample, runs the loading in
 // the foreground with a progress bar on stderr, streams events into the store, prints the run id.
+// `rockdem run --resume ID` continues an interrupted run from its last checkpoint.
+#include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "cli_store.hpp"
@@ -13,28 +16,51 @@ namespace rockdem::cli {
 namespace {
 
 CancelFlag g_cancel{false};
+std::atomic<bool> g_stop{false};
 
-extern "C" void request_cancel(int) { g_cancel.store(true); }
+// Ctrl-C or SIGTERM: during the loading a checkpoint is written at the next step boundary and
+// the run ends 'interrupted' (resumable); before it (sample preparation) the run is cancelled.
+extern "C" void request_stop(int) {
+    g_stop.store(true);
+    g_cancel.store(true);
+}
+
+jobs::RunOutcome resume(const Args& args, const std::string& db, jobs::RunHooks& hooks) {
+    if (!args.positionals().empty()) throw UsageError("--resume takes a run id, not a configuration file");
+    if (args.has("threads")) throw UsageError("--threads cannot be combined with --resume: the run keeps its threads");
+    const long long run_id = args.get_int("resume", 0, 1, (1LL << 62));
+    if (!std::filesystem::exists(db)) throw UsageError("no store at '" + db + "'");
+    try {
+        return jobs::resume_run(db, run_id, hooks);
+    } catch (const jobs::ResumeRefused& e) {
+        throw UsageError(e.what());
+    }
+}
 
 int run_command(const Args& args) {
-    if (args.positionals().size() != 1) throw UsageError("expects one CONFIG.json (see rockdem run --help)");
-    LoadedConfig loaded = load_config_file(args.positionals()[0]);
-    if (args.has("threads")) loaded.config.threads = static_cast<int>(args.get_int("threads", 0, 0, 256));
     const std::string db = db_path(args);
-
-    // Ctrl-C or SIGTERM ends the run cleanly between two steps: stored events stay a prefix.
-    std::signal(SIGINT, request_cancel);
-    std::signal(SIGTERM, request_cancel);
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
 
     ProgressBar bar;
     jobs::RunHooks hooks;
     hooks.cancel = &g_cancel;
+    hooks.stopping = &g_stop;
     hooks.on_progress = [&bar](const Progress& p) { bar.update(p); };
-    jobs::RunOutcome out = jobs::execute_run(db, loaded.config, loaded.canonical_json, hooks);
+    jobs::RunOutcome out;
+    if (args.has("resume")) {
+        out = resume(args, db, hooks);
+    } else {
+        if (args.positionals().size() != 1) throw UsageError("expects one CONFIG.json (see rockdem run --help)");
+        LoadedConfig loaded = load_config_file(args.positionals()[0]);
+        if (args.has("threads")) loaded.config.threads = static_cast<int>(args.get_int("threads", 0, 0, 256));
+        out = jobs::execute_run(db, loaded.config, loaded.canonical_json, hooks);
+    }
     bar.finish();
 
-    std::cerr << "sample " << out.sample_id << (out.sample_reused ? " reused from the store" : " prepared and stored")
-              << "\n";
+    if (!args.has("resume"))
+        std::cerr << "sample " << out.sample_id
+                  << (out.sample_reused ? " reused from the store" : " prepared and stored") << "\n";
     if (out.run_id == 0) {
         std::cerr << "cancelled before the run began\n";
         return kRuntimeFailure;
@@ -48,6 +74,9 @@ int run_command(const Args& args) {
         std::cerr << "time: dt " << r.dt << " tau0, strain per step " << r.strain_per_step << ", t_c " << r.tc_steps
                   << " steps\n";
     }
+    else if (out.status == store::RunStatus::interrupted && out.reason.find("--resume") != std::string::npos)
+        std::cerr << "run " << out.run_id << " interrupted: " << out.reason << "\nresume it with: rockdem run --resume "
+                  << out.run_id << " --db " << db << "\n";
     else
         std::cerr << "run " << out.run_id << " " << store::name(out.status) << ": " << out.reason << "\n";
     std::cout << out.run_id << "\n";
@@ -57,14 +86,21 @@ int run_command(const Args& args) {
 ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
-    "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n\n"
+    "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n"
+    "       rockdem run --resume RUN_ID [--db PATH]\n\n"
     "Reads a run configuration (docs/model.md; every field optional; {\"preset\": \"kun2014\"}\n"
     "is the paper's set-up in physical time), reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
     "in the foreground with a progress bar on stderr. Break events, curve points and the run\n"
-    "summary go into the SQLite store; the run id is printed on stdout. Ctrl-C cancels between\n"
-    "two steps and keeps the events already stored.",
+    "summary go into the SQLite store; the run id is printed on stdout.\n\n"
+    "The loading writes a checkpoint of its whole state every checkpoint.every_seconds (default\n"
+    "300 s) or checkpoint.every_steps, into <db>.checkpoints/. Ctrl-C or SIGTERM during the\n"
+    "loading writes one at the next step, marks the run interrupted and exits 1; before the\n"
+    "loading (sample preparation) it cancels. --resume RUN_ID continues an interrupted run from\n"
+    "its last checkpoint (also after a kill or crash) to the same events and state as an\n"
+    "uninterrupted run; a missing, corrupted or mismatched checkpoint exits 2 and changes nothing.",
     {{"db", true, "SQLite store (default rockdem.sqlite)"},
+     {"resume", true, "continue the interrupted run RUN_ID from its last checkpoint"},
      {"threads", true, "engine threads (default: the configuration's, 0 = all cores)"}},
     1,
     run_command});

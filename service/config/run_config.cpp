@@ -94,6 +94,8 @@ public:
         auto it = obj_->find(name);
         return it == obj_->end() ? nullptr : &*it;
     }
+    /// Consumes a field whose value is JSON null.
+    void take_null(const char* name) { take(name); }
     /// True (and consumed) when the field is the string "auto".
     bool take_auto(const char* name) {
         const json* v = peek(name);
@@ -220,6 +222,16 @@ void read_loading(ObjectReader r, LoadingParams& l) {
     r.finish();
 }
 
+void read_checkpoint(ObjectReader r, CheckpointParams& c) {
+    // every_steps: null (or absent) = no step trigger.
+    if (const json* v = r.peek("every_steps"); v && v->is_null())
+        r.take_null("every_steps");
+    else
+        r.integer("every_steps", c.every_steps, 1, int64_t{1} << 40);
+    r.number("every_seconds", c.every_seconds, 0, false, 1e7, false);
+    r.finish();
+}
+
 }  // namespace
 
 ValidationError::ValidationError(std::vector<FieldError> errs)
@@ -264,6 +276,7 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
         if (!tc_given && c.loading.time_mode == TimeMode::physical) c.analysis.tc_auto = true;
         a.finish();
     }
+    read_checkpoint(top.object("checkpoint"), c.checkpoint);
     top.finish();
     if (!errors.empty()) throw ValidationError(std::move(errors));
     return c;
@@ -318,7 +331,9 @@ nlohmann::json to_json(const RunConfig& c) {
                      {"strain_per_tc", l.strain_per_tc},
                      {"wave_speed", kWaveSpeeds[static_cast<int>(l.wave_speed)]},
                      {"curve_interval", l.curve_interval}}},
-        {"analysis", {{"tc", c.analysis.tc_auto ? json("auto") : json(c.analysis.tc)}}}};
+        {"analysis", {{"tc", c.analysis.tc_auto ? json("auto") : json(c.analysis.tc)}}},
+        {"checkpoint", {{"every_steps", c.checkpoint.every_steps > 0 ? json(c.checkpoint.every_steps) : json(nullptr)},
+                        {"every_seconds", c.checkpoint.every_seconds}}}};
     return doc;
 }
 

@@ -254,6 +254,16 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
     hooks.stopping = &running->service_stopping;
     hooks.job_id = job.id;
     hooks.run_id = job.run_id;  // the run made with the job (enqueue_job); started once the sample is ready
+    // A run left interrupted with a checkpoint (a stopped service, a dead worker) is resumed.
+    if (job.run_id) {
+        try {
+            if (auto run = store.get_run(*job.run_id);
+                run && run->status == store::RunStatus::interrupted && run->checkpoint && run->checkpoint->path)
+                hooks.resume = true;
+        } catch (const std::exception&) {
+            // Unreadable now: the run is started as usual and fails with the store's error.
+        }
+    }
     hooks.on_progress = [&](const Progress& p) {
         auto now = Clock::now();
         if (now - last_poll < options_.cancel_poll) return;
@@ -289,6 +299,10 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
         case store::RunStatus::interrupted:
             if (running->user_cancel || store.cancel_requested(job.id))
                 settle(store::JobState::cancelled, std::nullopt);
+            else if (out.status == store::RunStatus::interrupted &&
+                     store.requeue_stopped_job(job.id, "the service was stopped while the job ran" + run_text +
+                                                           "; re-queued: the next start resumes it from its checkpoint"))
+                log_line("job " + std::to_string(job.id) + " re-queued with its checkpoint" + run_text);
             else
                 settle(store::JobState::failed, interrupted_text(run_text));
             break;

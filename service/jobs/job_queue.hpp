@@ -8,12 +8,15 @@
 // process is seen too. Either way the engine stops at the next step boundary.
 //
 // Graceful stop (stop(), on SIGTERM/SIGINT): no job is claimed any more; every running job is
-// interrupted at its next step boundary, its run is finished by execute_run with the events
-// already written (a consistent prefix), and the job ends `failed` with an error that says it
-// was interrupted by the shutdown. It is not re-queued: a stop is an operator's decision, and
-// re-running hours of simulation nobody asked for again is worse than a clear final state.
+// interrupted at its next step boundary. A job in its loading phase writes a checkpoint there,
+// its run ends 'interrupted' with it, and the job goes back to the queue with that run: the
+// next start resumes it where it stopped (nothing is recomputed, so re-queuing costs nothing).
+// A job stopped before its loading began has no checkpoint; its run ends 'interrupted' with the
+// events already written and the job `failed`, saying so: re-running a sample preparation
+// nobody asked for again is not the stop's business.
 // (A process that dies without stopping — SIGKILL, a crash — leaves its job 'running'; the
-// store's recovery re-queues it once and fails it after a second death, schema/README.md. The
+// store's recovery re-queues it once (with its run when that has a checkpoint, to be resumed)
+// and fails it after a second death, schema/README.md. The
 // pool runs that recovery every `sweep_interval`, so a live server takes over the jobs of a dead
 // one on the same store without waiting for a restart or a new job.)
 //

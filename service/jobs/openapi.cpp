@@ -72,7 +72,11 @@ json schemas() {
     json run_config = {{"type", "object"},
                        {"description", "the run configuration (docs/model.md); every field optional, unknown fields rejected"},
                        {"properties", {{"seed", {{"type", "integer"}}}, {"sample", {{"type", "object"}}}, {"beams", {{"type", "object"}}},
-                                       {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}}}}};
+                                       {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}},
+                                       {"checkpoint", {{"type", "object"},
+                                                       {"description", "when the loading writes a checkpoint: every_steps (integer >= 1 or null = never by steps, default null), every_seconds (wall seconds, 0 = never by time, default 300)"},
+                                                       {"properties", {{"every_steps", {{"type", {"integer", "null"}}, {"minimum", 1}}},
+                                                                       {"every_seconds", {{"type", "number"}, {"minimum", 0}}}}}}}}}};
     json run = {{"type", "object"},
                 {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", {"simulated", "imported"}}}},
                                 {"status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled", "interrupted"}}}},

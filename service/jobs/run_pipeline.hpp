@@ -27,6 +27,15 @@ struct RunHooks {
     /// An existing 'queued' run (the job's, made at enqueue) to start instead of beginning a
     /// new one (Store::start_run). Absent for `rockdem run`.
     std::optional<int64_t> run_id;
+    /// With run_id: the run is 'interrupted' with a checkpoint; continue it (resume_run)
+    /// instead of starting it. execute_run then ignores its configuration arguments.
+    bool resume = false;
+};
+
+/// A checkpoint that cannot be resumed (none recorded, file missing, corrupted, truncated, or
+/// of another sample, configuration or binary): nothing was changed in the store.
+struct ResumeRefused : std::runtime_error {
+    using std::runtime_error::runtime_error;
 };
 
 struct RunOutcome {
@@ -44,6 +53,19 @@ struct RunOutcome {
 /// store failure finishes the run as failed with the reason, then rethrows.
 RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& config,
                        const std::string& config_json, const RunHooks& hooks = {});
+
+/// Continues the interrupted run `run_id` from its last checkpoint (docs/model.md §6.6) and
+/// finishes it like execute_run. The checkpoint is read and verified against the run's sample,
+/// configuration and this binary before the store is touched: ResumeRefused otherwise.
+RunOutcome resume_run(const std::filesystem::path& db_path, int64_t run_id, const RunHooks& hooks = {});
+
+/// Where the checkpoints of the store at `db_path` live: `<db_path>.checkpoints/`.
+std::filesystem::path checkpoint_directory(const std::filesystem::path& db_path);
+
+/// The hash a checkpoint's configuration is checked against: the canonical configuration with
+/// `threads` set to the run's lanes and without the `checkpoint` section (when checkpoints
+/// are written does not change the trajectory).
+uint64_t configuration_hash(const RunConfig& effective);
 
 /// The key under which a configuration's sample is stored: config::sample_key, plus a hash of
 /// the files' contents for samples loaded from files (so an edited file is not mistaken for

@@ -86,6 +86,15 @@ struct RunTimeScale {
 
 /// Figures of a run known only at its end. Absent peak fields are computed by finish_run
 /// from the stored curve_points; breaks is always counted from break_events.
+/// A run's last recorded checkpoint: every event and curve point up to `step` is stored.
+struct RunCheckpoint {
+    int64_t step = 0;                   ///< loading steps done at the checkpoint
+    int64_t breaks = 0;                 ///< break events up to it (the seq of its step's last one)
+    std::optional<std::string> path;    ///< its file; absent once the run ended otherwise than interrupted
+    int64_t bytes = 0;
+    std::string at;                     ///< when it was recorded, UTC
+};
+
 struct RunFinish {
     RunStatus status = RunStatus::succeeded;
     std::string reason;                 ///< why failed/cancelled; empty = none
@@ -119,6 +128,8 @@ struct RunRecord {
     int64_t breaks = 0;                 ///< break events stored (kept current while running)
     int64_t steps = 0;                  ///< last step reported (kept current while running)
     std::optional<RunTimeScale> time_scale;  ///< absent for imported runs and runs before migration 3
+    std::optional<RunCheckpoint> checkpoint;  ///< the last checkpoint the store vouches for (migration 4)
+    int64_t resumes = 0;                      ///< times the run was resumed from a checkpoint
 };
 
 /// A sample as listed (no particles or beams; load_sample gives those).

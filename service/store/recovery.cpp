@@ -3,7 +3,8 @@
 // the queue if it was on its first attempt, and fails after its second; a job whose cancel
 // was requested becomes 'cancelled'. A job's run that never started ('queued': the worker died
 // preparing the sample) goes back to the queue with its job, or ends with it; a re-queued job
-// whose run had started gets a new queued run (the interrupted one keeps its events).
+// whose run had started keeps that run when it has a checkpoint (the next attempt resumes it)
+// and gets a new queued run otherwise (the interrupted one keeps its events).
 #include <string>
 #include <vector>
 
@@ -29,10 +30,14 @@ std::string describe(const ProcessIdentity& who) {
 /// The run a re-queued job's next attempt will write: its current one while that is still
 /// queued, else a new queued run with the same configuration and tc. nullopt without a run.
 std::optional<int64_t> run_for_next_attempt(Db& db, int64_t job_id) {
-    Stmt s(db, "SELECT r.id, r.status, r.config, r.tc FROM jobs j JOIN runs r ON r.id = j.run_id WHERE j.id = ?1");
+    Stmt s(db,
+           "SELECT r.id, r.status, r.config, r.tc, r.checkpoint_path IS NOT NULL FROM jobs j JOIN runs r ON r.id = j.run_id "
+           "WHERE j.id = ?1");
     s.bind(1, job_id);
     if (!s.step()) return std::nullopt;
     if (s.text(1) == "queued") return s.int64(0);
+    // A run with a checkpoint is resumed by the next attempt rather than started over.
+    if (s.text(1) == "interrupted" && s.int64(4) != 0) return s.int64(0);
     const std::string config = s.text(2);
     const double tc = s.real(3);
     return insert_queued_run(db, config, tc);

@@ -79,6 +79,11 @@ public:
     /// run's StoreWriter first, so the counts include every event. Throws StoreError when the
     /// run is unknown or no longer running.
     void finish_run(int64_t run_id, const RunFinish& finish);
+    /// Moves an 'interrupted' simulated run that has a checkpoint back to 'running' (reason and
+    /// finished_at cleared, resumes + 1, this process as its writer). Its events stay; the
+    /// resumed StoreWriter continues after them (WriterOptions::resume). Throws StoreError
+    /// otherwise.
+    void resume_run(int64_t run_id);
     std::optional<RunRecord> get_run(int64_t run_id) const;
     std::vector<RunRecord> list_runs(Page page = {}) const;
     int64_t count_runs() const;
@@ -125,6 +130,11 @@ public:
     /// Atomically takes the oldest queued job: state 'running', started_at, worker = this
     /// process, attempts + 1. nullopt when the queue is empty.
     std::optional<JobRecord> claim_job();
+    /// A running job whose worker stopped on request (service shutdown) and whose run is
+    /// 'interrupted' with a checkpoint goes back to 'queued' with the same run, so the next
+    /// worker resumes it. The stopped attempt is not counted (attempts − 1): it did not die.
+    /// Returns false (and changes nothing) otherwise.
+    bool requeue_stopped_job(int64_t job_id, const std::string& note);
     void attach_job_run(int64_t job_id, int64_t run_id);
     void update_job_progress(int64_t job_id, const Progress& progress);
     /// Ends a job: state succeeded, failed or cancelled (error recorded when given). Returns

@@ -91,6 +91,18 @@ std::optional<JobRecord> Store::claim_job() {
     return job;
 }
 
+bool Store::requeue_stopped_job(int64_t job_id, const std::string& note) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("requeue_stopped_job");
+    Stmt s(*impl_->db,
+           "UPDATE jobs SET state = 'queued', started_at = NULL, worker_pid = NULL, worker_host = NULL, "
+           "worker_token = NULL, attempts = max(attempts - 1, 0), error = ?2 "
+           "WHERE id = ?1 AND state = 'running' AND cancel_requested = 0 AND EXISTS (SELECT 1 FROM runs r "
+           "WHERE r.id = jobs.run_id AND r.status = 'interrupted' AND r.checkpoint_path IS NOT NULL)");
+    s.bind(1, job_id).bind(2, note);
+    return changed(*impl_->db, s);
+}
+
 void Store::attach_job_run(int64_t job_id, int64_t run_id) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("attach_job_run");

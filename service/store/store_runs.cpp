@@ -16,7 +16,8 @@ constexpr const char* kRunColumns =
     "id, sample_id, kind, config, tc, time_unit, status, reason, created_at, finished_at, sample_reused, "
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
     "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags, "
-    "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h";
+    "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h, checkpoint_step, checkpoint_breaks, "
+    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -58,6 +59,16 @@ RunRecord read_run(const Stmt& s) {
         t.q_h = s.opt_real(35);
         r.time_scale = t;
     }
+    if (auto step = s.opt_int64(36)) {
+        RunCheckpoint c;
+        c.step = *step;
+        c.breaks = s.opt_int64(37).value_or(0);
+        c.path = s.opt_text(38);
+        c.bytes = s.opt_int64(39).value_or(0);
+        c.at = s.opt_text(40).value_or("");
+        r.checkpoint = c;
+    }
+    r.resumes = s.int64(41);
     return r;
 }
 
@@ -289,7 +300,11 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
            "steps = coalesce(?4, (SELECT max(step) FROM curve_points WHERE run_id = ?1), steps), "
            "peak_stress = ?5, peak_strain = ?6, peak_step = ?7, "
            "final_strain = coalesce(?8, (SELECT strain FROM curve_points WHERE run_id = ?1 ORDER BY step DESC LIMIT 1)), "
-           "prepare_seconds = ?9, load_seconds = ?10, wall_seconds = ?11, "
+           // A resumed run's times add up over its segments.
+           "prepare_seconds = CASE WHEN resumes > 0 THEN coalesce(prepare_seconds, 0) + ?9 ELSE ?9 END, "
+           "load_seconds = CASE WHEN resumes > 0 THEN coalesce(load_seconds, 0) + ?10 ELSE ?10 END, "
+           "wall_seconds = CASE WHEN resumes > 0 THEN coalesce(wall_seconds, 0) + ?11 ELSE ?11 END, "
+           "checkpoint_path = CASE WHEN ?2 = 'interrupted' THEN checkpoint_path ELSE NULL END, "
            "breaks = (SELECT count(*) FROM break_events WHERE run_id = ?1), "
            "first_break_strain = (SELECT strain FROM break_events WHERE run_id = ?1 ORDER BY seq LIMIT 1) "
            "WHERE id = ?1");
@@ -305,6 +320,34 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
         .bind(10, f.load_seconds)
         .bind(11, f.wall_seconds)
         .run();
+    tx.commit();
+}
+
+void Store::resume_run(int64_t run_id) {
+    std::lock_guard lock(impl_->mutex);
+    impl_->require_writable("resume_run");
+    Db& db = *impl_->db;
+    Tx tx(db);
+    std::string kind;
+    auto status = status_of(db, impl_->path, run_id, kind);
+    if (kind != "simulated" || status != RunStatus::interrupted)
+        throw StoreError(impl_->path, "resume_run: run " + std::to_string(run_id) + " is '" + name(status) +
+                                          "'; only an interrupted simulated run can be resumed");
+    auto me = current_process();
+    Stmt u(db,
+           "UPDATE runs SET status = 'running', reason = NULL, finished_at = NULL, resumes = resumes + 1, "
+           "version = ?3, git_commit = ?4, host = ?5, pid = ?6, process_token = ?7, build_flags = ?8 "
+           "WHERE id = ?1 AND status = 'interrupted' AND checkpoint_path IS NOT NULL");
+    u.bind(1, run_id)
+        .bind(3, version())
+        .bind(4, git_commit())
+        .bind(5, me.host)
+        .bind(6, me.pid)
+        .bind(7, me.token)
+        .bind(8, std::string(build_flags()))
+        .run();
+    if (sqlite3_changes(db.handle()) != 1)
+        throw StoreError(impl_->path, "resume_run: run " + std::to_string(run_id) + " has no checkpoint");
     tx.commit();
 }
 

@@ -8,6 +8,7 @@
 #include <ctime>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "store/connection.hpp"
@@ -22,11 +23,13 @@ struct Batch {
     std::vector<BreakEvent> events;
     std::vector<CurvePoint> curve;
     std::optional<Progress> progress;
-    bool empty() const { return events.empty() && curve.empty() && !progress; }
+    std::optional<CheckpointInfo> checkpoint;  ///< the latest one handed over, after the rows above
+    bool empty() const { return events.empty() && curve.empty() && !progress && !checkpoint; }
     void clear() {
         events.clear();
         curve.clear();
         progress.reset();
+        checkpoint.reset();
     }
 };
 
@@ -35,7 +38,8 @@ struct Batch {
 /// real failure (constraint, I/O, full disk) and is checked.
 class BatchCommitter {
 public:
-    BatchCommitter(Db& db, int64_t run_id, std::optional<int64_t> job_id)
+    BatchCommitter(Db& db, int64_t run_id, std::optional<int64_t> job_id,
+                   std::optional<WriterOptions::Resume> resume)
         : db_(db),
           run_id_(run_id),
           job_id_(job_id),
@@ -47,7 +51,13 @@ public:
           curve_(db,
                  "INSERT INTO curve_points (run_id, step, strain, stress, stress_top, stress_bottom, broken, "
                  "kinetic_energy, beam_energy) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)"),
-          run_(db, "UPDATE runs SET breaks = ?2, steps = max(steps, ?3) WHERE id = ?1 AND status = 'running'"),
+          run_(db, "UPDATE runs SET breaks = max(breaks, ?2), steps = max(steps, ?3) WHERE id = ?1 AND status = 'running'"),
+          checkpoint_(db,
+                      "UPDATE runs SET checkpoint_step = ?2, checkpoint_breaks = ?3, checkpoint_path = ?4, "
+                      "checkpoint_bytes = ?5, checkpoint_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+                      "WHERE id = ?1 AND status = 'running'"),
+          stored_event_(db, "SELECT t, beam_id, strain FROM break_events WHERE run_id = ?1 AND seq = ?2"),
+          stored_curve_(db, "SELECT stress FROM curve_points WHERE run_id = ?1 AND step = ?2"),
           job_(db,
                "UPDATE jobs SET progress_phase = ?2, progress_step = ?3, progress_strain = ?4, "
                "progress_fraction = ?5 WHERE id = ?1") {
@@ -60,7 +70,25 @@ public:
                                             "', not 'running'");
         last_seq_ = check.int64(1);
         last_step_ = check.int64(2);
+        Stmt path(db, "SELECT checkpoint_path FROM runs WHERE id = ?1");
+        path.bind(1, run_id);
+        if (path.step()) previous_checkpoint_ = path.opt_text(0).value_or("");
+        if (resume) {
+            Stmt curve(db, "SELECT coalesce(max(step), 0) FROM curve_points WHERE run_id = ?1");
+            curve.bind(1, run_id);
+            curve.step();
+            stored_seq_ = last_seq_;
+            stored_curve_step_ = curve.int64(0);
+            if (resume->breaks > stored_seq_)
+                throw StoreError(db.path(), "StoreWriter: run " + std::to_string(run_id) + " resumes after " +
+                                                std::to_string(resume->breaks) + " break events but the store holds " +
+                                                std::to_string(stored_seq_));
+            last_seq_ = resume->breaks;
+        }
     }
+
+    /// The checkpoint file the store stopped vouching for with the last commit (to remove), if any.
+    std::string take_superseded_checkpoint() { return std::exchange(superseded_checkpoint_, {}); }
 
     /// Commits `b` in transactions of at most `chunk` events each (a transaction that outgrows
     /// the page cache spills into the WAL before it commits, which is slower).
@@ -71,7 +99,7 @@ public:
             auto n = std::min(chunk, events.size());
             bool last = n == events.size();
             commit_one(events.first(n), last ? std::span<const CurvePoint>(b.curve) : std::span<const CurvePoint>(),
-                       last ? b.progress : none);
+                       last ? b.progress : none, last ? b.checkpoint : std::nullopt);
             events = events.subspan(n);
             ++transactions_;
         } while (!events.empty());
@@ -84,15 +112,21 @@ public:
 private:
     /// One transaction; on failure it rolls back and the store keeps the previous prefix.
     void commit_one(std::span<const BreakEvent> events, std::span<const CurvePoint> curve,
-                    const std::optional<Progress>& progress) {
+                    const std::optional<Progress>& progress, const std::optional<CheckpointInfo>& checkpoint) {
         Tx tx(db_);
         int64_t seq = last_seq_, step = last_step_;
         for (const auto& e : events) {
-            insert_event(e, ++seq);
+            if (++seq <= stored_seq_)
+                confirm_event(e, seq);
+            else
+                insert_event(e, seq);
             step = std::max(step, e.step);
         }
         for (const auto& c : curve) {
-            insert_curve(c);
+            if (c.step <= stored_curve_step_)
+                confirm_curve(c);
+            else
+                insert_curve(c);
             step = std::max(step, c.step);
         }
         if (progress) step = std::max(step, progress->step);
@@ -110,9 +144,48 @@ private:
                 .bind(4, progress->strain)
                 .bind(5, progress->fraction)
                 .run();
+        if (checkpoint) {
+            checkpoint_.bind(1, run_id_)
+                .bind(2, checkpoint->step)
+                .bind(3, checkpoint->breaks)
+                .bind(4, checkpoint->path)
+                .bind(5, static_cast<int64_t>(checkpoint->bytes))
+                .run();
+        }
         tx.commit();
         last_seq_ = seq;
         last_step_ = step;
+        if (checkpoint) {
+            if (!previous_checkpoint_.empty() && previous_checkpoint_ != checkpoint->path)
+                superseded_checkpoint_ = previous_checkpoint_;
+            previous_checkpoint_ = checkpoint->path;
+        }
+    }
+
+    [[noreturn]] void diverged(const std::string& what) const {
+        throw StoreError(db_.path(), "run " + std::to_string(run_id_) + " resumed from its checkpoint does not " +
+                                         "reproduce the stored " + what +
+                                         "; nothing was written (the run is not deterministic here: another "
+                                         "machine, library or thread layout?)");
+    }
+
+    void confirm_event(const BreakEvent& e, int64_t seq) {
+        stored_event_.bind(1, run_id_).bind(2, seq);
+        const bool found = stored_event_.step();
+        const bool same = found && stored_event_.real(0) == static_cast<double>(e.step) &&
+                          stored_event_.int64(1) == e.beam_id && stored_event_.opt_real(2) == e.strain;
+        stored_event_.reset();
+        if (!same)
+            diverged("break event seq " + std::to_string(seq) + " (recomputed: step " + std::to_string(e.step) +
+                     ", beam " + std::to_string(e.beam_id) + ")");
+    }
+
+    void confirm_curve(const CurvePoint& c) {
+        stored_curve_.bind(1, run_id_).bind(2, c.step);
+        const bool found = stored_curve_.step();
+        const bool same = found && stored_curve_.real(0) == c.stress;
+        stored_curve_.reset();
+        if (!same) diverged("curve point at step " + std::to_string(c.step));
     }
 
     void step_and_reset(const Stmt& s, const char* what) {
@@ -170,8 +243,11 @@ private:
     Db& db_;
     int64_t run_id_;
     std::optional<int64_t> job_id_;
-    Stmt event_, curve_, run_, job_;
+    Stmt event_, curve_, run_, job_, checkpoint_, stored_event_, stored_curve_;
     int64_t last_seq_ = 0, last_step_ = 0;
+    /// Resumed runs: rows up to these are already stored (confirmed, not written again).
+    int64_t stored_seq_ = 0, stored_curve_step_ = 0;
+    std::string previous_checkpoint_, superseded_checkpoint_;
     int64_t transactions_ = 0;
 };
 
@@ -236,6 +312,12 @@ struct StoreWriter::Impl {
                 space.notify_all();
                 return;
             }
+            // The store no longer points at the previous checkpoint: its file can go. Best
+            // effort: a file left behind (a crash just now) is removed when the run ends.
+            if (auto old = committer->take_superseded_checkpoint(); !old.empty()) {
+                std::error_code ignored;
+                std::filesystem::remove(old, ignored);
+            }
             events_committed += static_cast<int64_t>(taken.events.size());
             batches_committed = committer->transactions();
             writer_cpu = thread_cpu_seconds();
@@ -275,7 +357,7 @@ StoreWriter::StoreWriter(const std::filesystem::path& path, int64_t run_id, Writ
     // 32 MiB of page cache: a batch (~150 B per event) and the b-tree's right edge stay in
     // memory, so a transaction never spills into the WAL before its commit.
     impl_->db->exec("PRAGMA cache_size = -32768", "sizing the writer's page cache");
-    impl_->committer = std::make_unique<BatchCommitter>(*impl_->db, run_id, options.job_id);
+    impl_->committer = std::make_unique<BatchCommitter>(*impl_->db, run_id, options.job_id, options.resume);
     impl_->pending.events.reserve(std::min<std::size_t>(options.queue_capacity, 1 << 16));
     impl_->thread = std::thread([impl = impl_.get()] { impl->loop(); });
 }
@@ -320,6 +402,16 @@ void StoreWriter::on_progress(const Progress& progress) {
     bool was_empty = impl_->pending.empty();
     std::size_t before = impl_->pending.events.size();
     impl_->pending.progress = progress;
+    impl_->handed_over(lock, was_empty, before);
+}
+
+void StoreWriter::on_checkpoint(const CheckpointInfo& checkpoint) {
+    std::unique_lock lock(impl_->mutex);
+    if (impl_->failed) impl_->throw_error();
+    if (impl_->closed) throw StoreError(impl_->path, "StoreWriter: on_checkpoint after close()");
+    bool was_empty = impl_->pending.empty();
+    std::size_t before = impl_->pending.events.size();
+    impl_->pending.checkpoint = checkpoint;
     impl_->handed_over(lock, was_empty, before);
 }
 

@@ -29,6 +29,18 @@ struct WriterOptions {
     std::optional<int64_t> job_id;              ///< mirror on_progress into this job's row
     /// A run should not fail because another connection held the lock for a while.
     OpenOptions open{60000};
+    /// A resumed run (Store::resume_run) continues from a checkpoint after `breaks` events at
+    /// `step`. The engine recomputes the steps after it, bit for bit as the first time, so the
+    /// events and curve points the store already holds beyond the checkpoint come again: each
+    /// is compared with the stored row (step, beam and strain; step and stress) and not written
+    /// twice, and only what follows them is appended. Readers never see a row twice, a gap, or
+    /// a row change. A recomputed row that differs from the stored one stops the writer with
+    /// a StoreError (the run then fails) rather than write anything.
+    struct Resume {
+        int64_t step = 0;
+        int64_t breaks = 0;
+    };
+    std::optional<Resume> resume;
 };
 
 class StoreWriter final : public EventSink {
@@ -48,6 +60,10 @@ public:
     /// Keeps only the latest progress; it is written (runs.steps, and the job's progress
     /// when WriterOptions::job_id is set) with the next batch.
     void on_progress(const Progress& progress) override;
+    /// Records the checkpoint (runs.checkpoint_*) in the transaction that commits the events and
+    /// curve points handed over before it, so the store vouches for a checkpoint only when
+    /// everything up to its step is stored; then removes the run's previous checkpoint file.
+    void on_checkpoint(const CheckpointInfo& checkpoint) override;
 
     /// Blocks until everything handed over so far is committed.
     void flush();

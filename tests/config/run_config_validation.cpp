@@ -151,3 +151,32 @@ TEST_CASE("bad strain_per_tc, wave_speed and tc are reported with their field", 
     CHECK(has_error(errs, "analysis.tc", "must be a number"));
     CHECK(errs.size() == 3);
 }
+
+TEST_CASE("the checkpoint section defaults to every 300 s of wall time and no step trigger", "[config]") {
+    RunConfig c = parse_run_config_text("{}");
+    CHECK(c.checkpoint.every_steps == 0);
+    CHECK(c.checkpoint.every_seconds == 300);
+    auto doc = to_json(c);
+    CHECK(doc["checkpoint"]["every_steps"].is_null());
+    CHECK(doc["checkpoint"]["every_seconds"] == 300);
+}
+
+TEST_CASE("the checkpoint section is read, written back and parsed again unchanged", "[config]") {
+    RunConfig c = parse_run_config_text(R"({"checkpoint": {"every_steps": 500, "every_seconds": 0}})");
+    CHECK(c.checkpoint.every_steps == 500);
+    CHECK(c.checkpoint.every_seconds == 0);
+    auto doc = to_json(c);
+    CHECK(doc["checkpoint"]["every_steps"] == 500);
+    CHECK(to_json(parse_run_config(doc)) == doc);
+    CHECK(parse_run_config_text(R"({"checkpoint": {"every_steps": null}})").checkpoint.every_steps == 0);
+}
+
+TEST_CASE("bad checkpoint fields are rejected naming the field", "[config]") {
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every_steps": 0}})"), "checkpoint.every_steps", "must be in"));
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every_steps": 2.5}})"), "checkpoint.every_steps", "integer"));
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every_steps": "often"}})"), "checkpoint.every_steps", "integer"));
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every_seconds": -1}})"), "checkpoint.every_seconds", "must be in"));
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every_seconds": null}})"), "checkpoint.every_seconds", "number"));
+    CHECK(has_error(errors_of(R"({"checkpoint": {"every": 5}})"), "checkpoint.every", "unknown field"));
+    CHECK(has_error(errors_of(R"({"checkpoint": 5})"), "checkpoint", "must be an object"));
+}

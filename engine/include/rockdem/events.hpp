@@ -53,6 +53,17 @@ struct Progress {
     double fraction = 0;            ///< 0..1 of the current phase's expected work
 };
 
+/// A checkpoint was written (rockdem/checkpoint.hpp): the state after `step`, `breaks` beams
+/// broken so far (the seq of the step's last break event), the file and its size.
+struct CheckpointInfo {
+    int64_t step = 0;
+    int64_t breaks = 0;
+    std::string path;
+    uint64_t bytes = 0;
+    uint64_t checksum = 0;
+    double write_seconds = 0;   ///< serialising, writing and syncing it
+};
+
 class EventSink {
 public:
     virtual ~EventSink() = default;
@@ -60,6 +71,9 @@ public:
     virtual void on_breaks(std::span<const BreakEvent> events) = 0;
     virtual void on_curve(const CurvePoint& point) = 0;
     virtual void on_progress(const Progress& progress) = 0;
+    /// After a checkpoint file is durable; every event and curve point up to its step was
+    /// handed over before. Default: ignored.
+    virtual void on_checkpoint(const CheckpointInfo&) {}
 };
 
 /// Discards everything: the baseline for benchmarks.

@@ -101,6 +101,18 @@ struct AnalysisParams {
     bool tc_auto = false;
 };
 
+/// When a loading run writes a checkpoint of its complete state (docs/model.md §6.6). Either
+/// trigger fires at the next step boundary; checkpoints do not change the trajectory (the
+/// whole state, the neighbour list included, is saved, nothing is rebuilt), so these fields
+/// are not part of the configuration a checkpoint is checked against.
+struct CheckpointParams {
+    /// Every K loading steps; 0 = no step trigger (JSON null).
+    int64_t every_steps = 0;
+    /// Every T seconds of wall time; 0 = no time trigger. 300 s costs well under 1 % at N = 20000
+    /// (docs/performance.md) and bounds the work a crash loses to five minutes.
+    double every_seconds = 300;
+};
+
 /// Everything one run needs. `threads` = 0 means all hardware threads.
 struct RunConfig {
     uint64_t seed = 1;
@@ -110,6 +122,7 @@ struct RunConfig {
     ContactParams contacts;
     LoadingParams loading;
     AnalysisParams analysis;
+    CheckpointParams checkpoint;
 };
 
 }  // namespace rockdem

@@ -50,11 +50,28 @@ public:
     /// Mean stress of the current window (the smoothed curve at the last point).
     double smoothed() const { return mean_; }
 
-private:
     struct Point {
         int64_t step = 0;
         double strain = 0, stress = 0;
     };
+    /// The points of the current window, oldest first (checkpoints).
+    std::vector<Point> window_points() const {
+        std::vector<Point> out(count_);
+        for (std::size_t k = 0; k < count_; ++k) out[k] = ring_[(head_ + k) % ring_.size()];
+        return out;
+    }
+    /// Restores a state saved through window_points(), smoothed() and peak(): the next push
+    /// sums the same points in the same order.
+    void restore(const std::vector<Point>& points, double mean, const std::optional<StressPeak>& peak) {
+        if (ring_.size() < points.size() + 1) ring_.resize(points.size() + 1);
+        for (std::size_t k = 0; k < points.size(); ++k) ring_[k] = points[k];
+        head_ = 0;
+        count_ = points.size();
+        mean_ = mean;
+        peak_ = peak;
+    }
+
+private:
     void grow() {
         std::vector<Point> bigger(2 * ring_.size());
         for (std::size_t k = 0; k < count_; ++k) bigger[k] = ring_[(head_ + k) % ring_.size()];

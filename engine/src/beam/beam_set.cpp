@@ -106,4 +106,31 @@ void BeamSet::remove(std::span<int32_t> slots) {
     }
 }
 
+std::vector<int32_t> BeamSet::active_bonds() const {
+    std::vector<int32_t> out;
+    out.reserve(beams_.size());
+    for (const BeamRecord& r : beams_) out.push_back(r.bond);
+    return out;
+}
+
+void BeamSet::restore_active(std::span<const int32_t> bonds) {
+    if (broken_ != 0) throw std::logic_error("BeamSet::restore_active needs a fresh beam set");
+    std::vector<BeamRecord> kept;
+    kept.reserve(bonds.size());
+    std::vector<int32_t> slot(slot_of_bond_.size(), kBroken);
+    for (std::size_t s = 0; s < slot_of_bond_.size(); ++s)
+        if (slot_of_bond_[s] == kPassive) slot[s] = kPassive;
+    for (const int32_t b : bonds) {
+        if (b < 0 || static_cast<std::size_t>(b) >= slot_of_bond_.size() || slot_of_bond_[b] < 0 || slot[b] != kBroken)
+            throw std::invalid_argument("beam " + std::to_string(b) + " cannot be an evaluated beam of this sample");
+        slot[b] = static_cast<int32_t>(kept.size());
+        kept.push_back(beams_[slot_of_bond_[b]]);
+    }
+    int64_t broken = 0;
+    for (const int32_t s : slot) broken += s == kBroken ? 1 : 0;
+    beams_.swap(kept);
+    slot_of_bond_.swap(slot);
+    broken_ = broken;
+}
+
 }  // namespace rockdem

@@ -48,6 +48,14 @@ public:
     /// Removes the beams in `slots` (any order, no duplicates) by swap-with-last.
     void remove(std::span<int32_t> slots);
 
+    /// The bond ids of the evaluated beams in slot order (checkpoints): the order decides
+    /// which lane sums which beam, hence the floating-point sums.
+    std::vector<int32_t> active_bonds() const;
+    /// Keeps exactly the beams of `bonds`, in that slot order, and marks every other evaluated
+    /// bond broken. The set must be freshly constructed (all intact). Throws
+    /// std::invalid_argument for an unknown, passive or repeated bond id.
+    void restore_active(std::span<const int32_t> bonds);
+
 private:
     static constexpr int32_t kBroken = -1;
     static constexpr int32_t kPassive = -2;  ///< intact between two clamped particles

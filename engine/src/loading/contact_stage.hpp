@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "beam/beam_set.hpp"
+#include "checkpoint/checkpoint_file.hpp"
 #include "contact/hertz_mindlin.hpp"
 #include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
@@ -35,6 +36,13 @@ public:
 
     std::size_t candidate_pairs() const { return list_.pairs().size(); }
     int64_t builds() const { return list_.builds(); }
+
+    /// Checkpoints: the Verlet list (pairs, pending pairs, reference positions, excluded
+    /// pairs) and per pair ξ0 and the tangential spring. The coefficients are recomputed on
+    /// restore: they are a pure function of the radii and the parameters.
+    void save(checkpoint::ByteWriter& out) const;
+    /// Throws CheckpointError when the saved list does not fit `particles`.
+    void restore(checkpoint::ByteReader& in, const ParticleState& particles);
 
 private:
     struct PairData {

@@ -332,6 +332,59 @@ double LoadingSimulation::beam_energy() const {
     return e;
 }
 
+void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
+    out.value("step", step_);
+    out.array("particles.x", particles_.x);
+    out.array("particles.v", particles_.v);
+    out.array("particles.w", particles_.w);
+    out.array("particles.f", particles_.f);
+    out.array("particles.t", particles_.t);
+    out.array("particles.q", particles_.q);
+    out.array("particles.rot", particles_.rot);
+    out.array("beams.active", beams_.active_bonds());
+    contacts_.save(out);
+    out.value("stress_top", stress_top_);
+    out.value("stress_bottom", stress_bottom_);
+    out.value("first_break_step", first_break_step_);
+    out.value("first_break_strain", first_break_strain_);
+    out.value("progress.fraction", last_fraction_);
+    out.value("progress.expected_end_strain", setup_.expected_end_strain);
+}
+
+void LoadingSimulation::restore(checkpoint::ByteReader& in) {
+    const std::size_t n = particles_.size();
+    const auto step = in.value<int64_t>("step");
+    auto x = in.array<Vec3>("particles.x", n);
+    auto v = in.array<Vec3>("particles.v", n);
+    auto w = in.array<Vec3>("particles.w", n);
+    auto f = in.array<Vec3>("particles.f", n);
+    auto t = in.array<Vec3>("particles.t", n);
+    auto q = in.array<Quat>("particles.q", n);
+    auto rot = in.array<Mat3>("particles.rot", n);
+    const auto active = in.array<int32_t>("beams.active");
+    if (step < 0) throw CheckpointError("checkpoint's step " + std::to_string(step) + " is negative");
+    try {
+        beams_.restore_active(active);
+    } catch (const std::invalid_argument& e) {
+        throw CheckpointError(std::string("checkpoint's beams do not fit the sample: ") + e.what());
+    }
+    contacts_.restore(in, particles_);
+    stress_top_ = in.value<double>("stress_top");
+    stress_bottom_ = in.value<double>("stress_bottom");
+    first_break_step_ = in.value<int64_t>("first_break_step");
+    first_break_strain_ = in.value<double>("first_break_strain");
+    last_fraction_ = in.value<double>("progress.fraction");
+    setup_.expected_end_strain = in.value<double>("progress.expected_end_strain");
+    particles_.x.swap(x);
+    particles_.v.swap(v);
+    particles_.w.swap(w);
+    particles_.f.swap(f);
+    particles_.t.swap(t);
+    particles_.q.swap(q);
+    particles_.rot.swap(rot);
+    step_ = step;
+}
+
 uint64_t LoadingSimulation::state_hash() const {
     uint64_t h = 1469598103934665603ull;
     auto mix = [&h](const void* data, std::size_t bytes) {

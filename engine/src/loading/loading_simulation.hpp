@@ -21,6 +21,7 @@
 
 #include "beam/beam_set.hpp"
 #include "beam/beam_stage.hpp"
+#include "checkpoint/checkpoint_file.hpp"
 #include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
 #include "loading/clamp_layers.hpp"
@@ -101,6 +102,13 @@ public:
     /// FNV-1a hash of positions, velocities, orientations and the intact-beam set: equal hashes
     /// mean bit-identical states (determinism tests).
     uint64_t state_hash() const;
+
+    /// Checkpoints (rockdem/checkpoint.hpp): everything the next steps depend on, through the
+    /// owners' named accessors. restore() needs a simulation freshly constructed from the same
+    /// sample, configuration and setup; it reads everything before changing anything, and
+    /// throws CheckpointError when the saved state does not fit this sample.
+    void save(checkpoint::ByteWriter& out) const;
+    void restore(checkpoint::ByteReader& in);
 
 private:
     void integrate_first_half();

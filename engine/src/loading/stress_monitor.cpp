@@ -29,4 +29,23 @@ std::string StressMonitor::push(int64_t step, double strain, double stress) {
     return "";
 }
 
+void StressMonitor::save(checkpoint::ByteWriter& out) const {
+    out.array("monitor.window", tracker_.window_points());
+    out.value("monitor.mean", tracker_.smoothed());
+    const uint8_t has_peak = peak_ ? 1 : 0;
+    out.value("monitor.has_peak", has_peak);
+    out.value("monitor.peak", peak_.value_or(StressPeak{}));
+    out.value("monitor.low_run", low_run_);
+}
+
+void StressMonitor::restore(checkpoint::ByteReader& in) {
+    const auto points = in.array<PeakTracker::Point>("monitor.window");
+    const double mean = in.value<double>("monitor.mean");
+    const bool has_peak = in.value<uint8_t>("monitor.has_peak") != 0;
+    const StressPeak peak = in.value<StressPeak>("monitor.peak");
+    low_run_ = in.value<int64_t>("monitor.low_run");
+    tracker_.restore(points, mean, has_peak ? std::optional<StressPeak>(peak) : std::nullopt);
+    peak_ = tracker_.peak();
+}
+
 }  // namespace rockdem

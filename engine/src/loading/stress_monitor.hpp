@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint/checkpoint_file.hpp"
 #include "rockdem/peak.hpp"
 
 namespace rockdem {
@@ -25,6 +26,10 @@ public:
     double peak_strain() const { return peak_ ? peak_->strain : 0; }
     int64_t peak_step() const { return peak_ ? peak_->step : 0; }
     double smoothed() const { return tracker_.smoothed(); }
+
+    /// Checkpoints: the peak window, the peak and the stop rule's count of low steps.
+    void save(checkpoint::ByteWriter& out) const;
+    void restore(checkpoint::ByteReader& in);
 
 private:
     int window_, curve_interval_;

@@ -51,6 +51,13 @@ public:
     /// Returns true when the pair was present.
     bool erase(int32_t i, int32_t j);
     std::size_t size() const { return keys_.size(); }
+    /// The pairs, sorted (checkpoints).
+    std::vector<CandidatePair> pairs() const {
+        std::vector<CandidatePair> out;
+        out.reserve(keys_.size());
+        for (const uint64_t k : keys_) out.push_back({static_cast<int32_t>(k >> 32), static_cast<int32_t>(k & 0xffffffffu)});
+        return out;
+    }
     bool empty() const { return keys_.empty(); }
 
 private:

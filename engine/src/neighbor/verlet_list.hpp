@@ -56,6 +56,23 @@ public:
     void allow(int32_t i, int32_t j);
 
     std::span<const CandidatePair> pairs() const { return pairs_; }
+    /// Allowed pairs not yet merged into pairs() (they enter at the next update()).
+    std::span<const CandidatePair> pending() const { return pending_; }
+    /// Positions at the last rebuild: the reference of the skin test.
+    std::span<const Vec3> reference_positions() const { return x_at_build_; }
+    bool valid() const { return valid_; }
+    /// Puts the list back into a saved state (checkpoints): the next update() then decides and
+    /// lists exactly as the saved list would have.
+    void restore(std::vector<CandidatePair> pairs, std::vector<CandidatePair> pending, std::vector<Vec3> reference,
+                 ExcludedPairs excluded, bool valid, int64_t builds) {
+        pairs_ = std::move(pairs);
+        pending_ = std::move(pending);
+        x_at_build_ = std::move(reference);
+        excluded_ = std::move(excluded);
+        previous_.clear();
+        valid_ = valid;
+        builds_ = builds;
+    }
     double skin() const { return skin_; }
     int64_t builds() const { return builds_; }
 
