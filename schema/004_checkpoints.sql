@@ -8,3 +8,6 @@ ALTER TABLE runs ADD COLUMN checkpoint_path TEXT;
 ALTER TABLE runs ADD COLUMN checkpoint_bytes INTEGER;
 ALTER TABLE runs ADD COLUMN checkpoint_at TEXT;
 ALTER TABLE runs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0 CHECK (resumes >= 0);
+-- FNV-1a of the final state (positions, velocities, orientations, intact beams), 16 hex digits:
+-- equal for bit-identical runs (a resumed run and the uninterrupted one).
+ALTER TABLE runs ADD COLUMN state_hash TEXT;

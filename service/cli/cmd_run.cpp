@@ -73,9 +73,10 @@ int run_command(const Args& args) {
                   << r.first_break_strain << ", " << r.wall_seconds << " s (" << r.stop_reason << ")\n";
         std::cerr << "time: dt " << r.dt << " tau0, strain per step " << r.strain_per_step << ", t_c " << r.tc_steps
                   << " steps\n";
+        std::cerr << "state hash " << std::hex << r.state_hash << std::dec << "\n";
     }
     else if (out.status == store::RunStatus::interrupted && out.reason.find("--resume") != std::string::npos)
-        std::cerr << "run " << out.run_id << " interrupted: " << out.reason << "\nresume it with: rockdem run --resume "
+        std::cerr << "run " << out.run_id << " interrupted with a checkpoint; resume it with: rockdem run --resume "
                   << out.run_id << " --db " << db << "\n";
     else
         std::cerr << "run " << out.run_id << " " << store::name(out.status) << ": " << out.reason << "\n";

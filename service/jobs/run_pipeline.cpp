@@ -174,6 +174,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
         finish.status = store::RunStatus::succeeded;
         finish.reason = out.loading.stop_reason;
         finish.steps = out.loading.steps;
+        finish.state_hash = out.loading.state_hash;
         if (out.loading.peak_step > 0) {  // else the run was shorter than the peak window: no peak
             finish.peak_stress = out.loading.peak_stress;
             finish.peak_strain = out.loading.peak_strain;
@@ -181,6 +182,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
         }
     } catch (const Interrupted& e) {
         finish.status = store::RunStatus::interrupted;
+        finish.steps = e.checkpoint.step;
         finish.reason = "interrupted by a stop request at loading step " + std::to_string(e.checkpoint.step) +
                         "; checkpoint " + e.checkpoint.path + "; continue with: rockdem run --resume " +
                         std::to_string(out.run_id);

@@ -103,6 +103,7 @@ struct RunFinish {
     std::optional<int64_t> peak_step;
     std::optional<double> final_strain;
     std::optional<double> prepare_seconds, load_seconds, wall_seconds;
+    std::optional<uint64_t> state_hash;  ///< the engine's final state hash (succeeded runs)
 };
 
 struct RunRecord {
@@ -130,6 +131,7 @@ struct RunRecord {
     std::optional<RunTimeScale> time_scale;  ///< absent for imported runs and runs before migration 3
     std::optional<RunCheckpoint> checkpoint;  ///< the last checkpoint the store vouches for (migration 4)
     int64_t resumes = 0;                      ///< times the run was resumed from a checkpoint
+    std::optional<std::string> state_hash;    ///< final state hash, 16 hex digits (succeeded runs)
 };
 
 /// A sample as listed (no particles or beams; load_sample gives those).

@@ -1,6 +1,7 @@
 // Runs, their break events and their curve (schema/README.md "runs", "break_events",
 // "curve_points"). Simulated runs' events arrive through StoreWriter; imported ones here.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 
@@ -17,7 +18,7 @@ constexpr const char* kRunColumns =
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
     "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags, "
     "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h, checkpoint_step, checkpoint_breaks, "
-    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes";
+    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes, state_hash";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -69,6 +70,7 @@ RunRecord read_run(const Stmt& s) {
         r.checkpoint = c;
     }
     r.resumes = s.int64(41);
+    r.state_hash = s.opt_text(42);
     return r;
 }
 
@@ -173,6 +175,12 @@ void check_imported(const std::filesystem::path& path, std::span<const ImportedE
             throw StoreError(path, "import: row " + std::to_string(k + 1) + ": energy " + std::to_string(r.energy) +
                                        " is negative");
     }
+}
+
+std::string hex16(uint64_t v) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+    return buf;
 }
 
 RunStatus status_of(Db& db, const std::filesystem::path& path, int64_t run_id, std::string& kind) {
@@ -304,7 +312,7 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
            "prepare_seconds = CASE WHEN resumes > 0 THEN coalesce(prepare_seconds, 0) + ?9 ELSE ?9 END, "
            "load_seconds = CASE WHEN resumes > 0 THEN coalesce(load_seconds, 0) + ?10 ELSE ?10 END, "
            "wall_seconds = CASE WHEN resumes > 0 THEN coalesce(wall_seconds, 0) + ?11 ELSE ?11 END, "
-           "checkpoint_path = CASE WHEN ?2 = 'interrupted' THEN checkpoint_path ELSE NULL END, "
+           "checkpoint_path = CASE WHEN ?2 = 'interrupted' THEN checkpoint_path ELSE NULL END, state_hash = ?12, "
            "breaks = (SELECT count(*) FROM break_events WHERE run_id = ?1), "
            "first_break_strain = (SELECT strain FROM break_events WHERE run_id = ?1 ORDER BY seq LIMIT 1) "
            "WHERE id = ?1");
@@ -319,6 +327,7 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
         .bind(9, f.prepare_seconds)
         .bind(10, f.load_seconds)
         .bind(11, f.wall_seconds)
+        .bind(12, f.state_hash ? std::optional<std::string>(hex16(*f.state_hash)) : std::nullopt)
         .run();
     tx.commit();
 }

@@ -24,12 +24,14 @@ struct Batch {
     std::vector<CurvePoint> curve;
     std::optional<Progress> progress;
     std::optional<CheckpointInfo> checkpoint;  ///< the latest one handed over, after the rows above
+    std::vector<std::string> overtaken;         ///< files of checkpoints a later one replaced in this batch
     bool empty() const { return events.empty() && curve.empty() && !progress && !checkpoint; }
     void clear() {
         events.clear();
         curve.clear();
         progress.reset();
         checkpoint.reset();
+        overtaken.clear();
     }
 };
 
@@ -52,15 +54,15 @@ public:
                  "INSERT INTO curve_points (run_id, step, strain, stress, stress_top, stress_bottom, broken, "
                  "kinetic_energy, beam_energy) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)"),
           run_(db, "UPDATE runs SET breaks = max(breaks, ?2), steps = max(steps, ?3) WHERE id = ?1 AND status = 'running'"),
+          job_(db,
+               "UPDATE jobs SET progress_phase = ?2, progress_step = ?3, progress_strain = ?4, "
+               "progress_fraction = ?5 WHERE id = ?1"),
           checkpoint_(db,
                       "UPDATE runs SET checkpoint_step = ?2, checkpoint_breaks = ?3, checkpoint_path = ?4, "
                       "checkpoint_bytes = ?5, checkpoint_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
                       "WHERE id = ?1 AND status = 'running'"),
           stored_event_(db, "SELECT t, beam_id, strain FROM break_events WHERE run_id = ?1 AND seq = ?2"),
-          stored_curve_(db, "SELECT stress FROM curve_points WHERE run_id = ?1 AND step = ?2"),
-          job_(db,
-               "UPDATE jobs SET progress_phase = ?2, progress_step = ?3, progress_strain = ?4, "
-               "progress_fraction = ?5 WHERE id = ?1") {
+          stored_curve_(db, "SELECT stress FROM curve_points WHERE run_id = ?1 AND step = ?2") {
         Stmt check(db, "SELECT status, (SELECT coalesce(max(seq), 0) FROM break_events WHERE run_id = ?1), steps "
                        "FROM runs WHERE id = ?1");
         check.bind(1, run_id);
@@ -314,7 +316,8 @@ struct StoreWriter::Impl {
             }
             // The store no longer points at the previous checkpoint: its file can go. Best
             // effort: a file left behind (a crash just now) is removed when the run ends.
-            if (auto old = committer->take_superseded_checkpoint(); !old.empty()) {
+            if (auto old = committer->take_superseded_checkpoint(); !old.empty()) taken.overtaken.push_back(old);
+            for (const auto& old : taken.overtaken) {
                 std::error_code ignored;
                 std::filesystem::remove(old, ignored);
             }
@@ -411,6 +414,8 @@ void StoreWriter::on_checkpoint(const CheckpointInfo& checkpoint) {
     if (impl_->closed) throw StoreError(impl_->path, "StoreWriter: on_checkpoint after close()");
     bool was_empty = impl_->pending.empty();
     std::size_t before = impl_->pending.events.size();
+    if (impl_->pending.checkpoint && impl_->pending.checkpoint->path != checkpoint.path)
+        impl_->pending.overtaken.push_back(impl_->pending.checkpoint->path);
     impl_->pending.checkpoint = checkpoint;
     impl_->handed_over(lock, was_empty, before);
 }

@@ -1,8 +1,9 @@
 // The real `rockdem serve` binary as a child process: killed with SIGKILL during a job and
 // started again, the job is settled as documented (its run interrupted, the job re-queued and
-// taken again for its second attempt); stopped with SIGTERM, it exits 0, the running job ends
-// failed as "interrupted" with its run finished, and a queued job stays queued and is taken
-// at the next start. Stores start from the prepared sample (service_fixture.hpp).
+// taken again for its second attempt; with a checkpoint, the same run resumed to the result of
+// an uninterrupted run); stopped with SIGTERM, it exits 0, the loading job writes a checkpoint
+// and goes back to the queue with its interrupted run, resumed at the next start, and a queued
+// job stays queued. Stores start from the prepared sample (service_fixture.hpp).
 #include <catch2/catch.hpp>
 
 #include <csignal>
@@ -11,6 +12,11 @@
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <tuple>
 
 #include "service_fixture.hpp"
 
@@ -139,13 +145,13 @@ TEST_CASE("serve killed with SIGKILL during a job: on restart its run is interru
     CHECK(j["run_id"] != first_run);  // a fresh run; the interrupted one keeps its prefix
 }
 
-TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job kept for the next start",
+TEST_CASE("SIGTERM stops serve gracefully: the loading job checkpointed and re-queued, a queued job kept for the next start",
           "[service][process]") {
     test::TempDir dir;
     auto db = dir / "rockdem.sqlite";
     auto log = dir / "serve.log";
     test::copy_prepared_store(db);
-    int64_t running = 0, queued = 0;
+    int64_t running = 0, queued = 0, run_id = 0;
     {
         ServeProcess serve(db, log, free_port());
         running = submit(serve, test::kSlowJob);
@@ -160,14 +166,92 @@ TEST_CASE("SIGTERM stops serve gracefully: running job interrupted, queued job k
     {
         auto s = store::Store::open_readonly(db);
         auto r = *s.get_job(running);
-        CHECK(r.state == store::JobState::failed);
-        CHECK_THAT(r.error.value_or(""), Catch::StartsWith("interrupted"));
+        CHECK(r.state == store::JobState::queued);  // back in the queue with its checkpoint
+        CHECK_THAT(r.error.value_or(""), Catch::Contains("resumes it from its checkpoint"));
+        CHECK(r.attempts == 0);  // a stop is not a failed attempt
         REQUIRE(r.run_id);
-        CHECK(s.get_run(*r.run_id)->status == store::RunStatus::interrupted);  // settled, not half-written
+        run_id = *r.run_id;
+        auto run = *s.get_run(run_id);
+        CHECK(run.status == store::RunStatus::interrupted);  // settled, not half-written
+        REQUIRE(run.checkpoint);
+        CHECK(run.checkpoint->path);
         CHECK(s.get_job(queued)->state == store::JobState::queued);
     }
     ServeProcess again(db, log, free_port());
-    auto j = wait_running(again, queued, 1, 30s);
+    auto j = wait_running(again, running, 1, 30s);
     CHECK(j["state"] == "running");
-    CHECK(again.get("/jobs/" + std::to_string(running))["state"] == "failed");
+    CHECK(j["run_id"] == run_id);  // the same run, resumed
+    REQUIRE(test::wait_until([&] { return again.get("/runs/" + std::to_string(run_id))["status"] == "running"; }, 30s));
+    CHECK(store::Store::open_readonly(db).get_run(run_id)->resumes == 1);
+    CHECK(again.get("/jobs/" + std::to_string(queued))["state"] == "queued");
+}
+
+TEST_CASE("serve killed with SIGKILL during a checkpointed job: on restart the job resumes its run, which ends equal to an uninterrupted one",
+          "[service][process][resume]") {
+    test::TempDir dir;
+    auto db = dir / "rockdem.sqlite";
+    auto log = dir / "serve.log";
+    test::copy_prepared_store(db);
+    const std::string config =
+        R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25},)"
+        R"("threads":2,"checkpoint":{"every_steps":500}})";
+    int64_t job = 0, run_id = 0, killed_checkpoint = 0;
+    {
+        ServeProcess serve(db, log, free_port());
+        job = submit(serve, config);
+        REQUIRE(test::wait_until([&] {
+            auto j = serve.get("/jobs/" + std::to_string(job));
+            if (!j["run_id"].is_number_integer()) return false;
+            run_id = j["run_id"].get<int64_t>();
+            auto run = store::Store::open_readonly(db).get_run(run_id);
+            return run && run->checkpoint && run->checkpoint->step >= 3000;
+        }, 120s));
+        killed_checkpoint = store::Store::open_readonly(db).get_run(run_id)->checkpoint->step;
+        CHECK(WIFSIGNALED(serve.signal_and_wait(SIGKILL)));
+    }
+    INFO("killed after the checkpoint at step " << killed_checkpoint);
+    {
+        ServeProcess again(db, log, free_port());
+        auto j = again.get("/jobs/" + std::to_string(job));
+        for (int k = 0; k < 6000 && j["state"] != "succeeded" && j["state"] != "failed"; ++k) {
+            std::this_thread::sleep_for(20ms);
+            j = again.get("/jobs/" + std::to_string(job));
+        }
+        std::stringstream text;
+        text << std::ifstream(log).rdbuf();
+        INFO(j.dump() << "\n" << text.str());
+        REQUIRE(j["state"] == "succeeded");
+        CHECK(j["run_id"] == run_id);  // resumed, not started over
+        CHECK(j["attempts"] == 2);
+    }
+    auto s = store::Store::open_readonly(db);
+    const auto resumed = *s.get_run(run_id);
+    CHECK(resumed.status == store::RunStatus::succeeded);
+    CHECK(resumed.resumes == 1);
+    REQUIRE(resumed.state_hash);
+
+    // The same configuration uninterrupted, on the same stored sample.
+    const auto file = dir / "run.json";
+    std::ofstream(file) << config;
+    const std::string cmd = std::string(ROCKDEM_BINARY) + " run " + file.string() + " --db " + db.string() + " 2>/dev/null";
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p);
+    char buf[64] = {};
+    REQUIRE(fgets(buf, sizeof buf, p));
+    REQUIRE(pclose(p) == 0);
+    const int64_t plain = std::stoll(buf);
+    const auto reference = *s.get_run(plain);
+    CHECK(reference.state_hash == resumed.state_hash);
+    auto key = [](const std::vector<store::StoredBreak>& v) {
+        std::vector<std::tuple<int64_t, double, int32_t, double>> out;
+        for (const auto& e : v) out.emplace_back(e.seq, e.t, e.beam_id.value_or(-1), e.strain.value_or(0));
+        return out;
+    };
+    CHECK(key(s.load_events(run_id)) == key(s.load_events(plain)));
+    auto curve = [](const std::vector<store::CurveRow>& v) {
+        std::vector<std::tuple<int64_t, double, double>> out;
+        for (const auto& c : v) out.emplace_back(c.step, c.strain, c.stress);
+        return out;
+    };
+    CHECK(curve(s.load_curve(run_id)) == curve(s.load_curve(plain)));
 }

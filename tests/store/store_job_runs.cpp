@@ -232,3 +232,27 @@ TEST_CASE("a re-queued job whose run had started gets a new queued run", "[store
     CHECK(next.tc == 17);
     CHECK(store.count_runs() == 2);
 }
+
+TEST_CASE("a re-queued job whose started run has a checkpoint keeps that run, to be resumed", "[store][jobs][runs][recovery]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    int64_t job_id = 0, first_run = 0;
+    {
+        auto store = Store::open(path);
+        auto job = store.enqueue_job(R"({"seed":3})", 17).job;
+        job_id = job.id;
+        first_run = *job.run_id;
+    }
+    REQUIRE(claim_and_die(path, true) == job_id);
+    // The dead worker had recorded a checkpoint (as its StoreWriter does).
+    REQUIRE(RawDb(path).exec("UPDATE runs SET checkpoint_step = 500, checkpoint_breaks = 3, checkpoint_path = 'c.ckpt' "
+                             "WHERE id = " + std::to_string(first_run)).empty());
+    auto store = Store::open(path);
+    CHECK(store.recovery().interrupted_runs == std::vector<int64_t>{first_run});
+    CHECK(store.recovery().requeued_jobs == std::vector<int64_t>{job_id});
+    auto job = *store.get_job(job_id);
+    CHECK(job.state == JobState::queued);
+    CHECK(job.run_id == first_run);
+    CHECK(store.get_run(first_run)->status == RunStatus::interrupted);
+    CHECK(store.count_runs() == 1);
+}

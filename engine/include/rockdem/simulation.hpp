@@ -79,6 +79,9 @@ struct LoadingResult {
     double wall_seconds = 0;
     StageTimes stages;
     int threads = 1;
+    /// LoadingSimulation::state_hash() of the final state: equal means bit-identical results
+    /// (a resumed run against the uninterrupted one).
+    uint64_t state_hash = 0;
 };
 
 /// A non-finite position or velocity, or a runaway particle (moving more than H_s/10 per step

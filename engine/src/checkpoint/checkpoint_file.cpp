@@ -153,7 +153,8 @@ CheckpointContents read_checkpoint_file(const std::filesystem::path& file) {
                               std::to_string(kCheckpointFormat));
     uint32_t n = 0;
     take(&n, sizeof n, "product length");
-    if (n > 4096 || n > rest.size()) throw CheckpointError(name + " is corrupted (bad product length)");
+    if (n > 4096) throw CheckpointError(name + " is corrupted (bad product length)");
+    if (n > rest.size()) throw CheckpointError(name + " is truncated (it ends inside the header's product)");
     h.product.assign(rest.data(), n);
     rest.remove_prefix(n);
     take(&h.sample_hash, sizeof h.sample_hash, "sample hash");

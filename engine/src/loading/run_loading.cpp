@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "checkpoint/checkpoint_file.hpp"
+#include "loading/checkpointing.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
 #include "rockdem/checkpoint.hpp"
@@ -17,10 +18,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int kStressWindow = static_cast<int>(kPeakWindowSteps);  ///< peak window and "consecutive steps" of §6.3/§6.4
 constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain, for Progress::fraction only
 
-StressMonitor make_monitor(const RunConfig& config, const LoadingSetup& setup) {
-    return StressMonitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
-                         config.loading.max_strain, setup.ramp_steps);
-}
+}  // namespace
 
 CheckpointInfo write_checkpoint(const CheckpointPolicy& policy, const TimeScale& time_scale,
                                 const LoadingSimulation& sim, const StressMonitor& monitor) {
@@ -46,6 +44,13 @@ CheckpointInfo write_checkpoint(const CheckpointPolicy& policy, const TimeScale&
     info.write_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return info;
 }
+
+StressMonitor make_monitor(const RunConfig& config, const LoadingSetup& setup) {
+    return StressMonitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
+                         config.loading.max_strain, setup.ramp_steps);
+}
+
+namespace {
 
 /// The loop from the simulation's current step to the stop rule.
 LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeScale& time_scale,
@@ -110,6 +115,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
     r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     r.stages = sim.stage_times();
     r.threads = setup.lanes;
+    r.state_hash = sim.state_hash();
     return r;
 }
 }  // namespace
