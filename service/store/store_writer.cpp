@@ -79,6 +79,7 @@ public:
             Stmt curve(db, "SELECT coalesce(max(step), 0) FROM curve_points WHERE run_id = ?1");
             curve.bind(1, run_id);
             curve.step();
+            resuming_ = true;
             stored_seq_ = last_seq_;
             stored_curve_step_ = curve.int64(0);
             if (resume->breaks > stored_seq_)
@@ -118,14 +119,14 @@ private:
         Tx tx(db_);
         int64_t seq = last_seq_, step = last_step_;
         for (const auto& e : events) {
-            if (++seq <= stored_seq_)
+            if (++seq <= stored_seq_ && resuming_)
                 confirm_event(e, seq);
             else
                 insert_event(e, seq);
             step = std::max(step, e.step);
         }
         for (const auto& c : curve) {
-            if (c.step <= stored_curve_step_)
+            if (resuming_ && c.step <= stored_curve_step_)
                 confirm_curve(c);
             else
                 insert_curve(c);
@@ -248,6 +249,7 @@ private:
     Stmt event_, curve_, run_, job_, checkpoint_, stored_event_, stored_curve_;
     int64_t last_seq_ = 0, last_step_ = 0;
     /// Resumed runs: rows up to these are already stored (confirmed, not written again).
+    bool resuming_ = false;
     int64_t stored_seq_ = 0, stored_curve_step_ = 0;
     std::string previous_checkpoint_, superseded_checkpoint_;
     int64_t transactions_ = 0;
