@@ -9,8 +9,10 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "store/ensemble_records.hpp"
 #include "store/records.hpp"
 #include "store/store_error.hpp"
 
@@ -141,6 +143,32 @@ public:
     std::optional<JobRecord> get_job(int64_t job_id) const;
     std::vector<JobRecord> list_jobs(Page page = {}) const;
     int64_t count_jobs() const;
+
+    // --- ensembles (store_ensembles.cpp, store_collect.cpp) ----------------------------------
+    /// A local ensemble: the ensemble, and for each member a queued job and its queued run
+    /// (as enqueue_job), in one transaction. A known idempotency key returns that ensemble.
+    EnsembleCreated create_local_ensemble(const NewEnsemble& ensemble);
+    /// A Slurm ensemble: the ensemble and its members (seed, store path), no jobs or runs yet.
+    int64_t create_slurm_ensemble(const NewEnsemble& ensemble);
+    /// The array job id sbatch answered.
+    void set_ensemble_slurm_job(int64_t ensemble_id, const std::string& slurm_job_id);
+    /// What `rockdem ensemble status` saw of a member's array task.
+    void record_member_slurm_state(int64_t ensemble_id, int64_t index, const std::string& state,
+                                   std::optional<int64_t> restarts);
+    std::optional<EnsembleRecord> get_ensemble(int64_t ensemble_id) const;
+    std::vector<EnsembleRecord> list_ensembles(Page page = {}) const;
+    int64_t count_ensembles() const;
+    /// Copies run `source_run_id` of the store at `source` (opened read-only; never recovered
+    /// or changed) into this store under a new run id: its sample (reused when this store holds
+    /// the same key with the same particles and beams), the run row, every break event and curve
+    /// point. One transaction; the copy is read back and must hash to the source's content hash,
+    /// else nothing is kept. A run collected before is recognised (collected_runs) and only its
+    /// hash re-checked. With `member` = (ensemble id, index) that member's run_id is set too.
+    CollectedRun collect_run(const std::filesystem::path& source, int64_t source_run_id,
+                             std::optional<std::pair<int64_t, int64_t>> member = std::nullopt);
+    /// The content hash of a run of this store as collect_run computes it (events, curve,
+    /// sample, the run row but its ids).
+    std::string run_content_hash(int64_t run_id) const;
 
 private:
     struct Impl;
