@@ -75,3 +75,10 @@ if(DPKG_DEB_EXECUTABLE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deb)
   set_tests_properties(debian_package_declares_its_dependencies_and_holds_the_page PROPERTIES TIMEOUT 300)
 endif()
+
+# Ensembles on a real single-node Slurm the test starts itself (tests/slurm/): munged,
+# slurmctld and slurmd on loopback ports. Skipped (exit 77) without slurm-wlm, munge or root.
+add_test(NAME ensemble_slurm_array_requeues_a_terminated_task_and_collects_the_local_pooled_stats
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/ensemble_on_slurm.sh $<TARGET_FILE:rockdem>)
+set_tests_properties(ensemble_slurm_array_requeues_a_terminated_task_and_collects_the_local_pooled_stats
+  PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

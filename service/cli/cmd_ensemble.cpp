@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 CancelFlag g_stop{false};
-extern "C" void request_stop(int) { g_stop.store(true); }
+extern "C" void ensemble_request_stop(int) { g_stop.store(true); }
 
 fs::path own_binary() {
     std::error_code ec;
@@ -105,8 +105,8 @@ void print_members(const nlohmann::json& e) {
 
 /// Works the store's queue in this process until every member's job has ended.
 int wait_for_local(const std::string& db, int64_t id, int workers) {
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
+    std::signal(SIGINT, ensemble_request_stop);
+    std::signal(SIGTERM, ensemble_request_stop);
     jobs::QueueOptions qo;
     qo.workers = workers;
     qo.idle_poll = std::chrono::milliseconds(200);
@@ -206,7 +206,7 @@ void print_status_text(const nlohmann::json& s) {
         std::cout << ", array job " << s["slurm_job_id"].get<std::string>();
     std::cout << "\n";
     std::cout << std::left << std::setw(6) << "task" << std::setw(10) << "seed" << std::setw(14) << "state"
-              << std::setw(12) << "slurm" << std::setw(10) << "restarts" << std::setw(14) << "member run" << "run\n";
+              << std::setw(12) << "slurm" << std::setw(10) << "restarts" << std::setw(22) << "member run" << "run\n";
     for (const auto& m : s["members"]) {
         auto str = [](const nlohmann::json& v) { return v.is_null() ? std::string("-") : v.is_string() ? v.get<std::string>() : v.dump(); };
         std::string member_run = "-";
@@ -215,7 +215,7 @@ void print_status_text(const nlohmann::json& s) {
         const nlohmann::json slurm = m.contains("slurm") ? m["slurm"] : nlohmann::json::object();
         std::cout << std::setw(6) << str(m["index"]) << std::setw(10) << str(m["seed"]) << std::setw(14)
                   << str(m["state"]) << std::setw(12) << str(slurm.value("state", nlohmann::json()))
-                  << std::setw(10) << str(slurm.value("restarts", nlohmann::json())) << std::setw(14) << member_run
+                  << std::setw(10) << str(slurm.value("restarts", nlohmann::json())) << std::setw(22) << member_run
                   << str(m["run_id"]) << "\n";
     }
 }
@@ -312,7 +312,8 @@ int task(const Args& args) {
         }
         std::cerr << "member " << member.index << ": run " << run->id << " " << store::name(run->status) << "\n";
         if (run->status == store::RunStatus::succeeded) return kOk;
-        if (run->status == store::RunStatus::interrupted) return jobs::kRequeueExitCode;
+        if (run->status == store::RunStatus::interrupted && run->checkpoint && run->checkpoint->path)
+            return jobs::kRequeueExitCode;
         return kRuntimeFailure;
     }
     std::optional<store::RunRecord> last;
@@ -329,12 +330,20 @@ int task(const Args& args) {
     }
     const std::string self = own_binary().string();
     std::vector<std::string> argv = {self, "run", member.config.string(), "--db", member.store.string()};
-    if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) {
+    const bool resumable = last && last->status == store::RunStatus::interrupted && last->checkpoint && last->checkpoint->path;
+    if (resumable) {
+        // After a requeue: continue from the checkpoint, not from the start.
+        argv = {self, "run", "--resume", std::to_string(last->id), "--db", member.store.string()};
+    } else if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) {
         // Engine threads follow the allocation unless the configuration fixes them.
         auto cfg = read_config_json(member.config.string());
         if (cfg.value("threads", 0) == 0) argv.insert(argv.end(), {"--threads", cpus});
     }
-    std::cerr << "member " << member.index << " (seed " << member.seed << "): " << (last ? "run again" : "run") << "\n";
+    std::cerr << "member " << member.index << " (seed " << member.seed << "): " << (resumable ? "resume run " + std::to_string(last->id) + " from its checkpoint at step " +
+                                                      std::to_string(last->checkpoint->step)
+                                                : last ? std::string("run again (the last run has no checkpoint)")
+                                                       : std::string("run"))
+              << "\n";
     std::vector<char*> c;
     for (auto& a : argv) c.push_back(a.data());
     c.push_back(nullptr);

@@ -178,7 +178,9 @@ struct HttpServer::Impl {
                  {R"(/jobs/(\d+))", "GET, HEAD"}, {R"(/jobs/(\d+)/cancel)", "POST"}, {"/runs", "GET, HEAD"},
                  {"/runs/import", "POST"}, {R"(/runs/(\d+))", "GET, HEAD"}, {R"(/runs/(\d+)/curve)", "GET, HEAD"},
                  {R"(/runs/(\d+)/events)", "GET, HEAD"}, {R"(/runs/(\d+)/bursts)", "GET, HEAD"},
-                 {R"(/runs/(\d+)/stats)", "GET, HEAD"}, {R"(/runs/(\d+)/paraview)", "GET, HEAD"}})
+                 {R"(/runs/(\d+)/stats)", "GET, HEAD"}, {R"(/runs/(\d+)/paraview)", "GET, HEAD"},
+                 {"/ensembles", "GET, HEAD, POST"}, {R"(/ensembles/(\d+))", "GET, HEAD"},
+                 {R"(/ensembles/(\d+)/stats)", "GET, HEAD"}})
             known.push_back({std::regex(pattern), methods});
         s.Get("/healthz", wrap([&a](auto&) { return a.health(); }, false));
         s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}, {}, {}}; }, false));
@@ -202,6 +204,15 @@ struct HttpServer::Impl {
         s.Get(R"(/runs/(\d+)/bursts)", wrap([&a](auto& r) { return a.run_bursts(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/stats)", wrap([&a](auto& r) { return a.run_stats(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/paraview)", wrap([&a](auto& r) { return a.run_paraview(r.matches[1], r.params); }, false));
+        s.Post("/ensembles", wrap([&a](const httplib::Request& r) {
+                   require_media_type(r, {"application/json"});
+                   std::optional<std::string> key;
+                   if (r.has_header("Idempotency-Key")) key = r.get_header_value("Idempotency-Key");
+                   return a.submit_ensemble(r.body, key, r.params);
+               }, true));
+        s.Get("/ensembles", wrap([&a](auto& r) { return a.list_ensembles(r.params); }, false));
+        s.Get(R"(/ensembles/(\d+))", wrap([&a](auto& r) { return a.get_ensemble(r.matches[1], r.params); }, false));
+        s.Get(R"(/ensembles/(\d+)/stats)", wrap([&a](auto& r) { return a.ensemble_stats(r.matches[1], r.params); }, false));
     }
 
     /// The page's own files only (static_files.hpp), after every API route.

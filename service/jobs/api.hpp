@@ -67,6 +67,13 @@ public:
     /// POST /runs/import?tc=T with a CSV body.
     Reply import_run(const std::string& body, const QueryParams& query);
 
+    /// POST /ensembles: {"config", "seeds", "executor"} → one job per seed (api_ensembles.cpp).
+    Reply submit_ensemble(const std::string& body, const std::optional<std::string>& key, const QueryParams& query);
+    Reply list_ensembles(const QueryParams& query);
+    Reply get_ensemble(const std::string& id, const QueryParams& query);
+    /// GET /ensembles/<id>/stats: pooled statistics and the members' spread (jobs/ensemble.hpp).
+    Reply ensemble_stats(const std::string& id, const QueryParams& query);
+
 private:
     store::RunRecord find_run(const store::Store& reader, const std::string& id) const;
     std::optional<int64_t> burst_count(store::Store& reader, const store::RunRecord& run);

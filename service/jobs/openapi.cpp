@@ -157,6 +157,29 @@ json paths() {
                                                              query_param("source", {{"type", "string"}, {"maxLength", 200}}, "the catalogue's name")})},
                                  {"requestBody", {{"required", true}, {"content", {{"text/csv", {{"schema", {{"type", "string"}, {"description", "header t,x,y,z,energy"}}}}}}}}},
                                  {"responses", common_errors({{"201", json_response("the run; Location: /runs/<id>", ref("Run"))}}, false, true)}};
+    json ensemble_request = {{"type", "object"}, {"required", {"config", "seeds"}},
+                             {"properties", {{"config", ref("RunConfig")},
+                                             {"seeds", {{"oneOf", json::array({{{"type", "array"}, {"items", {{"type", "integer"}, {"minimum", 0}}}},
+                                                                               {{"type", "string"}, {"description", "e.g. 1-10 or 1,3,5"}}})}}},
+                                             {"executor", {{"type", "string"}, {"enum", {"local"}}, {"default", "local"}}}}}};
+    p["/ensembles"]["post"] = {
+        {"summary", "one run per seed of a configuration (without seed), each a job of this service's queue"},
+        {"parameters", json::array({idem})},
+        {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", ensemble_request}}}}}}},
+        {"responses", common_errors({{"202", json_response("the ensemble with its members' jobs and runs; Location: /ensembles/<id>", {{"type", "object"}})},
+                                     {"400", problem_response("the body is not JSON")},
+                                     {"415", problem_response("Content-Type is not application/json")}},
+                                    false, true)}};
+    p["/ensembles"]["get"] = {{"summary", "ensembles, newest first"}, {"parameters", paging()},
+                              {"responses", common_errors({{"200", json_response("a page of ensembles", {{"type", "object"}})}}, false, false)}};
+    p["/ensembles/{id}"]["get"] = {{"summary", "an ensemble: its members (seed, job, run, state)"},
+                                   {"parameters", json::array({id_param("ensemble id")})},
+                                   {"responses", common_errors({{"200", json_response("the ensemble", {{"type", "object"}})}}, true, false)}};
+    p["/ensembles/{id}/stats"]["get"] = {{"summary", "statistics pooled over the finished members (as rockdem stats --run a,b,c), and the mean and sd of the members' exponents"},
+                                         {"parameters", json::array({id_param("ensemble id"), tc_param(), phase_param()})},
+                                         {"responses", common_errors({{"200", json_response("{ensemble, tc, runs, members, pooled, spread}", {{"type", "object"}})},
+                                                                      {"409", problem_response("no member has finished yet")}},
+                                                                     true, false)}};
     p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"},
                             {"responses", {{"200", json_response("ok", {{"type", "object"}})}, {"503", problem_response("the store is not reachable")}}}};
     p["/openapi.json"]["get"] = {{"summary", "this document"}, {"responses", {{"200", json_response("OpenAPI 3.1", {{"type", "object"}})}}}};

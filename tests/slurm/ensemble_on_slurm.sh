@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# A 3-member ensemble as one Slurm array job on a real single-node Slurm started here
+# (slurm_cluster.sh): one task gets SIGTERM (scancel --signal=TERM) mid-run, checkpoints, is
+# requeued and resumes from its checkpoint; `rockdem ensemble status` shows it; `collect`
+# gathers all three (twice: the same counts and hashes, nothing copied the second time); and the
+# ensemble's pooled statistics equal `rockdem stats --run a,b,c` of the same three runs made
+# without Slurm. Exits 77 (ctest SKIP) without slurm-wlm, munge or root.
+#   tests/slurm/ensemble_on_slurm.sh ROCKDEM_BINARY
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+rockdem=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+source "$here/slurm_cluster.sh"
+if ! why=$(slurm_cluster_available); then echo "SKIP: $why"; exit 77; fi
+
+tmp=$(mktemp -d /tmp/rockdem-slurm-test.XXXXXX)
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cleanup() {
+  local rc=$?
+  if [ -n "${SLURM_CONF:-}" ]; then
+    # Every job of this cluster, its steps and batch shells, before the daemons go.
+    scancel --full --quiet --signal=KILL --user=root 2>/dev/null
+    scancel --quiet --user=root 2>/dev/null
+    for _ in $(seq 50); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.2; done
+  fi
+  if [ $rc -ne 0 ] && [ -d "$tmp" ]; then
+    echo "--- logs ---" >&2
+    tail -n 30 "$tmp"/work/logs/*.log "$tmp/cluster/slurmctld.log" "$tmp/cluster/slurmd.log" 2>/dev/null >&2
+  fi
+  slurm_cluster_stop
+  rm -rf "$tmp"
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 1' TERM INT
+
+slurm_cluster_start "$tmp/cluster" || fail "the test cluster did not start"
+echo "cluster up: $(sinfo -h -o '%P %a %D %T %c')"
+
+main="$tmp/main.sqlite"
+# N = 400 prepares in a few seconds; the slow platen keeps the loading going long enough to be
+# interrupted mid-run. One engine thread: a run is deterministic for a seed and thread count.
+cat >"$tmp/ensemble.json" <<'JSON'
+{"sample": {"particles": 400}, "loading": {"strain_rate_per_step": 3e-7}, "threads": 1,
+ "checkpoint": {"every_steps": 4000},
+ "slurm": {"cpus_per_task": 1, "time": "00:20:00", "signal_seconds": 60}}
+JSON
+ens=$("$rockdem" ensemble "$tmp/ensemble.json" --seeds 1-3 --executor slurm --db "$main" --work-dir "$tmp/work" \
+      --partition test) || fail "rockdem ensemble --executor slurm failed"
+[ "$ens" = 1 ] || fail "expected ensemble id 1, got '$ens'"
+job=$(sqlite3 "$main" "SELECT slurm_job_id FROM ensembles WHERE id = 1")
+[ -n "$job" ] || fail "the ensemble has no array job id"
+[ "$(squeue -h -r -j "$job" | wc -l)" -eq 3 ] || fail "squeue does not list 3 array tasks: $(squeue -r -j "$job")"
+grep -q -- '--array=0-2' "$tmp/work/ensemble.sbatch" || fail "the batch script is not a 3-task array"
+grep -q -- '--requeue' "$tmp/work/ensemble.sbatch" || fail "the batch script does not ask for --requeue"
+scontrol show job -o "$job" | grep -q 'Partition=test' || fail "the partition option did not reach sbatch"
+
+# Task 1 is sent SIGTERM mid-run: once its store holds a running run past its first steps.
+member1="$tmp/work/member-1-seed-2.sqlite"
+for _ in $(seq 600); do
+  steps=$(sqlite3 "$member1" "SELECT steps FROM runs WHERE status = 'running'" 2>/dev/null || true)
+  [ -n "$steps" ] && [ "$steps" -gt 3000 ] && break
+  sleep 0.2
+done
+[ -n "${steps:-}" ] && [ "$steps" -gt 3000 ] || fail "member 1 never ran past step 3000"
+scancel --signal=TERM "${job}_1" || fail "scancel --signal=TERM failed"
+echo "task ${job}_1 sent SIGTERM at step $steps"
+
+# The status shows the interrupted, requeued task.
+seen=""
+for _ in $(seq 120); do
+  st=$("$rockdem" ensemble status 1 --db "$main" --format json) || fail "rockdem ensemble status failed"
+  restarts=$(echo "$st" | python3 -c 'import json,sys; m=json.load(sys.stdin)["members"][1]; print(m["slurm"]["restarts"] or 0)')
+  member_status=$(echo "$st" | python3 -c 'import json,sys; m=json.load(sys.stdin)["members"][1]; print((m["member_store"] or {}).get("status"))')
+  if [ "$restarts" -ge 1 ]; then seen="restarts=$restarts member run $member_status"; break; fi
+  sleep 0.5
+done
+[ -n "$seen" ] || fail "rockdem ensemble status never showed task 1 requeued: $st"
+echo "status after the SIGTERM: $seen"
+"$rockdem" ensemble status 1 --db "$main"
+
+# Everything finishes; the interrupted member resumed its run (one run, resumed once).
+for _ in $(seq 900); do [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break; sleep 0.5; done
+[ -z "$(squeue -h -j "$job")" ] || fail "the array did not finish: $(squeue -r -j "$job")"
+for k in 0 1 2; do
+  seed=$((k + 1))
+  s=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT count(*), group_concat(status), sum(resumes) FROM runs")
+  if [ $k -eq 1 ]; then
+    [ "$s" = "1|succeeded|1" ] || fail "member 1 should hold one run, succeeded after one resume: $s"
+  else
+    [ "$s" = "1|succeeded|0" ] || fail "member $k should hold one succeeded run: $s"
+  fi
+done
+grep -q "resume run 1 from its checkpoint" "$tmp/work/logs/task-1.log" || fail "task 1 did not resume from its checkpoint: $(cat "$tmp/work/logs/task-1.log")"
+grep -q "requeued" "$tmp/work/logs/task-1.log" || fail "task 1 was not requeued"
+"$rockdem" ensemble status 1 --db "$main" --format json | python3 -c '
+import json, sys
+s = json.load(sys.stdin)
+states = [m["slurm"]["state"] for m in s["members"]]
+assert states == ["COMPLETED"] * 3, states
+assert s["members"][1]["slurm"]["restarts"] == 1, s["members"][1]
+' || fail "status after the end does not show three completed tasks, task 1 restarted once"
+
+# Collect, twice: the same runs, counts and hashes; nothing copied the second time.
+c1=$("$rockdem" ensemble collect 1 --db "$main" --format json) || fail "collect failed"
+c2=$("$rockdem" ensemble collect 1 --db "$main" --format json) || fail "the second collect failed"
+python3 - "$c1" "$c2" <<'PY' || fail "collect results"
+import json, sys
+a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+assert a["collected"] == 3 and a["copied"] == 3, a
+assert b["collected"] == 3 and b["copied"] == 0, b
+for x, y in zip(a["members"], b["members"]):
+    assert x["collected"] and not x["already"] and y["already"], (x, y)
+    for k in ("run_id", "events", "curve_points", "content_hash"):
+        assert x[k] == y[k], (k, x, y)
+    assert x["events"] > 100, x
+PY
+[ "$(sqlite3 "$main" "SELECT count(*) FROM runs")" = 3 ] || fail "the main store should hold exactly 3 runs"
+for k in 0 1 2; do
+  seed=$((k + 1))
+  src=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT count(*), sum(energy), max(t) FROM break_events")
+  run=$(sqlite3 "$main" "SELECT run_id FROM ensemble_members WHERE ensemble_id = 1 AND idx = $k")
+  dst=$(sqlite3 "$main" "SELECT count(*), sum(energy), max(t) FROM break_events WHERE run_id = $run")
+  [ "$src" = "$dst" ] || fail "member $k: events differ after collect ($src vs $dst)"
+done
+
+# The same three runs without Slurm, into their own store, two at a time.
+local_db="$tmp/local.sqlite"
+"$rockdem" run "$tmp/work/member-0.json" --db "$local_db" >/dev/null 2>"$tmp/local-0.log" || fail "local run 0 failed"
+"$rockdem" run "$tmp/work/member-1.json" --db "$local_db" >/dev/null 2>"$tmp/local-1.log" &
+p1=$!
+"$rockdem" run "$tmp/work/member-2.json" --db "$local_db" >/dev/null 2>"$tmp/local-2.log" || fail "local run 2 failed"
+wait $p1 || fail "local run 1 failed"
+ids=$(sqlite3 "$local_db" "SELECT group_concat(r.id) FROM (SELECT r.id FROM runs r JOIN samples s ON s.id = r.sample_id ORDER BY s.seed) r")
+"$rockdem" stats --run "$ids" --db "$local_db" >"$tmp/local-stats.json" || fail "rockdem stats --run $ids failed"
+"$rockdem" ensemble stats 1 --db "$main" >"$tmp/ensemble-stats.json" || fail "rockdem ensemble stats failed"
+python3 - "$tmp/local-stats.json" "$tmp/ensemble-stats.json" <<'PY' || fail "the ensemble's pooled statistics differ from those of the same runs made locally"
+import json, sys
+local = json.load(open(sys.argv[1]))
+ens = json.load(open(sys.argv[2]))
+pooled = ens["pooled"]
+assert pooled["phases"] == local["phases"], "phases differ"
+assert [r["bursts"] for r in pooled["runs"]] == [r["bursts"] for r in local["runs"]]
+size = pooled["phases"]["all"]["size"]["fit"]
+assert size is not None and size["n"] > 20, size
+spread = ens["spread"]["all"]["size"]["exponent"]
+vals = [m["exponents"]["all"]["size"]["exponent"] for m in ens["members"]]
+assert spread["n"] == 3 and spread["values"] == vals, (spread, vals)
+mean = sum(vals) / 3
+sd = (sum((v - mean) ** 2 for v in vals) / 2) ** 0.5
+assert abs(spread["mean"] - mean) < 1e-12 and abs(spread["sd"] - sd) < 1e-12, (spread, mean, sd)
+print("pooled size exponent %.4f; members %s (mean %.4f, sd %.4f)" % (size["exponent"], ["%.4f" % v for v in vals], mean, sd))
+PY
+echo "PASS"
