@@ -10,6 +10,9 @@ packages=(
   libsqlite3-dev sqlite3
   libcpp-httplib-dev nlohmann-json3-dev
   catch2
+  # The ensemble tests start a single-node Slurm of their own (tests/slurm/); python3 reads
+  # their JSON answers.
+  slurm-wlm munge python3
 )
 
 if [ "$(id -u)" -eq 0 ]; then SUDO=(); else SUDO=(sudo); fi

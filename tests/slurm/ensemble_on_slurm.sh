@@ -131,6 +131,16 @@ p1=$!
 "$rockdem" run "$tmp/work/member-2.json" --db "$local_db" >/dev/null 2>"$tmp/local-2.log" || fail "local run 2 failed"
 wait $p1 || fail "local run 1 failed"
 ids=$(sqlite3 "$local_db" "SELECT group_concat(r.id) FROM (SELECT r.id FROM runs r JOIN samples s ON s.id = r.sample_id ORDER BY s.seed) r")
+# Run by run first, so a difference names its member.
+k=0
+for id in ${ids//,/ }; do
+  seed=$((k + 1))
+  q="SELECT count(*), sum(energy), sum(x * y), max(t) FROM break_events WHERE run_id ="
+  here_events=$(sqlite3 "$local_db" "$q $id")
+  slurm_events=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$q 1")
+  [ "$here_events" = "$slurm_events" ] || fail "member $k (seed $seed): the run made on Slurm differs from the local one: $slurm_events vs $here_events ($(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT resumes, threads, steps FROM runs") vs $(sqlite3 "$local_db" "SELECT resumes, threads, steps FROM runs WHERE id = $id"))"
+  k=$((k + 1))
+done
 "$rockdem" stats --run "$ids" --db "$local_db" >"$tmp/local-stats.json" || fail "rockdem stats --run $ids failed"
 "$rockdem" ensemble stats 1 --db "$main" >"$tmp/ensemble-stats.json" || fail "rockdem ensemble stats failed"
 python3 - "$tmp/local-stats.json" "$tmp/ensemble-stats.json" <<'PY' || fail "the ensemble's pooled statistics differ from those of the same runs made locally"
