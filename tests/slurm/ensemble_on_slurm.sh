@@ -138,6 +138,10 @@ for id in ${ids//,/ }; do
   q="SELECT count(*), sum(energy), sum(x * y), max(t) FROM break_events WHERE run_id ="
   here_events=$(sqlite3 "$local_db" "$q $id")
   slurm_events=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$q 1")
+  qc="SELECT count(*), sum(stress), sum(strain), max(step) FROM curve_points WHERE run_id ="
+  qr="SELECT peak_step, peak_stress, peak_strain, steps, breaks, first_break_strain FROM runs WHERE id ="
+  [ "$(sqlite3 "$local_db" "$qc $id")" = "$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qc 1")" ] || fail "member $k (seed $seed): the curve made on Slurm differs from the local one: $(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qc 1") vs $(sqlite3 "$local_db" "$qc $id")"
+  [ "$(sqlite3 "$local_db" "$qr $id")" = "$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qr 1")" ] || fail "member $k (seed $seed): the run's summary made on Slurm differs from the local one: $(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qr 1") vs $(sqlite3 "$local_db" "$qr $id")"
   [ "$here_events" = "$slurm_events" ] || fail "member $k (seed $seed): the run made on Slurm differs from the local one: $slurm_events vs $here_events ($(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT resumes, threads, steps FROM runs") vs $(sqlite3 "$local_db" "SELECT resumes, threads, steps FROM runs WHERE id = $id"))"
   k=$((k + 1))
 done

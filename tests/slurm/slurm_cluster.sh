@@ -30,13 +30,13 @@ slurm_cluster_stop() {
   for pidfile in "${SLURM_CLUSTER_DIR:-/nonexistent}/slurmd.pid" "${SLURM_CLUSTER_DIR:-/nonexistent}/slurmctld.pid" \
                  "${SLURM_CLUSTER_DIR:-/nonexistent}/munged.pid"; do
     [ -s "$pidfile" ] || continue
-    pid=$(cat "$pidfile")
+    pid=$(cat "$pidfile" 2>/dev/null) || continue
     kill "$pid" 2>/dev/null || true
   done
   for pidfile in "${SLURM_CLUSTER_DIR:-/nonexistent}/slurmd.pid" "${SLURM_CLUSTER_DIR:-/nonexistent}/slurmctld.pid" \
                  "${SLURM_CLUSTER_DIR:-/nonexistent}/munged.pid"; do
     [ -s "$pidfile" ] || continue
-    pid=$(cat "$pidfile")
+    pid=$(cat "$pidfile" 2>/dev/null) || continue
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null || true
     rm -f "$pidfile"

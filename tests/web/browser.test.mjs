@@ -168,6 +168,11 @@ test('a small run submitted through POST /jobs succeeds', async () => {
   assert.equal(second.status, 202, `POST /jobs: ${JSON.stringify(second.json)}`);
   ctx.secondJob = model.jobFields.id(second.json);
   ctx.secondRunId = model.jobFields.runId(second.json);
+  // An ensemble of two more seeds queues behind them for the ensemble view.
+  const { seed: _seed, ...memberConfig } = SMALL_RUN;
+  const ensemble = await api('POST', '/ensembles', { config: memberConfig, seeds: [5, 6] });
+  assert.equal(ensemble.status, 202, `POST /ensembles: ${JSON.stringify(ensemble.json)}`);
+  ctx.ensemble = ensemble.json;
 });
 
 test('the runs list shows the run with its figures, linked to its detail', async () => {
@@ -397,6 +402,56 @@ test('two runs side by side: σ(ε) and the densities overlaid in their colours,
     assert.equal(cell, fit ? format.withError(fit.exponent, fit.exponentErr) : '—', `τ of run ${id} as its stats answer says`);
   }
   assert.equal(await page.locator('#compare-exponents tbody tr').count(), 2);
+});
+
+test('an ensemble: its members and states, the pooled densities with their fit, and the spread of the members’ exponents', async () => {
+  const { page } = ctx;
+  const id = ctx.ensemble.id;
+  const done = await waitFor(`ensemble ${id} to finish`, async () => {
+    const e = (await api('GET', `/ensembles/${id}`)).json;
+    return e.members.every((m) => ['succeeded', 'failed', 'cancelled'].includes(m.state)) ? e : null;
+  }, 2 * RUN_TIMEOUT_MS, 1000);
+  assert.deepEqual(done.members.map((m) => m.state), ['succeeded', 'succeeded'], JSON.stringify(done));
+  const runs = done.members.map((m) => m.run_id);
+  await page.goto(`${ctx.base}/#/ensembles`);
+  await page.locator(`#ensembles-table tr[data-ensemble="${id}"] a`).click();
+  await page.waitForURL(new RegExp(`#/ensembles/${id}$`));
+  await page.waitForFunction(() => document.getElementById('ensemble-spread-slot')?.dataset.state === 'drawn'
+    && ['drawn', 'empty'].includes(document.getElementById('ens-plot-size')?.dataset.state), null, { timeout: 60_000 });
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: join(OUT, 'ensemble.png'), fullPage: true });
+  assert.deepEqual(await page.locator('.error-box').allTextContents(), [], 'no endpoint failed');
+  // Members: one row each, with its state and a link to its run.
+  assert.equal(await page.locator('#ensemble-members tbody tr').count(), 2);
+  for (const [k, m] of done.members.entries()) {
+    const row = page.locator(`#ensemble-members tr[data-index="${m.index}"]`);
+    assert.equal(await row.locator('td.member-state').textContent(), 'succeeded');
+    assert.equal(await row.locator('td.member-run a').getAttribute('href'), `#/runs/${runs[k]}`);
+  }
+  // The spread: mean and sd of each member's own τ, as GET /runs/<id>/stats gives it.
+  const taus = [];
+  for (const r of runs) {
+    const s = (await api('GET', `/runs/${r}/stats?phase=all`)).json;
+    const fit = s.phases.all.size.fit;
+    assert.ok(fit, `run ${r} has a size fit`);
+    taus.push(fit.exponent);
+  }
+  const mean = (taus[0] + taus[1]) / 2;
+  const sd = Math.abs(taus[0] - taus[1]) / Math.SQRT2;
+  const sizeRow = page.locator('#ensemble-spread tr[data-quantity="size"]');
+  assert.equal(await sizeRow.locator('td.member-mean').textContent(), format.num(mean, 3), 'members’ mean τ');
+  assert.equal(await sizeRow.locator('td.member-sd').textContent(), format.num(sd, 3), 'members’ sd of τ');
+  assert.equal(await sizeRow.locator('td.member-values').textContent(), taus.map((t) => format.num(t, 3)).join(', '));
+  // The pooled fit is the ensemble's pooled answer, over both runs.
+  const stats = (await api('GET', `/ensembles/${id}/stats?phase=all`)).json;
+  assert.deepEqual(stats.runs, runs);
+  const pooled = stats.pooled.phases.all.size.fit;
+  assert.equal(await sizeRow.locator('td.pooled').textContent(), format.withError(pooled.exponent, pooled.exponent_err));
+  const pooledBursts = stats.pooled.runs.reduce((n, r) => n + r.bursts, 0);
+  const singles = await Promise.all(runs.map(async (r) => (await api('GET', `/runs/${r}`)).json.bursts));
+  assert.equal(pooledBursts, singles[0] + singles[1], 'the pooled bursts are both members’ bursts');
+  assert.equal(await page.locator('#ens-plot-size').getAttribute('data-state'), 'drawn');
+  assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 
 test('the job form shows the service’s validation error beside the field, submits, and its job is cancelled from the page', async () => {

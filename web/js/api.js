@@ -89,6 +89,9 @@ export const api = {
   burstsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/bursts${query(params)}`),
   eventsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/events${query(params)}`),
   stats: (id, params) => getJson(`runs/${encodeURIComponent(id)}/stats${query(params)}`),
+  ensembles: async () => listOf(await getJson('ensembles'), 'ensembles', '/ensembles'),
+  ensemble: (id) => getJson(`ensembles/${encodeURIComponent(id)}`),
+  ensembleStats: (id, params) => getJson(`ensembles/${encodeURIComponent(id)}/stats${query(params)}`),
 };
 
 // The whole burst catalogue, read in pages (`limit`, `offset`) so no single answer is huge. It

@@ -1,5 +1,5 @@
 // One page, hash routes: #/runs (the list), #/runs/<id>[?tc=T] (one run), #/compare?runs=1,2
-// (runs side by side), #/new (the job form).
+// (runs side by side), #/ensembles and #/ensembles/<id> (ensembles), #/new (the job form).
 // Each view mounts into <main> and returns its cleanup (stopping its pollers) for the next route.
 // Only the runs list is imported statically: the run's page (with the plot library) and the form
 // are loaded when first shown, so a script that fails to load costs its own view, not the list.
@@ -11,6 +11,8 @@ const lazyViews = {
   run: { path: 'js/run_detail.js', load: () => import('./run_detail.js'), mount: (m, view, r) => m.mountRunDetail(view, r) },
   new: { path: 'js/job_form.js', load: () => import('./job_form.js'), mount: (m, view) => m.mountJobForm(view) },
   compare: { path: 'js/compare.js', load: () => import('./compare.js'), mount: (m, view, r) => m.mountCompare(view, r) },
+  ensemble: { path: 'js/ensemble.js', load: () => import('./ensemble.js'), mount: (m, view, r) => m.mountEnsemble(view, r) },
+  ensembles: { path: 'js/ensemble.js', load: () => import('./ensemble.js'), mount: (m, view) => m.mountEnsembleList(view) },
 };
 
 const view = document.getElementById('view');
@@ -50,6 +52,8 @@ export function parseRoute(hash) {
   const parts = path.split('/').filter(Boolean);
   if (parts[0] === 'runs' && parts.length === 2) return { name: 'run', id: decodeURIComponent(parts[1]), params };
   if (parts[0] === 'compare' && parts.length === 1) return { name: 'compare', params };
+  if (parts[0] === 'ensembles' && parts.length === 2) return { name: 'ensemble', id: decodeURIComponent(parts[1]), params };
+  if (parts[0] === 'ensembles' && parts.length === 1) return { name: 'ensembles', params };
   if (parts[0] === 'new' || (parts[0] === 'jobs' && parts[1] === 'new')) return { name: 'new', params };
   if (parts.length === 0 || (parts[0] === 'runs' && parts.length === 1)) return { name: 'runs', params };
   return { name: 'unknown', path, params };
@@ -60,10 +64,11 @@ function route() {
   cleanup = () => {};
   const r = parseRoute(location.hash);
   for (const a of document.querySelectorAll('[data-nav]')) {
-    a.classList.toggle('active', a.dataset.nav === (r.name === 'run' ? 'runs' : r.name));
+    a.classList.toggle('active', a.dataset.nav === (r.name === 'run' ? 'runs' : r.name === 'ensemble' ? 'ensembles' : r.name));
   }
   document.title = r.name === 'run' ? `rockdem — run #${r.id}` : r.name === 'new' ? 'rockdem — new run'
-    : r.name === 'compare' ? 'rockdem — runs side by side' : 'rockdem — runs';
+    : r.name === 'compare' ? 'rockdem — runs side by side' : r.name === 'ensemble' ? `rockdem — ensemble #${r.id}`
+    : r.name === 'ensembles' ? 'rockdem — ensembles' : 'rockdem — runs';
   window.scrollTo(0, 0);
   const serial = ++routeSerial;
   try {
