@@ -7,17 +7,42 @@
 
 namespace rockdem {
 
+namespace {
+/// §5.3 steps 1–2 for particle p without the rotation: the one kick-and-drift of both phases.
+inline void kick_and_drift(ParticleState& s, std::size_t p, double h, double dt) {
+    s.v[p] += s.f[p] * (h * s.inv_mass[p]);
+    s.w[p] += s.t[p] * (h * s.inv_inertia[p]);
+    s.x[p] += s.v[p] * dt;
+}
+
+inline void turn(ParticleState& s, std::size_t p, double dt) {
+    s.q[p] = normalized(exp_map(s.w[p] * dt) * s.q[p]);
+    s.rot[p] = rotation_matrix(s.q[p]);
+}
+}  // namespace
+
 void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     const int64_t n = static_cast<int64_t>(s.size());
     const double h = 0.5 * dt;
 #pragma omp parallel for num_threads(lanes) schedule(static)
     for (int64_t p = 0; p < n; ++p) {
         if (s.kind[p] != ParticleKind::free) continue;
-        s.v[p] += s.f[p] * (h * s.inv_mass[p]);
-        s.w[p] += s.t[p] * (h * s.inv_inertia[p]);
-        s.x[p] += s.v[p] * dt;
-        s.q[p] = normalized(exp_map(s.w[p] * dt) * s.q[p]);
-        s.rot[p] = rotation_matrix(s.q[p]);
+        kick_and_drift(s, p, h, dt);
+        turn(s, p, dt);
+    }
+}
+
+void half_kick_and_drift(ParticleState& s, double dt, std::span<const int32_t> ids, Orientations orientations) {
+    const double h = 0.5 * dt;
+    if (orientations == Orientations::track) {
+        for (const int32_t p : ids)
+            if (s.kind[p] == ParticleKind::free) {
+                kick_and_drift(s, p, h, dt);
+                turn(s, p, dt);
+            }
+    } else {
+        for (const int32_t p : ids)
+            if (s.kind[p] == ParticleKind::free) kick_and_drift(s, p, h, dt);
     }
 }
 
@@ -43,6 +68,15 @@ int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step
     for (int64_t p = 0; p < n; ++p)
         if (kick_and_probe(s, p, h, v_max2, w_max2)) bad = std::min(bad, p);
     return bad == n ? -1 : bad;
+}
+
+int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> ids, double max_step) {
+    const double h = 0.5 * dt;
+    const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
+    int64_t bad = -1;
+    for (const int32_t p : ids)
+        if (kick_and_probe(s, p, h, v_max2, w_max2) && bad < 0) bad = p;
+    return bad;
 }
 
 int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffers, double dt, std::size_t begin,

@@ -3,7 +3,12 @@
 // particles are integrated; clamped ones follow the clamp kinematics (§6.1). Loops are split
 // over `lanes` threads with static chunks; each particle is touched by one thread only, so
 // the result does not depend on the thread count.
+//
+// Sample preparation (docs/model.md §2.2) runs the same integrator over the awake spheres only
+// (the `ids` overloads) and without orientations: bonding resets them to identity (§2.3), so
+// tracking q during the fall would cost an exponential map per sphere and step for nothing.
 #include <cstdint>
+#include <span>
 
 #include "dynamics/particle_state.hpp"
 
@@ -13,10 +18,20 @@ namespace rockdem {
 /// and R(q) refreshed for the force loop.
 void half_kick_and_drift(ParticleState& s, double dt, int lanes);
 
+/// Whether the drift also turns the orientations (loading) or leaves q and R(q) alone (deposition).
+enum class Orientations { track, ignore };
+
+/// Steps 1–2 for the particles `ids` only (any order, no duplicates), on one thread.
+void half_kick_and_drift(ParticleState& s, double dt, std::span<const int32_t> ids, Orientations orientations);
+
 /// Step 5 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T. Returns the smallest particle id whose
 /// position, velocity or angular velocity is not finite afterwards, or which runs away
 /// (|v|Δt > `max_step` or |ω|Δt > 1 rad: an unstable integration seconds before overflow), or −1.
 int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step = 1e300);
+
+/// Step 5 for the particles `ids` only, with the same probe; returns the first bad id in `ids`
+/// order, or −1.
+int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> ids, double max_step = 1e300);
 
 /// second_half_kick on particles [begin, end) only, with the lane reduction of `buffers` fused in
 /// front (one pass over the particle arrays instead of two). Call from one thread per range.

@@ -30,4 +30,8 @@ struct ParticleState {
 /// Particles of `sample` at rest, identity orientations (the bonding instant, §2.3).
 ParticleState make_particle_state(const Sample& sample, double density);
 
+/// Appends a free particle at rest with identity orientation (insertion during deposition, §2.2);
+/// returns its id. Throws std::invalid_argument for a non-positive radius or a non-finite position.
+int32_t append_particle(ParticleState& s, const Vec3& x, double radius, double density);
+
 }  // namespace rockdem

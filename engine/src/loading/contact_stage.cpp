@@ -21,8 +21,20 @@ ContactStage::ContactStage(const ParticleState& particles, const BeamSet& beams,
     update_neighbors(particles);
 }
 
+ContactStage::ContactStage(const ContactParams& params, double dt, double skin)
+    : beams_(nullptr), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {}
+
 void ContactStage::update_neighbors(const ParticleState& p) {
     if (!list_.update(p.x, p.radius)) return;
+    refresh_pair_data(p);
+}
+
+void ContactStage::rebuild(const ParticleState& p, std::span<const int32_t> window, std::span<const uint8_t> awake) {
+    list_.rebuild(p.x, p.radius, window, awake);
+    refresh_pair_data(p);
+}
+
+void ContactStage::refresh_pair_data(const ParticleState& p) {
     list_.carry(data_);
     const auto pairs = list_.pairs();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -32,33 +44,70 @@ void ContactStage::update_neighbors(const ParticleState& p) {
         d.c = contact::sphere_pair_coefficients(params_.youngs_modulus, params_.poisson, params_.damping,
                                                 params_.friction, p.radius[i], p.radius[j]);
         int32_t bond = -1;
-        d.xi0 = beams_->status(i, j, &bond) == BondStatus::broken ? beams_->initial_overlap(bond) : 0.0;
+        d.xi0 = beams_ && beams_->status(i, j, &bond) == BondStatus::broken ? beams_->initial_overlap(bond) : 0.0;
     }
 }
 
-void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane) {
+template <class Skip, class OnContact>
+void ContactStage::visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
+                                  OnContact&& on_contact) {
     const auto pairs = list_.pairs();
-    const LaneRange range = lane_range(pairs.size(), buffers.lanes(), lane);
-    Vec3* f = buffers.force(p, lane);
-    Vec3* t = buffers.torque(p, lane);
     contact::ContactForce out;
-    for (std::size_t k = range.begin; k < range.end; ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
         const int32_t i = pairs[k].i, j = pairs[k].j;
+        if (skip(i, j)) continue;
         PairData& d = data_[k];
         if (!contact::sphere_sphere_contact(d.c, p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], dt_, d.spring,
                                             out, d.xi0))
             continue;
-        f[i] -= out.force_on_j;
-        f[j] += out.force_on_j;
-        t[i] += out.torque_i;
-        t[j] += out.torque_j;
+        on_contact(i, j, out);
     }
+}
+
+void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane) {
+    const LaneRange range = lane_range(list_.pairs().size(), buffers.lanes(), lane);
+    Vec3* f = buffers.force(p, lane);
+    Vec3* t = buffers.torque(p, lane);
+    visit_contacts(
+        p, range.begin, range.end, [](int32_t, int32_t) { return false; },
+        [&](int32_t i, int32_t j, const contact::ContactForce& out) {
+            f[i] -= out.force_on_j;
+            f[j] += out.force_on_j;
+            t[i] += out.torque_i;
+            t[j] += out.torque_j;
+        });
 }
 
 void ContactStage::forces(ParticleState& p, ForceBuffers& buffers) {
     const int lanes = buffers.lanes();
 #pragma omp parallel for num_threads(lanes) schedule(static, 1)
     for (int lane = 0; lane < lanes; ++lane) forces_lane(p, buffers, lane);
+}
+
+void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> awake, std::span<uint8_t> touching,
+                                     double rolling_friction) {
+    visit_contacts(
+        p, 0, list_.pairs().size(), [&](int32_t i, int32_t j) { return !awake[i] && !awake[j]; },
+        [&](int32_t i, int32_t j, const contact::ContactForce& out) {
+            Vec3 t_i = out.torque_i, t_j = out.torque_j;
+            if (rolling_friction > 0) {
+                const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                // Below ω_reg the torque could flip ω_rel within one step (hertz_mindlin.hpp).
+                const double w_reg = std::max(rolling_friction * r_eff * out.normal_force * dt_ *
+                                                  std::max(p.inv_inertia[i], p.inv_inertia[j]),
+                                              1e-300);
+                const Vec3 roll = contact::rolling_resistance_torque(rolling_friction, r_eff, out.normal_force,
+                                                                     p.w[j] - p.w[i], w_reg);
+                t_j += roll;
+                t_i -= roll;
+            }
+            p.f[i] -= out.force_on_j;
+            p.f[j] += out.force_on_j;
+            p.t[i] += t_i;
+            p.t[j] += t_j;
+            touching[i] = 1;
+            touching[j] = 1;
+        });
 }
 
 }  // namespace rockdem

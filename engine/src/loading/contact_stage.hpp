@@ -1,12 +1,20 @@
 #pragma once
-// Hertz–Mindlin contacts during loading (docs/model.md §4.1–§4.3, §4.5): pairs that are not held
-// by an intact beam — never-bonded neighbours and pairs whose beam broke — interact when they
-// overlap. Candidates come from the Verlet list (bonded pairs excluded; a breaking beam's pair
-// is allowed into the list in the step it breaks). Per-pair data (coefficients, ξ0 of formerly
-// bonded pairs, tangential spring) is kept parallel to the list and carried over rebuilds.
-// Forces go into the lanes' force buffers: fixed chunks of the sorted pair list, so the sum
-// depends on the thread count only.
+// The Hertz–Mindlin contact stage of both phases (docs/model.md §4.1–§4.3, §4.5): pairs that are
+// not held by an intact beam interact when they overlap. Candidates come from one Verlet list;
+// per-pair data (coefficients, ξ0 of formerly bonded pairs, tangential spring) is kept parallel
+// to the list and carried over rebuilds.
+//
+// Loading (§6): never-bonded neighbours and pairs whose beam broke; bonded pairs are excluded
+// and a breaking beam's pair is allowed into the list in the step it breaks. Forces go into the
+// lanes' force buffers: fixed chunks of the sorted pair list, so the sum depends on the thread
+// count only.
+//
+// Deposition (§2.2): no beams, friction μ_dep; the list is built over a window of the spheres
+// (the awake ones and the sleepers they can reach) and pairs of two sleepers are skipped.
+// `deposition_forces` adds the same forces into the particle arrays, marks the spheres in
+// contact (the drag acts on them only) and adds the optional rolling resistance.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "beam/beam_set.hpp"
@@ -20,9 +28,11 @@ namespace rockdem {
 
 class ContactStage {
 public:
-    /// Skin 0.5 R_min (§4.5). Bonded pairs of `beams` (all intact at construction) are excluded.
+    /// Loading: skin 0.5 R_min (§4.5). Bonded pairs of `beams` (all intact at construction) are excluded.
     ContactStage(const ParticleState& particles, const BeamSet& beams, const ContactParams& params,
                  double dt, double skin = 0.5);
+    /// Deposition: no beams; the list starts empty (rebuild() fills it).
+    ContactStage(const ContactParams& params, double dt, double skin);
 
     /// Neighbour stage: rebuilds the list when the skin is used up or pairs were allowed.
     void update_neighbors(const ParticleState& particles);
@@ -33,6 +43,18 @@ public:
     /// All lanes in parallel.
     void forces(ParticleState& particles, ForceBuffers& buffers);
 
+    /// Deposition neighbour stage (VerletList window form): true when one of `movers` used up
+    /// half the skin or the list was invalidated (particles inserted).
+    bool needs_rebuild(const ParticleState& particles, std::span<const int32_t> movers) const {
+        return list_.needs_rebuild(particles.x, movers);
+    }
+    void rebuild(const ParticleState& particles, std::span<const int32_t> window, std::span<const uint8_t> awake);
+    void invalidate() { list_.invalidate(); }
+    /// Deposition forces into particles.f/t (one thread); touching[p] = 1 for every sphere in a
+    /// contact. Pairs of two sleepers (awake == 0) are skipped. `rolling_friction` μ_r ≥ 0.
+    void deposition_forces(ParticleState& particles, std::span<const uint8_t> awake, std::span<uint8_t> touching,
+                           double rolling_friction);
+
     std::size_t candidate_pairs() const { return list_.pairs().size(); }
     int64_t builds() const { return list_.builds(); }
 
@@ -42,7 +64,15 @@ private:
         double xi0 = 0;               ///< initial overlap of a formerly bonded pair
         Vec3 spring;                  ///< tangential spring s (§4.3)
     };
-    const BeamSet* beams_;
+    /// After the list changed: carries the pair data and computes it for new pairs.
+    void refresh_pair_data(const ParticleState& particles);
+    /// Runs the §4.2–§4.3 kernel over pairs [begin, end), skipping those with skip(i, j), and
+    /// hands each touching pair to on_contact(i, j, force).
+    template <class Skip, class OnContact>
+    void visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
+                        OnContact&& on_contact);
+
+    const BeamSet* beams_;  ///< null during deposition
     ContactParams params_;
     double dt_;
     VerletList list_;

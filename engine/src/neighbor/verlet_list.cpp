@@ -28,6 +28,41 @@ bool VerletList::needs_rebuild(std::span<const Vec3> x) const {
     return false;
 }
 
+bool VerletList::needs_rebuild(std::span<const Vec3> x, std::span<const int32_t> movers) const {
+    if (!valid_ || x.size() != x_at_build_.size()) return true;
+    const double limit2 = 0.25 * skin_ * skin_;
+    for (const int32_t i : movers)
+        if (norm2(x[i] - x_at_build_[i]) > limit2) return true;
+    return false;
+}
+
+void VerletList::rebuild(std::span<const Vec3> x, std::span<const double> radius, std::span<const int32_t> window,
+                         std::span<const uint8_t> moving) {
+    if (x.size() != radius.size() || moving.size() != x.size())
+        throw std::invalid_argument("VerletList: " + std::to_string(x.size()) + " positions, " +
+                                    std::to_string(radius.size()) + " radii, " + std::to_string(moving.size()) +
+                                    " moving flags");
+    if (!excluded_.empty()) throw std::logic_error("VerletList: the window form takes no excluded pairs");
+    window_x_.resize(window.size());
+    window_r_.resize(window.size());
+    for (std::size_t k = 0; k < window.size(); ++k) {
+        window_x_[k] = x[window[k]];
+        window_r_[k] = radius[window[k]];
+    }
+    search_->find(window_x_, window_r_, skin_, excluded_, window_pairs_);
+    previous_.swap(pairs_);
+    pairs_.clear();
+    // The window is ascending, so the mapped pairs stay sorted by (i, j).
+    for (const auto& wp : window_pairs_) {
+        const int32_t i = window[wp.i], j = window[wp.j];
+        if (moving[i] || moving[j]) pairs_.push_back({i, j});
+    }
+    x_at_build_.assign(x.begin(), x.end());
+    pending_.clear();
+    valid_ = true;
+    ++builds_;
+}
+
 bool VerletList::update(std::span<const Vec3> x, std::span<const double> radius) {
     if (x.size() != radius.size())
         throw std::invalid_argument("VerletList: " + std::to_string(x.size()) + " positions but " +

@@ -16,10 +16,17 @@
 //                                                 // new pairs; new pairs get T{}
 //   list.invalidate()                             // force a rebuild (particles added or removed)
 //
+// Window form (deposition, docs/model.md §2.2: sleeping spheres are frozen):
+//   if (list.needs_rebuild(x, movers)) list.rebuild(x, R, window, moving);
+//   needs_rebuild checks only `movers` (the others do not move); rebuild searches only the
+//   particles of `window` (ascending ids) and lists a pair only if one member is `moving`.
+//   Ids in pairs() stay indices of x. No excluded pairs in this form.
+//
 // The list guarantees completeness because a pair can close its gap by at most skin (each
 // member moved at most skin/2) before the next rebuild. Not thread-safe; update() may use
 // OpenMP inside the search. Output is independent of the thread count.
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -55,6 +62,14 @@ public:
     void invalidate() { valid_ = false; }
     void allow(int32_t i, int32_t j);
 
+    /// Window form (see the file note): true when some of `movers` used up half the skin since
+    /// the last build, or the list was invalidated.
+    bool needs_rebuild(std::span<const Vec3> x, std::span<const int32_t> movers) const;
+    /// Window form: rebuilds over the particles `window` (ascending), keeping pairs with a
+    /// member whose `moving` flag is set. Call carry() afterwards for every per-pair array.
+    void rebuild(std::span<const Vec3> x, std::span<const double> radius, std::span<const int32_t> window,
+                 std::span<const uint8_t> moving);
+
     std::span<const CandidatePair> pairs() const { return pairs_; }
     double skin() const { return skin_; }
     int64_t builds() const { return builds_; }
@@ -73,6 +88,9 @@ private:
     ExcludedPairs excluded_;
     std::vector<CandidatePair> pairs_, previous_, pending_;
     std::vector<Vec3> x_at_build_;
+    std::vector<Vec3> window_x_;        ///< window form: the searched particles, compacted
+    std::vector<double> window_r_;
+    std::vector<CandidatePair> window_pairs_;
     bool valid_ = false;
     int64_t builds_ = 0;
 };

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "neighbor/verlet_list.hpp"
+#include "dynamics/integrator.hpp"
 
 namespace rockdem {
 
@@ -16,10 +16,6 @@ void require(bool ok, const std::string& field, double value, const char* range)
     if (!ok) throw std::invalid_argument(field + " = " + std::to_string(value) + " is out of range (" + range + ")");
 }
 
-// Below this many items per loop a second thread costs more in fork/join than it saves
-// (and the machine is shared: a descheduled thread stalls the barrier).
-constexpr int64_t kParallelMin = 8192;
-
 constexpr double kHertzTimeFactor = 2.9432;  // t_c = k ξ_max / v, k = 4/5·B(2/5, 1/2)
 
 }  // namespace
@@ -27,6 +23,8 @@ constexpr double kHertzTimeFactor = 2.9432;  // t_c = k ξ_max / v, k = 4/5·B(2
 Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts, uint64_t seed,
                        DepositionControls controls)
     : sample_(sample), contacts_(contacts), ctl_(controls), radii_(sample), rng_(seed) {
+    // Sphere–sphere and wall contacts both use the deposition friction μ_dep (§2.2).
+    contacts_.friction = sample.deposition.friction;
     const DepositionParams& d = sample.deposition;
     require(sample.particles >= 10 && sample.particles <= 10000000, "sample.particles", sample.particles,
             "10 .. 1e7");
@@ -64,12 +62,13 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
         dt_ = kHertzTimeFactor * xi_max / v / 12.0;
     }
     require(dt_ > 0 && std::isfinite(dt_), "deposition dt", dt_, "> 0");
+    contacts_stage_ = std::make_unique<ContactStage>(contacts_, dt_, ctl_.skin);
 }
 
 double Deposition::pile_top() const {
-    if (r_.empty()) return 0.0;
-    std::vector<double> top(r_.size());
-    for (std::size_t i = 0; i < r_.size(); ++i) top[i] = x_[i].z + r_[i];
+    if (particles_.x.empty()) return 0.0;
+    std::vector<double> top(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i) top[i] = particles_.x[i].z + particles_.radius[i];
     const std::size_t k = static_cast<std::size_t>(0.95 * double(top.size() - 1));
     std::nth_element(top.begin(), top.begin() + k, top.end());
     return top[k];
@@ -87,13 +86,13 @@ void Deposition::insert_batch() {
     while (radii.size() < batch) radii.push_back(radii_.draw(rng_));
     // Largest first: random sequential insertion jams late for big spheres, not for small ones.
     std::sort(radii.begin(), radii.end(), std::greater<>());
-    batch_begin_ = r_.size();
+    batch_begin_ = particles_.size();
     if (ctl_.insertion == DepositionControls::Insertion::surface)
         insert_on_surface(radii);
     else
         insert_in_slab(radii);
     // New spheres start with zero force: gravity enters at the first force evaluation.
-    list_valid_ = false;
+    contacts_stage_->invalidate();
 }
 
 void Deposition::insert_on_surface(const std::vector<double>& radii) {
@@ -104,9 +103,9 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
     auto column = [&](double c) { return std::clamp(static_cast<int>((c + wall_radius_) / cell), 0, nc - 1); };
     std::vector<std::vector<int32_t>> pile(static_cast<std::size_t>(nc) * nc), fresh(pile.size());
     auto add = [&](std::vector<std::vector<int32_t>>& cols, std::size_t i) {
-        cols[column(x_[i].x) * nc + column(x_[i].y)].push_back(static_cast<int32_t>(i));
+        cols[column(particles_.x[i].x) * nc + column(particles_.x[i].y)].push_back(static_cast<int32_t>(i));
     };
-    for (std::size_t i = 0; i < r_.size(); ++i) add(pile, i);
+    for (std::size_t i = 0; i < particles_.size(); ++i) add(pile, i);
     // Height at which a sphere of radius r at (x, y) first touches a sphere of `cols` falling
     // straight down (the floor: z = r).
     auto hit_height = [&](const std::vector<std::vector<int32_t>>& cols, const Vec3& p, double r) {
@@ -115,9 +114,9 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
         for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
             for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
                 for (int32_t j : cols[a * nc + b]) {
-                    const double dx = x_[j].x - p.x, dy = x_[j].y - p.y, s = r + r_[j];
+                    const double dx = particles_.x[j].x - p.x, dy = particles_.x[j].y - p.y, s = r + particles_.radius[j];
                     const double h2 = s * s - dx * dx - dy * dy;
-                    if (h2 > 0) z_hit = std::max(z_hit, x_[j].z + std::sqrt(h2));
+                    if (h2 > 0) z_hit = std::max(z_hit, particles_.x[j].z + std::sqrt(h2));
                 }
         return z_hit;
     };
@@ -126,8 +125,8 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
         for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
             for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
                 for (int32_t j : fresh[a * nc + b]) {
-                    const double s = r + r_[j];
-                    if (norm2(x_[j] - p) < s * s) return true;
+                    const double s = r + particles_.radius[j];
+                    if (norm2(particles_.x[j] - p) < s * s) return true;
                 }
         return false;
     };
@@ -154,7 +153,7 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
             continue;
         }
         append_sphere(p, r);
-        add(fresh, r_.size() - 1);
+        add(fresh, particles_.size() - 1);
     }
 }
 
@@ -162,9 +161,9 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
     double z_lo = z_top_ + r_max_, z_hi = z_top_ + 3.0 * r_max_;
     // Spheres already reaching into the slab (a few tall ones of the pile) must be avoided too.
     std::vector<std::size_t> obstacles;
-    for (std::size_t i = 0; i < r_.size(); ++i)
-        if (x_[i].z + r_[i] > z_lo) obstacles.push_back(i);
-    const std::size_t first_new = r_.size();
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+        if (particles_.x[i].z + particles_.radius[i] > z_lo) obstacles.push_back(i);
+    const std::size_t first_new = particles_.size();
     for (double r : radii) {
         Vec3 p;
         for (int attempt = 0;; ++attempt) {
@@ -175,14 +174,14 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
             if (p.x * p.x + p.y * p.y > reach * reach) continue;
             p.z = (z_hi - z_lo > 2 * r) ? rng_.uniform(z_lo + r, z_hi - r) : 0.5 * (z_lo + z_hi);
             bool free = true;
-            for (std::size_t j = first_new; j < r_.size() && free; ++j) {
-                const double s = r + r_[j];
-                free = norm2(x_[j] - p) >= s * s;
+            for (std::size_t j = first_new; j < particles_.size() && free; ++j) {
+                const double s = r + particles_.radius[j];
+                free = norm2(particles_.x[j] - p) >= s * s;
             }
             for (std::size_t k = 0; k < obstacles.size() && free; ++k) {
                 const std::size_t j = obstacles[k];
-                const double s = r + r_[j];
-                free = norm2(x_[j] - p) >= s * s;
+                const double s = r + particles_.radius[j];
+                free = norm2(particles_.x[j] - p) >= s * s;
             }
             if (free) break;
         }
@@ -191,168 +190,60 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
 }
 
 void Deposition::append_sphere(const Vec3& p, double r) {
-    const double m = 4.0 / 3.0 * M_PI * sample_.density * r * r * r;
-    x_.push_back(p);
-    v_.push_back({});
-    w_.push_back({});
-    f_.push_back({});
-    t_.push_back({});
-    x_build_.push_back(p);
-    r_.push_back(r);
-    mass_.push_back(m);
-    inv_mass_.push_back(1.0 / m);
-    inv_inertia_.push_back(1.0 / (0.4 * m * r * r));
+    const int32_t id = append_particle(particles_, p, r, sample_.density);
     awake_.push_back(1);
     slow_steps_.push_back(0);
     touching_.push_back(0);
     landed_.push_back(0);
     floor_spring_.push_back({});
     wall_spring_.push_back({});
-    active_.push_back(static_cast<int32_t>(r_.size() - 1));
+    active_.push_back(id);
 }
 
-void Deposition::half_kick() {
-    const double h = 0.5 * dt_;
-    const auto n = static_cast<int64_t>(active_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        v_[i] += (h * inv_mass_[i]) * f_[i];
-        w_[i] += (h * inv_inertia_[i]) * t_[i];
-    }
+int32_t Deposition::place_sphere(const Vec3& x, double radius) {
+    append_sphere(x, radius);
+    contacts_stage_->invalidate();
+    return static_cast<int32_t>(particles_.size() - 1);
 }
 
-void Deposition::drift() {
-    const auto n = static_cast<int64_t>(active_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        x_[i] += dt_ * v_[i];
-    }
-}
+void Deposition::integrate_first_half() { half_kick_and_drift(particles_, dt_, active_, Orientations::ignore); }
 
 void Deposition::update_neighbors() {
-    if (!list_valid_) {
-        rebuild_neighbors();
-        return;
-    }
-    const double limit2 = 0.25 * ctl_.skin * ctl_.skin;
-    const auto n = static_cast<int64_t>(active_.size());
-    int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        if (norm2(x_[i] - x_build_[i]) > limit2) moved = 1;
-    }
-    if (moved) rebuild_neighbors();
+    if (contacts_stage_->needs_rebuild(particles_, active_)) rebuild_neighbors();
 }
 
 void Deposition::rebuild_neighbors() {
-    const std::size_t n = r_.size();
+    const ParticleState& p = particles_;
+    const std::size_t n = p.size();
     // The active window: awake spheres and whatever they can reach before the next rebuild.
     double z_cut = 1e300;
-    for (int32_t i : active_) z_cut = std::min(z_cut, x_[i].z - r_[i]);
+    for (int32_t i : active_) z_cut = std::min(z_cut, p.x[i].z - p.radius[i]);
     z_cut -= ctl_.skin;
     window_.clear();
     for (std::size_t i = 0; i < n; ++i)
-        if (awake_[i] || x_[i].z + r_[i] >= z_cut) window_.push_back(static_cast<int32_t>(i));
-    window_x_.resize(window_.size());
-    window_r_.resize(window_.size());
-    for (std::size_t k = 0; k < window_.size(); ++k) {
-        window_x_[k] = x_[window_[k]];
-        window_r_[k] = r_[window_[k]];
-    }
-    grid_.find(window_x_, window_r_, ctl_.skin, {}, window_pairs_);
-
-    previous_pairs_.swap(pairs_);
-    pairs_.clear();
-    for (const auto& wp : window_pairs_) {
-        const int32_t i = window_[wp.i], j = window_[wp.j];
-        if (awake_[i] || awake_[j]) pairs_.push_back({i, j});  // stays sorted: window_ is ascending
-    }
-    carry_pair_values<Vec3>(previous_pairs_, pairs_, spring_);
-
-    const std::size_t np = pairs_.size();
-    coeff_.resize(np);
-    pair_force_.assign(np, {});
-    pair_torque_i_.assign(np, {});
-    pair_torque_j_.assign(np, {});
-    pair_touch_.assign(np, 0);
-    const ContactParams& c = contacts_;
-    for (std::size_t k = 0; k < np; ++k)
-        coeff_[k] = contact::sphere_pair_coefficients(c.youngs_modulus, c.poisson, c.damping,
-                                                      sample_.deposition.friction, r_[pairs_[k].i], r_[pairs_[k].j]);
-
-    // Incidence lists: +(k+1) where the particle is j, −(k+1) where it is i, in pair order.
-    incidence_start_.assign(n + 1, 0);
-    for (const auto& p : pairs_) {
-        ++incidence_start_[p.i + 1];
-        ++incidence_start_[p.j + 1];
-    }
-    for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
-    incidence_.resize(incidence_start_[n]);
-    std::vector<int32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) {
-        incidence_[fill[pairs_[k].i]++] = -static_cast<int32_t>(k + 1);
-        incidence_[fill[pairs_[k].j]++] = static_cast<int32_t>(k + 1);
-    }
-    for (int32_t i : active_) x_build_[i] = x_[i];
-    list_valid_ = true;
-    ++builds_;
+        if (awake_[i] || p.x[i].z + p.radius[i] >= z_cut) window_.push_back(static_cast<int32_t>(i));
+    contacts_stage_->rebuild(p, window_, awake_);
 }
 
 void Deposition::clear_forces() {
-    const double g = sample_.deposition.gravity;
-    const auto n = static_cast<int64_t>(active_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        f_[i] = Vec3{0, 0, -mass_[i] * g};
-        t_[i] = Vec3{};
+    const double g = gravity_on_ ? sample_.deposition.gravity : 0.0;
+    ParticleState& p = particles_;
+    for (const int32_t i : active_) {
+        p.f[i] = Vec3{0, 0, -p.mass[i] * g};
+        p.t[i] = Vec3{};
         touching_[i] = 0;
-    }
-}
-
-void Deposition::pair_forces() {
-    const double mu_r = sample_.deposition.rolling_friction;
-    const auto np = static_cast<int64_t>(pairs_.size());
-#pragma omp parallel for schedule(static) if (np > kParallelMin)
-    for (int64_t k = 0; k < np; ++k) {
-        const int32_t i = pairs_[k].i, j = pairs_[k].j;
-        contact::ContactForce cf;
-        if ((!awake_[i] && !awake_[j]) ||
-            !contact::sphere_sphere_contact(coeff_[k], x_[i], x_[j], v_[i], v_[j], w_[i], w_[j], dt_, spring_[k], cf)) {
-            pair_force_[k] = Vec3{};
-            pair_torque_i_[k] = Vec3{};
-            pair_torque_j_[k] = Vec3{};
-            pair_touch_[k] = 0;
-            continue;
-        }
-        if (mu_r > 0) {
-            const double r_eff = r_[i] * r_[j] / (r_[i] + r_[j]);
-            const double w_reg = std::max(mu_r * r_eff * cf.normal_force * dt_ *
-                                              std::max(inv_inertia_[i], inv_inertia_[j]), 1e-300);
-            const Vec3 roll = contact::rolling_resistance_torque(mu_r, r_eff, cf.normal_force, w_[j] - w_[i], w_reg);
-            cf.torque_j += roll;
-            cf.torque_i -= roll;
-        }
-        pair_touch_[k] = 1;
-        pair_force_[k] = cf.force_on_j;
-        pair_torque_i_[k] = cf.torque_i;
-        pair_torque_j_[k] = cf.torque_j;
     }
 }
 
 void Deposition::wall_forces() {
     const ContactParams& c = contacts_;
     const double mu = sample_.deposition.friction, mu_r = sample_.deposition.rolling_friction;
-    const auto n = static_cast<int64_t>(active_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        const double r = r_[i];
-        const double xi_floor = r - x_[i].z;
-        const double rho = std::sqrt(x_[i].x * x_[i].x + x_[i].y * x_[i].y);
+    ParticleState& p = particles_;
+    for (const int32_t i : active_) {
+        const double r = p.radius[i];
+        const Vec3& x = p.x[i];
+        const double xi_floor = r - x.z;
+        const double rho = std::sqrt(x.x * x.x + x.y * x.y);
         const double xi_wall = rho + r - wall_radius_;
         if (xi_floor <= 0 && xi_wall <= 0) {
             floor_spring_[i] = Vec3{};
@@ -362,63 +253,58 @@ void Deposition::wall_forces() {
         const contact::PairCoefficients wc = contact::wall_coefficients(c.youngs_modulus, c.poisson, c.damping, mu, r);
         auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
             contact::ContactForce cf;
-            if (!contact::sphere_wall_contact(wc, xi, normal, v_[i], w_[i], dt_, spring, cf)) return;
+            if (!contact::sphere_wall_contact(wc, xi, normal, p.v[i], p.w[i], dt_, spring, cf)) return;
             touching_[i] = 1;
-            f_[i] += cf.force_on_j;
-            t_[i] += cf.torque_i;
+            p.f[i] += cf.force_on_j;
+            p.t[i] += cf.torque_i;
             if (mu_r > 0) {
-                const double w_reg = std::max(mu_r * r * cf.normal_force * dt_ * inv_inertia_[i], 1e-300);
-                t_[i] += contact::rolling_resistance_torque(mu_r, r, cf.normal_force, w_[i], w_reg);
+                const double w_reg = std::max(mu_r * r * cf.normal_force * dt_ * p.inv_inertia[i], 1e-300);
+                p.t[i] += contact::rolling_resistance_torque(mu_r, r, cf.normal_force, p.w[i], w_reg);
             }
         };
         apply(xi_floor, Vec3{0, 0, -1}, floor_spring_[i]);
-        if (rho > 0) apply(xi_wall, Vec3{x_[i].x / rho, x_[i].y / rho, 0}, wall_spring_[i]);
+        if (rho > 0) apply(xi_wall, Vec3{x.x / rho, x.y / rho, 0}, wall_spring_[i]);
     }
 }
 
-void Deposition::gather() {
+void Deposition::contact_forces() {
+    contacts_stage_->deposition_forces(particles_, awake_, touching_, sample_.deposition.rolling_friction);
+}
+
+void Deposition::add_drag() {
+    // The drag γ_g acts on spheres in contact only: free fall stays ballistic. A global drag
+    // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
+    // while the seed's grains lose their energy in collisions (§2.1).
     const double drag = sample_.deposition.drag;
-    const auto n = static_cast<int64_t>(active_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int64_t a = 0; a < n; ++a) {
-        const int32_t i = active_[a];
-        Vec3 f = f_[i], t = t_[i];
-        bool touching = touching_[i] != 0;
-        for (int32_t e = incidence_start_[i]; e < incidence_start_[i + 1]; ++e) {
-            const int32_t s = incidence_[e];
-            touching = touching || pair_touch_[std::abs(s) - 1];
-            if (s > 0) {
-                f += pair_force_[s - 1];
-                t += pair_torque_j_[s - 1];
-            } else {
-                f -= pair_force_[-s - 1];
-                t += pair_torque_i_[-s - 1];
-            }
-        }
-        // The drag γ_g acts on spheres in contact only: free fall stays ballistic. A global drag
-        // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
-        // while the seed's grains lose their energy in collisions (§2.1).
-        if (touching) {
-            f -= (drag * mass_[i]) * v_[i];
-            t -= (drag / inv_inertia_[i]) * w_[i];
-        }
-        if (touching) landed_[i] = 1;
-        f_[i] = f;
-        t_[i] = t;
+    ParticleState& p = particles_;
+    for (const int32_t i : active_) {
+        if (!touching_[i]) continue;
+        p.f[i] -= (drag * p.mass[i]) * p.v[i];
+        p.t[i] -= (drag * p.inertia[i]) * p.w[i];
+        landed_[i] = 1;
     }
+}
+
+void Deposition::integrate_second_half() {
+    // A sphere crossing R_max in one step has blown up (the fastest impact moves ~1e-2 R_min).
+    const int64_t bad = second_half_kick(particles_, dt_, active_, r_max_);
+    if (bad >= 0)
+        throw std::runtime_error("deposition: non-finite or runaway state at step " + std::to_string(steps_) +
+                                 ", sphere " + std::to_string(bad) + " (dt " + std::to_string(dt_) + " tau0)");
 }
 
 void Deposition::update_sleep() {
     if (!sleeping_enabled_) return;
     const double depth = z_top_ - ctl_.sleep_depth_in_rmax * r_max_;
     const double v2 = ctl_.sleep_speed * ctl_.sleep_speed;
+    ParticleState& p = particles_;
     bool changed = false;
     for (int32_t i : active_) {
-        if (x_[i].z < depth && norm2(v_[i]) < v2) {
+        if (p.x[i].z < depth && norm2(p.v[i]) < v2) {
             if (++slow_steps_[i] >= ctl_.sleep_steps) {
                 awake_[i] = 0;
-                v_[i] = Vec3{};
-                w_[i] = Vec3{};
+                p.v[i] = Vec3{};
+                p.w[i] = Vec3{};
                 changed = true;
             }
         } else {
@@ -431,30 +317,29 @@ void Deposition::update_sleep() {
 }
 
 void Deposition::step() {
-    half_kick();
-    drift();
+    integrate_first_half();
     update_neighbors();
     clear_forces();
     wall_forces();
-    pair_forces();
-    gather();
-    half_kick();
+    contact_forces();
+    add_drag();
+    integrate_second_half();
     update_sleep();
     stats_.active_steps += double(active_.size());
-    stats_.pair_steps += double(pairs_.size());
+    stats_.pair_steps += double(contacts_stage_->candidate_pairs());
     ++steps_;
 }
 
 double Deposition::max_speed(std::size_t from) const {
     double v2 = 0;
-    for (std::size_t i = from; i < r_.size(); ++i) v2 = std::max(v2, norm2(v_[i]));
+    for (std::size_t i = from; i < particles_.size(); ++i) v2 = std::max(v2, norm2(particles_.v[i]));
     return std::sqrt(v2);
 }
 
 double Deposition::quantile_speed(std::size_t from, double q) const {
-    if (from >= r_.size()) return 0.0;
-    std::vector<double> v2(r_.size() - from);
-    for (std::size_t i = from; i < r_.size(); ++i) v2[i - from] = norm2(v_[i]);
+    if (from >= particles_.size()) return 0.0;
+    std::vector<double> v2(particles_.size() - from);
+    for (std::size_t i = from; i < particles_.size(); ++i) v2[i - from] = norm2(particles_.v[i]);
     const std::size_t k = static_cast<std::size_t>(q * double(v2.size() - 1));
     std::nth_element(v2.begin(), v2.begin() + k, v2.end());
     return std::sqrt(v2[k]);
@@ -463,21 +348,13 @@ double Deposition::quantile_speed(std::size_t from, double q) const {
 double Deposition::max_contact_speed() const {
     // Spheres touching something; a fine in free fall through a pore is not "unrelaxed packing".
     double v2 = 0;
-    for (std::size_t i = 0; i < r_.size(); ++i) {
-        bool touching = touching_[i] != 0;
-        for (int32_t e = incidence_start_[i]; e < incidence_start_[i + 1] && !touching; ++e)
-            touching = pair_touch_[std::abs(incidence_[e]) - 1] != 0;
-        if (touching) v2 = std::max(v2, norm2(v_[i]));
-    }
+    // touching_ is fresh for the awake spheres; sleepers are at rest.
+    for (const int32_t i : active_)
+        if (touching_[i]) v2 = std::max(v2, norm2(particles_.v[i]));
     return std::sqrt(v2);
 }
 
-double Deposition::kinetic_energy() const {
-    double e = 0;
-    for (std::size_t i = 0; i < r_.size(); ++i)
-        e += 0.5 * mass_[i] * norm2(v_[i]) + 0.5 / inv_inertia_[i] * norm2(w_[i]);
-    return e;
-}
+double Deposition::kinetic_energy() const { return rockdem::kinetic_energy(particles_); }
 
 void Deposition::check_cancel(const CancelFlag* cancel) const {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
@@ -534,14 +411,16 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
         // §2.2 item 7 literally: everybody awake.
         sleeping_enabled_ = false;
         active_.clear();
-        for (std::size_t i = 0; i < r_.size(); ++i) {
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            // A sleeper's force arrays were not cleared while it slept.
+            if (!awake_[i]) particles_.f[i] = particles_.t[i] = Vec3{};
             awake_[i] = 1;
             active_.push_back(static_cast<int32_t>(i));
         }
-        list_valid_ = false;
+        contacts_stage_->invalidate();
     }
     double weight_scale = 0;
-    for (std::size_t i = 0; i < r_.size(); ++i) weight_scale += mass_[i] * g * r_[i];
+    for (std::size_t i = 0; i < particles_.size(); ++i) weight_scale += particles_.mass[i] * g * particles_.radius[i];
     Packing out;
     for (int64_t s = 1;; ++s) {
         step();
@@ -559,11 +438,11 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
     stats_.relax_cpu = double(std::clock() - cpu1) / CLOCKS_PER_SEC;
 
     // Trim at H.
-    out.inserted = static_cast<int64_t>(r_.size());
-    for (std::size_t i = 0; i < r_.size(); ++i)
-        if (x_[i].z + r_[i] <= height_) {
-            out.position.push_back(x_[i]);
-            out.radius.push_back(r_[i]);
+    out.inserted = static_cast<int64_t>(particles_.size());
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+        if (particles_.x[i].z + particles_.radius[i] <= height_) {
+            out.position.push_back(particles_.x[i]);
+            out.radius.push_back(particles_.radius[i]);
         }
     out.steps = steps_;
     out.stats = stats_;

@@ -1,28 +1,34 @@
 #pragma once
 // Dynamic sedimentation (docs/model.md §2.2): batches of spheres fall under gravity into a
-// cylinder, collide through the Hertz–Mindlin kernels of contact/hertz_mindlin.hpp with
-// friction μ_dep, touch the floor and the cylindrical wall, and settle; buried settled spheres
-// sleep; at the end everything is woken and relaxed to rest.
+// cylinder, collide through the loading engine's Hertz–Mindlin contact stage
+// (loading/contact_stage.hpp) with friction μ_dep, touch the floor and the cylindrical wall, and
+// settle; buried settled spheres sleep.
 //
-// Drag γ_g acts on spheres in contact only (see gather()). Batches are inserted just above the
+// It runs on the loading engine's parts: one ParticleState, the velocity-Verlet integrator of
+// dynamics/integrator.hpp (over the awake spheres, orientations not tracked because bonding
+// resets them to identity), the Verlet list and the contact stage. Deposition adds only
+// gravity, the walls, insertion, drag and sleeping.
+//
+// Drag γ_g acts on spheres in contact only (see add_drag()). Batches are inserted just above the
 // local pile surface by default (DepositionControls::insertion), not in the §2.2 slab.
 //
-// Stages of one step (velocity Verlet for x, v, ω; orientations are not tracked because bonding
-// resets them to identity):
-//   half_kick → drift → update_neighbors → clear_forces (gravity, drag) → pair_forces →
-//   wall_forces → gather → half_kick
-// Pair forces are computed per pair into pair-owned slots and gathered per particle in pair
-// order, so the result does not depend on the thread count (and is deterministic per seed).
+// Stages of one step:
+//   half-kick + drift (awake spheres) → neighbours → gravity → walls → contacts → drag →
+//   half-kick (+ finiteness check) → sleep
+// One thread: the contact forces are added in pair order straight into the particle arrays,
+// so the result is deterministic per seed and independent of the thread count.
 //
 // Only the "active window" enters the neighbour search: every awake sphere plus sleeping spheres
 // whose top lies above the lowest awake bottom minus the skin. Deeper sleepers cannot be reached
 // before the next rebuild, and pairs of two sleepers are dropped (both are frozen).
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
-#include "neighbor/hierarchical_grid.hpp"
+#include "dynamics/particle_state.hpp"
+#include "loading/contact_stage.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/vec3.hpp"
@@ -109,24 +115,31 @@ public:
     double dt() const { return dt_; }
     /// Inserts the next batch without stepping (run() calls it; public for tests).
     void insert_batch();
-    const std::vector<Vec3>& positions() const { return x_; }
-    const std::vector<double>& radii() const { return r_; }
-    int64_t neighbor_builds() const { return builds_; }
+    const std::vector<Vec3>& positions() const { return particles_.x; }
+    const std::vector<double>& radii() const { return particles_.radius; }
+    /// The spheres as the integrator sees them (for tests of the shared stages).
+    ParticleState& particles() { return particles_; }
+    int64_t neighbor_builds() const { return contacts_stage_->builds(); }
+    /// Advances one step of the §2.2 dynamics without inserting (run() calls it; public for tests).
+    void step();
+    /// Places one awake sphere at rest at `x` (tests of the shared stages); returns its id.
+    int32_t place_sphere(const Vec3& x, double radius);
+    /// Gravity on (default) or off (for closed-form tests of the contact path).
+    void set_gravity(bool on) { gravity_on_ = on; }
 
 private:
     void insert_on_surface(const std::vector<double>& radii);  ///< surface insertion (see controls)
     void insert_in_slab(const std::vector<double>& radii);     ///< §2.2 item 3
     void append_sphere(const Vec3& p, double r);
     double pile_top() const;  ///< 95th percentile of z + R, 0 for an empty container
-    void step();
-    void half_kick();
-    void drift();
+    void integrate_first_half();
     void update_neighbors();
     void rebuild_neighbors();
-    void clear_forces();
-    void pair_forces();
+    void clear_forces();   ///< gravity on the awake spheres
     void wall_forces();
-    void gather();
+    void contact_forces();
+    void add_drag();
+    void integrate_second_half();
     void update_sleep();
     double max_speed(std::size_t from) const;
     double quantile_speed(std::size_t from, double q) const;  ///< q-quantile of |v|, spheres from..end
@@ -142,31 +155,22 @@ private:
     double dt_ = 0, wall_radius_ = 0, height_ = 0, r_max_ = 0, z_top_ = 0;
 
     // Particle state (dense ids in insertion order).
-    std::vector<Vec3> x_, v_, w_, f_, t_, x_build_;
-    std::vector<double> r_, mass_, inv_mass_, inv_inertia_;
+    ParticleState particles_;
     std::vector<uint8_t> awake_;
     std::vector<int32_t> active_;  ///< ids of awake spheres, ascending
     std::vector<int32_t> slow_steps_;
-    std::vector<uint8_t> touching_;  ///< touched a wall this step (drag applies)
+    std::vector<uint8_t> touching_;  ///< touched a sphere or a wall this step (drag applies)
     std::vector<uint8_t> landed_;    ///< has touched a sphere or a wall since insertion
     std::vector<Vec3> floor_spring_, wall_spring_;
     std::size_t batch_begin_ = 0;  ///< first id of the current batch
     std::vector<double> deferred_;  ///< radii that found no room in the last surface layer
     bool sleeping_enabled_ = true;
+    bool gravity_on_ = true;
 
-    // Neighbour list over the active window, in global ids, sorted by (i, j).
-    HierarchicalGrid grid_;
+    // The contact stage of the loading phase, over the active window (ascending global ids).
+    std::unique_ptr<ContactStage> contacts_stage_;
     std::vector<int32_t> window_;
-    std::vector<Vec3> window_x_;
-    std::vector<double> window_r_;
-    std::vector<CandidatePair> window_pairs_, pairs_, previous_pairs_;
-    std::vector<contact::PairCoefficients> coeff_;
-    std::vector<Vec3> spring_, pair_force_, pair_torque_i_, pair_torque_j_;
-    std::vector<uint8_t> pair_touch_;
-    std::vector<int32_t> incidence_start_, incidence_;  ///< CSR: per particle, signed pair slots
-    bool list_valid_ = false;
     int64_t steps_ = 0;
-    int64_t builds_ = 0;
     DepositionStats stats_;
 };
 
