@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
         else if (k == "--drop-max") ctl.drop_max = std::atof(v);
         else if (k == "--rest") ctl.batch_rest_speed = std::atof(v);
         else if (k == "--sleep-speed") ctl.sleep_speed = std::atof(v);
+        else if (k == "--sleep-depth") ctl.sleep_depth_in_rmax = std::atof(v);
+        else if (k == "--skin") ctl.skin = std::atof(v);
         else if (k == "--relax-cap") ctl.max_relax_steps = std::atoll(v);
         else if (k == "--wake") ctl.relax_wakes_sleepers = std::atoi(v) != 0;
         else if (k == "--batch-cap") ctl.max_batch_steps = std::atoll(v);
@@ -121,10 +123,7 @@ int main(int argc, char** argv) {
         }
     }
     if (deposition_only) {
-        ContactParams c;
-        c.friction = sp.deposition.friction;
-        c.damping = 25.0;
-        Deposition d(sp, c, seed, ctl);
+        Deposition d(sp, deposition_contact_params(sp), seed, ctl);
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
         double shown = -1;

@@ -77,14 +77,17 @@ inline PairCoefficients wall_coefficients(double youngs_modulus, double poisson,
 }
 
 /// Viscoelastic Hertz normal force (§4.2); max{0,…} forbids attraction at the end of a collision.
-inline double hertz_normal_force(double k_n, double damping, double xi, double xi_dot) {
-    const double sqrt_xi = std::sqrt(xi);
+inline double hertz_normal_force(double k_n, double damping, double xi, double sqrt_xi, double xi_dot) {
     return std::max(0.0, k_n * sqrt_xi * (xi + damping * xi_dot));
+}
+inline double hertz_normal_force(double k_n, double damping, double xi, double xi_dot) {
+    return hertz_normal_force(k_n, damping, xi, std::sqrt(xi), xi_dot);
 }
 
 /// Mindlin spring with Luding rotation and Coulomb limit (§4.3). `v_c` is the relative velocity
-/// of the contact points (j relative to i), `n` the contact normal. Returns F_t acting on j.
-inline Vec3 mindlin_tangential_force(const PairCoefficients& c, double xi, double normal_force,
+/// of the contact points (j relative to i), `n` the contact normal, `sqrt_xi` = √ξ (computed once
+/// for both forces). Returns F_t acting on j.
+inline Vec3 mindlin_tangential_force(const PairCoefficients& c, double sqrt_xi, double normal_force,
                                      const Vec3& n, const Vec3& v_c, double dt, Vec3& spring,
                                      bool& sliding) {
     const Vec3 v_t = v_c - dot(v_c, n) * n;
@@ -95,7 +98,7 @@ inline Vec3 mindlin_tangential_force(const PairCoefficients& c, double xi, doubl
     const double len_new2 = norm2(s);
     if (len_new2 > 0.0) s *= std::sqrt(len_old2 / len_new2);
     s += dt * v_t;
-    const double k_t = c.k_t * std::sqrt(xi);
+    const double k_t = c.k_t * sqrt_xi;
     Vec3 f_t = -k_t * s;
     const double limit = c.friction * normal_force;
     const double f_t2 = norm2(f_t);
@@ -125,10 +128,11 @@ inline bool sphere_sphere_contact(const PairCoefficients& c, const Vec3& x_i, co
     const double xi = reach - dist;
     const Vec3 dv = v_j - v_i;
     const double xi_dot = -dot(n, dv);
-    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, xi_dot);
+    const double sqrt_xi = std::sqrt(xi);
+    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, sqrt_xi, xi_dot);
     const Vec3 v_c = dv - cross(c.r_i * w_i + c.r_j * w_j, n);
     bool sliding = false;
-    const Vec3 f_t = mindlin_tangential_force(c, xi, f_n, n, v_c, dt, spring, sliding);
+    const Vec3 f_t = mindlin_tangential_force(c, sqrt_xi, f_n, n, v_c, dt, spring, sliding);
     out.force_on_j = f_n * n + f_t;
     out.torque_j = cross(-c.r_j * n, f_t);
     out.torque_i = cross(c.r_i * n, -f_t);
@@ -149,10 +153,11 @@ inline bool sphere_wall_contact(const PairCoefficients& c, double xi, const Vec3
     }
     // Treat the wall as body j with v_j = ω_j = 0.
     const double xi_dot = dot(n, v_i);
-    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, xi_dot);
+    const double sqrt_xi = std::sqrt(xi);
+    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, sqrt_xi, xi_dot);
     const Vec3 v_c = -v_i - cross(c.r_i * w_i, n);
     bool sliding = false;
-    const Vec3 f_t = mindlin_tangential_force(c, xi, f_n, n, v_c, dt, spring, sliding);  // on the wall
+    const Vec3 f_t = mindlin_tangential_force(c, sqrt_xi, f_n, n, v_c, dt, spring, sliding);  // on the wall
     out.force_on_j = -(f_n * n + f_t);
     out.torque_i = cross(c.r_i * n, -f_t);
     out.torque_j = Vec3{};

@@ -20,6 +20,23 @@ constexpr double kHertzTimeFactor = 2.9432;  // t_c = k ξ_max / v, k = 4/5·B(2
 
 }  // namespace
 
+ContactParams deposition_contact_params(const SampleParams& sample) {
+    // Deposition contacts use the §4 material with the deposition friction μ_dep and the
+    // dissipative constant calibrated as §4.2 asks: A = 25 τ0 gives e ≈ 0.5 for a head-on
+    // collision of two R̄ = 5 spheres at 1e-3 R_min/τ0 (tests/engine/contact; A = 10 gives 0.73,
+    // and the piles then take several times longer to come to rest).
+    // The grain stiffness is pinned at E_p = E_b = 1 here, not taken from the loading's
+    // calibrated contacts.youngs_modulus (README "Calibration"): the deposition only needs a
+    // packing with small overlaps (§2.2: ≈ 0.6 % strain at the bottom), A = 25 was calibrated for
+    // this stiffness, and a 20× stiffer contact would cut Δt_dep by 20^(2/5) ≈ 3.3 for the same
+    // geometry. The packing is bonded stress-free (§2.3), so its overlaps do not enter the solid.
+    ContactParams contacts;
+    contacts.youngs_modulus = 1.0;
+    contacts.friction = sample.deposition.friction;
+    contacts.damping = 25.0;
+    return contacts;
+}
+
 Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts, uint64_t seed,
                        DepositionControls controls)
     : sample_(sample), contacts_(contacts), ctl_(controls), radii_(sample), rng_(seed) {
@@ -106,6 +123,9 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
         cols[column(particles_.x[i].x) * nc + column(particles_.x[i].y)].push_back(static_cast<int32_t>(i));
     };
     for (std::size_t i = 0; i < particles_.size(); ++i) add(pile, i);
+    // Highest top first, so that hit_height stops at the first sphere too low to matter.
+    auto top = [&](int32_t j) { return particles_.x[j].z + particles_.radius[j]; };
+    for (auto& col : pile) std::sort(col.begin(), col.end(), [&](int32_t a, int32_t b) { return top(a) > top(b); });
     // Height at which a sphere of radius r at (x, y) first touches a sphere of `cols` falling
     // straight down (the floor: z = r).
     auto hit_height = [&](const std::vector<std::vector<int32_t>>& cols, const Vec3& p, double r) {
@@ -114,6 +134,9 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
         for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
             for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
                 for (int32_t j : cols[a * nc + b]) {
+                    // z_j + √h2 ≤ z_j + R_j + r: this and every lower top stay below z_hit (the
+                    // margin covers the rounding of the two sums).
+                    if (top(j) + r < z_hit - 1e-9) break;
                     const double dx = particles_.x[j].x - p.x, dy = particles_.x[j].y - p.y, s = r + particles_.radius[j];
                     const double h2 = s * s - dx * dx - dy * dy;
                     if (h2 > 0) z_hit = std::max(z_hit, particles_.x[j].z + std::sqrt(h2));
@@ -215,13 +238,37 @@ void Deposition::update_neighbors() {
 void Deposition::rebuild_neighbors() {
     const ParticleState& p = particles_;
     const std::size_t n = p.size();
-    // The active window: awake spheres and whatever they can reach before the next rebuild.
-    double z_cut = 1e300;
-    for (int32_t i : active_) z_cut = std::min(z_cut, p.x[i].z - p.radius[i]);
-    z_cut -= ctl_.skin;
+    // The active window: awake spheres and the sleepers they can reach before the next rebuild.
+    // Two spheres within R_i + R_j + skin ≤ 2 R_max + skin of each other lie in the same or
+    // neighbouring cells of that edge, so the sleepers of the cells next to an awake sphere's
+    // are all that can pair with it. (A band below the lowest awake sphere would do too, but one
+    // rattler near the floor then puts the whole pile into every rebuild.)
+    const double cell = 2.0 * r_max_ + ctl_.skin;
+    double z_max = 0;
+    for (std::size_t i = 0; i < n; ++i) z_max = std::max(z_max, p.x[i].z);
+    const int nxy = static_cast<int>(std::ceil(2.0 * wall_radius_ / cell)) + 1;
+    const int nz = static_cast<int>(std::ceil(z_max / cell)) + 1;
+    // Clamping is monotone and 1-Lipschitz in cells: spheres outside the box (pressed into a
+    // wall) still land next to their neighbours.
+    auto coord = [&](double c, double lo, int count) {
+        return std::clamp(static_cast<int>(std::floor((c - lo) / cell)), 0, count - 1);
+    };
+    auto cell_of = [&](const Vec3& x) {
+        return (std::size_t(coord(x.z, 0.0, nz)) * nxy + coord(x.y, -wall_radius_, nxy)) * nxy +
+               coord(x.x, -wall_radius_, nxy);
+    };
+    near_awake_.assign(std::size_t(nxy) * nxy * nz, 0);
+    for (const int32_t i : active_) {
+        const int cx = coord(p.x[i].x, -wall_radius_, nxy), cy = coord(p.x[i].y, -wall_radius_, nxy),
+                  cz = coord(p.x[i].z, 0.0, nz);
+        for (int c = std::max(cz - 1, 0); c <= std::min(cz + 1, nz - 1); ++c)
+            for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nxy - 1); ++b)
+                for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nxy - 1); ++a)
+                    near_awake_[(std::size_t(c) * nxy + b) * nxy + a] = 1;
+    }
     window_.clear();
     for (std::size_t i = 0; i < n; ++i)
-        if (awake_[i] || p.x[i].z + p.radius[i] >= z_cut) window_.push_back(static_cast<int32_t>(i));
+        if (awake_[i] || near_awake_[cell_of(p.x[i])]) window_.push_back(static_cast<int32_t>(i));
     contacts_stage_->rebuild(p, window_, awake_);
 }
 
@@ -243,13 +290,14 @@ void Deposition::wall_forces() {
         const double r = p.radius[i];
         const Vec3& x = p.x[i];
         const double xi_floor = r - x.z;
-        const double rho = std::sqrt(x.x * x.x + x.y * x.y);
-        const double xi_wall = rho + r - wall_radius_;
-        if (xi_floor <= 0 && xi_wall <= 0) {
+        const double rho2 = x.x * x.x + x.y * x.y, reach = wall_radius_ - r;
+        if (xi_floor <= 0 && rho2 <= reach * reach) {  // touches neither (most spheres): no sqrt
             floor_spring_[i] = Vec3{};
             wall_spring_[i] = Vec3{};
             continue;
         }
+        const double rho = std::sqrt(rho2);
+        const double xi_wall = rho + r - wall_radius_;
         const contact::PairCoefficients wc = contact::wall_coefficients(c.youngs_modulus, c.poisson, c.damping, mu, r);
         auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
             contact::ContactForce cf;

@@ -103,6 +103,9 @@ struct Packing {
     DepositionStats stats;
 };
 
+/// The contact material of the deposition (E_p = E_b, A = 25 τ0, friction μ_dep; why in the .cpp).
+ContactParams deposition_contact_params(const SampleParams& sample);
+
 class Deposition {
 public:
     /// Validates the parameters (std::invalid_argument naming the field).
@@ -170,6 +173,7 @@ private:
     // The contact stage of the loading phase, over the active window (ascending global ids).
     std::unique_ptr<ContactStage> contacts_stage_;
     std::vector<int32_t> window_;
+    std::vector<uint8_t> near_awake_;  ///< per cell of edge 2 R_max + skin: next to an awake sphere
     int64_t steps_ = 0;
     DepositionStats stats_;
 };

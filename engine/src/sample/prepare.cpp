@@ -8,31 +8,13 @@
 
 namespace rockdem {
 
-namespace {
-constexpr double kDepositionDamping = 25.0;
-constexpr double kDepositionYoungsModulus = 1.0;
-}  // namespace
-
 Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed, const ProgressFn& progress,
                       const CancelFlag* cancel) {
     const auto start = std::chrono::steady_clock::now();
     if (sample.deposition.method != "dynamic")
         throw std::invalid_argument("sample.deposition.method = \"" + sample.deposition.method +
                                     "\" is not available (valid: \"dynamic\")");
-    // Deposition contacts use the §4 material with the deposition friction μ_dep and the
-    // dissipative constant calibrated as §4.2 asks: A = 25 τ0 gives e ≈ 0.5 for a head-on
-    // collision of two R̄ = 5 spheres at 1e-3 R_min/τ0 (tests/engine/contact; A = 10 gives 0.73,
-    // and the piles then take several times longer to come to rest).
-    // The grain stiffness is pinned at E_p = E_b = 1 here, not taken from the loading's
-    // calibrated contacts.youngs_modulus (README "Calibration"): the deposition only needs a
-    // packing with small overlaps (§2.2: ≈ 0.6 % strain at the bottom), A = 25 was calibrated for
-    // this stiffness, and a 20× stiffer contact would cut Δt_dep by 20^(2/5) ≈ 3.3 for the same
-    // geometry. The packing is bonded stress-free (§2.3), so its overlaps do not enter the solid.
-    ContactParams contacts;
-    contacts.youngs_modulus = kDepositionYoungsModulus;
-    contacts.friction = sample.deposition.friction;
-    contacts.damping = kDepositionDamping;
-    Deposition deposition(sample, contacts, seed);
+    Deposition deposition(sample, deposition_contact_params(sample), seed);
     auto on_step = [&](int64_t step, double fraction) {
         if (progress) progress(Progress{Phase::preparing, step, 0.0, fraction});
     };
