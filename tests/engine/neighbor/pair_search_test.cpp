@@ -157,3 +157,39 @@ TEST_CASE("hierarchical grid output does not depend on the thread count", "[engi
     CHECK(multi == single);
     CHECK(multi == brute_pairs);
 }
+
+TEST_CASE("Verlet list window form lists exactly the in-reach pairs of the window with a moving member",
+          "[engine][neighbor]") {
+    // The deposition's form (sleeping spheres are frozen): search a window of the particles and
+    // keep only pairs with a moving member; ids stay those of the full arrays.
+    const Cloud c = random_cloud(1500, 0.35, 17);
+    const double skin = 0.7;
+    std::vector<uint8_t> moving(c.x.size(), 0);
+    std::vector<int32_t> window, movers;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        if (i % 3 == 0) {
+            moving[i] = 1;
+            movers.push_back(static_cast<int32_t>(i));
+        }
+        if (i % 3 != 2 || i % 7 == 0) window.push_back(static_cast<int32_t>(i));
+    }
+    VerletList list(std::make_unique<HierarchicalGrid>(), skin);
+    REQUIRE(list.needs_rebuild(c.x, movers));
+    list.rebuild(c.x, c.r, window, moving);
+    BruteForceSearch brute;
+    std::vector<CandidatePair> all;
+    brute.find(c.x, c.r, skin, {}, all);
+    std::vector<uint8_t> in_window(c.x.size(), 0);
+    for (int32_t i : window) in_window[i] = 1;
+    std::vector<CandidatePair> expected;
+    for (const auto& p : all)
+        if (in_window[p.i] && in_window[p.j] && (moving[p.i] || moving[p.j])) expected.push_back(p);
+    REQUIRE(expected.size() > 100);
+    CHECK(std::vector<CandidatePair>(list.pairs().begin(), list.pairs().end()) == expected);
+    // Only movers are watched: a non-mover far off does not trigger a rebuild, a mover does.
+    Cloud moved = c;
+    moved.x[1] += Vec3{10 * skin, 0, 0};
+    CHECK_FALSE(list.needs_rebuild(moved.x, movers));
+    moved.x[3] += Vec3{0.51 * skin, 0, 0};
+    CHECK(list.needs_rebuild(moved.x, movers));
+}

@@ -79,7 +79,7 @@ TEST_CASE("deposition contacts: an elastic head-on collision lasts the closed-fo
     CHECK(col.restitution == Approx(1.0).epsilon(0.005));
 }
 
-TEST_CASE("deposition contacts: the contact time scales as v^(-1/5) and E^(-2/5) as Hertz says",
+TEST_CASE("deposition contacts: the contact time follows Hertz for a faster impact and for a stiffer grain",
           "[engine][sample][deposition][contact]") {
     // A stiffer grain and a faster impact, against the same closed form: a contact stage with a
     // different force law (a linear spring, a wrong prefactor) fails at least one of them.
