@@ -50,7 +50,11 @@ struct DepositionControls {
     Insertion insertion = Insertion::surface;
     double drop_min = 0.5;              ///< δ range in R_min (surface insertion)
     double drop_max = 5.0;
-    double skin = 1.5;                  ///< Verlet skin in R_min (large: spheres fall far between rebuilds)
+    /// Verlet skin in R_min. Large: spheres fall far between rebuilds, and most listed pairs
+    /// touch anyway. It changes only the cost, never the result (the touching pairs and their
+    /// order are the same): at N = 20000 3.0 took 6 % less CPU than 1.5 (half the rebuilds,
+    /// 26 % more listed pairs); 0.6 and 1.0 were slower at N = 2000.
+    double skin = 3.0;
     /// Next batch when 90 % of the last batch move slower than this. Not max|v| < 1e-4 (§2.2
     /// item 5): with 1:20 radii single fines keep trickling down pores and along the wall, and
     /// the slow tail of the settling (q90 from 1e-3 to 1e-4) costs as many steps as the fall.
