@@ -5,6 +5,7 @@
 //       per second and the time per stage.
 //   bench_loading ... --run [--curve out.csv]
 //       runs to failure and prints first-break strain, breaks, peak, bursts (t_c = 25 steps).
+//   --reference-beams times the scalar reference beam kernel instead of the batched one.
 //   Physics switches for sensitivity runs: --dt X | --dt-auto, --rate X, --ramp S, --max-strain X,
 //   --tension-only, --beta X, --friction X.
 // Without --file the peer sample closest to N is used (bench/peer_samples.hpp: tests/data holds
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
     int particles = 2000, threads = 1;
     long steps = 2000;
     bool run = false;
+    BenchOptions options;
     std::string file, beams_file, curve_file, peer_dir;
     RunConfig config;
     for (int k = 1; k < argc; ++k) {
@@ -138,6 +140,7 @@ int main(int argc, char** argv) {
         else if (a == "--beams-file") beams_file = next();
         else if (a == "--peer-dir") peer_dir = next();
         else if (a == "--run") run = true;
+        else if (a == "--reference-beams") options.reference_beam_kernel = true;
         else if (a == "--curve") curve_file = next();
         else if (a == "--dt") config.loading.dt = std::stod(next());
         else if (a == "--rate") config.loading.strain_rate_per_step = std::stod(next());
@@ -164,7 +167,8 @@ int main(int argc, char** argv) {
                 stable_time_step(sample, config.beams, config.contacts),
                 estimated_wave_speed(sample, config.beams, config.sample.density));
     if (!run) {
-        const BenchResult b = bench_loading(sample, config, steps);
+        const BenchResult b = bench_loading(sample, config, steps, options);
+        std::printf("beam kernel: %s\n", b.beam_kernel.c_str());
         const double cpu = b.cpu_seconds;
         std::printf("threads %d, %lld steps: %.3f s, %.3f M particle-steps/s, %.1f us/step\n", b.threads,
                     static_cast<long long>(b.steps), b.seconds, b.particle_steps_per_second / 1e6,

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git curl
-  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libxsimd-dev
   libsqlite3-dev sqlite3
   libcpp-httplib-dev nlohmann-json3-dev
   catch2

@@ -15,6 +15,11 @@ target_include_directories(rockdem_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OpenMP for the deposition force loop and the neighbour search (deterministic per thread count).
 find_package(OpenMP REQUIRED)
+# xsimd (Debian libxsimd-dev, header-only) for the batched beam kernel; its vector width follows
+# the compile target. Its CMake target would add an `xtl` link dependency that only its optional
+# xtensor interop needs, so only the headers are used.
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
+target_include_directories(rockdem_engine SYSTEM PUBLIC ${XSIMD_INCLUDE_DIR})
 target_link_libraries(rockdem_engine PUBLIC Threads::Threads OpenMP::OpenMP_CXX
                       PRIVATE Eigen3::Eigen rockdem_engine_cgal)
 # Version, commit and build flags: a generated header only src/version.cpp includes.

@@ -75,6 +75,7 @@ int bench_command(const Args& args) {
             {"prepare_seconds", prepare_seconds}, {"sample_reused", reused},
             {"cpu_seconds", r.cpu_seconds}, {"particle_steps_per_cpu_second", per_cpu_second},
             {"thread_cpu_seconds", r.thread_cpu_seconds}, {"state_hash", hash},
+            {"beam_kernel", r.beam_kernel},
             {"stages", {{"integrate", st.integrate}, {"neighbors", st.neighbors}, {"beams", st.beams},
                         {"contacts", st.contacts}, {"boundary", st.boundary}, {"events", st.events},
                         {"serial", st.serial}}}};
@@ -85,7 +86,8 @@ int bench_command(const Args& args) {
                 static_cast<long long>(r.beams), r.threads, static_cast<long long>(r.steps));
     std::printf("sample %s in %.2f s\n", config.sample.file.empty() ? (reused ? "reused" : "prepared") : "loaded",
                 prepare_seconds);
-    std::printf("loading: %.3f s, %.3g particle-steps/s\n", r.seconds, r.particle_steps_per_second);
+    std::printf("loading: %.3f s, %.3g particle-steps/s (beam kernel %s)\n", r.seconds, r.particle_steps_per_second,
+                r.beam_kernel.c_str());
     std::printf("CPU: %.3f s (%.2f cores busy), %.3g particle-steps per CPU-second; state hash %s\n", r.cpu_seconds,
                 r.seconds > 0 ? r.cpu_seconds / r.seconds : 0.0, per_cpu_second, hash);
     const double total = st.integrate + st.neighbors + st.beams + st.contacts + st.boundary + st.events;

@@ -133,10 +133,15 @@ struct BenchResult {
     uint64_t state_hash = 0;
     /// CPU seconds of each OpenMP thread inside the step's force + second-kick region.
     std::vector<double> thread_cpu_seconds;
+    std::string beam_kernel;  ///< "batched <arch> x<width>" or "reference"
+};
+
+struct BenchOptions {
+    bool reference_beam_kernel = false;  ///< time the scalar reference beam kernel instead
 };
 
 /// Times `steps` loading steps (breaking on, from the intact sample).
-BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps);
+BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps, BenchOptions options = {});
 
 /// The stable Δt bound of §5.4 for this sample (C = 0.3), for density ρ = 1 (it scales with √ρ).
 double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);

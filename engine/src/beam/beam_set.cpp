@@ -19,7 +19,8 @@ BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams&
     const bool timoshenko = params.theory == BeamTheory::timoshenko;
     slot_of_bond_.assign(nb, kPassive);
     xi0_.assign(nb, 0.0);
-    beams_.reserve(nb);
+    std::vector<BeamRecord> beams;
+    beams.reserve(nb);
     std::vector<int32_t> degree(n + 1, 0);
     for (std::size_t b = 0; b < nb; ++b) {
         const Bond& bond = sample.bonds[b];
@@ -45,13 +46,24 @@ BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams&
         r.L0 = L0;
         r.k = beam_stiffness(r_b, L0, params.youngs_modulus, params.poisson, timoshenko);
         r.frame = beam_frame(p.x[i], p.x[j], p.rot[i], p.rot[j]);
-        beams_.push_back(r);
+        beams.push_back(r);
     }
     // Sorted by first particle: consecutive beams then read nearby particle data.
-    std::sort(beams_.begin(), beams_.end(), [](const BeamRecord& a, const BeamRecord& b) {
+    std::sort(beams.begin(), beams.end(), [](const BeamRecord& a, const BeamRecord& b) {
         return a.i != b.i ? a.i < b.i : a.j < b.j;
     });
-    for (std::size_t s = 0; s < beams_.size(); ++s) slot_of_bond_[beams_[s].bond] = static_cast<int32_t>(s);
+    size_ = beams.size();
+    stride_ = size_ + kBeamPadding;
+    // Padding entries are a zero beam between particle 0 and itself: loadable, never accumulated.
+    i_.assign(stride_, 0);
+    j_.assign(stride_, 0);
+    hot_.assign(static_cast<std::size_t>(kColumns) * stride_, 0.0);
+    bond_.assign(size_, 0);
+    clamped_.assign(size_, 0);
+    for (std::size_t s = 0; s < size_; ++s) {
+        store(s, beams[s]);
+        slot_of_bond_[beams[s].bond] = static_cast<int32_t>(s);
+    }
 
     partner_offset_.assign(n + 1, 0);
     for (std::size_t q = 0; q < n; ++q) partner_offset_[q + 1] = partner_offset_[q] + degree[q];
@@ -91,17 +103,85 @@ std::vector<std::pair<int32_t, int32_t>> BeamSet::intact_pairs() const {
     return out;
 }
 
+void BeamSet::store(std::size_t s, const BeamRecord& r) {
+    i_[s] = r.i;
+    j_[s] = r.j;
+    bond_[s] = r.bond;
+    clamped_[s] = r.clamped_end ? 1 : 0;
+    col(kL0)[s] = r.L0;
+    col(kKa)[s] = r.k.k_a;
+    col(kKb4)[s] = r.k.kb4;
+    col(kKb2)[s] = r.k.kb2;
+    col(kKs6)[s] = r.k.ks6;
+    col(kKt)[s] = r.k.k_t;
+    const Vec3* v[4] = {&r.frame.a_i, &r.frame.a_j, &r.frame.b_i, &r.frame.b_j};
+    for (int e = 0; e < 4; ++e)
+        for (int c = 0; c < 3; ++c) col(kAi + 3 * e + c)[s] = (*v[e])[c];
+}
+
+void BeamSet::move_slot(std::size_t to, std::size_t from) {
+    i_[to] = i_[from];
+    j_[to] = j_[from];
+    bond_[to] = bond_[from];
+    clamped_[to] = clamped_[from];
+    for (int c = 0; c < kColumns; ++c) col(c)[to] = col(c)[from];
+}
+
+BeamStiffness BeamSet::stiffness(std::size_t s) const {
+    return {col(kKa)[s], col(kKb4)[s], col(kKb2)[s], col(kKs6)[s], col(kKt)[s]};
+}
+
+BeamFrame BeamSet::frame(std::size_t s) const {
+    auto v = [&](int c) { return Vec3{col(c)[s], col(c + 1)[s], col(c + 2)[s]}; };
+    return {v(kAi), v(kAj), v(kBi), v(kBj)};
+}
+
+BeamRecord BeamSet::record(std::size_t s) const {
+    BeamRecord r;
+    r.i = i_[s];
+    r.j = j_[s];
+    r.bond = bond_[s];
+    r.clamped_end = clamped_[s] != 0;
+    r.L0 = col(kL0)[s];
+    r.k = stiffness(s);
+    r.frame = frame(s);
+    return r;
+}
+
+BeamColumns BeamSet::columns() const {
+    BeamColumns c;
+    c.i = i_.data();
+    c.j = j_.data();
+    c.L0 = col(kL0);
+    c.k_a = col(kKa);
+    c.kb4 = col(kKb4);
+    c.kb2 = col(kKb2);
+    c.ks6 = col(kKs6);
+    c.k_t = col(kKt);
+    for (int k = 0; k < 3; ++k) {
+        c.a_i[k] = col(kAi + k);
+        c.a_j[k] = col(kAj + k);
+        c.b_i[k] = col(kBi + k);
+        c.b_j[k] = col(kBj + k);
+    }
+    return c;
+}
+
 void BeamSet::remove(std::span<int32_t> slots) {
     // Highest slot first, so a swapped-in beam is never one that is still to be removed.
     std::sort(slots.begin(), slots.end(), std::greater<>());
     for (const int32_t s : slots) {
-        slot_of_bond_[beams_[s].bond] = kBroken;
-        const int32_t last = static_cast<int32_t>(beams_.size()) - 1;
-        if (s != last) {
-            beams_[s] = beams_[last];
-            slot_of_bond_[beams_[s].bond] = s;
+        slot_of_bond_[bond_[s]] = kBroken;
+        const std::size_t last = size_ - 1;
+        if (static_cast<std::size_t>(s) != last) {
+            move_slot(static_cast<std::size_t>(s), last);
+            slot_of_bond_[bond_[s]] = s;
         }
-        beams_.pop_back();
+        // The vacated slot becomes padding again (a zero beam 0–0), so full-width loads past
+        // the end stay harmless.
+        i_[last] = j_[last] = 0;
+        for (int c = 0; c < kColumns; ++c) col(c)[last] = 0.0;
+        --size_;
         ++broken_;
     }
 }

@@ -1,10 +1,17 @@
 #pragma once
-// The intact beams as one dense array (docs/model.md §3.1–§3.4 constants precomputed per beam),
-// plus the bookkeeping that outlives a beam: which sample bond sits in which slot, each
-// particle's bonded partners and each bond's initial overlap ξ0 (§2.3 item 5, §4.1).
-// Broken beams are swap-removed after the force loop; `slot_of_bond` is the back-reference
-// that the swap fixes up, and the record keeps its original bond id for the events.
+// The intact beams (docs/model.md §3.1–§3.4 constants precomputed per beam), plus the bookkeeping
+// that outlives a beam: which sample bond sits in which slot, each particle's bonded partners and
+// each bond's initial overlap ξ0 (§2.3 item 5, §4.1).
+//
+// Storage is a structure of arrays. The hot fields that the beam kernel reads every step (i, j,
+// L0, the five stiffnesses, the twelve frame components) are one column each, so a batch of
+// consecutive beams is one contiguous load per field; the cold fields (bond id, clamp flag) are
+// read only on a break and sit in their own columns. Every column is padded past the last beam
+// (`kBeamPadding` entries, i = j = 0), so a batch starting at any slot may load a full vector.
+// Broken beams are swap-removed after the force loop; `slot_of_bond` is the back-reference that
+// the swap fixes up.
 #include <cstdint>
+#include <iterator>
 #include <span>
 #include <utility>
 #include <vector>
@@ -16,7 +23,7 @@
 
 namespace rockdem {
 
-/// One intact, evaluated beam. 168 bytes.
+/// One intact, evaluated beam as a plain value (assembled from the columns on request).
 struct BeamRecord {
     int32_t i = 0, j = 0;       ///< particles, i < j
     int32_t bond = 0;           ///< index into Sample::bonds (the event's beam id)
@@ -28,6 +35,59 @@ struct BeamRecord {
 
 enum class BondStatus : uint8_t { none, intact, broken };
 
+/// Entries past the last beam in every column: the widest vector batch (8 doubles) minus one.
+inline constexpr std::size_t kBeamPadding = 8;
+
+/// Read-only pointers to the hot columns, for the beam kernels. Index s < size() + kBeamPadding.
+struct BeamColumns {
+    const int32_t* i = nullptr;
+    const int32_t* j = nullptr;
+    const double* L0 = nullptr;
+    const double *k_a = nullptr, *kb4 = nullptr, *kb2 = nullptr, *ks6 = nullptr, *k_t = nullptr;
+    const double* a_i[3] = {};  ///< frame.a_i.x, .y, .z
+    const double* a_j[3] = {};
+    const double* b_i[3] = {};
+    const double* b_j[3] = {};
+};
+
+class BeamSet;
+
+/// The active beams as a range of BeamRecord values (`for (const BeamRecord& r : set.active())`,
+/// `set.active()[s].bond`, `.size()`).
+class BeamRange {
+public:
+    class iterator {
+    public:
+        using iterator_category = std::input_iterator_tag;
+        using value_type = BeamRecord;
+        using difference_type = std::ptrdiff_t;
+        using pointer = void;
+        using reference = BeamRecord;
+        iterator(const BeamSet* set, std::size_t s) : set_(set), s_(s) {}
+        BeamRecord operator*() const;
+        iterator& operator++() {
+            ++s_;
+            return *this;
+        }
+        bool operator==(const iterator& o) const { return s_ == o.s_; }
+        bool operator!=(const iterator& o) const { return s_ != o.s_; }
+
+    private:
+        const BeamSet* set_;
+        std::size_t s_;
+    };
+    BeamRange(const BeamSet* set, std::size_t size) : set_(set), size_(size) {}
+    std::size_t size() const { return size_; }
+    bool empty() const { return size_ == 0; }
+    BeamRecord operator[](std::size_t s) const;
+    iterator begin() const { return {set_, 0}; }
+    iterator end() const { return {set_, size_}; }
+
+private:
+    const BeamSet* set_;
+    std::size_t size_;
+};
+
 class BeamSet {
 public:
     /// Bonds of `sample` with the particles' current rotations as the bonding frames.
@@ -35,7 +95,21 @@ public:
     /// evaluated. Throws std::invalid_argument for bad ids or zero rest length.
     BeamSet(const Sample& sample, const ParticleState& particles, const BeamParams& params);
 
-    std::span<const BeamRecord> active() const { return beams_; }
+    /// Evaluated (intact, not clamp–clamp) beams by slot, sorted by (i, j) at construction.
+    BeamRange active() const { return {this, size_}; }
+    std::size_t size() const { return size_; }
+    /// Slot accessors (s < size()).
+    int32_t i(std::size_t s) const { return i_[s]; }
+    int32_t j(std::size_t s) const { return j_[s]; }
+    int32_t bond(std::size_t s) const { return bond_[s]; }
+    bool clamped_end(std::size_t s) const { return clamped_[s] != 0; }
+    double rest_length(std::size_t s) const { return col(kL0)[s]; }
+    BeamStiffness stiffness(std::size_t s) const;
+    BeamFrame frame(std::size_t s) const;
+    BeamRecord record(std::size_t s) const;
+    /// The hot columns for the kernels.
+    BeamColumns columns() const;
+
     std::size_t bond_count() const { return slot_of_bond_.size(); }
     int64_t broken_count() const { return broken_; }
     double initial_overlap(int32_t bond) const { return xi0_[bond]; }
@@ -51,12 +125,26 @@ public:
 private:
     static constexpr int32_t kBroken = -1;
     static constexpr int32_t kPassive = -2;  ///< intact between two clamped particles
-    std::vector<BeamRecord> beams_;
+    // Double columns of hot_, each `stride_` long.
+    enum Column : int { kL0, kKa, kKb4, kKb2, kKs6, kKt, kAi, kAj = kAi + 3, kBi = kAj + 3, kBj = kBi + 3, kColumns = kBj + 3 };
+    const double* col(int c) const { return hot_.data() + static_cast<std::size_t>(c) * stride_; }
+    double* col(int c) { return hot_.data() + static_cast<std::size_t>(c) * stride_; }
+    void store(std::size_t s, const BeamRecord& r);
+    void move_slot(std::size_t to, std::size_t from);
+
+    std::size_t size_ = 0, stride_ = 0;
+    std::vector<int32_t> i_, j_;       ///< hot, padded
+    std::vector<double> hot_;          ///< kColumns columns of stride_ doubles
+    std::vector<int32_t> bond_;        ///< cold
+    std::vector<uint8_t> clamped_;     ///< cold
     std::vector<int32_t> slot_of_bond_;
     std::vector<double> xi0_;
     std::vector<int32_t> partner_offset_;  ///< CSR over particles
     std::vector<int32_t> partner_, partner_bond_;
     int64_t broken_ = 0;
 };
+
+inline BeamRecord BeamRange::operator[](std::size_t s) const { return set_->record(s); }
+inline BeamRecord BeamRange::iterator::operator*() const { return set_->record(s_); }
 
 }  // namespace rockdem

@@ -1,5 +1,10 @@
 #include "beam/beam_stage.hpp"
 
+// GCC 12 reports the undefined pass-through operand inside _mm512_i64gather_pd (avx512fintrin.h)
+// as "may be used uninitialized" wherever a gather is inlined; the operand is never read.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "beam/beam_batch.hpp"
+
 namespace rockdem {
 
 BreakEvent make_break_event(const BeamRecord& r, const BeamDeformation& d, const BreakTerms& terms,
@@ -25,55 +30,198 @@ BreakEvent make_break_event(const BeamRecord& r, const BeamDeformation& d, const
     return e;
 }
 
+std::size_t beam_batch_width() { return simd::kWidth; }
+const char* beam_batch_arch() { return simd::arch_name(); }
+
 namespace {
 constexpr std::size_t kPrefetchAhead = 8;  // beams; 16 measured no better
 
-inline void prefetch_particle(int32_t q, const Vec3* x, const Vec3* v, const Vec3* w, const Mat3* rot, Vec3* f,
-                              Vec3* t) {
-    __builtin_prefetch(x + q);
-    __builtin_prefetch(v + q);
-    __builtin_prefetch(w + q);
-    __builtin_prefetch(rot + q);
-    __builtin_prefetch(reinterpret_cast<const char*>(rot + q) + 64);
-    __builtin_prefetch(f + q, 1);
-    __builtin_prefetch(t + q, 1);
+/// The particle arrays one lane reads and writes.
+struct LaneArrays {
+    const Vec3* x;
+    const Vec3* v;
+    const Vec3* w;
+    const Mat3* rot;
+    Vec3* f;
+    Vec3* t;
+};
+
+inline void prefetch_particle(int32_t q, const LaneArrays& a) {
+    __builtin_prefetch(a.x + q);
+    __builtin_prefetch(a.v + q);
+    __builtin_prefetch(a.w + q);
+    __builtin_prefetch(a.rot + q);
+    __builtin_prefetch(reinterpret_cast<const char*>(a.rot + q) + 64);
+    __builtin_prefetch(a.f + q, 1);
+    __builtin_prefetch(a.t + q, 1);
+}
+
+/// The scalar reference kernel on beam slot s; returns U when asked (else 0).
+inline double reference_beam(const BeamSet& beams, std::size_t s, const ParticleState& p, const LaneArrays& a,
+                             const BeamStageSettings& settings, BeamLaneOutput& out) {
+    const int32_t i = beams.i(s), j = beams.j(s);
+    const double L0 = beams.rest_length(s);
+    const BeamDeformation d = beam_deformation(a.x[i], a.x[j], a.rot[i], a.rot[j], beams.frame(s), L0);
+    const BreakTerms terms = break_terms(settings.rule, d);
+    if (out.break_value) out.break_value[s] = terms.value();
+    if (settings.breaking && terms.breaks()) {
+        out.breaks.push_back({static_cast<int32_t>(s), make_break_event(beams.record(s), d, terms, p)});
+        return 0;  // a breaking beam exerts no force in its last step (§3.8)
+    }
+    const BeamStiffness k = beams.stiffness(s);
+    const BeamRates rates = beam_rates(d, a.v[i], a.v[j], a.w[i], a.w[j]);
+    const BeamLoads l = beam_loads(k, d, L0, rates, settings.beta);
+    a.f[i] -= l.f_j;
+    a.f[j] += l.f_j;
+    a.t[i] += l.t_i;
+    a.t[j] += l.t_j;
+    return settings.want_energy ? beam_energy(k, d, L0).total() : 0.0;
+}
+
+void reference_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays& a, LaneRange range,
+                    const BeamStageSettings& settings, BeamLaneOutput& out) {
+    const int32_t* jj = beams.columns().j;
+    double energy = 0;
+    for (std::size_t s = range.begin; s < range.end; ++s) {
+        // The partner j of a beam a few slots ahead is the one irregular access (beams are sorted
+        // by i, so the i data and the records stream): fetch its data while this beam computes.
+        if (s + kPrefetchAhead < range.end) prefetch_particle(jj[s + kPrefetchAhead], a);
+        energy += reference_beam(beams, s, p, a, settings, out);
+    }
+    out.energy = energy;
+}
+
+/// One batch's results, stored lane by lane for the in-order accumulation.
+struct alignas(64) BatchResult {
+    double f[3][simd::kWidth], ti[3][simd::kWidth], tj[3][simd::kWidth];
+    double stretch[simd::kWidth], bend[simd::kWidth], energy[simd::kWidth];
+};
+
+/// The scalar BeamDeformation of lane l of a batch (for the break event of that beam).
+BeamDeformation lane_deformation(const simd::Deformation& d, std::size_t l) {
+    alignas(64) double buf[15][simd::kWidth];
+    const simd::Batch* src[15] = {&d.n.x,     &d.n.y,     &d.n.z,     &d.L,       &d.inv_L,
+                                  &d.eps,     &d.phi_i.x, &d.phi_i.y, &d.phi_i.z, &d.phi_j.x,
+                                  &d.phi_j.y, &d.phi_j.z, &d.theta_i, &d.theta_j, &d.psi};
+    for (int k = 0; k < 15; ++k) src[k]->store_aligned(buf[k]);
+    BeamDeformation out;
+    out.n = {buf[0][l], buf[1][l], buf[2][l]};
+    out.L = buf[3][l];
+    out.inv_L = buf[4][l];
+    out.eps = buf[5][l];
+    out.phi_i = {buf[6][l], buf[7][l], buf[8][l]};
+    out.phi_j = {buf[9][l], buf[10][l], buf[11][l]};
+    out.theta_i = buf[12][l];
+    out.theta_j = buf[13][l];
+    out.psi = buf[14][l];
+    return out;
+}
+
+void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays& a, LaneRange range,
+                  const BeamStageSettings& settings, BeamLaneOutput& out) {
+    using simd::Batch;
+    using simd::Index;
+    using simd::kWidth;
+    const BeamColumns c = beams.columns();
+    const Batch beta(settings.beta);
+    simd::BreakRuleBatch rule;
+    rule.inv_eps_th = Batch(1.0 / settings.rule.eps_th);
+    rule.inv_theta_th = Batch(1.0 / settings.rule.theta_th);
+    rule.tension_only = settings.rule.tension_only;
+    rule.theta_includes_twist = settings.rule.theta_includes_twist;
+    alignas(64) double lane_index[kWidth];
+    for (std::size_t l = 0; l < kWidth; ++l) lane_index[l] = static_cast<double>(l);
+    const Batch lane_of = Batch::load_aligned(lane_index);
+    BatchResult res;
+    alignas(64) int64_t id3[2][kWidth], id9[2][kWidth];
+    double energy = 0;
+    for (std::size_t s = range.begin; s < range.end; s += kWidth) {
+        const std::size_t count = std::min(kWidth, range.end - s);
+        for (std::size_t l = 0; l < kWidth && s + kWidth + l < range.end; ++l) prefetch_particle(c.j[s + kWidth + l], a);
+        // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
+        for (std::size_t l = 0; l < kWidth; ++l) {
+            id3[0][l] = 3 * static_cast<int64_t>(c.i[s + l]);
+            id3[1][l] = 3 * static_cast<int64_t>(c.j[s + l]);
+            id9[0][l] = 9 * static_cast<int64_t>(c.i[s + l]);
+            id9[1][l] = 9 * static_cast<int64_t>(c.j[s + l]);
+        }
+        const Index i3 = Index::load_aligned(id3[0]), j3 = Index::load_aligned(id3[1]);
+        const Index i9 = Index::load_aligned(id9[0]), j9 = Index::load_aligned(id9[1]);
+        const Batch L0 = Batch::load_unaligned(c.L0 + s);
+        const simd::Deformation d =
+            simd::deformation(simd::gather3(a.x, i3), simd::gather3(a.x, j3), simd::gather9(a.rot, i9),
+                              simd::gather9(a.rot, j9), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
+                              simd::load3(c.b_i, s), simd::load3(c.b_j, s), L0);
+        const simd::Mask valid = lane_of < Batch(static_cast<double>(count));
+        if (!xsimd::all(d.series_ok | !valid)) {
+            // Some beam of the batch is outside the small-angle series: the reference kernel
+            // takes the whole batch (atan2 and the general rotation vector).
+            for (std::size_t l = 0; l < count; ++l) energy += reference_beam(beams, s + l, p, a, settings, out);
+            continue;
+        }
+        Batch stretch, bend;
+        simd::break_terms(rule, d, stretch, bend);
+        const Batch value = stretch + bend;
+        if (out.break_value) {
+            alignas(64) double v[kWidth];
+            value.store_aligned(v);
+            for (std::size_t l = 0; l < count; ++l) out.break_value[s + l] = v[l];
+        }
+        const bool any_break = settings.breaking && xsimd::any((value > Batch(1.0)) & valid);
+        const Batch k_a = Batch::load_unaligned(c.k_a + s), kb4 = Batch::load_unaligned(c.kb4 + s);
+        const Batch kb2 = Batch::load_unaligned(c.kb2 + s), ks6 = Batch::load_unaligned(c.ks6 + s);
+        const Batch k_t = Batch::load_unaligned(c.k_t + s);
+        const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, i3),
+                                          simd::gather3(a.v, j3), simd::gather3(a.w, i3), simd::gather3(a.w, j3),
+                                          beta);
+        l.f_j.x.store_aligned(res.f[0]);
+        l.f_j.y.store_aligned(res.f[1]);
+        l.f_j.z.store_aligned(res.f[2]);
+        l.t_i.x.store_aligned(res.ti[0]);
+        l.t_i.y.store_aligned(res.ti[1]);
+        l.t_i.z.store_aligned(res.ti[2]);
+        l.t_j.x.store_aligned(res.tj[0]);
+        l.t_j.y.store_aligned(res.tj[1]);
+        l.t_j.z.store_aligned(res.tj[2]);
+        if (settings.want_energy) simd::energy(d, L0, k_a, kb4, kb2, k_t).store_aligned(res.energy);
+        if (any_break) {
+            stretch.store_aligned(res.stretch);
+            bend.store_aligned(res.bend);
+        }
+        // Accumulation in slot order, one beam after the other, as the reference does: beams of
+        // one batch share particles (they are sorted by i), and the order fixes the sums.
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::size_t slot = s + k;
+            if (any_break) {
+                const BreakTerms terms{res.stretch[k], res.bend[k]};
+                if (terms.breaks()) {
+                    out.breaks.push_back({static_cast<int32_t>(slot),
+                                          make_break_event(beams.record(slot), lane_deformation(d, k), terms, p)});
+                    continue;
+                }
+            }
+            const int32_t i = c.i[slot], j = c.j[slot];
+            const Vec3 fj{res.f[0][k], res.f[1][k], res.f[2][k]};
+            a.f[i] -= fj;
+            a.f[j] += fj;
+            a.t[i] += Vec3{res.ti[0][k], res.ti[1][k], res.ti[2][k]};
+            a.t[j] += Vec3{res.tj[0][k], res.tj[1][k], res.tj[2][k]};
+            if (settings.want_energy) energy += res.energy[k];
+        }
+    }
+    out.energy = energy;
 }
 }  // namespace
 
 void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers, int lane,
                       const BeamStageSettings& settings, BeamLaneOutput& out) {
-    const auto active = beams.active();
-    const LaneRange range = lane_range(active.size(), buffers.lanes(), lane);
-    Vec3* f = buffers.force(p, lane);
-    Vec3* t = buffers.torque(p, lane);
-    const Vec3* x = p.x.data();
-    const Vec3* v = p.v.data();
-    const Vec3* w = p.w.data();
-    const Mat3* rot = p.rot.data();
+    const LaneRange range = lane_range(beams.size(), buffers.lanes(), lane);
+    const LaneArrays a{p.x.data(), p.v.data(), p.w.data(), p.rot.data(), buffers.force(p, lane), buffers.torque(p, lane)};
     out.breaks.clear();
-    double energy = 0;
-    for (std::size_t s = range.begin; s < range.end; ++s) {
-        // The partner j of a beam a few slots ahead is the one irregular access (beams are sorted
-        // by i, so the i data and the records stream): fetch its data while this beam computes.
-        if (s + kPrefetchAhead < range.end) prefetch_particle(active[s + kPrefetchAhead].j, x, v, w, rot, f, t);
-        const BeamRecord& r = active[s];
-        const BeamDeformation d = beam_deformation(x[r.i], x[r.j], rot[r.i], rot[r.j], r.frame, r.L0);
-        if (settings.breaking) {
-            const BreakTerms terms = break_terms(settings.rule, d);
-            if (terms.breaks()) {
-                out.breaks.push_back({static_cast<int32_t>(s), make_break_event(r, d, terms, p)});
-                continue;  // a breaking beam exerts no force in its last step (§3.8)
-            }
-        }
-        const BeamRates rates = beam_rates(d, v[r.i], v[r.j], w[r.i], w[r.j]);
-        const BeamLoads l = beam_loads(r.k, d, r.L0, rates, settings.beta);
-        f[r.i] -= l.f_j;
-        f[r.j] += l.f_j;
-        t[r.i] += l.t_i;
-        t[r.j] += l.t_j;
-        if (settings.want_energy) energy += beam_energy(r.k, d, r.L0).total();
-    }
-    out.energy = energy;
+    if (settings.path == BeamKernelPath::reference)
+        reference_lane(beams, p, a, range, settings, out);
+    else
+        batched_lane(beams, p, a, range, settings, out);
 }
 
 void beam_forces(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers,

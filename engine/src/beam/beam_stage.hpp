@@ -3,6 +3,7 @@
 // tested on the same configuration; a failing one is flagged (with its BreakEvent filled in)
 // and exerts no force this step; the others add elastic + damping loads into their lane's
 // force buffer. Removal happens afterwards (BeamSet::remove), never inside the loop.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -22,14 +23,28 @@ struct PendingBreak {
 struct BeamLaneOutput {
     std::vector<PendingBreak> breaks;
     double energy = 0;  ///< Σ U of the lane's intact beams (only when asked for)
+    /// When set: f_break = (ε_eff/ε_th)² + max Θ/Θ_th of every beam the lane evaluates, by slot
+    /// (diagnostics and the comparison of the two kernels; size ≥ BeamSet::size()).
+    double* break_value = nullptr;
 };
+
+/// Which implementation of the per-step beam kernel runs. Both compute §3.3–§3.8 with the same
+/// formulas; `batched` evaluates W consecutive beams per instruction (W from the compile target)
+/// and is the default, `reference` is the scalar kernel of beam_kernel.hpp, one beam at a time.
+enum class BeamKernelPath : uint8_t { batched, reference };
 
 struct BeamStageSettings {
     BreakRule rule;
     double beta = 0;             ///< Rayleigh-β damping in τ0 (§3.6)
     bool breaking = true;        ///< false: beams never break (verification runs)
     bool want_energy = false;    ///< sum U of intact beams into BeamLaneOutput::energy
+    BeamKernelPath path = BeamKernelPath::batched;
 };
+
+/// Doubles per batch of the batched kernel in this build (8 for AVX-512, 4 AVX2, 2 SSE2).
+std::size_t beam_batch_width();
+/// The instruction set the batched kernel was compiled for (e.g. "avx512bw").
+const char* beam_batch_arch();
 
 /// Lane `lane` of the beam kernel: beams lane_range(active, lanes, lane). Writes only into
 /// buffers lane `lane` (which the caller cleared) and `out`.

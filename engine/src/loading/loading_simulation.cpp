@@ -142,6 +142,7 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
     beam_settings_.rule.theta_includes_twist = config.beams.theta_includes_twist;
     beam_settings_.beta = config.beams.damping;
     beam_settings_.breaking = setup.breaking;
+    beam_settings_.path = setup.beam_kernel;
     const double d0 = sample_diameter(sample);
     area_ = kPi * d0 * d0 / 4;
     for (auto& o : lane_out_) o.breaks.reserve(256);

@@ -46,6 +46,7 @@ struct LoadingSetup {
     double expected_end_strain = 0.05;  ///< for Progress::fraction
     bool breaking = true;
     bool contacts = true;
+    BeamKernelPath beam_kernel = BeamKernelPath::batched;  ///< the scalar reference, for comparisons
     // Time scales (§6.5), for the run's record; the loop itself needs only dt and the rate.
     double wave_speed = 0;         ///< c_L used: measured, or the affine bound if so configured
     double wave_speed_affine = 0;  ///< estimated_wave_speed (upper bound)

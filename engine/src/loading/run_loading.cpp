@@ -70,12 +70,13 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, const T
     return r;
 }
 
-BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps) {
+BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps, BenchOptions options) {
     if (steps < 1) throw std::invalid_argument("bench steps = " + std::to_string(steps) + " must be >= 1");
     // The timed steps do not depend on c_L; measuring it would cost more than the bench at N = 20000.
     RunConfig affine = config;
     affine.loading.wave_speed = WaveSpeedSource::affine;
-    const LoadingSetup setup = resolve_setup(sample, affine);
+    LoadingSetup setup = resolve_setup(sample, affine);
+    if (options.reference_beam_kernel) setup.beam_kernel = BeamKernelPath::reference;
     LoadingSimulation sim(sample, config, setup);
     NullSink sink;
     const auto t0 = std::chrono::steady_clock::now();
@@ -92,6 +93,9 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
     b.stages = sim.stage_times();
     b.state_hash = sim.state_hash();
     b.thread_cpu_seconds = sim.thread_cpu_seconds();
+    b.beam_kernel = options.reference_beam_kernel ? std::string("reference")
+                                                  : "batched " + std::string(beam_batch_arch()) + " x" +
+                                                        std::to_string(beam_batch_width());
     return b;
 }
 
