@@ -22,6 +22,12 @@ find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 target_include_directories(rockdem_engine SYSTEM PUBLIC ${XSIMD_INCLUDE_DIR})
 target_link_libraries(rockdem_engine PUBLIC Threads::Threads OpenMP::OpenMP_CXX
                       PRIVATE Eigen3::Eigen rockdem_engine_cgal)
+# The start-up processor check (src/platform/cpu_check.hpp) is compiled for the x86-64 baseline
+# (the last -march wins), so that it runs on any processor and can refuse politely; the anchor
+# symbol pulls it out of the archive into every program that links the engine.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/platform/cpu_check.cpp PROPERTIES
+                            COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
+target_link_options(rockdem_engine INTERFACE "LINKER:--undefined=rockdem_cpu_check_anchor")
 # Version, commit and build flags: a generated header only src/version.cpp includes.
 target_include_directories(rockdem_engine PRIVATE ${ROCKDEM_GENERATED_DIR})
 add_dependencies(rockdem_engine rockdem_build_info)

@@ -27,6 +27,19 @@ function(rockdem_test_suite name folder)
 endfunction()
 
 rockdem_test_suite(test_engine   engine   rockdem_engine)
+# The processor check end to end: a program built with the native flags plus an extension the
+# build machine may lack (AVX512-FP16), run by tests/engine/platform/cpu_check_test.cpp. It
+# carries its own list of build features (cpu_target.cpp compiled with its flags).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx512fp16 ROCKDEM_CXX_HAS_MAVX512FP16)
+if(ROCKDEM_CXX_HAS_MAVX512FP16)
+  add_executable(cpu_probe platform/cpu_probe.cpp ${CMAKE_SOURCE_DIR}/engine/src/platform/cpu_target.cpp)
+  target_include_directories(cpu_probe PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+  target_compile_options(cpu_probe PRIVATE -mavx512fp16)
+  target_link_libraries(cpu_probe PRIVATE rockdem_engine)
+  add_dependencies(test_engine cpu_probe)
+  target_compile_definitions(test_engine PRIVATE ROCKDEM_CPU_PROBE="$<TARGET_FILE:cpu_probe>")
+endif()
 rockdem_test_suite(test_config   config   rockdem_config)
 rockdem_test_suite(test_store    store    rockdem_store)
 rockdem_test_suite(test_analysis analysis rockdem_analysis)
