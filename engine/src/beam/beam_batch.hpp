@@ -8,24 +8,16 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <xsimd/xsimd.hpp>
-
 #include "beam/beam_set.hpp"
+#include "dynamics/simd.hpp"
 #include "dynamics/quaternion.hpp"
 #include "rockdem/vec3.hpp"
 
 namespace rockdem::simd {
 
-using Batch = xsimd::batch<double>;
-using Mask = Batch::batch_bool_type;
-using Index = xsimd::batch<int64_t>;
-inline constexpr std::size_t kWidth = Batch::size;
 static_assert(kWidth <= kBeamPadding, "beam columns are padded for batches of at most 8");
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double),
               "particle arrays are gathered as plain doubles");
-
-/// Name of the instruction set the batches were compiled for ("avx512bw", "avx2", "sse2", …).
-inline const char* arch_name() { return xsimd::default_arch::name(); }
 
 struct V3 {
     Batch x, y, z;
@@ -48,14 +40,14 @@ inline V3 apply(const M3& r, const V3& v) {
 }
 
 /// Gathers of the particle arrays at W particle ids.
-inline V3 gather3(const Vec3* a, const Index& id3) {
+inline V3 gather3(const Vec3* a, const GatherIndex& g) {
     const double* base = reinterpret_cast<const double*>(a);
-    return {Batch::gather(base, id3), Batch::gather(base + 1, id3), Batch::gather(base + 2, id3)};
+    return {gather(base, g.v3), gather(base + 1, g.v3), gather(base + 2, g.v3)};
 }
-inline M3 gather9(const Mat3* a, const Index& id9) {
+inline M3 gather9(const Mat3* a, const GatherIndex& g) {
     const double* base = reinterpret_cast<const double*>(a);
     M3 r;
-    for (int k = 0; k < 9; ++k) r.m[k] = Batch::gather(base + k, id9);
+    for (int k = 0; k < 9; ++k) r.m[k] = gather(base + k, g.m9);
     return r;
 }
 inline V3 load3(const double* const c[3], std::size_t s) {

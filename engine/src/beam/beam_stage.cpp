@@ -1,8 +1,5 @@
 #include "beam/beam_stage.hpp"
 
-// GCC 12 reports the undefined pass-through operand inside _mm512_i64gather_pd (avx512fintrin.h)
-// as "may be used uninitialized" wherever a gather is inlined; the operand is never read.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "beam/beam_batch.hpp"
 
 namespace rockdem {
@@ -120,7 +117,6 @@ BeamDeformation lane_deformation(const simd::Deformation& d, std::size_t l) {
 void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays& a, LaneRange range,
                   const BeamStageSettings& settings, BeamLaneOutput& out) {
     using simd::Batch;
-    using simd::Index;
     using simd::kWidth;
     const BeamColumns c = beams.columns();
     const Batch beta(settings.beta);
@@ -133,24 +129,16 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
     for (std::size_t l = 0; l < kWidth; ++l) lane_index[l] = static_cast<double>(l);
     const Batch lane_of = Batch::load_aligned(lane_index);
     BatchResult res;
-    alignas(64) int64_t id3[2][kWidth], id9[2][kWidth];
     double energy = 0;
     for (std::size_t s = range.begin; s < range.end; s += kWidth) {
         const std::size_t count = std::min(kWidth, range.end - s);
         for (std::size_t l = 0; l < kWidth && s + kWidth + l < range.end; ++l) prefetch_particle(c.j[s + kWidth + l], a);
         // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
-        for (std::size_t l = 0; l < kWidth; ++l) {
-            id3[0][l] = 3 * static_cast<int64_t>(c.i[s + l]);
-            id3[1][l] = 3 * static_cast<int64_t>(c.j[s + l]);
-            id9[0][l] = 9 * static_cast<int64_t>(c.i[s + l]);
-            id9[1][l] = 9 * static_cast<int64_t>(c.j[s + l]);
-        }
-        const Index i3 = Index::load_aligned(id3[0]), j3 = Index::load_aligned(id3[1]);
-        const Index i9 = Index::load_aligned(id9[0]), j9 = Index::load_aligned(id9[1]);
+        const simd::GatherIndex gi = simd::gather_index(c.i + s), gj = simd::gather_index(c.j + s);
         const Batch L0 = Batch::load_unaligned(c.L0 + s);
         const simd::Deformation d =
-            simd::deformation(simd::gather3(a.x, i3), simd::gather3(a.x, j3), simd::gather9(a.rot, i9),
-                              simd::gather9(a.rot, j9), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
+            simd::deformation(simd::gather3(a.x, gi), simd::gather3(a.x, gj), simd::gather9(a.rot, gi),
+                              simd::gather9(a.rot, gj), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
                               simd::load3(c.b_i, s), simd::load3(c.b_j, s), L0);
         const simd::Mask valid = lane_of < Batch(static_cast<double>(count));
         if (!xsimd::all(d.series_ok | !valid)) {
@@ -171,8 +159,8 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         const Batch k_a = Batch::load_unaligned(c.k_a + s), kb4 = Batch::load_unaligned(c.kb4 + s);
         const Batch kb2 = Batch::load_unaligned(c.kb2 + s), ks6 = Batch::load_unaligned(c.ks6 + s);
         const Batch k_t = Batch::load_unaligned(c.k_t + s);
-        const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, i3),
-                                          simd::gather3(a.v, j3), simd::gather3(a.w, i3), simd::gather3(a.w, j3),
+        const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, gi),
+                                          simd::gather3(a.v, gj), simd::gather3(a.w, gi), simd::gather3(a.w, gj),
                                           beta);
         l.f_j.x.store_aligned(res.f[0]);
         l.f_j.y.store_aligned(res.f[1]);
