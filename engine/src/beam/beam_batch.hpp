@@ -44,6 +44,18 @@ inline V3 gather3(const Vec3* a, const GatherIndex& g) {
     const double* base = reinterpret_cast<const double*>(a);
     return {gather(base, g.v3), gather(base + 1, g.v3), gather(base + 2, g.v3)};
 }
+/// R(q) of W particles from their quaternions (rotation_matrix of quaternion.hpp): 4 gathers
+/// and 21 flops instead of 9 gathers of the stored matrix, 32 bytes instead of 72 per particle.
+inline M3 rotation_from(const Quat* q, const GatherIndex& g) {
+    const double* base = &q->w;
+    const Batch w = gather(base, g.q4), x = gather(base + 1, g.q4), y = gather(base + 2, g.q4),
+                z = gather(base + 3, g.q4);
+    const Batch xx = x * x, yy = y * y, zz = z * z, xy = x * y, xz = x * z, yz = y * z;
+    const Batch wx = w * x, wy = w * y, wz = w * z;
+    const Batch one(1.0), two(2.0);
+    return {{one - two * (yy + zz), two * (xy - wz), two * (xz + wy), two * (xy + wz), one - two * (xx + zz),
+             two * (yz - wx), two * (xz - wy), two * (yz + wx), one - two * (xx + yy)}};
+}
 inline M3 gather9(const Mat3* a, const GatherIndex& g) {
     const double* base = reinterpret_cast<const double*>(a);
     M3 r;

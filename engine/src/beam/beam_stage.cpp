@@ -39,9 +39,20 @@ struct LaneArrays {
     const Vec3* v;
     const Vec3* w;
     const Mat3* rot;
+    const Quat* q;
     Vec3* f;
     Vec3* t;
 };
+
+/// The batched kernel reads q, not R(q) (fewer bytes: it waits on memory at N = 20000).
+inline void prefetch_particle_q(int32_t q, const LaneArrays& a) {
+    __builtin_prefetch(a.x + q);
+    __builtin_prefetch(a.v + q);
+    __builtin_prefetch(a.w + q);
+    __builtin_prefetch(a.q + q);
+    __builtin_prefetch(a.f + q, 1);
+    __builtin_prefetch(a.t + q, 1);
+}
 
 inline void prefetch_particle(int32_t q, const LaneArrays& a) {
     __builtin_prefetch(a.x + q);
@@ -132,13 +143,15 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
     double energy = 0;
     for (std::size_t s = range.begin; s < range.end; s += kWidth) {
         const std::size_t count = std::min(kWidth, range.end - s);
-        for (std::size_t l = 0; l < kWidth && s + kWidth + l < range.end; ++l) prefetch_particle(c.j[s + kWidth + l], a);
+        // Partners j two batches ahead (the irregular access; the i side streams).
+        for (std::size_t l = 0; l < kWidth && s + 2 * kWidth + l < range.end; ++l)
+            prefetch_particle_q(c.j[s + 2 * kWidth + l], a);
         // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
         const simd::GatherIndex gi = simd::gather_index(c.i + s), gj = simd::gather_index(c.j + s);
         const Batch L0 = Batch::load_unaligned(c.L0 + s);
         const simd::Deformation d =
-            simd::deformation(simd::gather3(a.x, gi), simd::gather3(a.x, gj), simd::gather9(a.rot, gi),
-                              simd::gather9(a.rot, gj), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
+            simd::deformation(simd::gather3(a.x, gi), simd::gather3(a.x, gj), simd::rotation_from(a.q, gi),
+                              simd::rotation_from(a.q, gj), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
                               simd::load3(c.b_i, s), simd::load3(c.b_j, s), L0);
         const simd::Mask valid = lane_of < Batch(static_cast<double>(count));
         if (!xsimd::all(d.series_ok | !valid)) {
@@ -204,7 +217,8 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
 void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers, int lane,
                       const BeamStageSettings& settings, BeamLaneOutput& out) {
     const LaneRange range = lane_range(beams.size(), buffers.lanes(), lane);
-    const LaneArrays a{p.x.data(), p.v.data(), p.w.data(), p.rot.data(), buffers.force(p, lane), buffers.torque(p, lane)};
+    const LaneArrays a{p.x.data(),  p.v.data(), p.w.data(), p.rot.data(), p.q.data(), buffers.force(p, lane),
+                       buffers.torque(p, lane)};
     out.breaks.clear();
     if (settings.path == BeamKernelPath::reference)
         reference_lane(beams, p, a, range, settings, out);

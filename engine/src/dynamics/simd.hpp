@@ -32,6 +32,7 @@ using Offsets = __m256i;
 inline Offsets load_offsets(const int32_t* o) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(o)); }
 inline Offsets times3(Offsets id) { return _mm256_add_epi32(_mm256_add_epi32(id, id), id); }
 inline Offsets times9(Offsets id) { return _mm256_add_epi32(_mm256_slli_epi32(id, 3), id); }
+inline Offsets times4(Offsets id) { return _mm256_slli_epi32(id, 2); }
 inline Batch gather(const double* base, Offsets o) { return _mm512_i32gather_pd(o, base, 8); }
 #elif XSIMD_WITH_AVX2
 static_assert(kWidth == 4);
@@ -39,6 +40,7 @@ using Offsets = __m128i;
 inline Offsets load_offsets(const int32_t* o) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(o)); }
 inline Offsets times3(Offsets id) { return _mm_add_epi32(_mm_add_epi32(id, id), id); }
 inline Offsets times9(Offsets id) { return _mm_add_epi32(_mm_slli_epi32(id, 3), id); }
+inline Offsets times4(Offsets id) { return _mm_slli_epi32(id, 2); }
 inline Batch gather(const double* base, Offsets o) { return _mm256_i32gather_pd(base, o, 8); }
 #else
 struct Offsets {
@@ -57,6 +59,10 @@ inline Offsets times9(Offsets id) {
     for (auto& v : id.o) v *= 9;
     return id;
 }
+inline Offsets times4(Offsets id) {
+    for (auto& v : id.o) v *= 4;
+    return id;
+}
 inline Batch gather(const double* base, const Offsets& o) {
     alignas(64) double v[kWidth];
     for (std::size_t l = 0; l < kWidth; ++l) v[l] = base[o.o[l]];
@@ -64,13 +70,13 @@ inline Batch gather(const double* base, const Offsets& o) {
 }
 #endif
 
-/// W particle ids as offsets into arrays of Vec3 (3 p) and of Mat3 (9 p).
+/// W particle ids as offsets into arrays of Vec3 (3 p), of Quat (4 p) and of Mat3 (9 p).
 struct GatherIndex {
-    Offsets v3, m9;
+    Offsets v3, q4, m9;
 };
 inline GatherIndex gather_index(const int32_t* ids) {
     const Offsets id = load_offsets(ids);
-    return {times3(id), times9(id)};
+    return {times3(id), times4(id), times9(id)};
 }
 
 }  // namespace rockdem::simd
