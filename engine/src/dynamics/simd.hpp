@@ -6,13 +6,14 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <xsimd/xsimd.hpp>
-
-// GCC 12 reports the undefined pass-through operand inside the gather intrinsics
-// (avx512fintrin.h) as "(may be) used uninitialized" wherever a gather is inlined into the
-// including file; the operand is never read. The including files are the batched kernels.
+// GCC 12 reports undefined pass-through operands inside the AVX-512 intrinsics (gathers, the
+// lane extracts of xsimd's reductions) as "(may be) used uninitialized" wherever they are
+// inlined; the operands are never read. Set before the intrinsics headers are read, for the
+// files that include this one (the batched kernels).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#include <xsimd/xsimd.hpp>
+
 
 namespace rockdem::simd {
 

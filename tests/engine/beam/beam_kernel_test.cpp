@@ -24,6 +24,7 @@ struct Pair {
     Mat3 r_i, r_j;
     BeamFrame frame;
     double L0;
+    Quat q_i{}, q_j{};  ///< the orientations behind r_i, r_j where the beam stage is run
 };
 
 /// Spheres at x_i and x_j bonded in the identity orientation.
@@ -198,7 +199,9 @@ bool stage_breaks(const Pair& p, const BreakRule& rule) {
     ParticleState st = make_particle_state(s, 1);
     BeamSet beams(s, st, BeamParams{});
     st.x = {p.x_i, p.x_j};
-    st.rot = {p.r_i, p.r_j};
+    // The particle state carries q and R(q) together (the batched kernel reads q).
+    st.q = {p.q_i, p.q_j};
+    st.rot = {rotation_matrix(p.q_i), rotation_matrix(p.q_j)};
     ForceBuffers buffers(1, 2);
     std::vector<BeamLaneOutput> out(1);
     BeamStageSettings settings;
@@ -240,7 +243,8 @@ TEST_CASE("a beam breaks exactly at f = 1 under pure bending", "[beam][breaking]
     const Vec3 n = Vec3{0, 0, 1};
     for (const double rel : {1 - 1e-6, 1 + 1e-6}) {
         Pair p = bonded_pair({0, 0, 0}, n * 2.0);
-        p.r_i = rotation(Vec3{1, 0, 0} * (rule.theta_th * rel));  // Θ_i imposed, j fixed
+        p.q_i = exp_map(Vec3{1, 0, 0} * (rule.theta_th * rel));  // Θ_i imposed, j fixed
+        p.r_i = rotation_matrix(p.q_i);
         const BeamDeformation d = beam_deformation(p.x_i, p.x_j, p.r_i, p.r_j, p.frame, p.L0);
         CHECK(d.theta_i == Approx(rule.theta_th * rel).epsilon(1e-12));
         CHECK(break_terms(rule, d).value() == Approx(rel).epsilon(1e-9));
