@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "store/migrations.hpp"
 
@@ -86,8 +88,23 @@ void set_busy_timeout(Db& db, const OpenOptions& options) {
     if (sqlite3_busy_timeout(db.handle(), options.busy_timeout_ms) != SQLITE_OK) db.fail("setting busy_timeout");
 }
 
-void enable_wal(Db& db) {
-    auto mode = db.query_text("PRAGMA journal_mode=WAL", "enabling WAL");
+void enable_wal(Db& db, const OpenOptions& options) {
+    // Switching the journal mode needs the file to itself, and SQLite reports a concurrent
+    // opener's lock as SQLITE_BUSY at once instead of calling the busy handler (deadlock
+    // avoidance): retry for as long as the busy timeout would have waited.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(options.busy_timeout_ms);
+    std::string mode;
+    for (;;) {
+        try {
+            mode = db.query_text("PRAGMA journal_mode=WAL", "enabling WAL");
+            break;
+        } catch (const StoreError& e) {
+            const int primary = e.sqlite_code() & 0xff;
+            if ((primary != SQLITE_BUSY && primary != SQLITE_LOCKED) || std::chrono::steady_clock::now() >= deadline)
+                throw;
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+    }
     if (mode != "wal")
         throw StoreError(db.path(), "WAL could not be enabled (journal_mode is '" + mode +
                                         "'); the store needs a local file system");
@@ -112,7 +129,7 @@ std::unique_ptr<Db> open_writer_connection(const fs::path& path, const OpenOptio
     auto db = std::make_unique<Db>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     set_busy_timeout(*db, options);
     check_identity(*db, read_header(*db));
-    enable_wal(*db);
+    enable_wal(*db, options);
     set_synchronous_normal(*db);
     enable_foreign_keys(*db);
     apply_migrations(*db);

@@ -186,12 +186,7 @@ void BeamSet::remove(std::span<int32_t> slots) {
     }
 }
 
-std::vector<int32_t> BeamSet::active_bonds() const {
-    std::vector<int32_t> out;
-    out.reserve(beams_.size());
-    for (const BeamRecord& r : beams_) out.push_back(r.bond);
-    return out;
-}
+std::vector<int32_t> BeamSet::active_bonds() const { return {bond_.begin(), bond_.begin() + static_cast<std::ptrdiff_t>(size_)}; }
 
 void BeamSet::restore_active(std::span<const int32_t> bonds) {
     if (broken_ != 0) throw std::logic_error("BeamSet::restore_active needs a fresh beam set");
@@ -204,11 +199,17 @@ void BeamSet::restore_active(std::span<const int32_t> bonds) {
         if (b < 0 || static_cast<std::size_t>(b) >= slot_of_bond_.size() || slot_of_bond_[b] < 0 || slot[b] != kBroken)
             throw std::invalid_argument("beam " + std::to_string(b) + " cannot be an evaluated beam of this sample");
         slot[b] = static_cast<int32_t>(kept.size());
-        kept.push_back(beams_[slot_of_bond_[b]]);
+        kept.push_back(record(static_cast<std::size_t>(slot_of_bond_[b])));
     }
     int64_t broken = 0;
     for (const int32_t s : slot) broken += s == kBroken ? 1 : 0;
-    beams_.swap(kept);
+    for (std::size_t s = 0; s < kept.size(); ++s) store(s, kept[s]);
+    // Slots past the kept beams become padding again, as remove() leaves them.
+    for (std::size_t s = kept.size(); s < size_; ++s) {
+        i_[s] = j_[s] = 0;
+        for (int c = 0; c < kColumns; ++c) col(c)[s] = 0.0;
+    }
+    size_ = kept.size();
     slot_of_bond_.swap(slot);
     broken_ = broken;
 }
