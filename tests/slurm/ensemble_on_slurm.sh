@@ -24,7 +24,7 @@ cleanup() {
   fi
   if [ $rc -ne 0 ] && [ -d "$tmp" ]; then
     echo "--- logs ---" >&2
-    tail -n 30 "$tmp"/work/logs/*.log "$tmp/cluster/slurmctld.log" "$tmp/cluster/slurmd.log" 2>/dev/null >&2
+    tail -n 30 "$tmp"/ens/logs/*.log "$tmp/cluster/slurmctld.log" "$tmp/cluster/slurmd.log" 2>/dev/null >&2
   fi
   slurm_cluster_stop
   rm -rf "$tmp"
@@ -44,18 +44,18 @@ cat >"$tmp/ensemble.json" <<'JSON'
  "checkpoint": {"every_steps": 4000},
  "slurm": {"cpus_per_task": 1, "time": "00:20:00", "signal_seconds": 60}}
 JSON
-ens=$("$rockdem" ensemble "$tmp/ensemble.json" --seeds 1-3 --executor slurm --db "$main" --work-dir "$tmp/work" \
+ens=$("$rockdem" ensemble "$tmp/ensemble.json" --seeds 1-3 --executor slurm --db "$main" --work-dir "$tmp/ens" \
       --partition test) || fail "rockdem ensemble --executor slurm failed"
 [ "$ens" = 1 ] || fail "expected ensemble id 1, got '$ens'"
 job=$(sqlite3 "$main" "SELECT slurm_job_id FROM ensembles WHERE id = 1")
 [ -n "$job" ] || fail "the ensemble has no array job id"
 [ "$(squeue -h -r -j "$job" | wc -l)" -eq 3 ] || fail "squeue does not list 3 array tasks: $(squeue -r -j "$job")"
-grep -q -- '--array=0-2' "$tmp/work/ensemble.sbatch" || fail "the batch script is not a 3-task array"
-grep -q -- '--requeue' "$tmp/work/ensemble.sbatch" || fail "the batch script does not ask for --requeue"
+grep -q -- '--array=0-2' "$tmp/ens/ensemble.sbatch" || fail "the batch script is not a 3-task array"
+grep -q -- '--requeue' "$tmp/ens/ensemble.sbatch" || fail "the batch script does not ask for --requeue"
 scontrol show job -o "$job" | grep -q 'Partition=test' || fail "the partition option did not reach sbatch"
 
 # Task 1 is sent SIGTERM mid-run: once its store holds a running run past its first steps.
-member1="$tmp/work/member-1-seed-2.sqlite"
+member1="$tmp/ens/member-1-seed-2.sqlite"
 for _ in $(seq 600); do
   steps=$(sqlite3 "$member1" "SELECT steps FROM runs WHERE status = 'running'" 2>/dev/null || true)
   [ -n "$steps" ] && [ "$steps" -gt 3000 ] && break
@@ -83,15 +83,15 @@ for _ in $(seq 900); do [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break; sl
 [ -z "$(squeue -h -j "$job")" ] || fail "the array did not finish: $(squeue -r -j "$job")"
 for k in 0 1 2; do
   seed=$((k + 1))
-  s=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT count(*), group_concat(status), sum(resumes) FROM runs")
+  s=$(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "SELECT count(*), group_concat(status), sum(resumes) FROM runs")
   if [ $k -eq 1 ]; then
     [ "$s" = "1|succeeded|1" ] || fail "member 1 should hold one run, succeeded after one resume: $s"
   else
     [ "$s" = "1|succeeded|0" ] || fail "member $k should hold one succeeded run: $s"
   fi
 done
-grep -q "resume run 1 from its checkpoint" "$tmp/work/logs/task-1.log" || fail "task 1 did not resume from its checkpoint: $(cat "$tmp/work/logs/task-1.log")"
-grep -q "requeued" "$tmp/work/logs/task-1.log" || fail "task 1 was not requeued"
+grep -q "resume run 1 from its checkpoint" "$tmp/ens/logs/task-1.log" || fail "task 1 did not resume from its checkpoint: $(cat "$tmp/ens/logs/task-1.log")"
+grep -q "requeued" "$tmp/ens/logs/task-1.log" || fail "task 1 was not requeued"
 "$rockdem" ensemble status 1 --db "$main" --format json | python3 -c '
 import json, sys
 s = json.load(sys.stdin)
@@ -117,7 +117,7 @@ PY
 [ "$(sqlite3 "$main" "SELECT count(*) FROM runs")" = 3 ] || fail "the main store should hold exactly 3 runs"
 for k in 0 1 2; do
   seed=$((k + 1))
-  src=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT count(*), sum(energy), max(t) FROM break_events")
+  src=$(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "SELECT count(*), sum(energy), max(t) FROM break_events")
   run=$(sqlite3 "$main" "SELECT run_id FROM ensemble_members WHERE ensemble_id = 1 AND idx = $k")
   dst=$(sqlite3 "$main" "SELECT count(*), sum(energy), max(t) FROM break_events WHERE run_id = $run")
   [ "$src" = "$dst" ] || fail "member $k: events differ after collect ($src vs $dst)"
@@ -125,10 +125,10 @@ done
 
 # The same three runs without Slurm, into their own store, two at a time.
 local_db="$tmp/local.sqlite"
-"$rockdem" run "$tmp/work/member-0.json" --db "$local_db" >/dev/null 2>"$tmp/local-0.log" || fail "local run 0 failed"
-"$rockdem" run "$tmp/work/member-1.json" --db "$local_db" >/dev/null 2>"$tmp/local-1.log" &
+"$rockdem" run "$tmp/ens/member-0.json" --db "$local_db" >/dev/null 2>"$tmp/local-0.log" || fail "local run 0 failed"
+"$rockdem" run "$tmp/ens/member-1.json" --db "$local_db" >/dev/null 2>"$tmp/local-1.log" &
 p1=$!
-"$rockdem" run "$tmp/work/member-2.json" --db "$local_db" >/dev/null 2>"$tmp/local-2.log" || fail "local run 2 failed"
+"$rockdem" run "$tmp/ens/member-2.json" --db "$local_db" >/dev/null 2>"$tmp/local-2.log" || fail "local run 2 failed"
 wait $p1 || fail "local run 1 failed"
 ids=$(sqlite3 "$local_db" "SELECT group_concat(r.id) FROM (SELECT r.id FROM runs r JOIN samples s ON s.id = r.sample_id ORDER BY s.seed) r")
 # Run by run first, so a difference names its member.
@@ -137,12 +137,12 @@ for id in ${ids//,/ }; do
   seed=$((k + 1))
   q="SELECT count(*), sum(energy), sum(x * y), max(t) FROM break_events WHERE run_id ="
   here_events=$(sqlite3 "$local_db" "$q $id")
-  slurm_events=$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$q 1")
+  slurm_events=$(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "$q 1")
   qc="SELECT count(*), sum(stress), sum(strain), max(step) FROM curve_points WHERE run_id ="
   qr="SELECT peak_step, peak_stress, peak_strain, steps, breaks, first_break_strain FROM runs WHERE id ="
-  [ "$(sqlite3 "$local_db" "$qc $id")" = "$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qc 1")" ] || fail "member $k (seed $seed): the curve made on Slurm differs from the local one: $(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qc 1") vs $(sqlite3 "$local_db" "$qc $id")"
-  [ "$(sqlite3 "$local_db" "$qr $id")" = "$(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qr 1")" ] || fail "member $k (seed $seed): the run's summary made on Slurm differs from the local one: $(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "$qr 1") vs $(sqlite3 "$local_db" "$qr $id")"
-  [ "$here_events" = "$slurm_events" ] || fail "member $k (seed $seed): the run made on Slurm differs from the local one: $slurm_events vs $here_events ($(sqlite3 "$tmp/work/member-$k-seed-$seed.sqlite" "SELECT resumes, threads, steps FROM runs") vs $(sqlite3 "$local_db" "SELECT resumes, threads, steps FROM runs WHERE id = $id"))"
+  [ "$(sqlite3 "$local_db" "$qc $id")" = "$(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "$qc 1")" ] || fail "member $k (seed $seed): the curve made on Slurm differs from the local one: $(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "$qc 1") vs $(sqlite3 "$local_db" "$qc $id")"
+  [ "$(sqlite3 "$local_db" "$qr $id")" = "$(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "$qr 1")" ] || fail "member $k (seed $seed): the run's summary made on Slurm differs from the local one: $(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "$qr 1") vs $(sqlite3 "$local_db" "$qr $id")"
+  [ "$here_events" = "$slurm_events" ] || fail "member $k (seed $seed): the run made on Slurm differs from the local one: $slurm_events vs $here_events ($(sqlite3 "$tmp/ens/member-$k-seed-$seed.sqlite" "SELECT resumes, threads, steps FROM runs") vs $(sqlite3 "$local_db" "SELECT resumes, threads, steps FROM runs WHERE id = $id"))"
   k=$((k + 1))
 done
 "$rockdem" stats --run "$ids" --db "$local_db" >"$tmp/local-stats.json" || fail "rockdem stats --run $ids failed"
