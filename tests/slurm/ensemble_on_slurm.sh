@@ -27,7 +27,7 @@ cleanup() {
     tail -n 30 "$tmp"/ens/logs/*.log "$tmp/cluster/slurmctld.log" "$tmp/cluster/slurmd.log" 2>/dev/null >&2
   fi
   slurm_cluster_stop
-  rm -rf "$tmp"
+  if [ -n "${ROCKDEM_KEEP_TEST_DIR:-}" ]; then echo "kept $tmp" >&2; else rm -rf "$tmp"; fi
   exit $rc
 }
 trap cleanup EXIT
@@ -147,12 +147,33 @@ for id in ${ids//,/ }; do
 done
 "$rockdem" stats --run "$ids" --db "$local_db" >"$tmp/local-stats.json" || fail "rockdem stats --run $ids failed"
 "$rockdem" ensemble stats 1 --db "$main" >"$tmp/ensemble-stats.json" || fail "rockdem ensemble stats failed"
-python3 - "$tmp/local-stats.json" "$tmp/ensemble-stats.json" <<'PY' || fail "the ensemble's pooled statistics differ from those of the same runs made locally"
+ens_ids=$(sqlite3 "$main" "SELECT group_concat(run_id) FROM (SELECT run_id FROM ensemble_members WHERE ensemble_id = 1 ORDER BY idx)")
+python3 - "$tmp/local-stats.json" "$tmp/ensemble-stats.json" "$ids" "$ens_ids" <<'PY' || fail "the ensemble's pooled statistics differ from those of the same runs made locally"
 import json, sys
 local = json.load(open(sys.argv[1]))
 ens = json.load(open(sys.argv[2]))
 pooled = ens["pooled"]
-assert pooled["phases"] == local["phases"], "phases differ"
+# The local runs 2 and 3 are made at once, so their ids follow whichever started first: name each
+# run by the ensemble's id of the same seed before comparing.
+as_ensemble_id = dict(zip(map(int, sys.argv[3].split(",")), map(int, sys.argv[4].split(","))))
+def renamed(x):
+    if isinstance(x, dict):
+        return {k: (as_ensemble_id.get(v, v) if k == "run" else renamed(v)) for k, v in x.items()}
+    if isinstance(x, list):
+        return [renamed(v) for v in x]
+    return x
+local["phases"] = renamed(local["phases"])
+def differences(a, b, path=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            yield from differences(a.get(k), b.get(k), path + "/" + str(k))
+    elif isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for i, (x, y) in enumerate(zip(a, b)):
+            yield from differences(x, y, "%s[%d]" % (path, i))
+    elif a != b:
+        yield "%s: ensemble %r, local %r" % (path, a, b)
+diff = list(differences(pooled["phases"], local["phases"]))
+assert not diff, "phases differ:\n" + "\n".join(diff[:20])
 assert [r["bursts"] for r in pooled["runs"]] == [r["bursts"] for r in local["runs"]]
 size = pooled["phases"]["all"]["size"]["fit"]
 assert size is not None and size["n"] > 20, size
