@@ -14,7 +14,8 @@
 //   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
 //   Time: --physical (physical time mode, §6.5; t_c = the crossing time of D0/2), --rate X
-//   (ε̇Δt), --strain-per-tc X (the physical mode's strain per t_c), --dt-auto; --tc T overrides
+//   (ε̇Δt), --strain-per-tc X (the physical mode's strain per t_c), --dt-auto, --adiabatic
+//   [--quiet-tc Q] (the platen holds from each break until Q t_c have passed quietly); --tc T overrides
 //   the t_c bursts are cut with; --events out.csv writes every break (t, integration-free
 //   loading time, strain, beam) for catalogue comparisons.
 //   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
@@ -218,6 +219,8 @@ Options parse(int argc, char** argv) {
         else if (a == "--rate") c.loading.strain_rate_per_step = std::stod(next());
         else if (a == "--strain-per-tc") c.loading.strain_per_tc = std::stod(next());
         else if (a == "--dt-auto") c.loading.dt_auto = true;
+        else if (a == "--adiabatic") c.loading.driving = Driving::adiabatic;
+        else if (a == "--quiet-tc") c.loading.quiet_tc = std::stod(next());
         else if (a == "--tc") o.tc = std::stod(next());
         else if (a == "--events") o.events_file = next();
         else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
@@ -324,6 +327,11 @@ int main(int argc, char** argv) try {
     std::printf("break modes post-peak: stretch-compressive %lld, stretch-tensile %lld, bend %lld\n",
                 static_cast<long long>(modes[1][0]), static_cast<long long>(modes[1][1]),
                 static_cast<long long>(modes[1][2]));
+    if (setup.hold_steps > 0)
+        std::printf("adiabatic driving: the platen waits %lld steps after each break; held in %lld of the steps "
+                    "(%.1f %%)\n",
+                    static_cast<long long>(setup.hold_steps), static_cast<long long>(sim.held_steps()),
+                    100.0 * static_cast<double>(sim.held_steps()) / static_cast<double>(std::max<int64_t>(1, sim.steps())));
     std::printf("steps %lld (ramp %lld), wall %.1f s, CPU %.1f s, %.2f M particle-steps/s wall, load average %.2f -> %.2f\n",
                 static_cast<long long>(sim.steps()), static_cast<long long>(setup.ramp_steps), wall, cpu,
                 static_cast<double>(sample.size()) * static_cast<double>(sim.steps()) / wall / 1e6, load0,

@@ -146,6 +146,7 @@ const std::vector<std::string> kTheories = {"euler-bernoulli", "timoshenko"};
 const std::vector<std::string> kTimeModes = {"literal", "physical"};
 const std::vector<std::string> kMethods = {"dynamic", "geometric"};
 const std::vector<std::string> kWaveSpeeds = {"measured", "affine"};
+const std::vector<std::string> kDrivings = {"constant", "adiabatic"};
 
 void read_sample(ObjectReader r, SampleParams& s, const Limits& limits) {
     r.integer("particles", s.particles, 20, limits.max_particles);
@@ -219,6 +220,8 @@ void read_loading(ObjectReader r, LoadingParams& l) {
     r.number("strain_per_tc", l.strain_per_tc, 0, true, 1e-2, false);
     if (int k = r.choice("wave_speed", kWaveSpeeds); k >= 0) l.wave_speed = static_cast<WaveSpeedSource>(k);
     r.integer("curve_interval", l.curve_interval, 1, 1000000);
+    if (int k = r.choice("driving", kDrivings); k >= 0) l.driving = static_cast<Driving>(k);
+    r.number("quiet_tc", l.quiet_tc, 0, true, 100, false);
     r.finish();
 }
 
@@ -330,7 +333,9 @@ nlohmann::json to_json(const RunConfig& c) {
                      {"time_mode", kTimeModes[static_cast<int>(l.time_mode)]},
                      {"strain_per_tc", l.strain_per_tc},
                      {"wave_speed", kWaveSpeeds[static_cast<int>(l.wave_speed)]},
-                     {"curve_interval", l.curve_interval}}},
+                     {"curve_interval", l.curve_interval},
+                     {"driving", kDrivings[static_cast<int>(l.driving)]},
+                     {"quiet_tc", l.quiet_tc}}},
         {"analysis", {{"tc", c.analysis.tc_auto ? json("auto") : json(c.analysis.tc)}}},
         {"checkpoint", {{"every_steps", c.checkpoint.every_steps > 0 ? json(c.checkpoint.every_steps) : json(nullptr)},
                         {"every_seconds", c.checkpoint.every_seconds}}}};

@@ -63,7 +63,10 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
                      {"wave_speed", or_null(t.wave_speed)},
                      {"wave_speed_affine", or_null(t.wave_speed_affine)},
                      {"crossing_steps", or_null(t.crossing_steps)},
-                     {"q_h", or_null(t.q_h)}};
+                     {"q_h", or_null(t.q_h)},
+                     {"driving", t.driving},
+                     {"hold_steps", t.hold_steps},
+                     {"held_steps", or_null(run.held_steps)}};
     }
     const auto& p = run.provenance;
     // The clamped layers' thickness h_cl the run loaded with (its configuration's value or the

@@ -111,6 +111,8 @@ static store::RunTimeScale time_scale_record(const TimeScale& t) {
     r.wave_speed_affine = t.wave_speed_affine;
     r.crossing_steps = t.crossing_steps;
     r.q_h = t.q_h;
+    r.driving = t.hold_steps > 0 ? "adiabatic" : "constant";
+    r.hold_steps = t.hold_steps;
     return r;
 }
 
@@ -175,6 +177,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
         finish.reason = out.loading.stop_reason;
         finish.steps = out.loading.steps;
         finish.state_hash = out.loading.state_hash;
+        finish.held_steps = out.loading.held_steps;
         if (out.loading.peak_step > 0) {  // else the run was shorter than the peak window: no peak
             finish.peak_stress = out.loading.peak_stress;
             finish.peak_strain = out.loading.peak_strain;

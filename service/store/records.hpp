@@ -82,6 +82,8 @@ struct RunTimeScale {
     std::optional<double> wave_speed, wave_speed_affine;  ///< c_L in R_min/τ0
     std::optional<double> crossing_steps;                 ///< D0/2 over c_L, in steps
     std::optional<double> q_h;                            ///< ε̇ H_s / c_L
+    std::string driving = "constant";   ///< "constant" or "adiabatic" (migration 006)
+    int64_t hold_steps = 0;             ///< adiabatic: the platen's wait after a break, steps
 };
 
 /// Figures of a run known only at its end. Absent peak fields are computed by finish_run
@@ -104,6 +106,7 @@ struct RunFinish {
     std::optional<double> final_strain;
     std::optional<double> prepare_seconds, load_seconds, wall_seconds;
     std::optional<uint64_t> state_hash;  ///< the engine's final state hash (succeeded runs)
+    std::optional<int64_t> held_steps;   ///< steps the platen stood still (adiabatic driving)
 };
 
 struct RunRecord {
@@ -132,6 +135,7 @@ struct RunRecord {
     std::optional<RunCheckpoint> checkpoint;  ///< the last checkpoint the store vouches for (migration 4)
     int64_t resumes = 0;                      ///< times the run was resumed from a checkpoint
     std::optional<std::string> state_hash;    ///< final state hash, 16 hex digits (succeeded runs)
+    std::optional<int64_t> held_steps;        ///< steps the platen stood still (migration 006; set at the end)
 };
 
 /// A sample as listed (no particles or beams; load_sample gives those).

@@ -18,7 +18,7 @@ constexpr const char* kRunColumns =
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
     "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags, "
     "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h, checkpoint_step, checkpoint_breaks, "
-    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes, state_hash";
+    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes, state_hash, driving, hold_steps, held_steps";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -58,6 +58,8 @@ RunRecord read_run(const Stmt& s) {
         t.wave_speed_affine = s.opt_real(33);
         t.crossing_steps = s.opt_real(34);
         t.q_h = s.opt_real(35);
+        t.driving = s.opt_text(43).value_or("constant");
+        t.hold_steps = s.opt_int64(44).value_or(0);
         r.time_scale = t;
     }
     if (auto step = s.opt_int64(36)) {
@@ -71,6 +73,7 @@ RunRecord read_run(const Stmt& s) {
     }
     r.resumes = s.int64(41);
     r.state_hash = s.opt_text(42);
+    r.held_steps = s.opt_int64(45);
     return r;
 }
 
@@ -254,6 +257,9 @@ void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
     if (t.time_mode != "literal" && t.time_mode != "physical")
         throw StoreError(impl_->path, "record_time_scale: time_mode '" + t.time_mode + "' is not literal or physical");
     if (!(t.tc > 0)) throw StoreError(impl_->path, "record_time_scale: tc must be > 0");
+    if (t.driving != "constant" && t.driving != "adiabatic")
+        throw StoreError(impl_->path, "record_time_scale: driving '" + t.driving + "' is not constant or adiabatic");
+    if (t.hold_steps < 0) throw StoreError(impl_->path, "record_time_scale: hold_steps must be >= 0");
     Db& db = *impl_->db;
     Tx tx(db);
     std::string kind;
@@ -262,7 +268,7 @@ void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
         throw StoreError(impl_->path, "record_time_scale: run " + std::to_string(run_id) + " is not a running simulated run");
     Stmt u(db,
            "UPDATE runs SET time_mode = ?2, dt = ?3, strain_per_step = ?4, tc = ?5, wave_speed = ?6, "
-           "wave_speed_affine = ?7, crossing_steps = ?8, q_h = ?9 WHERE id = ?1");
+           "wave_speed_affine = ?7, crossing_steps = ?8, q_h = ?9, driving = ?10, hold_steps = ?11 WHERE id = ?1");
     u.bind(1, run_id)
         .bind(2, t.time_mode)
         .bind(3, t.dt)
@@ -272,6 +278,8 @@ void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
         .bind(7, t.wave_speed_affine)
         .bind(8, t.crossing_steps)
         .bind(9, t.q_h)
+        .bind(10, t.driving)
+        .bind(11, t.hold_steps)
         .run();
     tx.commit();
 }
@@ -313,6 +321,7 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
            "load_seconds = CASE WHEN resumes > 0 THEN coalesce(load_seconds, 0) + ?10 ELSE ?10 END, "
            "wall_seconds = CASE WHEN resumes > 0 THEN coalesce(wall_seconds, 0) + ?11 ELSE ?11 END, "
            "checkpoint_path = CASE WHEN ?2 = 'interrupted' THEN checkpoint_path ELSE NULL END, state_hash = ?12, "
+           "held_steps = coalesce(?13, held_steps), "
            "breaks = (SELECT count(*) FROM break_events WHERE run_id = ?1), "
            "first_break_strain = (SELECT strain FROM break_events WHERE run_id = ?1 ORDER BY seq LIMIT 1) "
            "WHERE id = ?1");
@@ -328,6 +337,7 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
         .bind(10, f.load_seconds)
         .bind(11, f.wall_seconds)
         .bind(12, f.state_hash ? std::optional<std::string>(hex16(*f.state_hash)) : std::nullopt)
+        .bind(13, f.held_steps)
         .run();
     tx.commit();
 }

@@ -152,6 +152,23 @@ TEST_CASE("bad strain_per_tc, wave_speed and tc are reported with their field", 
     CHECK(errs.size() == 3);
 }
 
+TEST_CASE("the platen is driven at its constant rate unless adiabatic driving is asked for", "[config]") {
+    const RunConfig plain = parse_run_config_text("{}");
+    CHECK(plain.loading.driving == Driving::constant);
+    CHECK(to_json(plain)["loading"]["driving"] == "constant");
+    const RunConfig c = parse_run_config_text(R"({"loading": {"driving": "adiabatic", "quiet_tc": 2.5}})");
+    CHECK(c.loading.driving == Driving::adiabatic);
+    CHECK(c.loading.quiet_tc == 2.5);
+    const auto doc = to_json(c);
+    CHECK(doc["loading"]["driving"] == "adiabatic");
+    CHECK(doc["loading"]["quiet_tc"] == 2.5);
+    CHECK(to_json(parse_run_config(doc)) == doc);
+    auto errs = errors_of(R"({"loading": {"driving": "sometimes", "quiet_tc": 0}})");
+    CHECK(has_error(errs, "loading.driving", "must be one of \"constant\", \"adiabatic\""));
+    CHECK(has_error(errs, "loading.quiet_tc", "must be in (0, 100]"));
+    CHECK(errs.size() == 2);
+}
+
 TEST_CASE("the checkpoint section defaults to every 300 s of wall time and no step trigger", "[config]") {
     RunConfig c = parse_run_config_text("{}");
     CHECK(c.checkpoint.every_steps == 0);

@@ -181,9 +181,43 @@ TEST_CASE("a run records how it kept time", "[store][runs]") {
     CHECK(run->time_scale->crossing_steps == 1449.6);
     CHECK(run->time_scale->q_h == 2.2e-5);
     CHECK(run->steps == 900000);
+    CHECK(run->time_scale->driving == "constant");
+    CHECK(run->time_scale->hold_steps == 0);
+    CHECK_FALSE(run->held_steps);
     // Bad values are refused, and a finished run takes no time scale.
     t.time_mode = "fast";
     CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
     t.time_mode = "literal";
     CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
+}
+
+TEST_CASE("an adiabatically driven run records its hold and, at the end, the steps it held", "[store][runs]") {
+    TempDir dir;
+    auto path = dir / "s.sqlite";
+    auto store = Store::open(path);
+    auto run_id = begin_simulated_run(store);
+    RunTimeScale t;
+    t.time_mode = "physical";
+    t.dt = 0.4;
+    t.strain_per_step = 2e-8;
+    t.tc = 217.8;
+    t.driving = "adiabatic";
+    t.hold_steps = 218;
+    store.record_time_scale(run_id, t);
+    RunFinish finish;
+    finish.steps = 680930;
+    finish.held_steps = 182218;
+    store.finish_run(run_id, finish);
+    const auto run = store.get_run(run_id);
+    REQUIRE(run->time_scale);
+    CHECK(run->time_scale->driving == "adiabatic");
+    CHECK(run->time_scale->hold_steps == 218);
+    CHECK(run->held_steps == 182218);
+    // Bad values are refused.
+    auto other = begin_simulated_run(store);
+    t.driving = "jerky";
+    CHECK_THROWS_WITH(store.record_time_scale(other, t), Catch::Contains("driving"));
+    t.driving = "adiabatic";
+    t.hold_steps = -1;
+    CHECK_THROWS_WITH(store.record_time_scale(other, t), Catch::Contains("hold_steps"));
 }

@@ -74,6 +74,10 @@ enum class TimeMode { literal, physical };
 /// Where the P-wave speed c_L of the time scales (§6.5) comes from: the pulse measurement on
 /// the bonded sample, or the affine upper bound (no measurement, cheaper, too fast).
 enum class WaveSpeedSource { measured, affine };
+/// How the platen is driven (docs/model.md §6.2): at its constant rate, or adiabatically — held
+/// still from each break until the sample has been quiet for `quiet_tc` t_c, so the platen never
+/// moves while an avalanche runs (the limit of infinitely slow driving, §6.5).
+enum class Driving { constant, adiabatic };
 
 /// Strain-controlled uniaxial compression (docs/model.md §5, §6).
 struct LoadingParams {
@@ -92,6 +96,10 @@ struct LoadingParams {
     double strain_per_tc = 4.5e-6;
     WaveSpeedSource wave_speed = WaveSpeedSource::measured;
     int curve_interval = 20;            ///< steps between curve points
+    Driving driving = Driving::constant;
+    /// Adiabatic driving: quiet time after a break before the platen moves again, in units of the
+    /// run's t_c. 1 = exactly when the burst is known to have ended (the next break is a new burst).
+    double quiet_tc = 1;
 };
 
 struct AnalysisParams {

@@ -68,6 +68,8 @@ struct LoadingResult {
     double tc_steps = 0;            ///< t_c the run's bursts are cut with, steps
     double q_h = 0;                 ///< Q_H = ε̇ H_s / c_L: strain per P-wave transit of the height
     WaveSpeed wave;                 ///< the measurement (c_l = 0 when not measured)
+    int64_t hold_steps = 0;         ///< adiabatic driving: the platen's wait after a break (0 = constant)
+    int64_t held_steps = 0;         ///< steps during which the platen stood still (adiabatic driving)
     double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
     double peak_strain = 0;         ///< ε_c
     int64_t peak_step = 0;
@@ -107,6 +109,8 @@ struct TimeScale {
     double crossing_steps = 0;       ///< (D0/2)/(c_L Δt)
     double q_h = 0;                  ///< ε̇ H_s / c_L: strain loaded while a wave crosses the height
     WaveSpeed wave;                  ///< the measurement (c_l = 0 when not measured)
+    /// Adiabatic driving: steps the platen waits after a break, ⌈quiet_tc · t_c⌉; 0 = constant driving.
+    int64_t hold_steps = 0;
 };
 
 /// Resolves the time scale, measuring c_L (measure_wave_speed) unless loading.wave_speed is

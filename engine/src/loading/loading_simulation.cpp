@@ -97,6 +97,10 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, cons
     // against a crossing, and literal runs keep the loading history they were calibrated with.
     const double c_ramp = l.time_mode == TimeMode::physical ? c_l : c_affine;
     t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps : static_cast<int64_t>(std::ceil(2 * height / c_ramp / t.dt));
+    if (l.driving == Driving::adiabatic) {
+        require(l.quiet_tc > 0 && l.quiet_tc <= 100, "loading.quiet_tc", l.quiet_tc, "0 < x <= 100");
+        t.hold_steps = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(l.quiet_tc * t.tc_steps)));
+    }
     return t;
 }
 
@@ -115,6 +119,7 @@ LoadingSetup resolve_setup(const Sample&, const RunConfig& config, const TimeSca
     s.tc_steps = t.tc_steps;
     s.q_h = t.q_h;
     s.wave = t.wave;
+    s.hold_steps = t.hold_steps;
     s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     s.curve_interval = config.loading.curve_interval;
     s.expected_end_strain = config.loading.max_strain;
@@ -174,7 +179,11 @@ void LoadingSimulation::apply_clamp_kinematics() {
         impose_clamps(particles_, clamps_, top_displacement_, top_speed_);
         top_override_ = false;
     } else {
-        impose_clamps(particles_, clamps_, platen_.displacement(step_), platen_.speed(step_, setup_.dt));
+        // Adiabatic driving holds the platen until hold_steps have passed without a break.
+        const bool moving = step_ > hold_until_;
+        if (moving) ++drive_step_;
+        impose_clamps(particles_, clamps_, platen_.displacement(drive_step_),
+                      moving ? platen_.speed(drive_step_, setup_.dt) : 0.0);
     }
     const double dt = seconds_since(t0);
     first_half_time_ += dt;
@@ -290,6 +299,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             if (e.i > e.j) std::swap(e.i, e.j);
         }
         beams_.remove(removed_slots_);
+        // A break in step s holds the platen in steps s+1 … s+H−1: a break in any of them
+        // (gap < t_c ≤ H) belongs to the same burst, one at s+H or later starts a new one.
+        if (setup_.hold_steps > 0) hold_until_ = step_ + setup_.hold_steps - 1;
         if (first_break_step_ < 0) {
             first_break_step_ = step_;
             first_break_strain_ = eps;
@@ -335,6 +347,8 @@ double LoadingSimulation::beam_energy() const {
 
 void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
     out.value("step", step_);
+    out.value("platen.drive_step", drive_step_);
+    out.value("platen.hold_until", hold_until_);
     out.array("particles.x", particles_.x);
     out.array("particles.v", particles_.v);
     out.array("particles.w", particles_.w);
@@ -355,6 +369,8 @@ void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
 void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     const std::size_t n = particles_.size();
     const auto step = in.value<int64_t>("step");
+    const auto drive_step = in.value<int64_t>("platen.drive_step");
+    const auto hold_until = in.value<int64_t>("platen.hold_until");
     auto x = in.array<Vec3>("particles.x", n);
     auto v = in.array<Vec3>("particles.v", n);
     auto w = in.array<Vec3>("particles.w", n);
@@ -364,6 +380,9 @@ void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     auto rot = in.array<Mat3>("particles.rot", n);
     const auto active = in.array<int32_t>("beams.active");
     if (step < 0) throw CheckpointError("checkpoint's step " + std::to_string(step) + " is negative");
+    if (drive_step < 0 || drive_step > step)
+        throw CheckpointError("checkpoint's platen step " + std::to_string(drive_step) + " is outside 0.." +
+                              std::to_string(step));
     try {
         beams_.restore_active(active);
     } catch (const std::invalid_argument& e) {
@@ -384,6 +403,8 @@ void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     particles_.q.swap(q);
     particles_.rot.swap(rot);
     step_ = step;
+    drive_step_ = drive_step;
+    hold_until_ = hold_until;
 }
 
 uint64_t LoadingSimulation::state_hash() const {

@@ -55,6 +55,7 @@ struct LoadingSetup {
     double tc_steps = 25;          ///< the run's t_c in steps
     double q_h = 0;                ///< ε̇ H_s / c_L
     WaveSpeed wave;                ///< the measurement (c_l = 0 when not measured)
+    int64_t hold_steps = 0;        ///< adiabatic driving: the platen's wait after a break; 0 = constant
 };
 
 /// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5), the
@@ -72,7 +73,10 @@ public:
     void step(EventSink& sink);
 
     int64_t steps() const { return step_; }
-    double strain() const { return platen_.strain(step_); }
+    /// The platen's strain: Σ of its moves, which stop while adiabatic driving holds it.
+    double strain() const { return platen_.strain(drive_step_); }
+    /// Steps in which the platen stood still (adiabatic driving; 0 under constant driving).
+    int64_t held_steps() const { return step_ - drive_step_; }
     double stress() const { return 0.5 * (stress_top_ + stress_bottom_); }
     double stress_top() const { return stress_top_; }
     double stress_bottom() const { return stress_bottom_; }
@@ -140,6 +144,8 @@ private:
     std::vector<int32_t> removed_slots_;
     double area_ = 1;  ///< A0 = π D0²/4
     int64_t step_ = 0;
+    int64_t drive_step_ = 0;   ///< steps in which the platen moved (= step_ under constant driving)
+    int64_t hold_until_ = 0;   ///< adiabatic driving: the platen stands still up to this step
     double stress_top_ = 0, stress_bottom_ = 0;
     int64_t first_break_step_ = -1;
     double first_break_strain_ = 0;

@@ -1,8 +1,9 @@
 #pragma once
 // Strain control of the top platen (docs/model.md §6.2): the speed rises linearly from rest to
-// its full value ε̇ H_s over `ramp_steps`, then stays constant. During step k (k = 1, 2, …)
-// the top layer moves by δ_k = ε̇Δt · H_s · min(1, k/ramp); the strain after step k is in
-// closed form, so it carries no accumulated round-off.
+// its full value ε̇ H_s over `ramp_steps`, then stays constant. During its k-th move (k = 1, 2, …)
+// the top layer moves by δ_k = ε̇Δt · H_s · min(1, k/ramp); the strain after k moves is in
+// closed form, so it carries no accumulated round-off. Under constant driving the platen moves in
+// every step (k = the step); adiabatic driving skips the steps in which it is held.
 #include <algorithm>
 #include <cstdint>
 

@@ -104,6 +104,8 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
     r.tc_steps = setup.tc_steps;
     r.q_h = setup.q_h;
     r.wave = setup.wave;
+    r.hold_steps = setup.hold_steps;
+    r.held_steps = sim.held_steps();
     r.peak_stress = monitor.peak_stress();
     r.peak_strain = monitor.peak_strain();
     r.peak_step = monitor.peak_step();
