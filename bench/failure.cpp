@@ -95,12 +95,13 @@ struct CatalogueFigures {
     int64_t pre_bursts = 0, largest = 0;
     double mean_size = 0, gap_cv = 0;
     std::string tau_text = "—";
+    std::string z_text = "—";  ///< power law of the pre-peak waiting times (in t_c) from 1 t_c
 };
 
 CatalogueFigures catalogue_figures(const std::vector<BreakRecord>& breaks, double tc, int64_t peak_step) {
     CatalogueFigures f;
-    std::vector<double> sizes;
-    int64_t size = 0;
+    std::vector<double> sizes, waits;
+    int64_t size = 0, last_end = -1;
     bool pre = true;
     double gap_sum = 0, gap_sq = 0;
     for (std::size_t k = 0; k <= breaks.size(); ++k) {
@@ -115,7 +116,9 @@ CatalogueFigures catalogue_figures(const std::vector<BreakRecord>& breaks, doubl
         if (starts) {
             size = 0;
             pre = breaks[k].step <= peak_step;
+            if (pre && last_end >= 0) waits.push_back(static_cast<double>(breaks[k].step - last_end) / tc);
         }
+        last_end = breaks[k].step;
         ++size;
     }
     f.pre_bursts = static_cast<int64_t>(sizes.size());
@@ -135,6 +138,14 @@ CatalogueFigures catalogue_figures(const std::vector<BreakRecord>& breaks, doubl
         f.tau_text = text;
     } catch (const std::invalid_argument&) {
         // too few bursts for a tail: "—"
+    }
+    if (waits.size() >= 2) {
+        // From t_c itself: the shortest waiting time there can be (§7.2), so no xmin to choose.
+        const analysis::PowerLawFit z = analysis::fit_power_law(analysis::SortedSample(waits, false), 1.0);
+        char text[128];
+        std::snprintf(text, sizeof text, "%.2f ± %.2f (from 1 t_c, n %lld)", z.alpha, z.sigma,
+                      static_cast<long long>(z.n));
+        f.z_text = text;
     }
     return f;
 }
@@ -314,9 +325,9 @@ int main(int argc, char** argv) try {
                 time_scale.mode == TimeMode::physical ? "physical" : "literal", setup.dt, setup.strain_per_step, tc,
                 time_scale.wave_speed, time_scale.wave_speed_affine, time_scale.crossing_steps, time_scale.q_h);
     std::printf("catalogue: pre-peak bursts %lld (mean size %.2f, largest %lld), gap CV %.2f, "
-                "tau (pure power law above the KS xmin, pre-peak sizes) %s\n",
+                "tau (pure power law above the KS xmin, pre-peak sizes) %s, z (pre-peak waiting times) %s\n",
                 static_cast<long long>(fig.pre_bursts), fig.mean_size, static_cast<long long>(fig.largest), fig.gap_cv,
-                fig.tau_text.c_str());
+                fig.tau_text.c_str(), fig.z_text.c_str());
     const double post_burst_share = bursts.bursts ? 100.0 * bursts.post_bursts / bursts.bursts : 0.0;
     const double post_break_share = sim.broken() ? 100.0 * bursts.post_breaks / sim.broken() : 0.0;
     std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams (seed: 3 %%, 12 %%)\n", post_burst_share,

@@ -9,13 +9,18 @@ using json = nlohmann::json;
 
 /// The reproduction of Kun et al., PRL 112, 065501 (2014): quasi-static loading in physical
 /// time (t_c = the wave crossing time of D0/2, 4.5e-6 strain per t_c) at the largest stable Δt,
-/// ended by the sudden drop: in physical time the rubble between the platens keeps 14–31 % of
-/// σ_c after it, so the literal mode's 5 % would only end the run at the strain cap.
-/// docs/calibration.md gives the evidence for each value.
+/// driven adiabatically (the platen stands still while a burst runs: at a constant rate the
+/// bursts of samples larger than N ≈ 2000 merge), ended by the sudden drop: in physical time the
+/// rubble between the platens keeps 14–31 % of σ_c after it, so the literal mode's 5 % would only
+/// end the run at the strain cap. docs/calibration.md gives the evidence for each value.
 json kun2014() {
     return {{"sample", {{"particles", 20000}}},
             {"loading",
-             {{"time_mode", "physical"}, {"dt", "auto"}, {"stop_stress_fraction", 0.3}, {"max_strain", 0.02}}}};
+             {{"time_mode", "physical"},
+              {"dt", "auto"},
+              {"driving", "adiabatic"},
+              {"stop_stress_fraction", 0.3},
+              {"max_strain", 0.02}}}};
 }
 
 void merge_into(json& base, const json& over) {

@@ -18,19 +18,23 @@ std::vector<FieldError> errors_of(const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("the kun2014 preset expands to physical time at the stable time step, stored expanded", "[config][preset]") {
+TEST_CASE("the kun2014 preset expands to physical time at the stable time step, driven adiabatically, stored expanded", "[config][preset]") {
     const RunConfig c = parse_run_config_text(R"({"preset": "kun2014"})");
     CHECK(c.loading.time_mode == TimeMode::physical);
     CHECK(c.loading.dt_auto);
     // Ended by the drop, not by the cap: the physical-time rubble keeps more than 5 % of σ_c.
     CHECK(c.loading.stop_stress_fraction == Approx(0.3));
     CHECK(c.loading.max_strain == Approx(0.02));
+    CHECK(c.loading.driving == Driving::adiabatic);
+    CHECK(c.loading.quiet_tc == 1);
+    CHECK(RunConfig{}.loading.driving == Driving::constant);
     CHECK(RunConfig{}.loading.stop_stress_fraction == Approx(0.05));  // a bare configuration keeps the default
     // What a run stores names every field and no preset.
     const nlohmann::json stored = to_json(c);
     CHECK_FALSE(stored.contains("preset"));
     CHECK(stored["loading"]["time_mode"] == "physical");
     CHECK(stored["loading"]["dt"] == "auto");
+    CHECK(stored["loading"]["driving"] == "adiabatic");
     CHECK(parse_run_config(stored).loading.time_mode == TimeMode::physical);
 }
 
