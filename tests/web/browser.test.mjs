@@ -233,6 +233,9 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   await page.screenshot({ path: join(OUT, 'run-detail.png'), fullPage: true });
   const errors = await page.locator('.error-box').allTextContents();
   assert.deepEqual(errors, [], 'no endpoint of the run failed');
+  // The summary says how the run kept time, from GET /runs/<id> "time" (literal time, constant driving here).
+  const timeItem = page.locator('.summary-item', { has: page.locator('.summary-label', { hasText: 'time keeping' }) });
+  assert.equal(await timeItem.locator('.summary-value').textContent(), 'literal time, constant driving');
 
   const states = await page.evaluate((ids) => Object.fromEntries(ids.map((id) => {
     const p = document.getElementById(`plot-${id}`);

@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import { continuousNorm, discreteNorm, fittedDensity, scalingLine } from '../../web/js/fitcurve.js';
 import { withError } from '../../web/js/format.js';
 import { normaliseField } from '../../web/js/job_form.js';
-import { QUANTITIES, bins, fitOf, scalingOf, statsQuantity } from '../../web/js/model.js';
+import { QUANTITIES, bins, fitOf, scalingOf, statsQuantity, timeKeeping } from '../../web/js/model.js';
 
 const close = (actual, expected, rel, what) =>
   assert.ok(Math.abs(actual - expected) <= rel * Math.abs(expected), `${what}: ${actual} vs ${expected}`);
@@ -146,4 +146,14 @@ test('events CSV rows follow the events answer’s columns, nulls empty, boolean
     stretch_term: 0.1, bend_term: 0.9, mode: 'bend', clamped: false, strain: 0.002 }]);
   assert.equal(row, '3,120,7,1,2,0.5,-1,3,0.25,,0.1,0.9,bend,0,0.002');
   assert.equal(cascade.EVENT_COLUMNS.length, row.split(',').length);
+});
+
+test('time keeping reads the run’s time record: mode, driving and the held share of the steps', () => {
+  assert.equal(timeKeeping({ steps: 1324801, time: { mode: 'physical', driving: 'adiabatic', held_steps: 529420 } }),
+    'physical time, adiabatic driving (held 40 % of 1\u2009324\u2009801 steps)');
+  assert.equal(timeKeeping({ steps: 1000, time: { mode: 'literal', driving: 'constant', held_steps: 0 } }),
+    'literal time, constant driving');
+  // A record from before the store kept the driving: constant; no record at all: nothing to say.
+  assert.equal(timeKeeping({ steps: 10, time: { mode: 'physical' } }), 'physical time, constant driving');
+  assert.equal(timeKeeping({ steps: 10, time: null }), undefined);
 });

@@ -53,6 +53,22 @@ export const runFields = {
   targetParticles: (r) => numberOrUndefined(first(r, 'config.sample.particles', 'configuration.sample.particles')),
 };
 
+/// How a simulated run kept time and drove its platen (GET /runs/<id> "time"), in words:
+/// "physical time, adiabatic driving (held 40 % of 1 324 801 steps)"; undefined when the answer
+/// has no time record (imported runs, runs stored before the store recorded it).
+export function timeKeeping(r) {
+  const mode = first(r, 'time.mode');
+  if (typeof mode !== 'string') return undefined;
+  const driving = first(r, 'time.driving') ?? 'constant';
+  let text = `${mode} time, ${driving} driving`;
+  const held = numberOrUndefined(first(r, 'time.held_steps'));
+  const steps = numberOrUndefined(first(r, 'steps'));
+  if (driving === 'adiabatic' && held !== undefined && steps) {
+    text += ` (held ${Math.round((100 * held) / steps)} % of ${steps.toLocaleString('en-US').replace(/,/g, '\u2009')} steps)`;
+  }
+  return text;
+}
+
 // ---- jobs -------------------------------------------------------------------------------
 
 export const ACTIVE_STATES = new Set(['queued', 'running']);

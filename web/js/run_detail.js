@@ -6,7 +6,7 @@ import { date, el, errorBox, int, num, pct, withError } from './format.js';
 import { fittedDensity, scalingLine } from './fitcurve.js';
 import {
   ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
-  powerLawOf, runFields, scalingOf, statsQuantity,
+  powerLawOf, runFields, scalingOf, statsQuantity, timeKeeping,
 } from './model.js';
 import { mountCascade } from './cascade3d.js';
 import { downloadsPanel } from './downloads.js';
@@ -143,6 +143,11 @@ export function mountRunDetail(view, { id, params }) {
         : summaryItem('bursts', int(runFields.bursts(r)), 'at the run’s stored t_c'),
       summaryItem(`t_c [${runFields.timeUnit(r) === 'step' ? 'steps' : runFields.timeUnit(r)}]`, num(tcValue(), 3)),
     ];
+    const time = timeKeeping(r);
+    if (time) {
+      items.push(summaryItem('time keeping', time,
+        'physical: t_c is the wave crossing time of D0/2; adiabatic: the platen stands still while a burst runs (docs/model.md §6.2, §6.5)'));
+    }
     if (runFields.created(r)) items.push(summaryItem('created', date(runFields.created(r))));
     if (runFields.finished(r)) items.push(summaryItem('finished', date(runFields.finished(r))));
     if (runFields.sampleReused(r)) items.push(summaryItem('sample', 'reused from the store'));
