@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
     }
     double last = -1;
     const std::clock_t cpu_start = std::clock();
-    const Sample s = prepare_sample(sp, bp, seed, [&](const Progress& p) {
+    const Sample s = prepare_sample(sp, bp, seed, ctl, [&](const Progress& p) {
         if (p.fraction - last >= 0.05 || p.phase == Phase::bonding) {
             std::fprintf(stderr, "  %s step %lld  %.0f%%\n", phase_name(p.phase), (long long)p.step, 100 * p.fraction);
             last = p.fraction;

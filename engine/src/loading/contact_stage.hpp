@@ -44,11 +44,14 @@ public:
     /// All lanes in parallel.
     void forces(ParticleState& particles, ForceBuffers& buffers);
 
-    /// Deposition neighbour stage (VerletList window form): true when one of `movers` used up
-    /// half the skin or the list was invalidated (particles inserted).
+    /// Deposition neighbour stage (VerletList window form): true when the two largest
+    /// displacements (of `movers` and retired spheres) sum to more than the skin, or the list
+    /// was invalidated (particles inserted).
     bool needs_rebuild(const ParticleState& particles, std::span<const int32_t> movers) const {
         return list_.needs_rebuild(particles.x, movers);
     }
+    /// Sphere i falls asleep (leaves the movers): its displacement keeps counting until the next rebuild.
+    void retire(const ParticleState& particles, int32_t i) { list_.retire(particles.x, i); }
     void rebuild(const ParticleState& particles, std::span<const int32_t> window, std::span<const uint8_t> awake);
     void invalidate() { list_.invalidate(); }
     /// Deposition forces into particles.f/t (one thread); touching[p] = 1 for every sphere in a
@@ -57,6 +60,7 @@ public:
                            double rolling_friction);
 
     std::size_t candidate_pairs() const { return list_.pairs().size(); }
+    std::span<const CandidatePair> dbg_pairs() const { return list_.pairs(); }
     int64_t builds() const { return list_.builds(); }
 
     /// Checkpoints: the Verlet list (pairs, pending pairs, reference positions, excluded
@@ -85,6 +89,7 @@ private:
     double dt_;
     VerletList list_;
     std::vector<PairData> data_;
+    std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)
 };
 
 }  // namespace rockdem

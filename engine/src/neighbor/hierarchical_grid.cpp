@@ -22,6 +22,21 @@ int cell_coord(double p, double origin, double cell, int n) {
 
 void HierarchicalGrid::find(std::span<const Vec3> x, std::span<const double> radius, double skin,
                             const ExcludedPairs& excluded, std::vector<CandidatePair>& out) {
+    search(x, radius, skin, excluded, {}, out);
+}
+
+void HierarchicalGrid::find_moving(std::span<const Vec3> x, std::span<const double> radius, double skin,
+                                   std::span<const uint8_t> moving, std::vector<CandidatePair>& out) {
+    if (moving.size() != x.size())
+        throw std::invalid_argument("HierarchicalGrid: " + std::to_string(x.size()) + " positions but " +
+                                    std::to_string(moving.size()) + " moving flags");
+    search(x, radius, skin, {}, moving, out);
+}
+
+void HierarchicalGrid::search(std::span<const Vec3> x, std::span<const double> radius, double skin,
+                              const ExcludedPairs& excluded, std::span<const uint8_t> moving,
+                              std::vector<CandidatePair>& out) {
+    const bool filter = !moving.empty();
     out.clear();
     const auto n = static_cast<int32_t>(x.size());
     if (n < 2) return;
@@ -88,9 +103,15 @@ void HierarchicalGrid::find(std::span<const Vec3> x, std::span<const double> rad
             fill[k].assign(levels_[k].cell_start.begin(),
                            levels_[k].cell_start.empty() ? levels_[k].cell_start.begin()
                                                          : levels_[k].cell_start.end() - 1);
-        for (int32_t i = 0; i < n; ++i) {
-            Level& L = levels_[level_of_[i]];
-            L.members[fill[level_of_[i]][cell_of(L, x[i])]++] = i;
+        // With moving flags, two passes: the moving members of each cell first.
+        for (int pass = filter ? 0 : 1; pass < 2; ++pass) {
+            for (int32_t i = 0; i < n; ++i) {
+                if (filter && (moving[i] != 0) != (pass == 0)) continue;
+                Level& L = levels_[level_of_[i]];
+                L.members[fill[level_of_[i]][cell_of(L, x[i])]++] = i;
+            }
+            if (pass == 0)
+                for (int k = 0; k < n_levels; ++k) levels_[k].moving_end = fill[k];
         }
     }
 
@@ -125,17 +146,24 @@ void HierarchicalGrid::find(std::span<const Vec3> x, std::span<const double> rad
                 const int y1 = cell_coord(p.y + range, origin_.y, L.cell, L.ny);
                 const int z0 = cell_coord(p.z - range, origin_.z, L.cell, L.nz);
                 const int z1 = cell_coord(p.z + range, origin_.z, L.cell, L.nz);
+                auto visit = [&](int32_t begin, int32_t end) {
+                    for (int32_t m = begin; m < end; ++m) {
+                        const int32_t j = L.members[m];
+                        if (b == a && j <= i) continue;
+                        if (!within_reach(p, x[j], r_i, radius[j], skin)) continue;
+                        if (excluded.contains(i, j)) continue;
+                        mine.push_back({std::min(i, j), std::max(i, j)});
+                    }
+                };
+                const bool frozen = filter && !moving[i];
                 for (int cz = z0; cz <= z1; ++cz)
                     for (int cy = y0; cy <= y1; ++cy) {
                         const std::size_t row = (std::size_t(cz) * L.ny + cy) * L.nx;
-                        const int32_t begin = L.cell_start[row + x0];
-                        const int32_t end = L.cell_start[row + x1 + 1];
-                        for (int32_t m = begin; m < end; ++m) {
-                            const int32_t j = L.members[m];
-                            if (b == a && j <= i) continue;
-                            if (!within_reach(p, x[j], r_i, radius[j], skin)) continue;
-                            if (excluded.contains(i, j)) continue;
-                            mine.push_back({std::min(i, j), std::max(i, j)});
+                        if (!frozen) {
+                            visit(L.cell_start[row + x0], L.cell_start[row + x1 + 1]);
+                        } else {
+                            // A frozen particle pairs with the moving members only.
+                            for (int cx = x0; cx <= x1; ++cx) visit(L.cell_start[row + cx], L.moving_end[row + cx]);
                         }
                     }
             }

@@ -72,6 +72,14 @@ public:
     /// Called at list rebuilds only, never per step.
     virtual void find(std::span<const Vec3> x, std::span<const double> radius, double skin,
                       const ExcludedPairs& excluded, std::vector<CandidatePair>& out) = 0;
+    /// The pairs of find() (nothing excluded) with at least one member whose `moving` flag is
+    /// set (the deposition's window, where most particles are frozen). This default filters
+    /// find(); a search may skip the pairs of two frozen particles before testing them.
+    virtual void find_moving(std::span<const Vec3> x, std::span<const double> radius, double skin,
+                             std::span<const uint8_t> moving, std::vector<CandidatePair>& out) {
+        find(x, radius, skin, {}, out);
+        std::erase_if(out, [&](const CandidatePair& p) { return !moving[p.i] && !moving[p.j]; });
+    }
 };
 
 }  // namespace rockdem

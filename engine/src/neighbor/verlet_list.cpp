@@ -1,5 +1,6 @@
 #include "neighbor/verlet_list.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -30,10 +31,28 @@ bool VerletList::needs_rebuild(std::span<const Vec3> x) const {
 
 bool VerletList::needs_rebuild(std::span<const Vec3> x, std::span<const int32_t> movers) const {
     if (!valid_ || x.size() != x_at_build_.size()) return true;
-    const double limit2 = 0.25 * skin_ * skin_;
-    for (const int32_t i : movers)
-        if (norm2(x[i] - x_at_build_[i]) > limit2) return true;
-    return false;
+    // A pair closes its gap by at most d_i + d_j. The list stays complete while the largest
+    // mover's displacement plus the larger of the second mover's and the largest retired one's
+    // is at most the skin (pairs of two retired particles are never used). One fast sphere among
+    // slow ones (a fine falling through a pore) thus uses up the whole skin, not half of it.
+    double first2 = 0, second2 = 0;
+    for (const int32_t i : movers) {
+        const double d2 = norm2(x[i] - x_at_build_[i]);
+        if (d2 > second2) {
+            if (d2 > first2) {
+                second2 = first2;
+                first2 = d2;
+            } else {
+                second2 = d2;
+            }
+        }
+    }
+    return std::sqrt(first2) + std::sqrt(std::max(second2, retired2_)) > skin_;
+}
+
+void VerletList::retire(std::span<const Vec3> x, int32_t i) {
+    if (!valid_ || x.size() != x_at_build_.size()) return;  // the next check rebuilds anyway
+    retired2_ = std::max(retired2_, norm2(x[i] - x_at_build_[i]));
 }
 
 void VerletList::rebuild(std::span<const Vec3> x, std::span<const double> radius, std::span<const int32_t> window,
@@ -45,19 +64,19 @@ void VerletList::rebuild(std::span<const Vec3> x, std::span<const double> radius
     if (!excluded_.empty()) throw std::logic_error("VerletList: the window form takes no excluded pairs");
     window_x_.resize(window.size());
     window_r_.resize(window.size());
+    window_moving_.resize(window.size());
     for (std::size_t k = 0; k < window.size(); ++k) {
         window_x_[k] = x[window[k]];
         window_r_[k] = radius[window[k]];
+        window_moving_[k] = moving[window[k]];
     }
-    search_->find(window_x_, window_r_, skin_, excluded_, window_pairs_);
+    search_->find_moving(window_x_, window_r_, skin_, window_moving_, window_pairs_);
     previous_.swap(pairs_);
     pairs_.clear();
     // The window is ascending, so the mapped pairs stay sorted by (i, j).
-    for (const auto& wp : window_pairs_) {
-        const int32_t i = window[wp.i], j = window[wp.j];
-        if (moving[i] || moving[j]) pairs_.push_back({i, j});
-    }
+    for (const auto& wp : window_pairs_) pairs_.push_back({window[wp.i], window[wp.j]});
     x_at_build_.assign(x.begin(), x.end());
+    retired2_ = 0;
     pending_.clear();
     valid_ = true;
     ++builds_;

@@ -18,9 +18,11 @@
 //
 // Window form (deposition, docs/model.md §2.2: sleeping spheres are frozen):
 //   if (list.needs_rebuild(x, movers)) list.rebuild(x, R, window, moving);
-//   needs_rebuild checks only `movers` (the others do not move); rebuild searches only the
-//   particles of `window` (ascending ids) and lists a pair only if one member is `moving`.
-//   Ids in pairs() stay indices of x. No excluded pairs in this form.
+//   needs_rebuild checks only `movers` (the others do not move): true once the two largest
+//   displacements since the build sum to more than the skin; a particle that stops moving
+//   (falls asleep) is handed to list.retire(x, i), which keeps its displacement in the test.
+//   rebuild searches only the particles of `window` (ascending ids) and lists a pair only if
+//   one member is `moving`. Ids in pairs() stay indices of x. No excluded pairs in this form.
 //
 // The list guarantees completeness because a pair can close its gap by at most skin (each
 // member moved at most skin/2) before the next rebuild. Not thread-safe; update() may use
@@ -62,9 +64,13 @@ public:
     void invalidate() { valid_ = false; }
     void allow(int32_t i, int32_t j);
 
-    /// Window form (see the file note): true when some of `movers` used up half the skin since
-    /// the last build, or the list was invalidated.
+    /// Window form (see the file note): true when the largest displacement of `movers` since
+    /// the last build plus the next largest (of a mover or a retired particle) exceeds the
+    /// skin, or the list was invalidated.
     bool needs_rebuild(std::span<const Vec3> x, std::span<const int32_t> movers) const;
+    /// Window form: particle i stops moving (it leaves `movers`); its displacement so far still
+    /// counts in needs_rebuild until the next rebuild.
+    void retire(std::span<const Vec3> x, int32_t i);
     /// Window form: rebuilds over the particles `window` (ascending), keeping pairs with a
     /// member whose `moving` flag is set. Call carry() afterwards for every per-pair array.
     void rebuild(std::span<const Vec3> x, std::span<const double> radius, std::span<const int32_t> window,
@@ -85,6 +91,7 @@ public:
         x_at_build_ = std::move(reference);
         excluded_ = std::move(excluded);
         previous_.clear();
+        retired2_ = 0;
         valid_ = valid;
         builds_ = builds;
     }
@@ -107,7 +114,9 @@ private:
     std::vector<Vec3> x_at_build_;
     std::vector<Vec3> window_x_;        ///< window form: the searched particles, compacted
     std::vector<double> window_r_;
+    std::vector<uint8_t> window_moving_;
     std::vector<CandidatePair> window_pairs_;
+    double retired2_ = 0;               ///< window form: largest squared displacement of a retired particle
     bool valid_ = false;
     int64_t builds_ = 0;
 };

@@ -220,6 +220,8 @@ void Deposition::append_sphere(const Vec3& p, double r) {
     landed_.push_back(0);
     floor_spring_.push_back({});
     wall_spring_.push_back({});
+    wall_coefficients_.push_back(contact::wall_coefficients(contacts_.youngs_modulus, contacts_.poisson,
+                                                            contacts_.damping, sample_.deposition.friction, r));
     active_.push_back(id);
 }
 
@@ -283,8 +285,7 @@ void Deposition::clear_forces() {
 }
 
 void Deposition::wall_forces() {
-    const ContactParams& c = contacts_;
-    const double mu = sample_.deposition.friction, mu_r = sample_.deposition.rolling_friction;
+    const double mu_r = sample_.deposition.rolling_friction;
     ParticleState& p = particles_;
     for (const int32_t i : active_) {
         const double r = p.radius[i];
@@ -298,7 +299,7 @@ void Deposition::wall_forces() {
         }
         const double rho = std::sqrt(rho2);
         const double xi_wall = rho + r - wall_radius_;
-        const contact::PairCoefficients wc = contact::wall_coefficients(c.youngs_modulus, c.poisson, c.damping, mu, r);
+        const contact::PairCoefficients& wc = wall_coefficients_[i];
         auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
             contact::ContactForce cf;
             if (!contact::sphere_wall_contact(wc, xi, normal, p.v[i], p.w[i], dt_, spring, cf)) return;
@@ -350,6 +351,7 @@ void Deposition::update_sleep() {
     for (int32_t i : active_) {
         if (p.x[i].z < depth && norm2(p.v[i]) < v2) {
             if (++slow_steps_[i] >= ctl_.sleep_steps) {
+                contacts_stage_->retire(p, i);
                 awake_[i] = 0;
                 p.v[i] = Vec3{};
                 p.w[i] = Vec3{};

@@ -31,6 +31,7 @@
 #include "loading/contact_stage.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
+#include "rockdem/prepare.hpp"
 #include "rockdem/vec3.hpp"
 #include "sample/radius_distribution.hpp"
 #include "sample/random.hpp"
@@ -169,6 +170,7 @@ private:
     std::vector<uint8_t> touching_;  ///< touched a sphere or a wall this step (drag applies)
     std::vector<uint8_t> landed_;    ///< has touched a sphere or a wall since insertion
     std::vector<Vec3> floor_spring_, wall_spring_;
+    std::vector<contact::PairCoefficients> wall_coefficients_;  ///< per sphere, floor and cylinder alike
     std::size_t batch_begin_ = 0;  ///< first id of the current batch
     std::vector<double> deferred_;  ///< radii that found no room in the last surface layer
     bool sleeping_enabled_ = true;
@@ -181,5 +183,10 @@ private:
     int64_t steps_ = 0;
     DepositionStats stats_;
 };
+
+/// prepare_sample with deposition tunables other than the defaults (bench_prepare's knobs).
+Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed,
+                      const DepositionControls& controls, const ProgressFn& progress = {},
+                      const CancelFlag* cancel = nullptr);
 
 }  // namespace rockdem

@@ -10,11 +10,16 @@ namespace rockdem {
 
 Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed, const ProgressFn& progress,
                       const CancelFlag* cancel) {
+    return prepare_sample(sample, beams, seed, DepositionControls{}, progress, cancel);
+}
+
+Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed,
+                      const DepositionControls& controls, const ProgressFn& progress, const CancelFlag* cancel) {
     const auto start = std::chrono::steady_clock::now();
     if (sample.deposition.method != "dynamic")
         throw std::invalid_argument("sample.deposition.method = \"" + sample.deposition.method +
                                     "\" is not available (valid: \"dynamic\")");
-    Deposition deposition(sample, deposition_contact_params(sample), seed);
+    Deposition deposition(sample, deposition_contact_params(sample), seed, controls);
     auto on_step = [&](int64_t step, double fraction) {
         if (progress) progress(Progress{Phase::preparing, step, 0.0, fraction});
     };

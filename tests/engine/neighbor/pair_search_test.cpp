@@ -186,10 +186,44 @@ TEST_CASE("Verlet list window form lists exactly the in-reach pairs of the windo
         if (in_window[p.i] && in_window[p.j] && (moving[p.i] || moving[p.j])) expected.push_back(p);
     REQUIRE(expected.size() > 100);
     CHECK(std::vector<CandidatePair>(list.pairs().begin(), list.pairs().end()) == expected);
-    // Only movers are watched: a non-mover far off does not trigger a rebuild, a mover does.
+    // Only movers are watched: a non-mover far off does not trigger a rebuild, movers do once
+    // their two largest displacements sum to more than the skin.
     Cloud moved = c;
     moved.x[1] += Vec3{10 * skin, 0, 0};
     CHECK_FALSE(list.needs_rebuild(moved.x, movers));
-    moved.x[3] += Vec3{0.51 * skin, 0, 0};
+    moved.x[3] += Vec3{0.9 * skin, 0, 0};
+    CHECK_FALSE(list.needs_rebuild(moved.x, movers));
+    moved.x[6] += Vec3{0, 0.11 * skin, 0};
     CHECK(list.needs_rebuild(moved.x, movers));
+    // A mover that stops (falls asleep) keeps its displacement in the test until the rebuild.
+    moved.x[6] = c.x[6];
+    CHECK_FALSE(list.needs_rebuild(moved.x, movers));
+    moved.x[9] += Vec3{0, 0, 0.2 * skin};
+    list.retire(moved.x, 9);
+    std::vector<int32_t> still(movers.begin(), movers.end());
+    std::erase(still, 9);
+    CHECK(list.needs_rebuild(moved.x, still));
+    list.rebuild(moved.x, c.r, window, moving);
+    CHECK_FALSE(list.needs_rebuild(moved.x, still));
+}
+
+TEST_CASE("Grid search with moving flags lists the in-reach pairs with a moving member, as the filtered oracle",
+          "[engine][neighbor]") {
+    const Cloud c = random_cloud(2000, 0.35, 23);
+    std::vector<uint8_t> moving(c.x.size(), 0);
+    for (std::size_t i = 0; i < c.x.size(); ++i) moving[i] = (i * 7919) % 5 == 0;
+    HierarchicalGrid grid;
+    std::vector<CandidatePair> found, all, expected;
+    grid.find_moving(c.x, c.r, 0.6, moving, found);
+    BruteForceSearch brute;
+    brute.find(c.x, c.r, 0.6, {}, all);
+    for (const auto& p : all)
+        if (moving[p.i] || moving[p.j]) expected.push_back(p);
+    REQUIRE(expected.size() > 100);
+    REQUIRE(expected.size() < all.size());
+    CHECK(found == expected);
+    // The oracle's default form (find, then filter) agrees too.
+    std::vector<CandidatePair> filtered;
+    brute.find_moving(c.x, c.r, 0.6, moving, filtered);
+    CHECK(filtered == expected);
 }
