@@ -4,7 +4,9 @@
 //                 [--out PREFIX]   (writes PREFIX.particles `id x y z r` and PREFIX.beams `i j`)
 //   bench_prepare --grid-scaling 1   times the neighbour grid alone on random ratio-20 clouds.
 // After the figures it re-bonds the same packing with other gap tolerances and networks
-// (bonding is cheap) to show the ⟨n_c⟩ each would give.
+// (bonding is cheap) to show the ⟨n_c⟩ each would give. The deposition knobs (--dt, --skin,
+// --sleep-depth, --batch-cap, --relax-cap, …) apply to the full preparation and to
+// --deposition-only 1 (deposition alone, with where its steps and CPU went).
 #include <omp.h>
 
 #include <cstdio>

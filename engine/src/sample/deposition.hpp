@@ -18,9 +18,12 @@
 // One thread: the contact forces are added in pair order straight into the particle arrays,
 // so the result is deterministic per seed and independent of the thread count.
 //
-// Only the "active window" enters the neighbour search: every awake sphere plus sleeping spheres
-// whose top lies above the lowest awake bottom minus the skin. Deeper sleepers cannot be reached
-// before the next rebuild, and pairs of two sleepers are dropped (both are frozen).
+// Only the "active window" enters the neighbour search: every awake sphere plus the sleepers in
+// the cells (edge 2 R_max + skin) next to an awake sphere's. Other sleepers cannot be reached
+// before the next rebuild, and pairs of two sleepers are never searched (both are frozen: a
+// sleeper scans only the awake members of the grid cells around it, HierarchicalGrid::
+// find_moving). The list is rebuilt when the two largest displacements since the build (of awake
+// spheres, or of spheres that fell asleep since) sum to more than the skin.
 #include <cstdint>
 #include <functional>
 #include <memory>
