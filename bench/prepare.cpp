@@ -4,7 +4,9 @@
 //                 [--out PREFIX]   (writes PREFIX.particles `id x y z r` and PREFIX.beams `i j`)
 //   bench_prepare --grid-scaling 1   times the neighbour grid alone on random ratio-20 clouds.
 // After the figures it re-bonds the same packing with other gap tolerances and networks
-// (bonding is cheap) to show the ⟨n_c⟩ each would give.
+// (bonding is cheap) to show the ⟨n_c⟩ each would give. The deposition knobs (--dt, --skin,
+// --sleep-depth, --batch-cap, --relax-cap, …) apply to the full preparation and to
+// --deposition-only 1 (deposition alone, with where its steps and CPU went).
 #include <omp.h>
 
 #include <cstdio>
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
     }
     double last = -1;
     const std::clock_t cpu_start = std::clock();
-    const Sample s = prepare_sample(sp, bp, seed, [&](const Progress& p) {
+    const Sample s = prepare_sample(sp, bp, seed, ctl, [&](const Progress& p) {
         if (p.fraction - last >= 0.05 || p.phase == Phase::bonding) {
             std::fprintf(stderr, "  %s step %lld  %.0f%%\n", phase_name(p.phase), (long long)p.step, 100 * p.fraction);
             last = p.fraction;

@@ -18,9 +18,12 @@
 // One thread: the contact forces are added in pair order straight into the particle arrays,
 // so the result is deterministic per seed and independent of the thread count.
 //
-// Only the "active window" enters the neighbour search: every awake sphere plus sleeping spheres
-// whose top lies above the lowest awake bottom minus the skin. Deeper sleepers cannot be reached
-// before the next rebuild, and pairs of two sleepers are dropped (both are frozen).
+// Only the "active window" enters the neighbour search: every awake sphere plus the sleepers in
+// the cells (edge 2 R_max + skin) next to an awake sphere's. Other sleepers cannot be reached
+// before the next rebuild, and pairs of two sleepers are never searched (both are frozen: a
+// sleeper scans only the awake members of the grid cells around it, HierarchicalGrid::
+// find_moving). The list is rebuilt when the two largest displacements since the build (of awake
+// spheres, or of spheres that fell asleep since) sum to more than the skin.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -31,6 +34,7 @@
 #include "loading/contact_stage.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
+#include "rockdem/prepare.hpp"
 #include "rockdem/vec3.hpp"
 #include "sample/radius_distribution.hpp"
 #include "sample/random.hpp"
@@ -169,6 +173,7 @@ private:
     std::vector<uint8_t> touching_;  ///< touched a sphere or a wall this step (drag applies)
     std::vector<uint8_t> landed_;    ///< has touched a sphere or a wall since insertion
     std::vector<Vec3> floor_spring_, wall_spring_;
+    std::vector<contact::PairCoefficients> wall_coefficients_;  ///< per sphere, floor and cylinder alike
     std::size_t batch_begin_ = 0;  ///< first id of the current batch
     std::vector<double> deferred_;  ///< radii that found no room in the last surface layer
     bool sleeping_enabled_ = true;
@@ -181,5 +186,10 @@ private:
     int64_t steps_ = 0;
     DepositionStats stats_;
 };
+
+/// prepare_sample with deposition tunables other than the defaults (bench_prepare's knobs).
+Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed,
+                      const DepositionControls& controls, const ProgressFn& progress = {},
+                      const CancelFlag* cancel = nullptr);
 
 }  // namespace rockdem
