@@ -15,9 +15,9 @@
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
 //   Time: --physical (physical time mode, §6.5; t_c = the crossing time of D0/2), --rate X
 //   (ε̇Δt), --strain-per-tc X (the physical mode's strain per t_c), --dt-auto, --adiabatic
-//   [--quiet-tc Q] (the platen holds from each break until Q t_c have passed quietly); --tc T overrides
-//   the t_c bursts are cut with; --events out.csv writes every break (t, integration-free
-//   loading time, strain, beam) for catalogue comparisons.
+//   [--quiet-tc Q] (the platen holds from each break until Q t_c have passed quietly; t_c is the
+//   run's own, not --tc's); --tc T overrides the t_c bursts are cut with; --events out.csv
+//   writes every break (t, integration-free loading time, strain, beam) for catalogue comparisons.
 //   --curve out.csv writes σ(ε) and the cumulative breaks; --label L tags the one-line summary
 //   (`RESULT label key=value ...`) used for the README sweep table.
 

@@ -221,7 +221,7 @@ void read_loading(ObjectReader r, LoadingParams& l) {
     if (int k = r.choice("wave_speed", kWaveSpeeds); k >= 0) l.wave_speed = static_cast<WaveSpeedSource>(k);
     r.integer("curve_interval", l.curve_interval, 1, 1000000);
     if (int k = r.choice("driving", kDrivings); k >= 0) l.driving = static_cast<Driving>(k);
-    r.number("quiet_tc", l.quiet_tc, 0, true, 100, false);
+    r.number("quiet_tc", l.quiet_tc, 1, false, 100, false);
     r.finish();
 }
 

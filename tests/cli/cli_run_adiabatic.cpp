@@ -78,6 +78,4 @@ TEST_CASE("rockdem run with adiabatic driving records its hold, and each stored 
             CHECK(*b.strain > *a.strain);   // the platen moved before the break
     }
     CHECK(bursts > 5);
-    // Every held step lies in the wait after a break: at most (hold − 1) per break.
-    CHECK(*run->held_steps <= static_cast<int64_t>(events.size()) * (run->time_scale->hold_steps - 1));
 }

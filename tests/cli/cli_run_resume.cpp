@@ -313,8 +313,8 @@ TEST_CASE("rockdem run --resume refuses bad checkpoints with exit 2 and leaves t
     refused(rewritten([](CheckpointHeader& h) { h.product = "rockdem 0.0.0 commit 1234567 built other"; }),
             "another binary");
     std::string format = good;
-    format[8] = 2;
-    refused(format, "format version 2");
+    format[8] = 9;
+    refused(format, "format version 9");
 
     // The good file back: the run resumes and ends as the uninterrupted one.
     std::ofstream(file, std::ios::binary | std::ios::trunc) << good;

@@ -165,7 +165,7 @@ TEST_CASE("the platen is driven at its constant rate unless adiabatic driving is
     CHECK(to_json(parse_run_config(doc)) == doc);
     auto errs = errors_of(R"({"loading": {"driving": "sometimes", "quiet_tc": 0}})");
     CHECK(has_error(errs, "loading.driving", "must be one of \"constant\", \"adiabatic\""));
-    CHECK(has_error(errs, "loading.quiet_tc", "must be in (0, 100]"));
+    CHECK(has_error(errs, "loading.quiet_tc", "must be in [1, 100]"));
     CHECK(errs.size() == 2);
 }
 

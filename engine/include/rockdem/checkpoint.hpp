@@ -52,7 +52,8 @@ struct CheckpointHeader {
     uint64_t payload_bytes = 0;
     uint64_t checksum = 0;       ///< FNV-1a 64 of the payload
 };
-inline constexpr uint32_t kCheckpointFormat = 1;
+/// 2: the platen's own step count and hold (adiabatic driving) in the state.
+inline constexpr uint32_t kCheckpointFormat = 2;
 
 /// A checkpoint that cannot be used: unreadable, truncated, corrupted (checksum), of another
 /// format or binary, or of another sample or configuration. Nothing was loaded.

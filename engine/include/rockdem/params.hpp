@@ -75,8 +75,8 @@ enum class TimeMode { literal, physical };
 /// the bonded sample, or the affine upper bound (no measurement, cheaper, too fast).
 enum class WaveSpeedSource { measured, affine };
 /// How the platen is driven (docs/model.md §6.2): at its constant rate, or adiabatically — held
-/// still from each break until the sample has been quiet for `quiet_tc` t_c, so the platen never
-/// moves while an avalanche runs (the limit of infinitely slow driving, §6.5).
+/// still from each break until the sample has been quiet for `quiet_tc` t_c (≥ 1), so the platen
+/// never moves while a burst runs (the limit of infinitely slow driving, §6.5).
 enum class Driving { constant, adiabatic };
 
 /// Strain-controlled uniaxial compression (docs/model.md §5, §6).
@@ -98,7 +98,8 @@ struct LoadingParams {
     int curve_interval = 20;            ///< steps between curve points
     Driving driving = Driving::constant;
     /// Adiabatic driving: quiet time after a break before the platen moves again, in units of the
-    /// run's t_c. 1 = exactly when the burst is known to have ended (the next break is a new burst).
+    /// run's t_c, in [1, 100]. 1 = exactly when the burst is known to have ended; more also waits
+    /// through the next quiet t_c's (breaks there are new bursts at the same strain).
     double quiet_tc = 1;
 };
 

@@ -60,7 +60,6 @@ public:
                            double rolling_friction);
 
     std::size_t candidate_pairs() const { return list_.pairs().size(); }
-    std::span<const CandidatePair> dbg_pairs() const { return list_.pairs(); }
     int64_t builds() const { return list_.builds(); }
 
     /// Checkpoints: the Verlet list (pairs, pending pairs, reference positions, excluded

@@ -98,8 +98,10 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, cons
     const double c_ramp = l.time_mode == TimeMode::physical ? c_l : c_affine;
     t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps : static_cast<int64_t>(std::ceil(2 * height / c_ramp / t.dt));
     if (l.driving == Driving::adiabatic) {
-        require(l.quiet_tc > 0 && l.quiet_tc <= 100, "loading.quiet_tc", l.quiet_tc, "0 < x <= 100");
-        t.hold_steps = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(l.quiet_tc * t.tc_steps)));
+        require(l.quiet_tc >= 1 && l.quiet_tc <= 100, "loading.quiet_tc", l.quiet_tc, "1 <= x <= 100");
+        // ⌈quiet_tc · t_c⌉, without letting a product like 2.2 · 25 = 55.000000000000007 round up.
+        const double wait = l.quiet_tc * t.tc_steps;
+        t.hold_steps = static_cast<int64_t>(std::ceil(wait - 1e-9 * wait));
     }
     return t;
 }
@@ -299,8 +301,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             if (e.i > e.j) std::swap(e.i, e.j);
         }
         beams_.remove(removed_slots_);
-        // A break in step s holds the platen in steps s+1 … s+H−1: a break in any of them
-        // (gap < t_c ≤ H) belongs to the same burst, one at s+H or later starts a new one.
+        // A break in step s holds the platen in steps s+1 … s+H−1 (H ≥ t_c): every break of its
+        // burst (gap < t_c) comes while the platen stands; it moves again in step s+H.
         if (setup_.hold_steps > 0) hold_until_ = step_ + setup_.hold_steps - 1;
         if (first_break_step_ < 0) {
             first_break_step_ = step_;

@@ -131,20 +131,36 @@ TEST_CASE("adiabatic driving holds the platen through every burst and moves it o
     }
 }
 
+TEST_CASE("the platen waits ceil(quiet_tc t_c) steps, quiet_tc below 1 is refused", "[loading][adiabatic]") {
+    const Sample s = disordered();
+    CHECK(resolve_setup(s, adiabatic_config(1)).hold_steps == 30);
+    CHECK(resolve_setup(s, adiabatic_config(2.5)).hold_steps == 75);  // ⌈2.5 · 30⌉
+    CHECK(resolve_setup(s, adiabatic_config(1.01)).hold_steps == 31);  // ⌈30.3⌉
+    RunConfig c = adiabatic_config(2.2);
+    c.analysis.tc = 25;  // 2.2 · 25 = 55.000000000000007 in binary: still 55
+    CHECK(resolve_setup(s, c).hold_steps == 55);
+    CHECK_THROWS_WITH(resolve_setup(s, adiabatic_config(0.5)), Catch::Contains("loading.quiet_tc"));
+}
+
 TEST_CASE("a longer quiet wait holds the platen longer after every break", "[loading][adiabatic]") {
     const Sample s = disordered();
-    const LoadingSetup one = resolve_setup(s, adiabatic_config(1));
-    const LoadingSetup three = resolve_setup(s, adiabatic_config(2.5));
-    CHECK(three.hold_steps == 75);  // ⌈2.5 · 30⌉
-    CHECK(one.hold_steps == 30);
-    RunConfig bad = adiabatic_config(0);
-    CHECK_THROWS_WITH(resolve_setup(s, bad), Catch::Contains("loading.quiet_tc"));
+    int64_t held[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        const RunConfig c = adiabatic_config(k == 0 ? 1 : 3);
+        const LoadingSetup setup = resolve_setup(s, c);
+        LoadingSimulation sim(s, c, setup);
+        CountingSink sink;
+        record(sim, sink, 8000, 1);
+        REQUIRE(sink.events.size() > 5);
+        held[k] = sim.held_steps();
+    }
+    CHECK(held[1] > held[0]);
 }
 
 TEST_CASE("constant driving never holds the platen", "[loading][adiabatic]") {
     const Sample s = disordered();
     RunConfig c = adiabatic_config();
-    c.loading.driving = Driving::constant;
+    c.loading.driving = Driving::constant;  // quiet_tc is then ignored
     const LoadingSetup setup = resolve_setup(s, c);
     CHECK(setup.hold_steps == 0);
     LoadingSimulation sim(s, c, setup);
@@ -162,8 +178,8 @@ TEST_CASE("an adiabatic run saved in the middle of a hold continues bit-identica
     const Sample s = disordered();
     const RunConfig c = adiabatic_config();
     const LoadingSetup setup = resolve_setup(s, c);
-    LoadingSimulation reference(s, c, setup), first(s, c, setup);
-    CountingSink ref_sink, first_sink;
+    LoadingSimulation first(s, c, setup);
+    CountingSink first_sink;
     // Step until a few steps after a break: the platen is held there.
     int64_t since_break = -1;
     while (first.steps() < 60000) {
