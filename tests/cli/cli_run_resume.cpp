@@ -219,8 +219,10 @@ TEST_CASE("rockdem run killed with SIGKILL at random steps and resumed equals th
     for (const auto& f : std::filesystem::directory_iterator(p.db.string() + ".checkpoints"))
         CHECK(f.path().filename().string().rfind("run-2-", 0) != 0);
 
-    // Run 3: killed once at a random step anywhere in the run.
-    const int64_t at = std::uniform_int_distribution<int64_t>(600, end - 600)(rng);
+    // Run 3: killed once at a random step anywhere in the run but its last 5000 steps: the run
+    // takes ≈ 15 µs a step, so a checkpoint nearer the end could pass and the run finish
+    // between two 15 ms polls, before the kill.
+    const int64_t at = std::uniform_int_distribution<int64_t>(600, end - 5000)(rng);
     INFO("run 3 killed after its checkpoint passed step " << at);
     kill_during(p, 3, false, at, rng);
     r = run_rockdem({"run", "--resume", "3", "--db", p.db.string()}, p.dir.path / "resume3.log");
