@@ -88,6 +88,7 @@ private:
     double dt_;
     VerletList list_;
     std::vector<PairData> data_;
+    std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)
 };
 
 }  // namespace rockdem
