@@ -10,6 +10,7 @@
 //                                $ROCKDEM_PEER_SAMPLES, bench/peer_samples.hpp);
 //   --save PREFIX                write the prepared sample to PREFIX.particles / PREFIX.beams.
 //   Sensitivity switches (§11 sweep): --network contact|delaunay, --lambda X, --gtol X,
+//   (--network and --gtol bond a prepared sample: refused with --peer or --beams-file);
 //   --tension-only, --compression, --beta X, --dt X, --friction X, --max-strain X,
 //   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
@@ -186,6 +187,7 @@ Options parse(int argc, char** argv) {
     Options o;
     o.config.sample.particles = 2000;
     o.config.threads = 1;
+    std::string bonding_option;  // --network or --gtol: how a prepared sample is bonded
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         auto next = [&]() -> std::string {
@@ -204,13 +206,17 @@ Options parse(int argc, char** argv) {
         else if (a == "--curve") o.curve_file = next();
         else if (a == "--label") o.label = next();
         else if (a == "--network") {
+            bonding_option = a;
             const std::string n = next();
             if (n == "contact") c.beams.network = BeamNetwork::contact;
             else if (n == "delaunay") c.beams.network = BeamNetwork::delaunay;
             else if (n == "regular") c.beams.network = BeamNetwork::regular;
             else throw std::invalid_argument("--network " + n + ": expected contact, delaunay or regular");
         } else if (a == "--lambda") c.beams.radius_factor = std::stod(next());
-        else if (a == "--gtol") c.beams.gap_tolerance = std::stod(next());
+        else if (a == "--gtol") {
+            bonding_option = a;
+            c.beams.gap_tolerance = std::stod(next());
+        }
         else if (a == "--tension-only") c.beams.tension_only = true;
         else if (a == "--compression") c.beams.tension_only = false;
         else if (a == "--beta") c.beams.damping = std::stod(next());
@@ -237,6 +243,9 @@ Options parse(int argc, char** argv) {
         else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
     }
     if (!o.peer.empty()) std::tie(o.file, o.beams_file) = bench::peer_sample_files(o.peer, o.peer_dir);
+    if (!bonding_option.empty() && !o.beams_file.empty())
+        throw std::invalid_argument(bonding_option + " bonds a prepared sample; a loaded sample's beams come from its bonds file " +
+                                    o.beams_file);
     return o;
 }
 
