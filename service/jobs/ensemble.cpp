@@ -232,8 +232,9 @@ std::optional<double> number_at(const nlohmann::json& j, std::initializer_list<c
 }
 
 /// Mean and sample standard deviation (n − 1) of the values; sd null below two values.
-nlohmann::json summary(const std::vector<double>& values) {
-    nlohmann::json out = {{"n", values.size()}, {"values", values}, {"mean", nullptr}, {"sd", nullptr}};
+/// `excluded` counts the members whose value was left out as unreliable.
+nlohmann::json summary(const std::vector<double>& values, std::size_t excluded = 0) {
+    nlohmann::json out = {{"n", values.size()}, {"values", values}, {"mean", nullptr}, {"sd", nullptr}, {"excluded", excluded}};
     if (values.empty()) return out;
     double mean = 0;
     for (double v : values) mean += v;
@@ -247,12 +248,23 @@ nlohmann::json summary(const std::vector<double>& values) {
     return out;
 }
 
+/// False when the phase's fit of the quantity is marked unreliable (docs/model.md §8.5); a fit
+/// without the flag counts as reliable.
+bool fit_reliable(const nlohmann::json& phase, const char* quantity) {
+    if (!phase.contains(quantity) || !phase[quantity].is_object()) return true;
+    const auto& q = phase[quantity];
+    if (!q.contains("fit") || !q["fit"].is_object()) return true;
+    const auto& fit = q["fit"];
+    return !(fit.contains("reliable") && fit["reliable"].is_boolean() && !fit["reliable"].get<bool>());
+}
+
 /// The exponents one stats answer gives for a phase (null where there is no fit).
 nlohmann::json exponents_of(const nlohmann::json& phase) {
     nlohmann::json out = nlohmann::json::object();
     auto opt = [](std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
     for (const char* q : kQuantities)
         out[q] = {{"exponent", opt(number_at(phase, {q, "fit", "exponent"}))},
+                  {"reliable", fit_reliable(phase, q)},
                   {"alpha", opt(number_at(phase, {q, "power_law", "alpha"}))}};
     for (const char* s : kScalings) out[s] = {{"exponent", opt(number_at(phase, {s, "exponent"}))}};
     return out;
@@ -298,19 +310,29 @@ nlohmann::json ensemble_stats(store::Store& store, const store::EnsembleRecord& 
     for (const auto& p : options.phases) {
         const nlohmann::json& pooled_phase = pooled["phases"].contains(p) ? pooled["phases"][p] : nlohmann::json();
         nlohmann::json block = nlohmann::json::object();
-        auto collect = [&](std::initializer_list<const char*> path) {
+        // `reliability_of`: the quantity whose fit flag decides (the fitted exponent only; the
+        // pure power law and the scalings carry no flag). Unreliable members stay out of
+        // mean and sd, and are counted.
+        auto collect = [&](std::initializer_list<const char*> path, const char* reliability_of = nullptr) {
             std::vector<double> values;
+            std::size_t excluded = 0;
             for (const auto& s : member_stats)
                 if (s["phases"].contains(p) && s["phases"][p].is_object())
-                    if (auto v = number_at(s["phases"][p], path)) values.push_back(*v);
-            return summary(values);
+                    if (auto v = number_at(s["phases"][p], path)) {
+                        if (reliability_of && !fit_reliable(s["phases"][p], reliability_of))
+                            ++excluded;
+                        else
+                            values.push_back(*v);
+                    }
+            return summary(values, excluded);
         };
         auto opt = [](std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
         for (const char* q : kQuantities)
-            block[q] = {{"exponent", collect({q, "fit", "exponent"})},
+            block[q] = {{"exponent", collect({q, "fit", "exponent"}, q)},
                         {"alpha", collect({q, "power_law", "alpha"})},
                         {"pooled_exponent", opt(number_at(pooled_phase, {q, "fit", "exponent"}))},
                         {"pooled_exponent_err", opt(number_at(pooled_phase, {q, "fit", "exponent_err"}))},
+                        {"pooled_reliable", fit_reliable(pooled_phase, q)},
                         {"pooled_alpha", opt(number_at(pooled_phase, {q, "power_law", "alpha"}))}};
         for (const char* s : kScalings)
             block[s] = {{"exponent", collect({s, "exponent"})},

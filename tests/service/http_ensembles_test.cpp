@@ -88,6 +88,49 @@ TEST_CASE("POST /ensembles runs one job per seed and answers the pooled statisti
     CHECK(spread["pooled_exponent"] == pooled["phases"]["all"]["size"]["fit"]["exponent"]);
     CHECK(stats["members"][1]["exponents"]["all"]["size"]["exponent"].get<double>() == exps[1]);
 
+    // A member whose fit is marked unreliable stays out of the spread and is counted: over every
+    // phase, quantity and two correlation times, the spread is that of the reliable fits only.
+    // The small members give some unreliable fits (few post-peak bursts, short tails), so some
+    // counts and means below differ from those of all the members' fits.
+    int exclusions = 0;
+    for (const char* tc : {"", "&tc=400"})
+        for (const char* phase : {"all", "pre", "post"}) {
+            auto answer = server.get_json(path + "/stats?phase=" + phase + tc);
+            for (const char* q : {"size", "energy", "duration", "waiting"}) {
+                std::vector<double> kept;
+                int unreliable = 0;
+                for (std::size_t k = 0; k < runs.size(); ++k) {
+                    auto s = server.get_json("/runs/" + std::to_string(runs[k]) + "/stats?phase=" + phase + tc);
+                    const auto& fit = s["phases"][phase][q]["fit"];
+                    if (!fit.is_object() || !fit["exponent"].is_number()) continue;
+                    const bool reliable = fit["reliable"].get<bool>();
+                    CHECK(answer["members"][k]["exponents"][phase][q]["reliable"] == reliable);
+                    if (reliable)
+                        kept.push_back(fit["exponent"].get<double>());
+                    else
+                        ++unreliable;
+                }
+                INFO("phase " << phase << ", " << q << ", tc" << tc);
+                const auto& e = answer["spread"][phase][q]["exponent"];
+                CHECK(e["excluded"] == unreliable);
+                CHECK(e["n"] == kept.size());
+                CHECK(e["values"] == nlohmann::json(kept));
+                if (kept.empty())
+                    CHECK(e["mean"].is_null());
+                else
+                    CHECK(e["mean"].get<double>() == Approx((kept.front() + kept.back()) / 2).epsilon(1e-12));
+                if (kept.size() == 2)
+                    CHECK(e["sd"].get<double>() == Approx(std::abs(kept[0] - kept[1]) / std::sqrt(2.0)).epsilon(1e-12));
+                else
+                    CHECK(e["sd"].is_null());
+                const auto pooled_fit = answer["pooled"]["phases"][phase][q].value("fit", nlohmann::json());
+                CHECK(answer["spread"][phase][q]["pooled_reliable"] ==
+                      !(pooled_fit.is_object() && pooled_fit.value("reliable", true) == false));
+                if (unreliable > 0) ++exclusions;
+            }
+        }
+    CHECK(exclusions > 0);
+
     auto list = server.get_json("/ensembles");
     CHECK(list["total"] == 1);
     CHECK(list["ensembles"][0]["id"] == created["id"]);
