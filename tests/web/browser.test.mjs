@@ -173,6 +173,17 @@ test('a small run submitted through POST /jobs succeeds', async () => {
   const ensemble = await api('POST', '/ensembles', { config: memberConfig, seeds: [5, 6] });
   assert.equal(ensemble.status, 202, `POST /ensembles: ${JSON.stringify(ensemble.json)}`);
   ctx.ensemble = ensemble.json;
+  // A tab on the ensemble while its members wait behind the second run (one worker): it shows
+  // them queued, stays open, and its own polling must turn them to succeeded (checked below).
+  ctx.ensemblePage = await ctx.browser.newPage();
+  ctx.ensemblePage.on('pageerror', (e) => ctx.pageErrors.push(e.message));
+  await ctx.ensemblePage.goto(`${ctx.base}/#/ensembles/${ctx.ensemble.id}`);
+  await ctx.ensemblePage.locator('#ensemble-members tbody tr').first().waitFor({ timeout: 15_000 });
+  const early = await ctx.ensemblePage.locator('#ensemble-members td.member-state').allTextContents();
+  assert.equal(early.length, 2);
+  for (const st of early) assert.match(st, /^(queued|running)$/, `the members wait: ${early}`);
+  assert.match(await ctx.ensemblePage.locator('#ens-plot-size').textContent(), /Waiting for a finished member/);
+  await ctx.ensemblePage.screenshot({ path: join(OUT, 'ensemble-queued.png'), fullPage: true });
 });
 
 test('the runs list shows the run with its figures, linked to its detail', async () => {
@@ -271,6 +282,12 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 
+// What a table cell shows for a fit (web/js/fit_display.js): the numbers, or "unreliable".
+function exponentText(fit) {
+  if (!fit) return '—';
+  return fit.reliable ? format.withError(fit.exponent, fit.exponentErr) : 'unreliable';
+}
+
 // Every break event of a run, read from the API in pages.
 async function allEvents(runId) {
   const out = [];
@@ -294,11 +311,25 @@ test('the 3D view draws the break events, more of them at a later strain, and th
   const { page } = ctx;
   const { COLORS: colours } = await import(pathToFileURL(join(SOURCE, 'web/js/colors.js')));
   const cascade = page.locator('#cascade');
+  const events = await allEvents(ctx.runId);
+  // The view streams the events in pages; a page size of a third of the run's events (the
+  // run page's events_page parameter) makes it read this small run in several requests.
+  const pageSize = Math.max(1, Math.ceil(events.length / 3));
+  const eventRequests = [];
+  const onRequest = (r) => { if (new URL(r.url()).pathname === `/runs/${ctx.runId}/events`) eventRequests.push(new URL(r.url()).searchParams); };
+  page.on('request', onRequest);
+  await page.goto(`${ctx.base}/#/runs/${ctx.runId}?events_page=${pageSize}`);
   await page.waitForFunction(() => ['drawn', 'empty', 'error', 'nowebgl'].includes(document.getElementById('cascade')?.dataset.state),
     null, { timeout: 60_000 });
+  page.off('request', onRequest);
   assert.equal(await cascade.getAttribute('data-state'), 'drawn', await page.locator('#fig-cascade').textContent());
-  const events = await allEvents(ctx.runId);
   assert.equal(Number(await cascade.getAttribute('data-loaded')), events.length, 'the view read every event of GET /runs/<id>/events');
+  // The last page is the first one shorter than the page size (an empty one if the count divides).
+  assert.equal(eventRequests.length, Math.floor(events.length / pageSize) + 1,
+    `pages of ${pageSize} for ${events.length} events: ${eventRequests.map(String).join(' | ')}`);
+  assert.ok(eventRequests.length > 1, 'more than one page');
+  assert.ok(eventRequests.every((q) => Number(q.get('limit')) === pageSize), 'every request asks for the chosen page size');
+  await page.waitForFunction(() => document.getElementById('plot-curve')?.dataset.state === 'drawn', null, { timeout: 30_000 });
   const strains = events.map((e) => e.strain).sort((a, b) => a - b);
   assert.ok(strains.length >= 10, `the small run has ${strains.length} break events`);
 
@@ -318,17 +349,56 @@ test('the 3D view draws the break events, more of them at a later strain, and th
   assert.ok(all.pixels > some.pixels, `more points at the last break (ε = ${late}): ${all.pixels} vs ${some.pixels} pixels`);
   await page.locator('#fig-cascade').screenshot({ path: join(OUT, 'cascade-3d.png') });
 
-  // Orbit and reset: a drag turns the picture, reset brings back the same one.
+  // Orbit, zoom, pan and reset, read back from the drawing buffer (a digest of its pixels) and
+  // from the camera: each gesture changes the picture, reset brings back the same one.
   const canvas = page.locator('#cascade-canvas');
   const box = await canvas.boundingBox();
-  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width / 2 + 180, box.y + box.height / 2 + 40, { steps: 6 });
-  await page.mouse.up();
-  const turned = await page.evaluate(() => document.getElementById('cascade').__cascade.pointPixels());
-  await page.click('#cascade-reset');
-  const back = await page.evaluate(() => document.getElementById('cascade').__cascade.pointPixels());
-  assert.equal(back, all.pixels, `reset restores the first view (turned: ${turned})`);
+  const cx = box.x + box.width / 2;
+  const cy = box.y + box.height / 2;
+  const look = () => page.evaluate(() => {
+    const c = document.getElementById('cascade').__cascade;
+    return { digest: c.digest(), pixels: c.pointPixels(), ...c.view() };
+  });
+  const home = await look();
+  assert.equal(home.pixels, all.pixels);
+  const resetBack = async (what, changed) => {
+    await page.click('#cascade-reset');
+    const back = await look();
+    assert.equal(back.digest, home.digest, `reset after ${what} restores the first picture (${what}: ${changed.digest}, first: ${home.digest})`);
+    assert.deepEqual([back.position, back.target, back.distance], [home.position, home.target, home.distance], `reset after ${what} restores the camera`);
+    assert.equal(back.pixels, all.pixels);
+  };
+  const drag = async (dx, dy) => {
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    await page.mouse.move(cx + dx, cy + dy, { steps: 6 });
+    await page.mouse.up();
+  };
+
+  await drag(180, 40);
+  const turned = await look();
+  assert.notEqual(turned.digest, home.digest, 'a drag turns the picture');
+  assert.notDeepEqual(turned.position, home.position, 'a drag moves the camera');
+  assert.deepEqual([turned.target, turned.distance], [home.target, home.distance], 'a drag turns about the target at the same distance');
+  await resetBack('the drag', turned);
+
+  await page.mouse.move(cx, cy);
+  await page.mouse.wheel(0, 400);  // away from the sample
+  await page.waitForFunction((d) => document.getElementById('cascade').__cascade.view().distance !== d, home.distance, { timeout: 5_000 });
+  const zoomed = await look();
+  assert.ok(zoomed.distance > home.distance * 1.5, `the wheel zooms out: distance ${zoomed.distance} from ${home.distance}`);
+  assert.notEqual(zoomed.digest, home.digest, 'zooming changes the picture');
+  assert.deepEqual(zoomed.target, home.target, 'zooming keeps the target');
+  await resetBack('the zoom', zoomed);
+
+  await page.keyboard.down('Shift');
+  await drag(-120, 60);
+  await page.keyboard.up('Shift');
+  const panned = await look();
+  assert.notDeepEqual(panned.target, home.target, 'a shift-drag moves the target');
+  assert.equal(panned.distance, home.distance, 'panning keeps the distance');
+  assert.notEqual(panned.digest, home.digest, 'panning changes the picture');
+  await resetBack('the pan', panned);
 
   // Colour by burst and by phase keep every point drawn.
   for (const mode of ['burst', 'phase']) {
@@ -398,29 +468,93 @@ test('two runs side by side: σ(ε) and the densities overlaid in their colours,
   assert.deepEqual(await page.locator('.error-box').allTextContents(), [], 'no endpoint failed');
   for (const [k, id] of [ctx.runId, ctx.secondRunId].entries()) {
     assert.ok(await pixelsOfColour(page, 'cmp-plot-curve', RUN_COLORS[k]) > 100, `run ${id}'s σ(ε) is on the overlay`);
-    assert.ok(await pixelsOfColour(page, 'cmp-plot-size', RUN_COLORS[k]) > 10, `run ${id}'s p(Δ) is on the overlay`);
+    for (const q of model.QUANTITIES) {
+      const px = await pixelsOfColour(page, `cmp-plot-${q.key}`, RUN_COLORS[k]);
+      assert.ok(px > 10, `run ${id}'s p(${q.symbol}) is on the overlay: ${px} pixels`);
+    }
+    // Every exponent column as the run's own stats answer says, unreliable fits as such.
     const pre = (await api('GET', `/runs/${id}/stats?phase=pre`)).json;
-    const fit = model.fitOf(model.statsQuantity(pre, 'pre', model.QUANTITIES[0]));
-    const cell = await page.locator(`#compare-exponents tr[data-run="${id}"] td.exponent`).first().textContent();
-    assert.equal(cell, fit ? format.withError(fit.exponent, fit.exponentErr) : '—', `τ of run ${id} as its stats answer says`);
+    const row = page.locator(`#compare-exponents tr[data-run="${id}"]`);
+    for (const q of model.QUANTITIES) {
+      const fit = model.fitOf(model.statsQuantity(pre, 'pre', q));
+      assert.equal(await row.locator(`td.exponent[data-quantity="${q.key}"]`).textContent(), exponentText(fit), `${q.exponent} of run ${id}`);
+    }
+    for (const sc of model.SCALINGS) {
+      const fit = model.scalingOf(pre, 'pre', sc);
+      assert.equal(await row.locator(`td.scaling[data-quantity="${sc.key}"]`).textContent(),
+        fit && Number.isFinite(fit.exponent) ? format.withError(fit.exponent, fit.exponentErr) : '—', `${sc.exponent} of run ${id}`);
+    }
   }
   assert.equal(await page.locator('#compare-exponents tbody tr').count(), 2);
 });
 
-test('an ensemble: its members and states, the pooled densities with their fit, and the spread of the members’ exponents', async () => {
+// The spread table for one phase, row by row, against each member's own stats answer: mean,
+// sd, n and the values of the members' reliable fits, the unreliable ones counted apart.
+async function checkSpread(page, id, runs, phase) {
+  const stats = (await api('GET', `/ensembles/${id}/stats?phase=${phase}`)).json;
+  assert.deepEqual(stats.runs, runs);
+  const members = await Promise.all(runs.map(async (r) => (await api('GET', `/runs/${r}/stats?phase=${phase}&tc=${stats.tc}`)).json));
+  const meanSd = (v) => {
+    const mean = v.length ? v.reduce((a, b) => a + b, 0) / v.length : NaN;
+    const sd = v.length >= 2 ? Math.sqrt(v.reduce((a, b) => a + (b - mean) ** 2, 0) / (v.length - 1)) : NaN;
+    return [Number.isFinite(mean) ? format.num(mean, 3) : '—', Number.isFinite(sd) ? format.num(sd, 3) : '—'];
+  };
+  let excludedSomewhere = 0;
+  for (const q of model.QUANTITIES) {
+    const fits = members.map((m) => model.fitOf(model.statsQuantity(m, phase, q))).filter(Boolean);
+    const kept = fits.filter((f) => f.reliable).map((f) => f.exponent);
+    excludedSomewhere += fits.length - kept.length;
+    const row = page.locator(`#ensemble-spread tr[data-quantity="${q.key}"]`);
+    const [mean, sd] = meanSd(kept);
+    const cells = {
+      pooled: exponentText(model.fitOf(model.statsQuantity(stats.pooled, phase, q))),
+      'member-mean': mean, 'member-sd': sd, 'member-n': String(kept.length), 'member-excluded': String(fits.length - kept.length),
+      'member-values': kept.map((t) => format.num(t, 3)).join(', '),
+    };
+    for (const [cls, want] of Object.entries(cells)) {
+      assert.equal(await row.locator(`td.${cls}`).textContent(), want, `${phase}: ${q.exponent} ${cls}`);
+    }
+  }
+  for (const sc of model.SCALINGS) {
+    const values = members.map((m) => model.scalingOf(m, phase, sc)?.exponent).filter(Number.isFinite);
+    const pooled = model.scalingOf(stats.pooled, phase, sc);
+    const row = page.locator(`#ensemble-spread tr[data-quantity="${sc.key}"]`);
+    const [mean, sd] = meanSd(values);
+    assert.equal(await row.locator('td.pooled').textContent(), pooled && Number.isFinite(pooled.exponent) ? format.withError(pooled.exponent, pooled.exponentErr) : '—', `${phase}: pooled ${sc.exponent}`);
+    assert.equal(await row.locator('td.member-mean').textContent(), mean, `${phase}: ${sc.exponent} mean`);
+    assert.equal(await row.locator('td.member-sd').textContent(), sd, `${phase}: ${sc.exponent} sd`);
+    assert.equal(await row.locator('td.member-n').textContent(), String(values.length));
+  }
+  return { stats, excludedSomewhere };
+}
+
+test('an ensemble: its members and states, the pooled densities over the members’ own, and the spread of the members’ reliable exponents', async () => {
   const { page } = ctx;
+  const { RUN_COLORS, POOLED, tint } = await import(pathToFileURL(join(SOURCE, 'web/js/colors.js')));
   const id = ctx.ensemble.id;
-  const done = await waitFor(`ensemble ${id} to finish`, async () => {
-    const e = (await api('GET', `/ensembles/${id}`)).json;
-    return e.members.every((m) => ['succeeded', 'failed', 'cancelled'].includes(m.state)) ? e : null;
-  }, 2 * RUN_TIMEOUT_MS, 1000);
+  // The tab opened while the members were queued turns them to succeeded by its own polling.
+  const tab = ctx.ensemblePage;
+  await tab.waitForFunction(() => {
+    const states = [...document.querySelectorAll('#ensemble-members tbody tr')].map((tr) => tr.dataset.state);
+    return states.length === 2 && states.every((s) => s === 'succeeded') && document.getElementById('ensemble-spread-slot')?.dataset.state === 'drawn';
+  }, null, { timeout: 2 * RUN_TIMEOUT_MS, polling: 500 });
+  assert.deepEqual(await tab.locator('#ensemble-members td.member-state').allTextContents(), ['succeeded', 'succeeded']);
+  await tab.close();
+  const done = (await api('GET', `/ensembles/${id}`)).json;
   assert.deepEqual(done.members.map((m) => m.state), ['succeeded', 'succeeded'], JSON.stringify(done));
   const runs = done.members.map((m) => m.run_id);
+
   await page.goto(`${ctx.base}/#/ensembles`);
-  await page.locator(`#ensembles-table tr[data-ensemble="${id}"] a`).click();
+  const listRow = page.locator(`#ensembles-table tr[data-ensemble="${id}"]`);
+  await listRow.waitFor({ timeout: 15_000 });
+  assert.equal((await listRow.locator('td').allTextContents())[4], '2 succeeded');
+  await page.screenshot({ path: join(OUT, 'ensembles-list.png'), fullPage: true });
+  await listRow.locator('a').click();
   await page.waitForURL(new RegExp(`#/ensembles/${id}$`));
-  await page.waitForFunction(() => document.getElementById('ensemble-spread-slot')?.dataset.state === 'drawn'
-    && ['drawn', 'empty'].includes(document.getElementById('ens-plot-size')?.dataset.state), null, { timeout: 60_000 });
+  const plotsDrawn = () => page.waitForFunction(() => document.getElementById('ensemble-spread-slot')?.dataset.state === 'drawn'
+    && ['size', 'energy', 'duration', 'waiting'].every((q) => ['drawn', 'empty'].includes(document.getElementById(`ens-plot-${q}`)?.dataset.state)),
+  null, { timeout: 60_000 });
+  await plotsDrawn();
   await page.waitForTimeout(300);
   await page.screenshot({ path: join(OUT, 'ensemble.png'), fullPage: true });
   assert.deepEqual(await page.locator('.error-box').allTextContents(), [], 'no endpoint failed');
@@ -431,29 +565,35 @@ test('an ensemble: its members and states, the pooled densities with their fit, 
     assert.equal(await row.locator('td.member-state').textContent(), 'succeeded');
     assert.equal(await row.locator('td.member-run a').getAttribute('href'), `#/runs/${runs[k]}`);
   }
-  // The spread: mean and sd of each member's own τ, as GET /runs/<id>/stats gives it.
-  const taus = [];
-  for (const r of runs) {
-    const s = (await api('GET', `/runs/${r}/stats?phase=all`)).json;
-    const fit = s.phases.all.size.fit;
-    assert.ok(fit, `run ${r} has a size fit`);
-    taus.push(fit.exponent);
+  const { stats } = await checkSpread(page, id, runs, 'all');
+  // Each pooled plot: the pooled points and fit in their own colours, each member's density in
+  // its swatch colour (tinted) behind them.
+  for (const q of model.QUANTITIES) {
+    const plot = `ens-plot-${q.key}`;
+    assert.equal(await page.locator(`#${plot}`).getAttribute('data-state'), 'drawn', plot);
+    assert.equal(await page.locator(`#${plot}`).getAttribute('data-members'), '2', `${plot} draws both members`);
+    assert.ok(await pixelsOfColour(page, plot, POOLED.points) > 10, `${plot}: the pooled points`);
+    if (model.fitOf(model.statsQuantity(stats.pooled, 'all', q))) assert.ok(await pixelsOfColour(page, plot, POOLED.fit) > 10, `${plot}: the pooled fit`);
+    for (const k of [0, 1]) {
+      const px = await pixelsOfColour(page, plot, tint(RUN_COLORS[k]));
+      assert.ok(px > 10, `${plot}: member #${k}'s density in its colour: ${px} pixels`);
+    }
   }
-  const mean = (taus[0] + taus[1]) / 2;
-  const sd = Math.abs(taus[0] - taus[1]) / Math.SQRT2;
-  const sizeRow = page.locator('#ensemble-spread tr[data-quantity="size"]');
-  assert.equal(await sizeRow.locator('td.member-mean').textContent(), format.num(mean, 3), 'members’ mean τ');
-  assert.equal(await sizeRow.locator('td.member-sd').textContent(), format.num(sd, 3), 'members’ sd of τ');
-  assert.equal(await sizeRow.locator('td.member-values').textContent(), taus.map((t) => format.num(t, 3)).join(', '));
-  // The pooled fit is the ensemble's pooled answer, over both runs.
-  const stats = (await api('GET', `/ensembles/${id}/stats?phase=all`)).json;
-  assert.deepEqual(stats.runs, runs);
-  const pooled = stats.pooled.phases.all.size.fit;
-  assert.equal(await sizeRow.locator('td.pooled').textContent(), format.withError(pooled.exponent, pooled.exponent_err));
+  for (const c of [POOLED.points, POOLED.fit]) {
+    for (const m of RUN_COLORS) {
+      const d = [1, 3, 5].map((i) => Math.abs(parseInt(c.slice(i, i + 2), 16) - parseInt(m.slice(i, i + 2), 16)));
+      assert.ok(Math.max(...d) >= 40, `the pooled colour ${c} is told apart from member colour ${m}`);
+    }
+  }
   const pooledBursts = stats.pooled.runs.reduce((n, r) => n + r.bursts, 0);
   const singles = await Promise.all(runs.map(async (r) => (await api('GET', `/runs/${r}`)).json.bursts));
   assert.equal(pooledBursts, singles[0] + singles[1], 'the pooled bursts are both members’ bursts');
-  assert.equal(await page.locator('#ens-plot-size').getAttribute('data-state'), 'drawn');
+
+  // The phase selector: pre-peak bursts only, in the address and in every figure of the table.
+  await page.selectOption('#ensemble-phase', 'pre');
+  await page.waitForURL(new RegExp(`#/ensembles/${id}\\?phase=pre$`));
+  await plotsDrawn();
+  await checkSpread(page, id, runs, 'pre');
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 

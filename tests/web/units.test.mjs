@@ -157,3 +157,18 @@ test('time keeping reads the run’s time record: mode, driving and the held sha
   assert.equal(timeKeeping({ steps: 10, time: { mode: 'physical' } }), 'physical time, constant driving');
   assert.equal(timeKeeping({ steps: 10, time: null }), undefined);
 });
+
+test('the events_page parameter sets the 3D view’s page size within the API’s limit, else the default', () => {
+  assert.equal(cascade.eventsPageSize('7'), 7);
+  assert.equal(cascade.eventsPageSize(String(cascade.EVENTS_PAGE_MAX)), cascade.EVENTS_PAGE_MAX);
+  for (const bad of [null, '', '0', '-3', '2.5', 'ten', String(cascade.EVENTS_PAGE_MAX + 1)]) {
+    assert.equal(cascade.eventsPageSize(bad), cascade.EVENTS_PAGE, `events_page=${bad}`);
+  }
+});
+
+test('a tint keeps the given share of the colour over white', async () => {
+  const { tint } = await import('../../web/js/colors.js');
+  assert.equal(tint('#000000', 0.5), '#808080');
+  assert.equal(tint('#1f5fa8', 1), '#1f5fa8');
+  assert.equal(tint('#1f5fa8', 0), '#ffffff');
+});

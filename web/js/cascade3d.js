@@ -6,7 +6,7 @@
 // One THREE.Points draw call with a small shader: the slider only changes a uniform, so 10⁵
 // events stay interactive.
 import { api } from './api.js';
-import { EventCloud, colourEvents, sizeEvents, sizeRangeFor, streamEvents } from './cascade_data.js';
+import { EventCloud, colourEvents, eventsPageSize, sizeEvents, sizeRangeFor, streamEvents } from './cascade_data.js';
 import { COLORS } from './colors.js';
 import { el, errorBox, int, num } from './format.js';
 import { runFields } from './model.js';
@@ -187,7 +187,7 @@ function legendFor(mode, { lo, hi, variable, peak }) {
 
 // Mounts the view into `container`. options: run (the summary), onProgress(value) when the
 // slider moves (value in the loading variable), bursts (set later through setBursts).
-export function mountCascade(container, { runId, run, onProgress = () => {} }) {
+export function mountCascade(container, { runId, run, pageSize, onProgress = () => {} }) {
   const imported = runFields.kind(run) === 'imported';
   const variable = imported ? 't' : 'strain';
   const variableLabel = imported ? `t [${runFields.timeUnit(run)}]` : 'ε';
@@ -394,7 +394,7 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
           status.textContent = total !== undefined && loaded < total ? `loading events ${int(loaded)} / ${int(total)}…` : '';
           show();
         },
-        { shouldStop: () => state.stopped });
+        { shouldStop: () => state.stopped, pageSize: eventsPageSize(pageSize) });
     } catch (e) {
       container.dataset.state = 'error';
       status.replaceChildren(errorBox(e, 'Events'));
@@ -469,6 +469,23 @@ export function mountCascade(container, { runId, run, onProgress = () => {} }) {
           if (hi - lo > 40) n++;
         }
         return n;
+      },
+      // A digest (FNV-1a) of the whole drawing buffer: equal digests, the same picture.
+      digest() {
+        render();
+        const gl = gfx.renderer.getContext();
+        const w = gl.drawingBufferWidth;
+        const h = gl.drawingBufferHeight;
+        const px = new Uint8Array(w * h * 4);
+        gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+        let hash = 0x811c9dc5;
+        for (let i = 0; i < px.length; i++) hash = Math.imul(hash ^ px[i], 0x01000193);
+        return (hash >>> 0).toString(16);
+      },
+      // Where the camera is and what it looks at, in the sample's coordinates.
+      view() {
+        const { camera, orbit } = gfx;
+        return { position: camera.position.toArray(), target: orbit.target.toArray(), distance: orbit.distance };
       },
       // Turns the camera every animation frame for `ms` and counts the frames drawn (each one
       // waited for with gl.finish, so the figure is what the renderer sustains).

@@ -6,6 +6,15 @@
 // Events per request: 10⁵ events arrive in a handful of answers, each small enough to parse
 // without stalling the page.
 export const EVENTS_PAGE = 20000;
+// The API's largest page (GET /runs/<id>/events?limit=).
+export const EVENTS_PAGE_MAX = 100000;
+
+// The page size the run page's `events_page` parameter asks for, or the default: smaller pages
+// show the loading progress more often (the browser test reads a small run in several pages).
+export function eventsPageSize(param) {
+  const n = Number(param);
+  return Number.isInteger(n) && n >= 1 && n <= EVENTS_PAGE_MAX ? n : EVENTS_PAGE;
+}
 
 export class EventCloud {
   constructor(capacity = 0) {

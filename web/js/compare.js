@@ -6,6 +6,7 @@ import { api } from './api.js';
 import { compareHash, parseRunIds } from './compare_route.js';
 import { RUN_COLORS } from './colors.js';
 import { el, errorBox, int, num, withError } from './format.js';
+import { exponentCell, fitLegend } from './fit_display.js';
 import { fittedDensity } from './fitcurve.js';
 import { QUANTITIES, SCALINGS, bins, curveColumns, fitOf, runFields, scalingOf, statsQuantity } from './model.js';
 import { disposePlot, drawCurves, drawDensity, emptyPlot } from './plots.js';
@@ -111,7 +112,7 @@ export function mountCompare(view, { params }) {
         return {
           label: `#${r.id} (${int(b.reduce((s, x) => s + (x.count ?? 0), 0))})`, color: colourOf.get(r.id), bins: b,
           fitPoints: fittedDensity(fit, b), fitColor: colourOf.get(r.id),
-          fitLabel: fit ? `fit #${r.id}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : '',
+          fitLabel: fitLegend(fit, `fit #${r.id}`, f.q.exponent),
           fitText: '',
         };
       });
@@ -119,7 +120,6 @@ export function mountCompare(view, { params }) {
       else drawDensity(f.plot, { symbol: f.q.symbol, unit: f.q.key === 'size' ? 'broken beams' : f.q.key === 'energy' ? 'E_b R_min³' : '', series, time: f.q.time });
     }
 
-    const exponentCell = (fit) => el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—');
     table.replaceChildren(el('table', { class: 'fit-table', id: 'compare-exponents' },
       el('thead', {}, el('tr', {}, el('th', {}, 'run'), el('th', {}, 'bursts'), el('th', { class: 'num' }, 'N'),
         el('th', { class: 'num' }, 'peak σ_c'), el('th', { class: 'num' }, 'ε_c'),
@@ -131,10 +131,14 @@ export function mountCompare(view, { params }) {
         el('td', { class: 'num' }, int(runFields.particles(r.run))),
         el('td', { class: 'num' }, num(runFields.peakStress(r.run), 4)),
         el('td', { class: 'num' }, num(runFields.peakStrain(r.run), 4)),
-        ...QUANTITIES.map((q) => exponentCell(stats ? fitOf(statsQuantity(stats, r.phase, q)) : undefined)),
+        ...QUANTITIES.map((q) => {
+          const cell = exponentCell(stats ? fitOf(statsQuantity(stats, r.phase, q)) : undefined);
+          cell.dataset.quantity = q.key;
+          return cell;
+        }),
         ...SCALINGS.map((s) => {
           const sc = stats ? scalingOf(stats, r.phase, s) : undefined;
-          return el('td', { class: 'num' }, sc ? withError(sc.exponent, sc.exponentErr) : '—');
+          return el('td', { class: 'num scaling', dataset: { quantity: s.key } }, sc && Number.isFinite(sc.exponent) ? withError(sc.exponent, sc.exponentErr) : '—');
         }))))));
     view.querySelector('#compare-table').dataset.state = 'drawn';
   });

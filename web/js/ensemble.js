@@ -3,8 +3,9 @@
 // the finished members with the pooled fit, and the spread of the members' own exponents (mean
 // and standard deviation) beside the pooled exponent. Everything comes from GET /ensembles…
 import { api } from './api.js';
-import { RUN_COLORS } from './colors.js';
+import { POOLED, RUN_COLORS, tint } from './colors.js';
 import { el, errorBox, int, num, withError } from './format.js';
+import { exponentCell, fitAnnotation, fitLegend } from './fit_display.js';
 import { fittedDensity } from './fitcurve.js';
 import { QUANTITIES, SCALINGS, bins, fitOf, statsQuantity } from './model.js';
 import { disposePlot, drawDensity, emptyPlot } from './plots.js';
@@ -60,6 +61,7 @@ export function mountEnsemble(view, { id, params }) {
   const phaseSelect = el('select', { id: 'ensemble-phase', 'aria-label': 'which bursts' },
     ...Object.entries(PHASES).map(([k, label]) => el('option', { value: k, selected: k === phase }, label)));
   phaseSelect.addEventListener('change', () => { location.hash = ensembleHash(id, phaseSelect.value); });
+  const memberErrors = el('div', { id: 'ensemble-member-errors' });
   const head = el('div', { id: 'ensemble-head' }, el('p', { class: 'muted' }, 'Loading…'));
   const members = el('div', { id: 'ensemble-members-slot' });
   const spread = el('div', { class: 'fit-slot', id: 'ensemble-spread-slot' }, el('p', { class: 'muted' }, 'Statistics appear once a member has finished.'));
@@ -70,10 +72,11 @@ export function mountEnsemble(view, { id, params }) {
       el('div', { class: 'panel-head' }, el('h1', {}, `Ensemble #${id}`), el('label', {}, 'bursts: ', phaseSelect)),
       head, members),
     el('section', { class: 'panel' }, el('h2', {}, 'Pooled distributions'),
-      el('p', { class: 'muted' }, 'Log-binned densities of the bursts of every finished member together (points) with the pooled maximum-likelihood fit (line); the bootstrap resamples whole runs.'),
+      el('p', { class: 'muted' }, 'Log-binned densities of the bursts of every finished member together (dark points) with the pooled maximum-likelihood fit (red line; the bootstrap resamples whole runs), over each member’s own density (faint line in the member’s colour).'),
+      memberErrors,
       el('div', { class: 'grid2' }, ...figs.map((f) => f.node))),
     el('section', { class: 'panel' }, el('h2', {}, 'Exponents: pooled and member spread'),
-      el('p', { class: 'muted' }, 'Pooled: the fit of all members’ bursts together. Members: mean ± standard deviation of each member’s own exponent (n members with a fit).'),
+      el('p', { class: 'muted' }, 'Pooled: the fit of all members’ bursts together. Members: mean ± standard deviation of each member’s own exponent (n members with a reliable fit; members whose fit is unreliable are left out and counted).'),
       spread),
   );
   const plots = figs.map((f) => f.plot);
@@ -111,27 +114,40 @@ export function mountEnsemble(view, { id, params }) {
     }
     if (state.stopped || asked !== state.statsFor) return;
     const pooled = stats.pooled;
+    // Each finished member's own densities, drawn faintly behind the pooled points.
+    const memberRows = (stats.members ?? []).map((m, k) => ({ m, color: tint(RUN_COLORS[k % RUN_COLORS.length]) })).filter(({ m }) => m.in_stats);
+    const memberStats = await Promise.allSettled(memberRows.map(({ m }) => api.stats(m.run_id, { phase, tc: stats.tc ?? undefined })));
+    if (state.stopped || asked !== state.statsFor) return;
+    const failed = memberStats.filter((a) => a.status === 'rejected').map((a, k) => errorBox(a.reason, `Member run ${memberRows[k].m.run_id}`));
+    memberErrors.replaceChildren(...failed);
     for (const f of figs) {
       const quantity = statsQuantity(pooled, phase, f.q);
       const b = bins(quantity);
       const fit = fitOf(quantity);
+      const behind = memberRows.flatMap(({ m, color }, k) => {
+        if (memberStats[k].status !== 'fulfilled') return [];
+        const mb = bins(statsQuantity(memberStats[k].value, phase, f.q));
+        return mb.length ? [{ label: `member #${m.index} (${int(mb.reduce((s, x) => s + (x.count ?? 0), 0))})`, color, bins: mb, faint: true }] : [];
+      });
       if (!b.length) emptyPlot(f.plot, `No ${f.q.symbol} values in the pooled bursts.`);
       else drawDensity(f.plot, {
         symbol: f.q.symbol, unit: f.q.key === 'size' ? 'broken beams' : f.q.key === 'energy' ? 'E_b R_min³' : '', time: f.q.time, tc: stats.tc ?? undefined,
-        series: [{ label: `pooled (${int(b.reduce((s, x) => s + (x.count ?? 0), 0))})`, color: RUN_COLORS[0], bins: b,
-          fitPoints: fittedDensity(fit, b), fitColor: RUN_COLORS[1],
-          fitLabel: fit ? `pooled fit: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : '', fitText: fit ? `${f.q.exponent} = ${num(fit.exponent, 3)}` : '' }],
+        series: [...behind, { label: `pooled (${int(b.reduce((s, x) => s + (x.count ?? 0), 0))})`, color: POOLED.points, bins: b,
+          fitPoints: fittedDensity(fit, b), fitColor: POOLED.fit,
+          fitLabel: fitLegend(fit, 'pooled fit', f.q.exponent), fitText: fitAnnotation(fit, f.q.exponent) }],
       });
+      f.plot.dataset.members = String(behind.length);
     }
     const block = stats.spread?.[phase];
     const rows = QUANTITIES.map((q) => {
       const s = block?.[q.key];
       return el('tr', { dataset: { quantity: q.key } },
         el('th', { scope: 'row' }, `${q.exponent} (${q.symbol})`),
-        el('td', { class: 'num pooled' }, s && Number.isFinite(s.pooled_exponent) ? withError(s.pooled_exponent, s.pooled_exponent_err) : '—'),
+        exponentCell(fitOf(statsQuantity(pooled, phase, q)), 'pooled'),
         el('td', { class: 'num member-mean' }, s && Number.isFinite(s.exponent?.mean) ? num(s.exponent.mean, 3) : '—'),
         el('td', { class: 'num member-sd' }, s && Number.isFinite(s.exponent?.sd) ? num(s.exponent.sd, 3) : '—'),
         el('td', { class: 'num member-n' }, s ? String(s.exponent.n) : '0'),
+        el('td', { class: 'num member-excluded' }, s ? String(s.exponent.excluded ?? 0) : '0'),
         el('td', { class: 'member-values' }, s ? s.exponent.values.map((v) => num(v, 3)).join(', ') : ''),
         spreadCell(s?.alpha));
     });
@@ -144,12 +160,14 @@ export function mountEnsemble(view, { id, params }) {
         el('td', { class: 'num member-mean' }, s && Number.isFinite(s.exponent?.mean) ? num(s.exponent.mean, 3) : '—'),
         el('td', { class: 'num member-sd' }, s && Number.isFinite(s.exponent?.sd) ? num(s.exponent.sd, 3) : '—'),
         el('td', { class: 'num member-n' }, s ? String(s.exponent.n) : '0'),
+        el('td', { class: 'num member-excluded' }, '—'),
         el('td', { class: 'member-values' }, s ? s.exponent.values.map((v) => num(v, 3)).join(', ') : ''),
         el('td', {}, ''));
     });
     spread.replaceChildren(el('table', { class: 'fit-table', id: 'ensemble-spread', dataset: { runs: stats.runs.join(',') } },
       el('thead', {}, el('tr', {}, el('th', {}, 'exponent'), el('th', { class: 'num' }, 'pooled fit'),
         el('th', { class: 'num' }, 'members: mean'), el('th', { class: 'num' }, 'sd'), el('th', { class: 'num' }, 'n'),
+        el('th', { class: 'num', title: 'members whose fit the service marks unreliable: not in the mean and sd' }, 'left out (unreliable)'),
         el('th', {}, 'each member'), el('th', { class: 'num' }, 'pure power law α (mean ± sd)'))),
       el('tbody', {}, ...rows, ...scalingRows)));
     spread.dataset.state = 'drawn';

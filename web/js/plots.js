@@ -293,7 +293,8 @@ function annotate(labels) {
   };
 }
 
-// Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel}].
+// Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel, faint}],
+// drawn in order (the first one lowest).
 // time: durations and waiting times, labelled in steps below and in t_c above.
 export function drawDensity(container, { symbol, unit, series, time = false, tc, timeUnit = 'step' }) {
   if (!uPlot) return plotUnavailable(container);
@@ -306,8 +307,9 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc,
   const uSeries = [{ label: symbol, value: (u, v) => (v === null ? '—' : num(v, 3)) }];
   for (const s of shown) {
     tables.push([s.bins.map((b) => b.x), s.bins.map((b) => b.p)]);
-    uSeries.push({ ...pointsSeries(s.label, s.color), value: (u, v) => (v === null ? '—' : num(v, 3)) });
-    if (s.fitPoints.length) {
+    // A faint series (an ensemble member behind the pooled points) is a thin line through its bins.
+    uSeries.push({ ...(s.faint ? lineSeries(s.label, s.color, { width: 2 }) : pointsSeries(s.label, s.color)), value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    if (s.fitPoints?.length) {
       tables.push([s.fitPoints.map((p) => p[0]), s.fitPoints.map((p) => p[1])]);
       uSeries.push({ ...lineSeries(s.fitLabel, s.fitColor ?? s.color, { dash: s.dash }), value: (u, v) => (v === null ? '—' : num(v, 3)) });
     }
@@ -322,7 +324,7 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc,
     axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} ${timeUnit === 'step' ? 'Δt' : timeUnit})`, grid: { show: false },
       values: (u, splits) => splits.map((v) => (logTick(v) === '' ? '' : num(v / tc, 2))), space: 40 }));
   }
-  const labels = shown.filter((s) => s.fitPoints.length && s.fitText).map((s, k) => {
+  const labels = shown.filter((s) => s.fitPoints?.length && s.fitText).map((s, k) => {
     const at = s.fitPoints[Math.floor(s.fitPoints.length * (0.3 + 0.25 * k))] ?? s.fitPoints[0];
     return { x: at[0], y: at[1], text: s.fitText, color: s.fitColor ?? s.color };
   });

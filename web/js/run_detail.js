@@ -3,6 +3,7 @@
 // loads on its own, so one failing endpoint shows its error without hiding the others.
 import { allBursts, api } from './api.js';
 import { date, el, errorBox, int, num, pct, withError } from './format.js';
+import { exponentCell, fitAnnotation, fitLegend } from './fit_display.js';
 import { fittedDensity, scalingLine } from './fitcurve.js';
 import {
   ACTIVE_STATES, QUANTITIES, SCALINGS, bins, curveColumns, fitOf, jobFields, latestJobByRun, peakStrainOf,
@@ -30,17 +31,12 @@ function summaryItem(label, value, title) {
   return el('div', { class: 'summary-item', title }, el('div', { class: 'summary-label' }, label), el('div', { class: 'summary-value' }, value));
 }
 
-// An unreliable fit's numbers stay out of the table; its row says why (the raw values in the title).
-function unreliableCell(fit) {
-  return el('td', { class: 'num exponent unreliable', title: `${fit.unreliable.join('; ')} (fitted ${num(fit.exponent, 3)})` }, 'unreliable');
-}
-
 function fitTable(q, perPhase) {
   const notes = perPhase.filter(({ fit }) => fit && !fit.reliable).map(({ phase, fit }) => el('tr', { class: 'unreliable-note' },
     el('td', { colspan: 7 }, `${phase.label}: unreliable fit, not shown — ${fit.unreliable.join('; ')}`)));
   const rows = perPhase.map(({ phase, fit, pl, nTotal }) => el('tr', {},
     el('th', { scope: 'row' }, el('span', { class: 'swatch', style: `background:${phase.color}` }), phase.label),
-    fit && !fit.reliable ? unreliableCell(fit) : el('td', { class: 'num exponent' }, fit ? withError(fit.exponent, fit.exponentErr) : '—'),
+    exponentCell(fit),
     el('td', { class: 'num', title: fit?.cutoffAtBound ? `the fit's cutoff reached its bound (${num(fit.cutoff, 3)}): none within the data` : null },
       fit && fit.reliable ? (fit.cutoffAtBound ? 'not resolved' : withError(fit.cutoff, fit.cutoffErr)) : '—'),
     el('td', { class: 'num' }, fit && fit.reliable ? withError(fit.shape, fit.shapeErr) : '—'),
@@ -220,8 +216,8 @@ export function mountRunDetail(view, { id, params }) {
         series.push({
           label: `${phase.label} (${int(nTotal)})`, color: phase.color, bins: b,
           fitPoints: fittedDensity(fit, b), fitColor: phase.color, dash: phase.dash,
-          fitLabel: fit ? (fit.reliable ? `fit ${phase.label}: ${f.q.exponent} = ${withError(fit.exponent, fit.exponentErr)}` : `fit ${phase.label} (unreliable)`) : '',
-          fitText: fit && fit.reliable ? `${f.q.exponent} = ${num(fit.exponent, 3)}` : '',
+          fitLabel: fitLegend(fit, `fit ${phase.label}`, f.q.exponent),
+          fitText: fitAnnotation(fit, f.q.exponent),
         });
       });
       if (!series.length) emptyPlot(f.plot, 'Statistics could not be read.');
@@ -295,7 +291,7 @@ export function mountRunDetail(view, { id, params }) {
     if (state.stopped) return;
     // Mounted anew whenever the whole run is (re)read: a finished job brings its sample and events.
     cascade?.dispose();
-    cascade = mountCascade(cascadeSlot, { runId: id, run: state.run, onProgress: (v) => setStrainCursor(fig2.plot, v) });
+    cascade = mountCascade(cascadeSlot, { runId: id, run: state.run, pageSize: params.get('events_page'), onProgress: (v) => setStrainCursor(fig2.plot, v) });
     downloadsSlot.replaceChildren(...downloadsPanel(id, state.run, { tc: tcParam ? tcValue() : undefined }));
     await Promise.all([loadCurveAndBursts(), loadStats()]);
   }
