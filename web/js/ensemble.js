@@ -118,8 +118,7 @@ export function mountEnsemble(view, { id, params }) {
     const memberRows = (stats.members ?? []).map((m, k) => ({ m, color: tint(RUN_COLORS[k % RUN_COLORS.length]) })).filter(({ m }) => m.in_stats);
     const memberStats = await Promise.allSettled(memberRows.map(({ m }) => api.stats(m.run_id, { phase, tc: stats.tc ?? undefined })));
     if (state.stopped || asked !== state.statsFor) return;
-    const failed = memberStats.filter((a) => a.status === 'rejected').map((a, k) => errorBox(a.reason, `Member run ${memberRows[k].m.run_id}`));
-    memberErrors.replaceChildren(...failed);
+    memberErrors.replaceChildren(...memberStats.flatMap((a, k) => (a.status === 'rejected' ? [errorBox(a.reason, `Member run ${memberRows[k].m.run_id}`)] : [])));
     for (const f of figs) {
       const quantity = statsQuantity(pooled, phase, f.q);
       const b = bins(quantity);
