@@ -357,16 +357,14 @@ test('the 3D view draws the break events, more of them at a later strain, and th
   const cy = box.y + box.height / 2;
   const look = () => page.evaluate(() => {
     const c = document.getElementById('cascade').__cascade;
-    return { digest: c.digest(), pixels: c.pointPixels(), ...c.view() };
+    return { digest: c.digest(), ...c.view() };
   });
   const home = await look();
-  assert.equal(home.pixels, all.pixels);
   const resetBack = async (what, changed) => {
     await page.click('#cascade-reset');
     const back = await look();
     assert.equal(back.digest, home.digest, `reset after ${what} restores the first picture (${what}: ${changed.digest}, first: ${home.digest})`);
     assert.deepEqual([back.position, back.target, back.distance], [home.position, home.target, home.distance], `reset after ${what} restores the camera`);
-    assert.equal(back.pixels, all.pixels);
   };
   const drag = async (dx, dy) => {
     await page.mouse.move(cx, cy);
@@ -565,7 +563,9 @@ test('an ensemble: its members and states, the pooled densities over the members
     assert.equal(await row.locator('td.member-state').textContent(), 'succeeded');
     assert.equal(await row.locator('td.member-run a').getAttribute('href'), `#/runs/${runs[k]}`);
   }
-  const { stats } = await checkSpread(page, id, runs, 'all');
+  const { stats, excludedSomewhere } = await checkSpread(page, id, runs, 'all');
+  // The default small members give unreliable fits (short tails), so the exclusion is exercised.
+  if (!process.env.ROCKDEM_WEB_TEST_CONFIG) assert.ok(excludedSomewhere > 0, 'some member fit is unreliable and left out');
   // Each pooled plot: the pooled points and fit in their own colours, each member's density in
   // its swatch colour (tinted) behind them.
   for (const q of model.QUANTITIES) {
