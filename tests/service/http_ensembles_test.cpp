@@ -1,8 +1,8 @@
 // POST /ensembles through the real server: one job and run per seed, each with its own
 // sample; the ensemble's members and states; its pooled statistics equal the analysis of the
 // same runs pooled (what `rockdem stats --run a,b` prints) and its spread is the mean and
-// standard deviation of the members' own exponents. Bad requests are 400/422 naming the field,
-// and store nothing.
+// standard deviation of the members' own reliable exponents, the unreliable ones counted. Bad
+// requests are 400/422 naming the field, and store nothing.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -80,11 +80,8 @@ TEST_CASE("POST /ensembles runs one job per seed and answers the pooled statisti
         exps.push_back(s["phases"]["all"]["size"]["fit"]["exponent"].get<double>());
     }
     const auto& spread = stats["spread"]["all"]["size"];
-    const double mean = (exps[0] + exps[1]) / 2;
-    const double sd = std::abs(exps[0] - exps[1]) / std::sqrt(2.0);
-    CHECK(spread["exponent"]["n"] == 2);
-    CHECK(spread["exponent"]["mean"].get<double>() == Approx(mean).epsilon(1e-12));
-    CHECK(spread["exponent"]["sd"].get<double>() == Approx(sd).epsilon(1e-12));
+    // The mean and sd of the members' reliable fits (checked for every quantity below).
+    CHECK(spread["exponent"]["n"].get<int>() + spread["exponent"]["excluded"].get<int>() == 2);
     CHECK(spread["pooled_exponent"] == pooled["phases"]["all"]["size"]["fit"]["exponent"]);
     CHECK(stats["members"][1]["exponents"]["all"]["size"]["exponent"].get<double>() == exps[1]);
 
