@@ -178,11 +178,16 @@ assert [r["bursts"] for r in pooled["runs"]] == [r["bursts"] for r in local["run
 size = pooled["phases"]["all"]["size"]["fit"]
 assert size is not None and size["n"] > 20, size
 spread = ens["spread"]["all"]["size"]["exponent"]
-vals = [m["exponents"]["all"]["size"]["exponent"] for m in ens["members"]]
-assert spread["n"] == 3 and spread["values"] == vals, (spread, vals)
-mean = sum(vals) / 3
-sd = (sum((v - mean) ** 2 for v in vals) / 2) ** 0.5
-assert abs(spread["mean"] - mean) < 1e-12 and abs(spread["sd"] - sd) < 1e-12, (spread, mean, sd)
-print("pooled size exponent %.4f; members %s (mean %.4f, sd %.4f)" % (size["exponent"], ["%.4f" % v for v in vals], mean, sd))
+# Members whose fit is unreliable stay out of the mean and sd, and are counted.
+fits = [m["exponents"]["all"]["size"] for m in ens["members"] if m["exponents"]["all"]["size"]["exponent"] is not None]
+vals = [f["exponent"] for f in fits if f["reliable"]]
+assert spread["n"] == len(vals) and spread["values"] == vals, (spread, vals)
+assert spread["excluded"] == len(fits) - len(vals), (spread, fits)
+mean = sum(vals) / len(vals) if vals else None
+sd = (sum((v - mean) ** 2 for v in vals) / (len(vals) - 1)) ** 0.5 if len(vals) >= 2 else None
+assert (spread["mean"] is None) == (mean is None) and (mean is None or abs(spread["mean"] - mean) < 1e-12), (spread, mean)
+assert (spread["sd"] is None) == (sd is None) and (sd is None or abs(spread["sd"] - sd) < 1e-12), (spread, sd)
+print("pooled size exponent %.4f; members' reliable fits %s (mean %s, sd %s), %d left out" % (
+    size["exponent"], ["%.4f" % v for v in vals], mean, sd, spread["excluded"]))
 PY
 echo "PASS"
