@@ -184,6 +184,8 @@ test('a small run submitted through POST /jobs succeeds', async () => {
   for (const st of early) assert.match(st, /^(queued|running)$/, `the members wait: ${early}`);
   assert.match(await ctx.ensemblePage.locator('#ens-plot-size').textContent(), /Waiting for a finished member/);
   await ctx.ensemblePage.screenshot({ path: join(OUT, 'ensemble-queued.png'), fullPage: true });
+  // The other tests' tab in front again: a hidden tab gets no animation frames to draw in.
+  await ctx.page.bringToFront();
 });
 
 test('the runs list shows the run with its figures, linked to its detail', async () => {
@@ -532,12 +534,14 @@ test('an ensemble: its members and states, the pooled densities over the members
   const id = ctx.ensemble.id;
   // The tab opened while the members were queued turns them to succeeded by its own polling.
   const tab = ctx.ensemblePage;
+  await tab.bringToFront();
   await tab.waitForFunction(() => {
     const states = [...document.querySelectorAll('#ensemble-members tbody tr')].map((tr) => tr.dataset.state);
     return states.length === 2 && states.every((s) => s === 'succeeded') && document.getElementById('ensemble-spread-slot')?.dataset.state === 'drawn';
   }, null, { timeout: 2 * RUN_TIMEOUT_MS, polling: 500 });
   assert.deepEqual(await tab.locator('#ensemble-members td.member-state').allTextContents(), ['succeeded', 'succeeded']);
   await tab.close();
+  await page.bringToFront();
   const done = (await api('GET', `/ensembles/${id}`)).json;
   assert.deepEqual(done.members.map((m) => m.state), ['succeeded', 'succeeded'], JSON.stringify(done));
   const runs = done.members.map((m) => m.run_id);
