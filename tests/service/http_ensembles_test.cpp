@@ -1,8 +1,8 @@
 // POST /ensembles through the real server: one job and run per seed, each with its own
 // sample; the ensemble's members and states; its pooled statistics equal the analysis of the
 // same runs pooled (what `rockdem stats --run a,b` prints) and its spread is the mean and
-// standard deviation of the members' own exponents. Bad requests are 400/422 naming the field,
-// and store nothing.
+// standard deviation of the members' own reliable exponents, the unreliable ones counted. Bad
+// requests are 400/422 naming the field, and store nothing.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -80,13 +80,53 @@ TEST_CASE("POST /ensembles runs one job per seed and answers the pooled statisti
         exps.push_back(s["phases"]["all"]["size"]["fit"]["exponent"].get<double>());
     }
     const auto& spread = stats["spread"]["all"]["size"];
-    const double mean = (exps[0] + exps[1]) / 2;
-    const double sd = std::abs(exps[0] - exps[1]) / std::sqrt(2.0);
-    CHECK(spread["exponent"]["n"] == 2);
-    CHECK(spread["exponent"]["mean"].get<double>() == Approx(mean).epsilon(1e-12));
-    CHECK(spread["exponent"]["sd"].get<double>() == Approx(sd).epsilon(1e-12));
+    // The mean and sd of the members' reliable fits (checked for every quantity below).
+    CHECK(spread["exponent"]["n"].get<int>() + spread["exponent"]["excluded"].get<int>() == 2);
     CHECK(spread["pooled_exponent"] == pooled["phases"]["all"]["size"]["fit"]["exponent"]);
     CHECK(stats["members"][1]["exponents"]["all"]["size"]["exponent"].get<double>() == exps[1]);
+
+    // A member whose fit is marked unreliable stays out of the spread and is counted: over every
+    // phase, quantity and two correlation times, the spread is that of the reliable fits only.
+    // The small members give some unreliable fits (few post-peak bursts, short tails), so some
+    // counts and means below differ from those of all the members' fits.
+    int exclusions = 0;
+    for (const char* tc : {"", "&tc=400"})
+        for (const char* phase : {"all", "pre", "post"}) {
+            auto answer = server.get_json(path + "/stats?phase=" + phase + tc);
+            for (const char* q : {"size", "energy", "duration", "waiting"}) {
+                std::vector<double> kept;
+                int unreliable = 0;
+                for (std::size_t k = 0; k < runs.size(); ++k) {
+                    auto s = server.get_json("/runs/" + std::to_string(runs[k]) + "/stats?phase=" + phase + tc);
+                    const auto& fit = s["phases"][phase][q]["fit"];
+                    if (!fit.is_object() || !fit["exponent"].is_number()) continue;
+                    const bool reliable = fit["reliable"].get<bool>();
+                    CHECK(answer["members"][k]["exponents"][phase][q]["reliable"] == reliable);
+                    if (reliable)
+                        kept.push_back(fit["exponent"].get<double>());
+                    else
+                        ++unreliable;
+                }
+                INFO("phase " << phase << ", " << q << ", tc" << tc);
+                const auto& e = answer["spread"][phase][q]["exponent"];
+                CHECK(e["excluded"] == unreliable);
+                CHECK(e["n"] == kept.size());
+                CHECK(e["values"] == nlohmann::json(kept));
+                if (kept.empty())
+                    CHECK(e["mean"].is_null());
+                else
+                    CHECK(e["mean"].get<double>() == Approx((kept.front() + kept.back()) / 2).epsilon(1e-12));
+                if (kept.size() == 2)
+                    CHECK(e["sd"].get<double>() == Approx(std::abs(kept[0] - kept[1]) / std::sqrt(2.0)).epsilon(1e-12));
+                else
+                    CHECK(e["sd"].is_null());
+                const auto pooled_fit = answer["pooled"]["phases"][phase][q].value("fit", nlohmann::json());
+                CHECK(answer["spread"][phase][q]["pooled_reliable"] ==
+                      !(pooled_fit.is_object() && pooled_fit.value("reliable", true) == false));
+                if (unreliable > 0) ++exclusions;
+            }
+        }
+    CHECK(exclusions > 0);
 
     auto list = server.get_json("/ensembles");
     CHECK(list["total"] == 1);
