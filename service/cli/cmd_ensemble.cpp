@@ -305,14 +305,18 @@ int task(const Args& args) {
         throw UsageError(e.what());
     }
     if (args.has("check")) {
+        // How the task's `rockdem run` ended: kStoppedBeforeCheckpoint means a stop request
+        // (preemption, the time limit's signal) came before anything resumable was stored.
+        const bool stopped_early = args.has("step-exit") && args.get_int("step-exit", 0, 0, 255) == kStoppedBeforeCheckpoint;
         auto run = jobs::last_member_run(member.store);
         if (!run) {
-            std::cerr << "member " << member.index << ": no run in " << member.store << "\n";
-            return kRuntimeFailure;
+            std::cerr << "member " << member.index << ": no run in " << member.store
+                      << (stopped_early ? " (stopped while preparing the sample)" : "") << "\n";
+            return stopped_early ? jobs::kRequeueExitCode : kRuntimeFailure;
         }
         std::cerr << "member " << member.index << ": run " << run->id << " " << store::name(run->status) << "\n";
         if (run->status == store::RunStatus::succeeded) return kOk;
-        if (run->status == store::RunStatus::interrupted && run->checkpoint && run->checkpoint->path)
+        if (run->status == store::RunStatus::interrupted && ((run->checkpoint && run->checkpoint->path) || stopped_early))
             return jobs::kRequeueExitCode;
         return kRuntimeFailure;
     }
@@ -341,7 +345,9 @@ int task(const Args& args) {
     }
     std::cerr << "member " << member.index << " (seed " << member.seed << "): " << (resumable ? "resume run " + std::to_string(last->id) + " from its checkpoint at step " +
                                                       std::to_string(last->checkpoint->step)
-                                                : last ? std::string("run again (the last run has no checkpoint)")
+                                                : last ? "run again: run " + std::to_string(last->id) + " is " +
+                                                             store::name(last->status) +
+                                                             " without a checkpoint; the new run supersedes it"
                                                        : std::string("run"))
               << "\n";
     std::vector<char*> c;
@@ -405,7 +411,8 @@ ROCKDEM_COMMAND(Command{
      {"phase", true, "stats: all, pre or post (default: all three)"},
      {"bootstrap", true, "stats: bootstrap replicates of the pooled fits (default 100)"},
      {"seed", true, "stats: seed of the bootstrap (default 1)"},
-     {"check", false, "task: say whether the member finished (0), wants a requeue (75) or failed (1)"}},
+     {"check", false, "task: say whether the member finished (0), wants a requeue (75) or failed (1)"},
+     {"step-exit", true, "task --check: the exit code of the task's run (75: stopped before its first checkpoint)"}},
     3,
     ensemble_command});
 

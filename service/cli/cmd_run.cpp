@@ -11,6 +11,7 @@
 #include "config_file.hpp"
 #include "jobs/run_pipeline.hpp"
 #include "progress_bar.hpp"
+#include "store/store.hpp"
 
 namespace rockdem::cli {
 namespace {
@@ -19,10 +20,17 @@ CancelFlag g_cancel{false};
 std::atomic<bool> g_stop{false};
 
 // Ctrl-C or SIGTERM: during the loading a checkpoint is written at the next step boundary and
-// the run ends 'interrupted' (resumable); before it (sample preparation) the run is cancelled.
+// the run ends 'interrupted' (resumable). Before the loading's first step (sample preparation,
+// time scale) there is nothing to resume: the exit code kStoppedBeforeCheckpoint says "run it
+// again", which is what a preempted Slurm task does after its requeue.
 extern "C" void request_stop(int) {
     g_stop.store(true);
     g_cancel.store(true);
+}
+
+bool has_checkpoint(const std::string& db, int64_t run_id) {
+    auto run = store::Store::open_readonly(db).get_run(run_id);
+    return run && run->checkpoint && run->checkpoint->path;
 }
 
 jobs::RunOutcome resume(const Args& args, const std::string& db, jobs::RunHooks& hooks) {
@@ -58,13 +66,15 @@ int run_command(const Args& args) {
     }
     bar.finish();
 
+    if (out.run_id == 0) {
+        // Only a stop request cancels here; the half-prepared sample was not stored.
+        std::cerr << "stopped while preparing the sample: nothing of the run was stored; run the configuration "
+                     "again\n";
+        return kStoppedBeforeCheckpoint;
+    }
     if (!args.has("resume"))
         std::cerr << "sample " << out.sample_id
                   << (out.sample_reused ? " reused from the store" : " prepared and stored") << "\n";
-    if (out.run_id == 0) {
-        std::cerr << "cancelled before the run began\n";
-        return kRuntimeFailure;
-    }
     const auto& r = out.loading;
     if (out.status == store::RunStatus::succeeded)
     {
@@ -81,6 +91,12 @@ int run_command(const Args& args) {
     else
         std::cerr << "run " << out.run_id << " " << store::name(out.status) << ": " << out.reason << "\n";
     std::cout << out.run_id << "\n";
+    if (out.status == store::RunStatus::interrupted && !has_checkpoint(db, out.run_id)) {
+        // Stopped before the loading's first step: no checkpoint, no events; a new run of the
+        // configuration reuses the stored sample.
+        std::cerr << "nothing to resume: run the configuration again\n";
+        return kStoppedBeforeCheckpoint;
+    }
     return out.status == store::RunStatus::succeeded ? kOk : kRuntimeFailure;
 }
 
@@ -97,8 +113,9 @@ ROCKDEM_COMMAND(Command{
     "The loading writes a checkpoint of its whole state every checkpoint.every_seconds (default\n"
     "300 s) or checkpoint.every_steps, into <db>.checkpoints/. Ctrl-C or SIGTERM during the\n"
     "loading writes one at the next step, marks the run interrupted and exits 1; before the\n"
-    "loading (sample preparation) it cancels. --resume RUN_ID continues an interrupted run from\n"
-    "its last checkpoint (also after a kill or crash) to the same events and state as an\n"
+    "loading (sample preparation) nothing resumable exists yet: it stops and exits 75 (run the\n"
+    "configuration again; a stored sample is reused). --resume RUN_ID continues an interrupted\n"
+    "run from its last checkpoint (also after a kill or crash) to the same events and state as an\n"
     "uninterrupted run; a missing, corrupted or mismatched checkpoint exits 2 and changes nothing.",
     {{"db", true, "SQLite store (default rockdem.sqlite)"},
      {"resume", true, "continue the interrupted run RUN_ID from its last checkpoint"},

@@ -11,7 +11,9 @@
 namespace rockdem::cli {
 
 /// Exit codes of the contract: 0 success, 1 runtime failure, 2 bad usage or invalid input.
-enum ExitCode { kOk = 0, kRuntimeFailure = 1, kUsage = 2 };
+/// kStoppedBeforeCheckpoint (EX_TEMPFAIL): a stop request ended a run before anything
+/// resumable was stored; running the configuration again is the whole remedy.
+enum ExitCode { kOk = 0, kRuntimeFailure = 1, kUsage = 2, kStoppedBeforeCheckpoint = 75 };
 
 /// Thrown for bad usage or invalid input; main prints it and exits 2.
 struct UsageError : std::runtime_error {

@@ -4,7 +4,9 @@
 // a requeue) into the member's own SQLite file in the ensemble's work directory on shared
 // storage, so no SQLite file ever has writers on two nodes. SIGTERM (preemption, the time
 // limit's --signal, scancel --signal=TERM) makes the run checkpoint and exit; the task then
-// asks Slurm to requeue it (--requeue), and the next start resumes from the checkpoint.
+// asks Slurm to requeue it (--requeue), and the next start resumes from the checkpoint. A stop
+// before the first checkpoint (during the sample preparation) leaves nothing to resume: the run
+// exits 75, the check passes that on as a requeue, and the next start runs the member again.
 // `status` reads the tasks' states from Slurm (squeue, then sacct, then scontrol) and the
 // member stores; `collect` copies finished members into the main store (Store::collect_run).
 #include <cstdint>
