@@ -229,10 +229,18 @@ CollectedRun Store::collect_run(const std::filesystem::path& source_path, int64_
             if (recorded != from.hex)
                 throw StoreError(impl_->path, "collect: run " + std::to_string(source_run_id) + " of " + source +
                                                   " changed since it was collected as run " + std::to_string(out.run_id) +
-                                                  " (hash " + from.hex + ", recorded " + recorded + ")");
+                                                  " (its content hash is now " + from.hex + ", " +
+                                                  std::to_string(from.events) + " events; recorded at the collect " +
+                                                  recorded + "); nothing was changed");
             if (here.hex != recorded || here.events != from.events || here.curve_points != from.curve_points)
                 throw StoreError(impl_->path, "collect: the copy of run " + std::to_string(source_run_id) + " of " + source +
-                                                  " (run " + std::to_string(out.run_id) + ") no longer matches its source");
+                                                  " (run " + std::to_string(out.run_id) +
+                                                  " of this store) no longer matches its source (" +
+                                                  std::to_string(here.events) + " events, " +
+                                                  std::to_string(here.curve_points) + " curve points, hash " + here.hex +
+                                                  "; the source: " + std::to_string(from.events) + ", " +
+                                                  std::to_string(from.curve_points) + ", " + from.hex +
+                                                  "); nothing was changed");
             set_member(out.run_id);
             tx.commit();
             return out;

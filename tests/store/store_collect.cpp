@@ -129,3 +129,78 @@ TEST_CASE("collect refuses a run that is still running and a sample key with oth
     CHECK(count(main_db, "SELECT count(*) FROM break_events") == 0);
     CHECK(count(main_db, "SELECT count(*) FROM collected_runs") == 0);
 }
+
+namespace {
+
+/// Changes one stored event behind the store's back, as a hand edit with the sqlite3 shell
+/// would (the append-only trigger is lifted for the edit and put back).
+void edit_event(const std::filesystem::path& db, int64_t run, int64_t seq, const std::string& set) {
+    RawDb raw(db);
+    const std::string trigger = raw.text("SELECT sql FROM sqlite_master WHERE name = 'break_events_no_update'");
+    REQUIRE_FALSE(trigger.empty());
+    REQUIRE(raw.exec("DROP TRIGGER break_events_no_update") == "");
+    REQUIRE(raw.exec("UPDATE break_events SET " + set + " WHERE run_id = " + std::to_string(run) +
+                     " AND seq = " + std::to_string(seq)) == "");
+    REQUIRE(raw.exec(trigger) == "");
+}
+
+}  // namespace
+
+TEST_CASE("collect again refuses a member run changed since it was collected, and a changed copy, saying which",
+          "[store][collect]") {
+    TempDir dir;
+    const auto member = dir / "member.sqlite";
+    const int64_t source_run = finished_member(member, 300);
+    const auto main_db = dir / "main.sqlite";
+    auto main = Store::open(main_db);
+    const auto first = main.collect_run(member, source_run);
+    REQUIRE_FALSE(first.already);
+    auto unchanged = [&] {
+        CHECK(count(main_db, "SELECT count(*) FROM runs") == 1);
+        CHECK(count(main_db, "SELECT count(*) FROM break_events") == 300);
+        CHECK(count(main_db, "SELECT count(*) FROM collected_runs") == 1);
+        CHECK(RawDb(main_db, true).text("SELECT content_hash FROM collected_runs") == first.content_hash);
+    };
+
+    SECTION("an event of the source edited after the collect") {
+        edit_event(member, source_run, 17, "energy = energy * 2");
+        const std::string now = Store::open_readonly(member).run_content_hash(source_run);
+        REQUIRE(now != first.content_hash);
+        CHECK_THROWS_WITH(main.collect_run(member, source_run),
+                          Catch::Contains("run " + std::to_string(source_run) + " of " +
+                                          std::filesystem::weakly_canonical(member).string() +
+                                          " changed since it was collected as run " + std::to_string(first.run_id)) &&
+                              Catch::Contains("its content hash is now " + now) &&
+                              Catch::Contains("recorded at the collect " + first.content_hash) &&
+                              Catch::Contains("nothing was changed"));
+        unchanged();
+        // Put back, the source is the collected run again: recognised, nothing copied.
+        edit_event(member, source_run, 17, "energy = energy / 2");
+        auto again = main.collect_run(member, source_run);
+        CHECK(again.already);
+        CHECK(again.run_id == first.run_id);
+        unchanged();
+    }
+    SECTION("the run's summary in the source edited after the collect") {
+        REQUIRE(RawDb(member).exec("UPDATE runs SET peak_stress = 1.5 WHERE id = " + std::to_string(source_run)) == "");
+        CHECK_THROWS_WITH(main.collect_run(member, source_run), Catch::Contains("changed since it was collected"));
+        unchanged();
+    }
+    SECTION("the copy's event edited in the main store") {
+        edit_event(main_db, first.run_id, 250, "strain = 0.5");
+        CHECK_THROWS_WITH(main.collect_run(member, source_run),
+                          Catch::Contains("the copy of run " + std::to_string(source_run)) &&
+                              Catch::Contains("(run " + std::to_string(first.run_id) +
+                                              " of this store) no longer matches its source") &&
+                              Catch::Contains("; the source: 300, 40, " + first.content_hash) &&
+                              Catch::Contains("nothing was changed"));
+        unchanged();
+    }
+    SECTION("a curve point of the copy removed in the main store") {
+        REQUIRE(RawDb(main_db).exec("DELETE FROM curve_points WHERE run_id = " + std::to_string(first.run_id) +
+                                    " AND step = (SELECT max(step) FROM curve_points)") == "");
+        CHECK_THROWS_WITH(main.collect_run(member, source_run),
+                          Catch::Contains("no longer matches its source (300 events, 39 curve points"));
+        CHECK(count(main_db, "SELECT count(*) FROM collected_runs") == 1);
+    }
+}
