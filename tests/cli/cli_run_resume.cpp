@@ -2,7 +2,8 @@
 // with SIGKILL at random steps (several times, also during a resumed run) and continued with
 // `rockdem run --resume` ends with the same break events (step, beam, strain), curve and final
 // state hash as an uninterrupted run of the same configuration; SIGTERM writes a checkpoint,
-// marks the run interrupted and exits 1; bad checkpoints (truncated, a flipped byte, another
+// marks the run interrupted and exits 1 (before the loading, during the sample preparation, it
+// exits 75 and an ensemble task's next attempt runs the member again); bad checkpoints (truncated, a flipped byte, another
 // sample, configuration or binary, none at all) exit 2 with the reason and change nothing.
 #include <catch2/catch.hpp>
 
@@ -18,6 +19,8 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "checkpoint/checkpoint_file.hpp"
 #include "store/store.hpp"
@@ -355,4 +358,53 @@ TEST_CASE("rockdem run --resume without a usable checkpoint exits 2 saying why",
     CHECK(r.code == 2);
     CHECK_THAT(r.out, Catch::Contains("run 2 has no checkpoint"));
     CHECK(run_record(p.db, 2)->status == store::RunStatus::interrupted);  // recovered, not resumed
+}
+
+TEST_CASE("SIGTERM while an ensemble task prepares its sample exits 75, the check asks for a requeue, and the next "
+          "attempt runs the member to the uninterrupted run's events",
+          "[cli][resume][ensemble]") {
+    Prepared p;
+    // The work directory of a one-member Slurm ensemble, as rockdem ensemble --executor slurm writes it.
+    const auto member_store = p.dir.path / "member-0-seed-1.sqlite";
+    const auto manifest = p.dir.path / "ensemble.json";
+    std::ofstream(manifest) << nlohmann::json{{"store", (p.dir.path / "main.sqlite").string()},
+                                              {"members", {{{"index", 0}, {"seed", 1}, {"config", p.config.string()},
+                                                            {"store", member_store.string()}}}}}
+                                   .dump();
+    const auto log = p.dir.path / "task-0.log";
+    {
+        Child task({"ensemble", "task", manifest.string(), "0"}, log);
+        // The run has opened its store (made it) and is preparing the sample, which takes seconds.
+        const auto end = std::chrono::steady_clock::now() + 60s;
+        while (!std::filesystem::exists(member_store) && task.alive() && std::chrono::steady_clock::now() < end)
+            std::this_thread::sleep_for(5ms);
+        REQUIRE(std::filesystem::exists(member_store));
+        const int status = task.finish(SIGTERM);
+        INFO(read_text(log));
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 75);
+        CHECK_THAT(read_text(log), Catch::Contains("stopped while preparing the sample: nothing of the run was stored"));
+    }
+    {
+        // Nothing half-written: no sample, no run; the next attempt starts from nothing.
+        auto s = store::Store::open_readonly(member_store);
+        CHECK(s.count_runs() == 0);
+        CHECK_FALSE(s.get_sample(1));
+    }
+    auto check = [&](const std::vector<std::string>& extra) {
+        std::vector<std::string> args = {"ensemble", "task", manifest.string(), "0", "--check"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        return run_rockdem(args, p.dir.path / "check.log").code;
+    };
+    CHECK(check({"--step-exit", "75"}) == 75);  // what the batch script passes on: requeue
+    CHECK(check({"--step-exit", "1"}) == 1);    // a run that failed while preparing is not retried
+    CHECK(check({}) == 1);
+
+    // The requeued task: a fresh run of the member, equal to the uninterrupted one.
+    Result again = run_rockdem({"ensemble", "task", manifest.string(), "0"}, p.dir.path / "task-0-again.log");
+    INFO(again.out);
+    REQUIRE(again.code == 0);
+    CHECK(store::Store::open_readonly(member_store).count_runs() == 1);
+    check_equal(snapshot(member_store, 1), p.reference);
+    CHECK(check({"--step-exit", "0"}) == 0);
 }
