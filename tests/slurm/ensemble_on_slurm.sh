@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A 3-member ensemble as one Slurm array job on a real single-node Slurm started here
-# (slurm_cluster.sh): one task gets SIGTERM (scancel --signal=TERM) mid-run, checkpoints, is
-# requeued and resumes from its checkpoint; `rockdem ensemble status` shows it; `collect`
-# gathers all three (twice: the same counts and hashes, nothing copied the second time); and the
+# (slurm_cluster.sh), with a time limit from the command line and further sbatch flags: one task
+# gets SIGTERM (scancel --signal=TERM) mid-run, checkpoints, is requeued and resumes from its
+# checkpoint; another gets it while preparing its sample and is requeued to run again;
+# `rockdem ensemble status` shows it; `collect` gathers all three (twice: the same counts and hashes, nothing copied the second time); and the
 # ensemble's pooled statistics equal `rockdem stats --run a,b,c` of the same three runs made
 # without Slurm. Exits 77 (ctest SKIP) without slurm-wlm, munge or root.
 #   tests/slurm/ensemble_on_slurm.sh ROCKDEM_BINARY
@@ -44,15 +45,21 @@ cat >"$tmp/ensemble.json" <<'JSON'
  "checkpoint": {"every_steps": 4000},
  "slurm": {"cpus_per_task": 1, "time": "00:20:00", "signal_seconds": 60}}
 JSON
+# The command line's --time beats the configuration's; --sbatch-args reach sbatch verbatim.
 ens=$("$rockdem" ensemble "$tmp/ensemble.json" --seeds 1-3 --executor slurm --db "$main" --work-dir "$tmp/ens" \
-      --partition test) || fail "rockdem ensemble --executor slurm failed"
+      --partition test --time 00:25:00 --sbatch-args "--comment=rockdem-ensemble-test --nice=10") \
+  || fail "rockdem ensemble --executor slurm failed"
 [ "$ens" = 1 ] || fail "expected ensemble id 1, got '$ens'"
 job=$(sqlite3 "$main" "SELECT slurm_job_id FROM ensembles WHERE id = 1")
 [ -n "$job" ] || fail "the ensemble has no array job id"
 [ "$(squeue -h -r -j "$job" | wc -l)" -eq 3 ] || fail "squeue does not list 3 array tasks: $(squeue -r -j "$job")"
 grep -q -- '--array=0-2' "$tmp/ens/ensemble.sbatch" || fail "the batch script is not a 3-task array"
 grep -q -- '--requeue' "$tmp/ens/ensemble.sbatch" || fail "the batch script does not ask for --requeue"
-scontrol show job -o "$job" | grep -q 'Partition=test' || fail "the partition option did not reach sbatch"
+job_line=$(scontrol show job -o "$job" | head -n 1)
+for want in 'Partition=test' 'TimeLimit=00:25:00' 'Comment=rockdem-ensemble-test' 'Nice=10' 'CPUs/Task=1' 'Requeue=1'; do
+  case " $job_line " in *" $want "*) ;; *) fail "scontrol show job lacks $want: $job_line" ;; esac
+done
+
 
 # Task 1 is sent SIGTERM mid-run: once its store holds a running run past its first steps.
 member1="$tmp/ens/member-1-seed-2.sqlite"
@@ -64,6 +71,17 @@ done
 [ -n "${steps:-}" ] && [ "$steps" -gt 3000 ] || fail "member 1 never ran past step 3000"
 scancel --signal=TERM "${job}_1" || fail "scancel --signal=TERM failed"
 echo "task ${job}_1 sent SIGTERM at step $steps"
+
+# Task 2 waited for a cpu (two on the node): it starts now. It is sent SIGTERM while it prepares
+# its sample (its store exists, no run in it yet): nothing resumable exists, so the run exits 75,
+# the task is requeued and runs the member again.
+member2="$tmp/ens/member-2-seed-3.sqlite"
+for _ in $(seq 12000); do [ -e "$member2" ] && break; sleep 0.05; done
+[ -e "$member2" ] || fail "task 2 never opened its store"
+scancel --signal=TERM "${job}_2" || fail "scancel --signal=TERM of task 2 failed"
+runs2=$(sqlite3 "$member2" "SELECT count(*) FROM runs" 2>/dev/null || echo 0)
+[ "$runs2" = 0 ] || fail "task 2 had begun its run before the SIGTERM (runs: $runs2): the test missed the preparation"
+echo "task ${job}_2 sent SIGTERM while preparing its sample"
 
 # The status shows the interrupted, requeued task.
 seen=""
@@ -92,13 +110,16 @@ for k in 0 1 2; do
 done
 grep -q "resume run 1 from its checkpoint" "$tmp/ens/logs/task-1.log" || fail "task 1 did not resume from its checkpoint: $(cat "$tmp/ens/logs/task-1.log")"
 grep -q "requeued" "$tmp/ens/logs/task-1.log" || fail "task 1 was not requeued"
+grep -q "stopped while preparing the sample" "$tmp/ens/logs/task-2.log" || fail "task 2 was not stopped while preparing: $(cat "$tmp/ens/logs/task-2.log")"
+grep -q "requeued" "$tmp/ens/logs/task-2.log" || fail "task 2 was not requeued after its stop: $(cat "$tmp/ens/logs/task-2.log")"
 "$rockdem" ensemble status 1 --db "$main" --format json | python3 -c '
 import json, sys
 s = json.load(sys.stdin)
 states = [m["slurm"]["state"] for m in s["members"]]
 assert states == ["COMPLETED"] * 3, states
 assert s["members"][1]["slurm"]["restarts"] == 1, s["members"][1]
-' || fail "status after the end does not show three completed tasks, task 1 restarted once"
+assert s["members"][2]["slurm"]["restarts"] == 1, s["members"][2]
+' || fail "status after the end does not show three completed tasks, tasks 1 and 2 restarted once"
 
 # Collect, twice: the same runs, counts and hashes; nothing copied the second time.
 c1=$("$rockdem" ensemble collect 1 --db "$main" --format json) || fail "collect failed"
