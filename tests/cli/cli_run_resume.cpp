@@ -2,9 +2,10 @@
 // with SIGKILL at random steps (several times, also during a resumed run) and continued with
 // `rockdem run --resume` ends with the same break events (step, beam, strain), curve and final
 // state hash as an uninterrupted run of the same configuration; SIGTERM writes a checkpoint,
-// marks the run interrupted and exits 1 (before the loading, during the sample preparation, it
-// exits 75 and an ensemble task's next attempt runs the member again); bad checkpoints (truncated, a flipped byte, another
-// sample, configuration or binary, none at all) exit 2 with the reason and change nothing.
+// marks the run interrupted and exits 1 (during the sample preparation it exits 75, and an
+// ensemble task's next attempt runs the member again, as after a kill before the first
+// checkpoint); bad checkpoints (truncated, a flipped byte, another sample, configuration or
+// binary, none at all) exit 2 with the reason and change nothing.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -407,4 +408,49 @@ TEST_CASE("SIGTERM while an ensemble task prepares its sample exits 75, the chec
     CHECK(store::Store::open_readonly(member_store).count_runs() == 1);
     check_equal(snapshot(member_store, 1), p.reference);
     CHECK(check({"--step-exit", "0"}) == 0);
+}
+
+TEST_CASE("an ensemble task whose last run was killed before its first checkpoint runs the member again, the new run "
+          "superseding the old",
+          "[cli][resume][ensemble]") {
+    Prepared p;
+    // The member's configuration without a step trigger: no checkpoint within its first seconds.
+    auto config = nlohmann::json::parse(kConfig);
+    config.erase("checkpoint");
+    const auto member_config = p.dir.path / "member-0.json";
+    std::ofstream(member_config) << config.dump();
+    const auto member_store = p.dir.path / "member-0-seed-1.sqlite";
+    const auto manifest = p.dir.path / "ensemble.json";
+    std::ofstream(manifest) << nlohmann::json{{"store", (p.dir.path / "main.sqlite").string()},
+                                              {"members", {{{"index", 0}, {"seed", 1}, {"config", member_config.string()},
+                                                            {"store", member_store.string()}}}}}
+                                   .dump();
+    {
+        Child task({"ensemble", "task", manifest.string(), "0"}, p.dir.path / "task-0.log");
+        REQUIRE(wait_for(member_store, 1, [](const store::RunRecord& r) { return r.steps >= 2000; }, task));
+        REQUIRE(WIFSIGNALED(task.finish(SIGKILL)));
+    }
+    auto check = [&](const std::string& step_exit) {
+        return run_rockdem({"ensemble", "task", manifest.string(), "0", "--check", "--step-exit", step_exit},
+                           p.dir.path / "check.log")
+            .code;
+    };
+    CHECK(check("137") == 1);  // killed without a checkpoint: a failure to this check (Slurm requeues a node failure itself)
+
+    Result again = run_rockdem({"ensemble", "task", manifest.string(), "0"}, p.dir.path / "task-0-again.log");
+    INFO(again.out);
+    REQUIRE(again.code == 0);
+    CHECK_THAT(again.out, Catch::Contains("run again: run 1 is interrupted without a checkpoint; the new run supersedes it"));
+    auto s = store::Store::open_readonly(member_store);
+    CHECK(s.count_runs() == 2);
+    CHECK(s.get_run(1)->status == store::RunStatus::interrupted);
+    CHECK_FALSE(s.get_run(1)->checkpoint);
+    CHECK(s.get_run(2)->status == store::RunStatus::succeeded);
+    CHECK(s.get_run(2)->sample_reused);  // the sample the killed attempt stored
+    check_equal(snapshot(member_store, 2), p.reference);
+    // The member's run is the new one: the check (and collect, and status) read the last run.
+    CHECK(check("0") == 0);
+    Result done = run_rockdem({"ensemble", "task", manifest.string(), "0"}, p.dir.path / "task-0-done.log");
+    CHECK(done.code == 0);
+    CHECK_THAT(done.out, Catch::Contains("has finished: run 2"));
 }
