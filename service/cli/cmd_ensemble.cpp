@@ -305,7 +305,7 @@ int task(const Args& args) {
         throw UsageError(e.what());
     }
     if (args.has("check")) {
-        // How the task's `rockdem run` ended: kStoppedBeforeCheckpoint means a stop request
+        // How the task's `rockdem run --stop-exit 75` ended: 75 means a stop request
         // (preemption, the time limit's signal) came before anything resumable was stored.
         const bool stopped_early = args.has("step-exit") && args.get_int("step-exit", 0, 0, 255) == kStoppedBeforeCheckpoint;
         auto run = jobs::last_member_run(member.store);
@@ -333,11 +333,13 @@ int task(const Args& args) {
         return kOk;
     }
     const std::string self = own_binary().string();
-    std::vector<std::string> argv = {self, "run", member.config.string(), "--db", member.store.string()};
+    const std::string stop_exit = std::to_string(kStoppedBeforeCheckpoint);
+    std::vector<std::string> argv = {self, "run", member.config.string(), "--db", member.store.string(),
+                                     "--stop-exit", stop_exit};
     const bool resumable = last && last->status == store::RunStatus::interrupted && last->checkpoint && last->checkpoint->path;
     if (resumable) {
         // After a requeue: continue from the checkpoint, not from the start.
-        argv = {self, "run", "--resume", std::to_string(last->id), "--db", member.store.string()};
+        argv = {self, "run", "--resume", std::to_string(last->id), "--db", member.store.string(), "--stop-exit", stop_exit};
     } else if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) {
         // Engine threads follow the allocation unless the configuration fixes them.
         auto cfg = read_config_json(member.config.string());

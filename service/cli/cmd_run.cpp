@@ -21,8 +21,9 @@ std::atomic<bool> g_stop{false};
 
 // Ctrl-C or SIGTERM: during the loading a checkpoint is written at the next step boundary and
 // the run ends 'interrupted' (resumable). Before the loading's first step (sample preparation,
-// time scale) there is nothing to resume: the exit code kStoppedBeforeCheckpoint says "run it
-// again", which is what a preempted Slurm task does after its requeue.
+// time scale) there is nothing to resume: a runtime failure (exit 1) by the contract, or the
+// code --stop-exit names, which an ensemble task sets so that it can tell "run it again" (what a
+// preempted Slurm task does after its requeue) from a failure.
 extern "C" void request_stop(int) {
     g_stop.store(true);
     g_cancel.store(true);
@@ -47,6 +48,7 @@ jobs::RunOutcome resume(const Args& args, const std::string& db, jobs::RunHooks&
 
 int run_command(const Args& args) {
     const std::string db = db_path(args);
+    const int stopped_exit = static_cast<int>(args.get_int("stop-exit", kRuntimeFailure, 1, 255));
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
 
@@ -70,7 +72,7 @@ int run_command(const Args& args) {
         // Only a stop request cancels here; the half-prepared sample was not stored.
         std::cerr << "stopped while preparing the sample: nothing of the run was stored; run the configuration "
                      "again\n";
-        return kStoppedBeforeCheckpoint;
+        return stopped_exit;
     }
     if (!args.has("resume"))
         std::cerr << "sample " << out.sample_id
@@ -95,7 +97,7 @@ int run_command(const Args& args) {
         // Stopped before the loading's first step: no checkpoint, no events; a new run of the
         // configuration reuses the stored sample.
         std::cerr << "nothing to resume: run the configuration again\n";
-        return kStoppedBeforeCheckpoint;
+        return stopped_exit;
     }
     return out.status == store::RunStatus::succeeded ? kOk : kRuntimeFailure;
 }
@@ -103,7 +105,7 @@ int run_command(const Args& args) {
 ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
-    "usage: rockdem run CONFIG.json [--db PATH] [--threads N]\n"
+    "usage: rockdem run CONFIG.json [--db PATH] [--threads N] [--stop-exit CODE]\n"
     "       rockdem run --resume RUN_ID [--db PATH]\n\n"
     "Reads a run configuration (docs/model.md; every field optional; {\"preset\": \"kun2014\"}\n"
     "is the paper's set-up in physical time), reuses the stored\n"
@@ -113,13 +115,15 @@ ROCKDEM_COMMAND(Command{
     "The loading writes a checkpoint of its whole state every checkpoint.every_seconds (default\n"
     "300 s) or checkpoint.every_steps, into <db>.checkpoints/. Ctrl-C or SIGTERM during the\n"
     "loading writes one at the next step, marks the run interrupted and exits 1; before the\n"
-    "loading (sample preparation) nothing resumable exists yet: it stops and exits 75 (run the\n"
-    "configuration again; a stored sample is reused). --resume RUN_ID continues an interrupted\n"
+    "loading (sample preparation) nothing resumable exists yet: it stops and exits 1, or CODE of\n"
+    "--stop-exit (ensemble tasks use 75 to be requeued), and running the configuration again\n"
+    "reuses a stored sample. --resume RUN_ID continues an interrupted\n"
     "run from its last checkpoint (also after a kill or crash) to the same events and state as an\n"
     "uninterrupted run; a missing, corrupted or mismatched checkpoint exits 2 and changes nothing.",
     {{"db", true, "SQLite store (default rockdem.sqlite)"},
      {"resume", true, "continue the interrupted run RUN_ID from its last checkpoint"},
-     {"threads", true, "engine threads (default: the configuration's, 0 = all cores)"}},
+     {"threads", true, "engine threads (default: the configuration's, 0 = all cores)"},
+     {"stop-exit", true, "exit code (1-255, default 1) when a stop request ends the run before anything resumable is stored"}},
     1,
     run_command});
 

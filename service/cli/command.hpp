@@ -11,8 +11,9 @@
 namespace rockdem::cli {
 
 /// Exit codes of the contract: 0 success, 1 runtime failure, 2 bad usage or invalid input.
-/// kStoppedBeforeCheckpoint (EX_TEMPFAIL): a stop request ended a run before anything
-/// resumable was stored; running the configuration again is the whole remedy.
+/// kStoppedBeforeCheckpoint (EX_TEMPFAIL) is not one of them: an ensemble task runs
+/// `rockdem run --stop-exit 75`, so that a stop request that ended the run before anything
+/// resumable was stored tells its check "run it again" rather than "failed".
 enum ExitCode { kOk = 0, kRuntimeFailure = 1, kUsage = 2, kStoppedBeforeCheckpoint = 75 };
 
 /// Thrown for bad usage or invalid input; main prints it and exits 2.

@@ -2,7 +2,8 @@
 // with SIGKILL at random steps (several times, also during a resumed run) and continued with
 // `rockdem run --resume` ends with the same break events (step, beam, strain), curve and final
 // state hash as an uninterrupted run of the same configuration; SIGTERM writes a checkpoint,
-// marks the run interrupted and exits 1 (during the sample preparation it exits 75, and an
+// marks the run interrupted and exits 1 (during the sample preparation it exits 1 too, or 75 as
+// an ensemble task asks with --stop-exit, and an
 // ensemble task's next attempt runs the member again, as after a kill before the first
 // checkpoint); bad checkpoints (truncated, a flipped byte, another sample, configuration or
 // binary, none at all) exit 2 with the reason and change nothing.
@@ -359,6 +360,25 @@ TEST_CASE("rockdem run --resume without a usable checkpoint exits 2 saying why",
     CHECK(r.code == 2);
     CHECK_THAT(r.out, Catch::Contains("run 2 has no checkpoint"));
     CHECK(run_record(p.db, 2)->status == store::RunStatus::interrupted);  // recovered, not resumed
+}
+
+TEST_CASE("rockdem run stopped while preparing its sample stores nothing and exits 1, the contract's runtime failure",
+          "[cli][resume]") {
+    TempDir dir;
+    const auto config = dir.path / "run.json", db = dir.path / "rockdem.sqlite", log = dir.path / "run.log";
+    std::ofstream(config) << kConfig;
+    Child run({"run", config.string(), "--db", db.string()}, log);
+    // The run has opened its store (made it) and is preparing the sample, which takes seconds.
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    while (!std::filesystem::exists(db) && run.alive() && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(5ms);
+    REQUIRE(std::filesystem::exists(db));
+    const int status = run.finish(SIGTERM);
+    INFO(read_text(log));
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    CHECK_THAT(read_text(log), Catch::Contains("stopped while preparing the sample: nothing of the run was stored"));
+    CHECK(store::Store::open_readonly(db).count_runs() == 0);
 }
 
 TEST_CASE("SIGTERM while an ensemble task prepares its sample exits 75, the check asks for a requeue, and the next "
