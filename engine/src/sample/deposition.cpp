@@ -130,17 +130,24 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
     // straight down (the floor: z = r).
     auto hit_height = [&](const std::vector<std::vector<int32_t>>& cols, const Vec3& p, double r) {
         double z_hit = r;
+        auto scan = [&](const std::vector<int32_t>& col) {
+            for (int32_t j : col) {
+                // z_j + √h2 ≤ z_j + R_j + r: this and every lower top stay below z_hit (the
+                // margin covers the rounding of the two sums).
+                if (top(j) + r < z_hit - 1e-9) break;
+                const double dx = particles_.x[j].x - p.x, dy = particles_.x[j].y - p.y, s = r + particles_.radius[j];
+                const double h2 = s * s - dx * dx - dy * dy;
+                if (h2 > 0) z_hit = std::max(z_hit, particles_.x[j].z + std::sqrt(h2));
+            }
+        };
+        // The sphere's own column first: it nearly always holds the sphere it lands on, and the
+        // height found there lets the neighbouring columns stop after their top layer instead of
+        // being scanned to the floor. A maximum does not depend on the order of the columns.
         const int cx = column(p.x), cy = column(p.y);
+        scan(cols[cx * nc + cy]);
         for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
             for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
-                for (int32_t j : cols[a * nc + b]) {
-                    // z_j + √h2 ≤ z_j + R_j + r: this and every lower top stay below z_hit (the
-                    // margin covers the rounding of the two sums).
-                    if (top(j) + r < z_hit - 1e-9) break;
-                    const double dx = particles_.x[j].x - p.x, dy = particles_.x[j].y - p.y, s = r + particles_.radius[j];
-                    const double h2 = s * s - dx * dx - dy * dy;
-                    if (h2 > 0) z_hit = std::max(z_hit, particles_.x[j].z + std::sqrt(h2));
-                }
+                if (a != cx || b != cy) scan(cols[a * nc + b]);
         return z_hit;
     };
     auto overlaps_fresh = [&](const Vec3& p, double r) {
