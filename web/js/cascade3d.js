@@ -450,18 +450,22 @@ export function mountCascade(container, { runId, run, pageSize, onProgress = () 
   });
 
   // What the browser test and the benchmark drive: the real render path, read back as pixels.
+  // The drawing buffer as RGBA bytes, just rendered.
+  function readBuffer() {
+    render();
+    const gl = gfx.renderer.getContext();
+    const px = new Uint8Array(gl.drawingBufferWidth * gl.drawingBufferHeight * 4);
+    gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    return px;
+  }
+
   function api3d() {
     return {
       renderNow: render,
       // Pixels of the drawing buffer that belong to points: saturated colours, where the
       // background and the outline are grey.
       pointPixels() {
-        render();
-        const gl = gfx.renderer.getContext();
-        const w = gl.drawingBufferWidth;
-        const h = gl.drawingBufferHeight;
-        const px = new Uint8Array(w * h * 4);
-        gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+        const px = readBuffer();
         let n = 0;
         for (let i = 0; i < px.length; i += 4) {
           const hi = Math.max(px[i], px[i + 1], px[i + 2]);
@@ -472,12 +476,7 @@ export function mountCascade(container, { runId, run, pageSize, onProgress = () 
       },
       // A digest (FNV-1a) of the whole drawing buffer: equal digests, the same picture.
       digest() {
-        render();
-        const gl = gfx.renderer.getContext();
-        const w = gl.drawingBufferWidth;
-        const h = gl.drawingBufferHeight;
-        const px = new Uint8Array(w * h * 4);
-        gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+        const px = readBuffer();
         let hash = 0x811c9dc5;
         for (let i = 0; i < px.length; i++) hash = Math.imul(hash ^ px[i], 0x01000193);
         return (hash >>> 0).toString(16);
