@@ -173,7 +173,7 @@ struct Prepared {
 };
 
 /// Starts run `run` (a new one, or --resume), kills it with SIGKILL once its checkpoint is at
-/// step >= `after` plus a random few milliseconds; returns the step the store had reached.
+/// step >= `after` plus a random 0-40 ms; returns the step the store had reached.
 int64_t kill_during(Prepared& p, int64_t run, bool resume, int64_t after, std::mt19937& rng) {
     std::vector<std::string> args = {"run"};
     if (resume)
@@ -187,7 +187,9 @@ int64_t kill_during(Prepared& p, int64_t run, bool resume, int64_t after, std::m
     }, child);
     INFO(read_text(p.dir.path / ("kill-" + std::to_string(after) + ".log")));
     REQUIRE(reached);
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 400)(rng)));
+    // A few checkpoint intervals more (500 steps ≈ 8 ms), so the kill falls at a random step
+    // between checkpoints; short against what is left of the run at every `after` used here.
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 40)(rng)));
     const int status = child.finish(SIGKILL);
     REQUIRE(WIFSIGNALED(status));
     return run_record(p.db, run)->steps;
@@ -224,10 +226,10 @@ TEST_CASE("rockdem run killed with SIGKILL at random steps and resumed equals th
     for (const auto& f : std::filesystem::directory_iterator(p.db.string() + ".checkpoints"))
         CHECK(f.path().filename().string().rfind("run-2-", 0) != 0);
 
-    // Run 3: killed once at a random step anywhere in the run but its last 5000 steps: the run
-    // takes ≈ 15 µs a step, so a checkpoint nearer the end could pass and the run finish
-    // between two 15 ms polls, before the kill.
-    const int64_t at = std::uniform_int_distribution<int64_t>(600, end - 5000)(rng);
+    // Run 3: killed once at a random step anywhere in the run but its last 8000 steps: the run
+    // takes 11-15 µs a step, so nearer the end it could finish within a 15 ms poll and the
+    // 40 ms of kill_during, before the kill.
+    const int64_t at = std::uniform_int_distribution<int64_t>(600, end - 8000)(rng);
     INFO("run 3 killed after its checkpoint passed step " << at);
     kill_during(p, 3, false, at, rng);
     r = run_rockdem({"run", "--resume", "3", "--db", p.db.string()}, p.dir.path / "resume3.log");
