@@ -1,27 +1,17 @@
 // The `rockdem` dispatcher through its real interface: the built binary, its output and exit codes.
 #include <catch2/catch.hpp>
 
+#include "shell_command.hpp"
+
 #include <array>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
 
 namespace {
-struct Result {
-    int code;
-    std::string out;
-};
+using Result = rockdem::test::ShellResult;
 
-Result run(const std::string& args) {
-    std::string cmd = std::string(ROCKDEM_BINARY) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return rockdem::test::run_shell(std::string(ROCKDEM_BINARY) + " " + args + " 2>&1"); }
 }  // namespace
 
 TEST_CASE("rockdem --help lists usage and exits 0", "[cli]") {

@@ -3,6 +3,8 @@
 // message naming it, and stores nothing.
 #include <catch2/catch.hpp>
 
+#include "shell_command.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -15,21 +17,12 @@
 
 namespace {
 
-struct Result {
-    int code;
-    std::string out;
-};
+using Result = rockdem::test::ShellResult;
 
 /// stdout only (stderr to a file), so JSON answers parse.
 Result run(const std::string& args, const std::filesystem::path& dir) {
-    std::string cmd = "cd '" + dir.string() + "' && " + std::string(ROCKDEM_BINARY) + " " + args + " 2>>stderr.txt";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return rockdem::test::run_shell("cd '" + dir.string() + "' && " + std::string(ROCKDEM_BINARY) + " " + args +
+                                    " 2>>stderr.txt");
 }
 
 std::string last_stderr(const std::filesystem::path& dir) {

@@ -7,6 +7,8 @@
 // site needs, the command line beating the configuration, and states read from sacct.
 #include <catch2/catch.hpp>
 
+#include "shell_command.hpp"
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -62,22 +64,12 @@ std::vector<std::string> recorded_args(const Dir& dir, const std::string& name) 
     return out;
 }
 
-struct Result {
-    int code;
-    std::string out;
-};
+using Result = rockdem::test::ShellResult;
 
 /// The binary with the stubs first on PATH; stdout only (stderr to stderr.txt).
 Result run(const std::string& args, const Dir& dir) {
-    std::string cmd = "cd '" + dir.path.string() + "' && PATH='" + (dir.path / "bin").string() + "':\"$PATH\" " +
-                      std::string(ROCKDEM_BINARY) + " " + args + " 2>stderr.txt";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return rockdem::test::run_shell("cd '" + dir.path.string() + "' && PATH='" + (dir.path / "bin").string() +
+                                    "':\"$PATH\" " + std::string(ROCKDEM_BINARY) + " " + args + " 2>stderr.txt");
 }
 
 std::string stderr_of(const Dir& dir) { return read_text(dir.path / "stderr.txt"); }

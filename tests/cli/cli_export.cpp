@@ -2,6 +2,8 @@
 // to the planted sample and events, and bad input exits 2 naming what was wrong.
 #include <catch2/catch.hpp>
 
+#include "shell_command.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -24,14 +26,9 @@ struct Result {
 
 Result rockdem_in(const std::filesystem::path& dir, const std::string& args) {
     const std::string err_file = (dir / "stderr.txt").string();
-    const std::string cmd = "cd '" + dir.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" + err_file + "'";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, read_text(err_file)};
+    const auto r = rockdem::test::run_shell("cd '" + dir.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" +
+                                            err_file + "'");
+    return {r.code, r.out, read_text(err_file)};
 }
 }  // namespace
 

@@ -2,6 +2,8 @@
 // temporary SQLite file: a synthetic catalogue whose bursts are known by construction.
 #include <catch2/catch.hpp>
 
+#include "shell_command.hpp"
+
 #include <unistd.h>
 
 #include <array>
@@ -34,16 +36,11 @@ public:
     std::string operator/(const std::string& name) const { return (dir_ / name).string(); }
     Result run(const std::string& args) const {
         const std::string err_file = *this / "stderr.txt";
-        std::string cmd = "cd '" + dir_.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" + err_file + "'";
-        FILE* p = popen(cmd.c_str(), "r");
-        REQUIRE(p != nullptr);
-        std::string out;
-        std::array<char, 4096> buf{};
-        while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-        int status = pclose(p);
+        const auto r = rockdem::test::run_shell("cd '" + dir_.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" +
+                                                err_file + "'");
         std::ifstream e(err_file);
         std::string err((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+        return {r.code, r.out, err};
     }
 
 private:
