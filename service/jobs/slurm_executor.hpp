@@ -6,7 +6,8 @@
 // limit's --signal, scancel --signal=TERM) makes the run checkpoint and exit; the task then
 // asks Slurm to requeue it (--requeue), and the next start resumes from the checkpoint. A stop
 // before the first checkpoint (during the sample preparation) leaves nothing to resume: the run
-// exits 75, the check passes that on as a requeue, and the next start runs the member again.
+// (started as `rockdem run --stop-exit 75`) exits 75, the check passes that on as a requeue, and
+// the next start runs the member again.
 // `status` reads the tasks' states from Slurm (squeue, then sacct, then scontrol) and the
 // member stores; `collect` copies finished members into the main store (Store::collect_run).
 #include <cstdint>
