@@ -316,7 +316,10 @@ int task(const Args& args) {
         }
         std::cerr << "member " << member.index << ": run " << run->id << " " << store::name(run->status) << "\n";
         if (run->status == store::RunStatus::succeeded) return kOk;
-        if (run->status == store::RunStatus::interrupted && ((run->checkpoint && run->checkpoint->path) || stopped_early))
+        // A stop before anything resumable was stored asks for a new attempt whatever an earlier
+        // attempt's run says: the stopped one may have left no run of its own.
+        if (stopped_early) return jobs::kRequeueExitCode;
+        if (run->status == store::RunStatus::interrupted && run->checkpoint && run->checkpoint->path)
             return jobs::kRequeueExitCode;
         return kRuntimeFailure;
     }

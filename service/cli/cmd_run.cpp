@@ -49,6 +49,7 @@ jobs::RunOutcome resume(const Args& args, const std::string& db, jobs::RunHooks&
 int run_command(const Args& args) {
     const std::string db = db_path(args);
     const int stopped_exit = static_cast<int>(args.get_int("stop-exit", kRuntimeFailure, 1, 255));
+    if (stopped_exit == kUsage) throw UsageError("--stop-exit 2 is the code of a usage error: choose 1 or 3-255");
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
 
@@ -106,7 +107,7 @@ ROCKDEM_COMMAND(Command{
     "run",
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
     "usage: rockdem run CONFIG.json [--db PATH] [--threads N] [--stop-exit CODE]\n"
-    "       rockdem run --resume RUN_ID [--db PATH]\n\n"
+    "       rockdem run --resume RUN_ID [--db PATH] [--stop-exit CODE]\n\n"
     "Reads a run configuration (docs/model.md; every field optional; {\"preset\": \"kun2014\"}\n"
     "is the paper's set-up in physical time), reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
@@ -123,7 +124,7 @@ ROCKDEM_COMMAND(Command{
     {{"db", true, "SQLite store (default rockdem.sqlite)"},
      {"resume", true, "continue the interrupted run RUN_ID from its last checkpoint"},
      {"threads", true, "engine threads (default: the configuration's, 0 = all cores)"},
-     {"stop-exit", true, "exit code (1-255, default 1) when a stop request ends the run before anything resumable is stored"}},
+     {"stop-exit", true, "exit code (1 or 3-255, default 1) when a stop request ends the run before anything resumable is stored"}},
     1,
     run_command});
 

@@ -33,3 +33,12 @@ TEST_CASE("rockdem without a command or with an unknown one exits 2 with a messa
     CHECK(bad.code == 2);
     CHECK(bad.out.find("unknown command 'frobnicate'") != std::string::npos);
 }
+
+TEST_CASE("rockdem run refuses a --stop-exit code that is not 1 or 3-255 with exit 2, naming the option", "[cli]") {
+    for (const char* code : {"2", "0", "256", "x"}) {
+        INFO("--stop-exit " << code);
+        auto r = run(std::string("run no-such-config.json --db /nonexistent-dir/s.sqlite --stop-exit ") + code);
+        CHECK(r.code == 2);
+        CHECK(r.out.find("--stop-exit") != std::string::npos);
+    }
+}
