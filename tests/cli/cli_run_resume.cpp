@@ -195,6 +195,19 @@ int64_t kill_during(Prepared& p, int64_t run, bool resume, int64_t after, std::m
     return run_record(p.db, run)->steps;
 }
 
+/// Sends SIGTERM to `child` once it has made its store `db` and so is preparing the sample (which
+/// takes seconds); returns the exit status of a normal exit.
+int stop_while_preparing(Child& child, const std::filesystem::path& db, const std::filesystem::path& log) {
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    while (!std::filesystem::exists(db) && child.alive() && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(5ms);
+    REQUIRE(std::filesystem::exists(db));
+    const int status = child.finish(SIGTERM);
+    INFO(read_text(log));
+    REQUIRE(WIFEXITED(status));
+    return WEXITSTATUS(status);
+}
+
 }  // namespace
 
 TEST_CASE("rockdem run killed with SIGKILL at random steps and resumed equals the uninterrupted run", "[cli][resume]") {
@@ -370,15 +383,7 @@ TEST_CASE("rockdem run stopped while preparing its sample stores nothing and exi
     const auto config = dir.path / "run.json", db = dir.path / "rockdem.sqlite", log = dir.path / "run.log";
     std::ofstream(config) << kConfig;
     Child run({"run", config.string(), "--db", db.string()}, log);
-    // The run has opened its store (made it) and is preparing the sample, which takes seconds.
-    const auto end = std::chrono::steady_clock::now() + 60s;
-    while (!std::filesystem::exists(db) && run.alive() && std::chrono::steady_clock::now() < end)
-        std::this_thread::sleep_for(5ms);
-    REQUIRE(std::filesystem::exists(db));
-    const int status = run.finish(SIGTERM);
-    INFO(read_text(log));
-    REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 1);
+    CHECK(stop_while_preparing(run, db, log) == 1);
     CHECK_THAT(read_text(log), Catch::Contains("stopped while preparing the sample: nothing of the run was stored"));
     CHECK(store::Store::open_readonly(db).count_runs() == 0);
 }
@@ -397,15 +402,7 @@ TEST_CASE("SIGTERM while an ensemble task prepares its sample exits 75, the chec
     const auto log = p.dir.path / "task-0.log";
     {
         Child task({"ensemble", "task", manifest.string(), "0"}, log);
-        // The run has opened its store (made it) and is preparing the sample, which takes seconds.
-        const auto end = std::chrono::steady_clock::now() + 60s;
-        while (!std::filesystem::exists(member_store) && task.alive() && std::chrono::steady_clock::now() < end)
-            std::this_thread::sleep_for(5ms);
-        REQUIRE(std::filesystem::exists(member_store));
-        const int status = task.finish(SIGTERM);
-        INFO(read_text(log));
-        REQUIRE(WIFEXITED(status));
-        CHECK(WEXITSTATUS(status) == 75);
+        CHECK(stop_while_preparing(task, member_store, log) == 75);
         CHECK_THAT(read_text(log), Catch::Contains("stopped while preparing the sample: nothing of the run was stored"));
     }
     {
