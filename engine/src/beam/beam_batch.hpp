@@ -109,22 +109,23 @@ struct Deformation {
     Mask series_ok;  ///< every quantity came from the small-angle branches
 };
 
-inline Deformation deformation(const V3& x_i, const V3& x_j, const M3& r_i, const M3& r_j, const V3& a_i,
-                               const V3& a_j, const V3& b_i, const V3& b_j, const Batch& L0) {
+/// a and b: the frame's axis and normal, the same in both ends' body frames (beam_set.hpp).
+inline Deformation deformation(const V3& x_i, const V3& x_j, const M3& r_i, const M3& r_j, const V3& a,
+                               const V3& b, const Batch& L0) {
     Deformation d;
     const V3 dx = x_j - x_i;
     d.L = xsimd::sqrt(dot(dx, dx));
     d.inv_L = Batch(1.0) / d.L;
     d.n = dx * d.inv_L;
     d.eps = (d.L - L0) / L0;
-    const ChordRotation ci = chord_rotation(d.n, apply(r_i, a_i));
-    const ChordRotation cj = chord_rotation(d.n, apply(r_j, a_j));
+    const ChordRotation ci = chord_rotation(d.n, apply(r_i, a));
+    const ChordRotation cj = chord_rotation(d.n, apply(r_j, a));
     d.phi_i = ci.phi;
     d.phi_j = cj.phi;
     d.theta_i = ci.angle;
     d.theta_j = cj.angle;
-    const V3 bi = transport_to_chord(ci, apply(r_i, b_i));
-    const V3 bj = transport_to_chord(cj, apply(r_j, b_j));
+    const V3 bi = transport_to_chord(ci, apply(r_i, b));
+    const V3 bj = transport_to_chord(cj, apply(r_j, b));
     const Batch y = dot(cross(bi, bj), d.n), x = dot(bi, bj);
     const Mask psi_series = (x > Batch(0.0)) & (y * y <= Batch(0.01) * x * x);
     const Batch t = y / x;

@@ -16,6 +16,13 @@ struct BeamStiffness {
     double k_a = 0, kb4 = 0, kb2 = 0, ks6 = 0, k_t = 0;
 };
 
+/// An Euler–Bernoulli beam's k_b2 and k_s6 from its k_b4 (2EI/L0 and 6EI/L0 against 4EI/L0, §3.4):
+/// exact scalings, so a beam set stores k_b4 alone. T: double or a batch of doubles.
+template <class T>
+T euler_bernoulli_kb2(const T& kb4) { return kb4 * 0.5; }
+template <class T>
+T euler_bernoulli_ks6(const T& kb4) { return kb4 * 1.5; }
+
 /// Stiffnesses of a circular beam of radius r_b and rest length L0 (§3.1, §3.2, §3.4).
 inline BeamStiffness beam_stiffness(double r_b, double L0, double E, double nu, bool timoshenko) {
     constexpr double pi = 3.14159265358979323846;
@@ -23,13 +30,14 @@ inline BeamStiffness beam_stiffness(double r_b, double L0, double E, double nu, 
     const double I = pi * r_b * r_b * r_b * r_b / 4;
     const double J = 2 * I;
     const double G = E / (2 * (1 + nu));
-    double phi_s = 0;
-    if (timoshenko) {
-        const double kappa = 6 * (1 + nu) / (7 + 6 * nu);
-        phi_s = 12 * E * I / (kappa * G * A * L0 * L0);
-    }
-    const double f = 1 / (1 + phi_s);
     const double Kb = E * I / L0;
+    if (!timoshenko) {
+        const double kb4 = 4 * Kb;
+        return {E * A / L0, kb4, euler_bernoulli_kb2(kb4), euler_bernoulli_ks6(kb4), G * J / L0};
+    }
+    const double kappa = 6 * (1 + nu) / (7 + 6 * nu);
+    const double phi_s = 12 * E * I / (kappa * G * A * L0 * L0);
+    const double f = 1 / (1 + phi_s);
     return {E * A / L0, f * Kb * (4 + phi_s), f * Kb * (2 - phi_s), 6 * f * Kb, G * J / L0};
 }
 

@@ -11,6 +11,8 @@ std::string bond_name(std::size_t b, const Bond& bond) {
     return "sample.bonds[" + std::to_string(b) + "] (" + std::to_string(bond.i) + ", " +
            std::to_string(bond.j) + ")";
 }
+
+bool at_reference_orientation(const Quat& q) { return q.w == 1 && q.x == 0 && q.y == 0 && q.z == 0; }
 }  // namespace
 
 BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams& params) {
@@ -32,6 +34,10 @@ BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams&
         const double dist = norm(p.x[j] - p.x[i]);
         const double L0 = bond.rest_length > 0 ? bond.rest_length : dist;
         if (!(L0 > 0)) throw std::invalid_argument(bond_name(b, bond) + ": rest length must be > 0");
+        for (const int32_t q : {i, j})
+            if (!at_reference_orientation(p.q[q]))
+                throw std::invalid_argument(bond_name(b, bond) + ": particle " + std::to_string(q) +
+                                            " is turned; beams bond particles at q = 1");
         const double r_b = bond.radius > 0 ? bond.radius
                                            : params.radius_factor * std::min(p.radius[i], p.radius[j]);
         xi0_[b] = std::max(0.0, p.radius[i] + p.radius[j] - L0);
@@ -54,10 +60,11 @@ BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams&
     });
     size_ = beams.size();
     stride_ = size_ + kBeamPadding;
+    columns_ = timoshenko ? kAllColumns : kKb2;
     // Padding entries are a zero beam between particle 0 and itself: loadable, never accumulated.
     i_.assign(stride_, 0);
     j_.assign(stride_, 0);
-    hot_.assign(static_cast<std::size_t>(kColumns) * stride_, 0.0);
+    hot_.assign(static_cast<std::size_t>(columns_) * stride_, 0.0);
     bond_.assign(size_, 0);
     clamped_.assign(size_, 0);
     for (std::size_t s = 0; s < size_; ++s) {
@@ -111,12 +118,15 @@ void BeamSet::store(std::size_t s, const BeamRecord& r) {
     col(kL0)[s] = r.L0;
     col(kKa)[s] = r.k.k_a;
     col(kKb4)[s] = r.k.kb4;
-    col(kKb2)[s] = r.k.kb2;
-    col(kKs6)[s] = r.k.ks6;
     col(kKt)[s] = r.k.k_t;
-    const Vec3* v[4] = {&r.frame.a_i, &r.frame.a_j, &r.frame.b_i, &r.frame.b_j};
-    for (int e = 0; e < 4; ++e)
-        for (int c = 0; c < 3; ++c) col(kAi + 3 * e + c)[s] = (*v[e])[c];
+    if (columns_ > kKb2) {
+        col(kKb2)[s] = r.k.kb2;
+        col(kKs6)[s] = r.k.ks6;
+    }
+    for (int c = 0; c < 3; ++c) {
+        col(kA + c)[s] = r.frame.a_i[c];
+        col(kB + c)[s] = r.frame.b_i[c];
+    }
 }
 
 void BeamSet::move_slot(std::size_t to, std::size_t from) {
@@ -124,16 +134,19 @@ void BeamSet::move_slot(std::size_t to, std::size_t from) {
     j_[to] = j_[from];
     bond_[to] = bond_[from];
     clamped_[to] = clamped_[from];
-    for (int c = 0; c < kColumns; ++c) col(c)[to] = col(c)[from];
+    for (int c = 0; c < columns_; ++c) col(c)[to] = col(c)[from];
 }
 
 BeamStiffness BeamSet::stiffness(std::size_t s) const {
-    return {col(kKa)[s], col(kKb4)[s], col(kKb2)[s], col(kKs6)[s], col(kKt)[s]};
+    const double kb4 = col(kKb4)[s];
+    if (columns_ > kKb2) return {col(kKa)[s], kb4, col(kKb2)[s], col(kKs6)[s], col(kKt)[s]};
+    return {col(kKa)[s], kb4, euler_bernoulli_kb2(kb4), euler_bernoulli_ks6(kb4), col(kKt)[s]};
 }
 
 BeamFrame BeamSet::frame(std::size_t s) const {
-    auto v = [&](int c) { return Vec3{col(c)[s], col(c + 1)[s], col(c + 2)[s]}; };
-    return {v(kAi), v(kAj), v(kBi), v(kBj)};
+    const Vec3 a{col(kA)[s], col(kA + 1)[s], col(kA + 2)[s]};
+    const Vec3 b{col(kB)[s], col(kB + 1)[s], col(kB + 2)[s]};
+    return {a, a, b, b};
 }
 
 BeamRecord BeamSet::record(std::size_t s) const {
@@ -155,14 +168,14 @@ BeamColumns BeamSet::columns() const {
     c.L0 = col(kL0);
     c.k_a = col(kKa);
     c.kb4 = col(kKb4);
-    c.kb2 = col(kKb2);
-    c.ks6 = col(kKs6);
     c.k_t = col(kKt);
+    if (columns_ > kKb2) {
+        c.kb2 = col(kKb2);
+        c.ks6 = col(kKs6);
+    }
     for (int k = 0; k < 3; ++k) {
-        c.a_i[k] = col(kAi + k);
-        c.a_j[k] = col(kAj + k);
-        c.b_i[k] = col(kBi + k);
-        c.b_j[k] = col(kBj + k);
+        c.a[k] = col(kA + k);
+        c.b[k] = col(kB + k);
     }
     return c;
 }
@@ -180,7 +193,7 @@ void BeamSet::remove(std::span<int32_t> slots) {
         // The vacated slot becomes padding again (a zero beam 0–0), so full-width loads past
         // the end stay harmless.
         i_[last] = j_[last] = 0;
-        for (int c = 0; c < kColumns; ++c) col(c)[last] = 0.0;
+        for (int c = 0; c < columns_; ++c) col(c)[last] = 0.0;
         --size_;
         ++broken_;
     }
@@ -207,7 +220,7 @@ void BeamSet::restore_active(std::span<const int32_t> bonds) {
     // Slots past the kept beams become padding again, as remove() leaves them.
     for (std::size_t s = kept.size(); s < size_; ++s) {
         i_[s] = j_[s] = 0;
-        for (int c = 0; c < kColumns; ++c) col(c)[s] = 0.0;
+        for (int c = 0; c < columns_; ++c) col(c)[s] = 0.0;
     }
     size_ = kept.size();
     slot_of_bond_.swap(slot);

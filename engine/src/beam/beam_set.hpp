@@ -3,13 +3,19 @@
 // that outlives a beam: which sample bond sits in which slot, each particle's bonded partners and
 // each bond's initial overlap ξ0 (§2.3 item 5, §4.1).
 //
-// Storage is a structure of arrays. The hot fields that the beam kernel reads every step (i, j,
-// L0, the five stiffnesses, the twelve frame components) are one column each, so a batch of
-// consecutive beams is one contiguous load per field; the cold fields (bond id, clamp flag) are
-// read only on a break and sit in their own columns. Every column is padded past the last beam
-// (`kBeamPadding` entries, i = j = 0), so a batch starting at any slot may load a full vector.
-// Broken beams are swap-removed after the force loop; `slot_of_bond` is the back-reference that
-// the swap fixes up.
+// Storage is a structure of arrays. The hot fields that the beam kernel reads every step are one
+// column each, so a batch of consecutive beams is one contiguous load per field; the cold fields
+// (bond id, clamp flag) are read only on a break and sit in their own columns. Every column is
+// padded past the last beam (`kBeamPadding` entries, i = j = 0), so a batch starting at any slot
+// may load a full vector. Broken beams are swap-removed after the force loop; `slot_of_bond` is
+// the back-reference that the swap fixes up.
+//
+// The hot fields are as few bytes as the kernel can do with, since at paper size they stream
+// from beyond L2 every step (88 bytes per Euler–Bernoulli beam instead of 152):
+// - Beams are bonded with their particles at the reference orientation (q = 1), so the frame's
+//   axis a and normal b are the same vectors in both particles' body frames: stored once.
+// - Euler–Bernoulli stiffnesses: k_b2 = k_b4/2 and k_s6 = 3 k_b4/2 exactly (§3.4), so only
+//   k_a, k_b4 and k_t are stored; Timoshenko beams (§3.2) add their own k_b2 and k_s6 columns.
 #include <cstdint>
 #include <iterator>
 #include <span>
@@ -43,11 +49,11 @@ struct BeamColumns {
     const int32_t* i = nullptr;
     const int32_t* j = nullptr;
     const double* L0 = nullptr;
-    const double *k_a = nullptr, *kb4 = nullptr, *kb2 = nullptr, *ks6 = nullptr, *k_t = nullptr;
-    const double* a_i[3] = {};  ///< frame.a_i.x, .y, .z
-    const double* a_j[3] = {};
-    const double* b_i[3] = {};
-    const double* b_j[3] = {};
+    const double *k_a = nullptr, *kb4 = nullptr, *k_t = nullptr;
+    /// Timoshenko beams only; null for Euler–Bernoulli beams, whose k_b2 and k_s6 follow from k_b4.
+    const double *kb2 = nullptr, *ks6 = nullptr;
+    const double* a[3] = {};  ///< frame.a_i = frame.a_j: .x, .y, .z
+    const double* b[3] = {};  ///< frame.b_i = frame.b_j
 };
 
 class BeamSet;
@@ -90,9 +96,11 @@ private:
 
 class BeamSet {
 public:
-    /// Bonds of `sample` with the particles' current rotations as the bonding frames.
+    /// Bonds of `sample` between particles at their reference orientation (every bonded
+    /// particle's q = 1: the bonding frame is then the same in both ends' body frames).
     /// Beams whose both ends are clamped never deform (§6.1): they stay intact but are not
-    /// evaluated. Throws std::invalid_argument for bad ids or zero rest length.
+    /// evaluated. Throws std::invalid_argument for bad ids, zero rest length or a bonded
+    /// particle that is already turned.
     BeamSet(const Sample& sample, const ParticleState& particles, const BeamParams& params);
 
     /// Evaluated (intact, not clamp–clamp) beams by slot, sorted by (i, j) at construction.
@@ -133,16 +141,17 @@ public:
 private:
     static constexpr int32_t kBroken = -1;
     static constexpr int32_t kPassive = -2;  ///< intact between two clamped particles
-    // Double columns of hot_, each `stride_` long.
-    enum Column : int { kL0, kKa, kKb4, kKb2, kKs6, kKt, kAi, kAj = kAi + 3, kBi = kAj + 3, kBj = kBi + 3, kColumns = kBj + 3 };
+    // Double columns of hot_, each `stride_` long; the last two only for Timoshenko beams.
+    enum Column : int { kL0, kKa, kKb4, kKt, kA, kB = kA + 3, kKb2 = kB + 3, kKs6, kAllColumns };
     const double* col(int c) const { return hot_.data() + static_cast<std::size_t>(c) * stride_; }
     double* col(int c) { return hot_.data() + static_cast<std::size_t>(c) * stride_; }
     void store(std::size_t s, const BeamRecord& r);
     void move_slot(std::size_t to, std::size_t from);
 
     std::size_t size_ = 0, stride_ = 0;
+    int columns_ = kKb2;               ///< kKb2 (Euler–Bernoulli) or kAllColumns (Timoshenko)
     std::vector<int32_t> i_, j_;       ///< hot, padded
-    std::vector<double> hot_;          ///< kColumns columns of stride_ doubles
+    std::vector<double> hot_;          ///< columns_ columns of stride_ doubles
     std::vector<int32_t> bond_;        ///< cold
     std::vector<uint8_t> clamped_;     ///< cold
     std::vector<int32_t> slot_of_bond_;

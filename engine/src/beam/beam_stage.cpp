@@ -151,8 +151,7 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         const Batch L0 = Batch::load_unaligned(c.L0 + s);
         const simd::Deformation d =
             simd::deformation(simd::gather3(a.x, gi), simd::gather3(a.x, gj), simd::rotation_from(a.q, gi),
-                              simd::rotation_from(a.q, gj), simd::load3(c.a_i, s), simd::load3(c.a_j, s),
-                              simd::load3(c.b_i, s), simd::load3(c.b_j, s), L0);
+                              simd::rotation_from(a.q, gj), simd::load3(c.a, s), simd::load3(c.b, s), L0);
         const simd::Mask valid = lane_of < Batch(static_cast<double>(count));
         if (!xsimd::all(d.series_ok | !valid)) {
             // Some beam of the batch is outside the small-angle series: the reference kernel
@@ -170,7 +169,9 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         }
         const bool any_break = settings.breaking && xsimd::any((value > Batch(1.0)) & valid);
         const Batch k_a = Batch::load_unaligned(c.k_a + s), kb4 = Batch::load_unaligned(c.kb4 + s);
-        const Batch kb2 = Batch::load_unaligned(c.kb2 + s), ks6 = Batch::load_unaligned(c.ks6 + s);
+        // Euler–Bernoulli beams carry no k_b2, k_s6 columns (beam_set.hpp).
+        const Batch kb2 = c.kb2 ? Batch::load_unaligned(c.kb2 + s) : euler_bernoulli_kb2(kb4);
+        const Batch ks6 = c.ks6 ? Batch::load_unaligned(c.ks6 + s) : euler_bernoulli_ks6(kb4);
         const Batch k_t = Batch::load_unaligned(c.k_t + s);
         const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, gi),
                                           simd::gather3(a.v, gj), simd::gather3(a.w, gi), simd::gather3(a.w, gj),
