@@ -53,7 +53,8 @@ struct CheckpointHeader {
     uint64_t checksum = 0;       ///< FNV-1a 64 of the payload
 };
 /// 2: the platen's own step count and hold (adiabatic driving) in the state.
-inline constexpr uint32_t kCheckpointFormat = 2;
+/// 3: orientations as quaternions only (no stored rotation matrices).
+inline constexpr uint32_t kCheckpointFormat = 3;
 
 /// A checkpoint that cannot be used: unreadable, truncated, corrupted (checksum), of another
 /// format or binary, or of another sample or configuration. Nothing was loaded.

@@ -51,7 +51,7 @@ BeamSet::BeamSet(const Sample& sample, const ParticleState& p, const BeamParams&
         r.clamped_end = p.clamped(i) || p.clamped(j);
         r.L0 = L0;
         r.k = beam_stiffness(r_b, L0, params.youngs_modulus, params.poisson, timoshenko);
-        r.frame = beam_frame(p.x[i], p.x[j], p.rot[i], p.rot[j]);
+        r.frame = beam_frame(p.x[i], p.x[j], Mat3{}, Mat3{});  // q = 1 at bonding, checked above
         beams.push_back(r);
     }
     // Sorted by first particle: consecutive beams then read nearby particle data.

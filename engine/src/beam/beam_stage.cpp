@@ -38,28 +38,16 @@ struct LaneArrays {
     const Vec3* x;
     const Vec3* v;
     const Vec3* w;
-    const Mat3* rot;
     const Quat* q;
     Vec3* f;
     Vec3* t;
 };
 
-/// The batched kernel reads q, not R(q) (fewer bytes: it waits on memory at N = 20000).
-inline void prefetch_particle_q(int32_t q, const LaneArrays& a) {
-    __builtin_prefetch(a.x + q);
-    __builtin_prefetch(a.v + q);
-    __builtin_prefetch(a.w + q);
-    __builtin_prefetch(a.q + q);
-    __builtin_prefetch(a.f + q, 1);
-    __builtin_prefetch(a.t + q, 1);
-}
-
 inline void prefetch_particle(int32_t q, const LaneArrays& a) {
     __builtin_prefetch(a.x + q);
     __builtin_prefetch(a.v + q);
     __builtin_prefetch(a.w + q);
-    __builtin_prefetch(a.rot + q);
-    __builtin_prefetch(reinterpret_cast<const char*>(a.rot + q) + 64);
+    __builtin_prefetch(a.q + q);
     __builtin_prefetch(a.f + q, 1);
     __builtin_prefetch(a.t + q, 1);
 }
@@ -69,7 +57,8 @@ inline double reference_beam(const BeamSet& beams, std::size_t s, const Particle
                              const BeamStageSettings& settings, BeamLaneOutput& out) {
     const int32_t i = beams.i(s), j = beams.j(s);
     const double L0 = beams.rest_length(s);
-    const BeamDeformation d = beam_deformation(a.x[i], a.x[j], a.rot[i], a.rot[j], beams.frame(s), L0);
+    const BeamDeformation d =
+        beam_deformation(a.x[i], a.x[j], rotation_matrix(a.q[i]), rotation_matrix(a.q[j]), beams.frame(s), L0);
     const BreakTerms terms = break_terms(settings.rule, d);
     if (out.break_value) out.break_value[s] = terms.value();
     if (settings.breaking && terms.breaks()) {
@@ -145,7 +134,7 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         const std::size_t count = std::min(kWidth, range.end - s);
         // Partners j two batches ahead (the irregular access; the i side streams).
         for (std::size_t l = 0; l < kWidth && s + 2 * kWidth + l < range.end; ++l)
-            prefetch_particle_q(c.j[s + 2 * kWidth + l], a);
+            prefetch_particle(c.j[s + 2 * kWidth + l], a);
         // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
         const simd::GatherIndex gi = simd::gather_index(c.i + s), gj = simd::gather_index(c.j + s);
         const Batch L0 = Batch::load_unaligned(c.L0 + s);
@@ -218,8 +207,7 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
 void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers, int lane,
                       const BeamStageSettings& settings, BeamLaneOutput& out) {
     const LaneRange range = lane_range(beams.size(), buffers.lanes(), lane);
-    const LaneArrays a{p.x.data(),  p.v.data(), p.w.data(), p.rot.data(), p.q.data(), buffers.force(p, lane),
-                       buffers.torque(p, lane)};
+    const LaneArrays a{p.x.data(), p.v.data(), p.w.data(), p.q.data(), buffers.force(p, lane), buffers.torque(p, lane)};
     out.breaks.clear();
     if (settings.path == BeamKernelPath::reference)
         reference_lane(beams, p, a, range, settings, out);

@@ -17,10 +17,7 @@ inline void kick_and_drift(ParticleState& s, std::size_t p, double h, double dt)
     s.x[p] += s.v[p] * dt;
 }
 
-inline void turn(ParticleState& s, std::size_t p, double dt) {
-    s.q[p] = normalized(exp_map(s.w[p] * dt) * s.q[p]);
-    s.rot[p] = rotation_matrix(s.q[p]);
-}
+inline void turn(ParticleState& s, std::size_t p, double dt) { s.q[p] = normalized(exp_map(s.w[p] * dt) * s.q[p]); }
 
 inline void kick_drift_one(ParticleState& s, std::size_t p, double h, double dt) {
     if (s.kind[p] != ParticleKind::free) return;
@@ -91,14 +88,7 @@ bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, cons
     nx = nx * inv;
     ny = ny * inv;
     nz = nz * inv;
-    // R(q), rotation_matrix of quaternion.hpp.
-    const Batch xx = nx * nx, yy = ny * ny, zz = nz * nz, xy = nx * ny, xz = nx * nz, yz = ny * nz;
-    const Batch wx = nw * nx, wy = nw * ny, wz = nw * nz;
-    const Batch two(2.0);
-    const Batch m[9] = {one - two * (yy + zz), two * (xy - wz),       two * (xz + wy),
-                        two * (xy + wz),       one - two * (xx + zz), two * (yz - wx),
-                        two * (xz - wy),       two * (yz + wx),       one - two * (xx + yy)};
-    alignas(64) double out[22][kWidth];
+    alignas(64) double out[13][kWidth];
     for (int c = 0; c < 3; ++c) {
         v[c].store_aligned(out[c]);
         w[c].store_aligned(out[3 + c]);
@@ -108,7 +98,6 @@ bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, cons
     nx.store_aligned(out[10]);
     ny.store_aligned(out[11]);
     nz.store_aligned(out[12]);
-    for (int k = 0; k < 9; ++k) m[k].store_aligned(out[13 + k]);
     for (std::size_t l = 0; l < kWidth; ++l) {
         const std::size_t q = p + l;
         if (s.kind[q] != ParticleKind::free) continue;
@@ -116,7 +105,6 @@ bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, cons
         s.w[q] = {out[3][l], out[4][l], out[5][l]};
         s.x[q] = {out[6][l], out[7][l], out[8][l]};
         s.q[q] = {out[9][l], out[10][l], out[11][l], out[12][l]};
-        for (int k = 0; k < 9; ++k) s.rot[q].m[k] = out[13 + k][l];
     }
     return true;
 }

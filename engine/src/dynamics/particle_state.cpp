@@ -28,7 +28,6 @@ int32_t append_particle(ParticleState& s, const Vec3& x, double radius, double d
     s.f.push_back({});
     s.t.push_back({});
     s.q.push_back({});
-    s.rot.push_back({});
     s.radius.push_back(radius);
     s.mass.push_back(0);
     s.inertia.push_back(0);
@@ -52,7 +51,6 @@ ParticleState make_particle_state(const Sample& sample, double density) {
     s.f.assign(n, {});
     s.t.assign(n, {});
     s.q.assign(n, {});
-    s.rot.assign(n, {});
     s.radius = sample.radius;
     s.mass.resize(n);
     s.inertia.resize(n);

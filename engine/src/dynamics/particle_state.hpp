@@ -16,9 +16,8 @@ enum class ParticleKind : uint8_t { free = 0, bottom_clamp = 1, top_clamp = 2 };
 struct ParticleState {
     std::vector<Vec3> x, v, w;      ///< position [R_min], velocity, angular velocity (lab)
     std::vector<Vec3> f, t;         ///< force, torque of the current step
-    std::vector<Quat> q;            ///< orientation, body → lab
-    std::vector<Mat3> rot;          ///< R(q), refreshed after every drift; whoever sets q sets rot
-                                    ///< to R(q) too (the batched beam kernel reads q, the scalar one rot)
+    std::vector<Quat> q;            ///< orientation, body → lab; the beam kernels build R(q) from it
+                                    ///< (32 bytes a particle read instead of 72 for the matrix)
     std::vector<double> radius;     ///< R_i
     std::vector<double> mass, inertia;          ///< m = 4/3 π ρ R³, I = 2/5 m R²
     std::vector<double> inv_mass, inv_inertia;

@@ -340,8 +340,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
 double LoadingSimulation::beam_energy() const {
     double e = 0;
     for (const BeamRecord& r : beams_.active()) {
-        const BeamDeformation d = beam_deformation(particles_.x[r.i], particles_.x[r.j], particles_.rot[r.i],
-                                                   particles_.rot[r.j], r.frame, r.L0);
+        const BeamDeformation d = beam_deformation(particles_.x[r.i], particles_.x[r.j], rotation_matrix(particles_.q[r.i]),
+                                                   rotation_matrix(particles_.q[r.j]), r.frame, r.L0);
         e += rockdem::beam_energy(r.k, d, r.L0).total();
     }
     return e;
@@ -357,7 +357,6 @@ void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
     out.array("particles.f", particles_.f);
     out.array("particles.t", particles_.t);
     out.array("particles.q", particles_.q);
-    out.array("particles.rot", particles_.rot);
     out.array("beams.active", beams_.active_bonds());
     contacts_.save(out);
     out.value("stress_top", stress_top_);
@@ -379,7 +378,6 @@ void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     auto f = in.array<Vec3>("particles.f", n);
     auto t = in.array<Vec3>("particles.t", n);
     auto q = in.array<Quat>("particles.q", n);
-    auto rot = in.array<Mat3>("particles.rot", n);
     const auto active = in.array<int32_t>("beams.active");
     if (step < 0) throw CheckpointError("checkpoint's step " + std::to_string(step) + " is negative");
     if (drive_step < 0 || drive_step > step)
@@ -403,7 +401,6 @@ void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     particles_.f.swap(f);
     particles_.t.swap(t);
     particles_.q.swap(q);
-    particles_.rot.swap(rot);
     step_ = step;
     drive_step_ = drive_step;
     hold_until_ = hold_until;

@@ -37,7 +37,6 @@ void deform(ParticleState& p, std::mt19937_64& rng, double dx, double rot) {
     for (std::size_t q = 0; q < p.size(); ++q) {
         p.x[q] += vec(dx);
         p.q[q] = normalized(exp_map(vec(rot)) * p.q[q]);
-        p.rot[q] = rotation_matrix(p.q[q]);
         p.v[q] = vec(dx);
         p.w[q] = vec(rot);
     }

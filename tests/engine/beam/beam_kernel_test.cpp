@@ -199,9 +199,7 @@ bool stage_breaks(const Pair& p, const BreakRule& rule) {
     ParticleState st = make_particle_state(s, 1);
     BeamSet beams(s, st, BeamParams{});
     st.x = {p.x_i, p.x_j};
-    // The particle state carries q and R(q) together (the batched kernel reads q).
     st.q = {p.q_i, p.q_j};
-    st.rot = {rotation_matrix(p.q_i), rotation_matrix(p.q_j)};
     ForceBuffers buffers(1, 2);
     std::vector<BeamLaneOutput> out(1);
     BeamStageSettings settings;

@@ -126,7 +126,6 @@ TEST_CASE("a beam set refuses to bond a particle that is already turned, naming 
     const Sample s = three_bonds();
     ParticleState p = make_particle_state(s, 1);
     p.q[3] = normalized(Quat{1, 0.01, 0, 0});
-    p.rot[3] = rotation_matrix(p.q[3]);
     try {
         const BeamSet beams(s, p, BeamParams{});
         FAIL("a turned particle was bonded");

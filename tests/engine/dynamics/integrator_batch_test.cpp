@@ -27,7 +27,6 @@ TEST_CASE("batched kick and drift matches the scalar formulas of 5.3", "[dynamic
         s.f.push_back(vec(1e-2));
         s.t.push_back(vec(1e-2));
         s.q.push_back(normalized(Quat{1 + g(rng) * 0.1, g(rng) * 0.1, g(rng) * 0.1, g(rng) * 0.1}));
-        s.rot.push_back(rotation_matrix(s.q.back()));
         s.radius.push_back(r);
         const double m = 4.0 / 3 * 3.14159265358979 * r * r * r, I = 0.4 * m * r * r;
         s.mass.push_back(m);
@@ -45,20 +44,18 @@ TEST_CASE("batched kick and drift matches the scalar formulas of 5.3", "[dynamic
         if (before.kind[p] != ParticleKind::free) {
             CHECK(s.x[p].x == before.x[p].x);
             CHECK(s.v[p].y == before.v[p].y);
+            CHECK(s.q[p].x == before.q[p].x);
             CHECK(s.q[p].w == before.q[p].w);
-            CHECK(s.rot[p].m[4] == before.rot[p].m[4]);
             continue;
         }
         const Vec3 v = before.v[p] + before.f[p] * (h * before.inv_mass[p]);
         const Vec3 w = before.w[p] + before.t[p] * (h * before.inv_inertia[p]);
         const Vec3 x = before.x[p] + v * dt;
         const Quat q = normalized(exp_map(w * dt) * before.q[p]);
-        const Mat3 r = rotation_matrix(q);
         CHECK(norm(s.v[p] - v) <= 1e-14 * norm(v));
         CHECK(norm(s.w[p] - w) <= 1e-14 * norm(w));
         CHECK(norm(s.x[p] - x) <= 1e-14 * norm(x));
         CHECK(std::fabs(s.q[p].w - q.w) + std::fabs(s.q[p].x - q.x) + std::fabs(s.q[p].y - q.y) +
                   std::fabs(s.q[p].z - q.z) <= 1e-14);
-        for (int k = 0; k < 9; ++k) CHECK(std::fabs(s.rot[p].m[k] - r.m[k]) <= 1e-14);
     }
 }

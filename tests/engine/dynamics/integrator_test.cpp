@@ -44,7 +44,7 @@ Sample bonded_lattice(int nx, int ny, int nz, uint64_t seed) {
 double total_beam_energy(const BeamSet& beams, const ParticleState& p) {
     double e = 0;
     for (const BeamRecord& r : beams.active())
-        e += beam_energy(r.k, beam_deformation(p.x[r.i], p.x[r.j], p.rot[r.i], p.rot[r.j], r.frame, r.L0), r.L0)
+        e += beam_energy(r.k, beam_deformation(p.x[r.i], p.x[r.j], rotation_matrix(p.q[r.i]), rotation_matrix(p.q[r.j]), r.frame, r.L0), r.L0)
                  .total();
     return e;
 }
@@ -114,7 +114,8 @@ TEST_CASE("a free spinning sphere's orientation follows exp(omega t) exactly", "
         second_half_kick(p, dt, 1);
     }
     const Mat3 expected = rotation_matrix(exp_map(w * (1000 * dt)));
-    for (int e = 0; e < 9; ++e) CHECK(p.rot[0].m[e] == Approx(expected.m[e]).margin(1e-12));
+    const Mat3 got = rotation_matrix(p.q[0]);
+    for (int e = 0; e < 9; ++e) CHECK(got.m[e] == Approx(expected.m[e]).margin(1e-12));
 }
 
 TEST_CASE("constant force gives uniform acceleration x = F t^2 / 2m", "[dynamics]") {

@@ -34,7 +34,7 @@ const Sample& prepared_sample() {
 double beam_energy_of(const BeamSet& beams, const ParticleState& p) {
     double e = 0;
     for (const BeamRecord& r : beams.active())
-        e += beam_energy(r.k, beam_deformation(p.x[r.i], p.x[r.j], p.rot[r.i], p.rot[r.j], r.frame, r.L0), r.L0)
+        e += beam_energy(r.k, beam_deformation(p.x[r.i], p.x[r.j], rotation_matrix(p.q[r.i]), rotation_matrix(p.q[r.j]), r.frame, r.L0), r.L0)
                  .total();
     return e;
 }
