@@ -42,28 +42,40 @@ StrideOffsets stride_offsets() {
     return {simd::load_offsets(k3), simd::load_offsets(k4)};
 }
 
-/// Steps 1–2 of §5.3 for the W particles from p on, lanes computed together. Particles are
-/// written back one by one (free ones only), so clamped particles stay untouched. Returns false,
-/// having written nothing, when some free particle's rotation leaves exp_map's series branch
-/// (|ω|Δt > 0.1): the caller then takes the reference for these particles.
-bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, const StrideOffsets& so) {
-    const double* f = &s.f[p].x;
-    const double* t = &s.t[p].x;
-    const double* v0 = &s.v[p].x;
-    const double* w0 = &s.w[p].x;
-    const double* x0 = &s.x[p].x;
-    const double* q0 = &s.q[p].w;
-    const Batch hm = Batch::load_unaligned(s.inv_mass.data() + p) * Batch(h);
-    const Batch hi = Batch::load_unaligned(s.inv_inertia.data() + p) * Batch(h);
-    const Batch vdt(dt);
-    Batch v[3], w[3], x[3], th[3];
-    for (int c = 0; c < 3; ++c) {
-        v[c] = simd::gather(v0 + c, so.o3) + simd::gather(f + c, so.o3) * hm;
-        w[c] = simd::gather(w0 + c, so.o3) + simd::gather(t + c, so.o3) * hi;
-        x[c] = simd::gather(x0 + c, so.o3) + v[c] * vdt;
-        th[c] = w[c] * vdt;
+/// §5.3 steps 1–2 without the rotation for particles [b, e), free ones only. Contiguous and
+/// branch-free, so the compiler vectorises it without gathers; clamped particles are written
+/// back unchanged. The same formulas as kick_and_drift.
+void kick_and_drift_range(ParticleState& s, std::size_t b, std::size_t e, double h, double dt) {
+    Vec3* __restrict v = s.v.data();
+    Vec3* __restrict w = s.w.data();
+    Vec3* __restrict x = s.x.data();
+    const Vec3* __restrict f = s.f.data();
+    const Vec3* __restrict t = s.t.data();
+    const double* __restrict inv_mass = s.inv_mass.data();
+    const double* __restrict inv_inertia = s.inv_inertia.data();
+    const ParticleKind* __restrict kind = s.kind.data();
+    for (std::size_t p = b; p < e; ++p) {
+        const bool free = kind[p] == ParticleKind::free;
+        const Vec3 vn = v[p] + f[p] * (h * inv_mass[p]);
+        const Vec3 wn = w[p] + t[p] * (h * inv_inertia[p]);
+        const Vec3 xn = x[p] + vn * dt;
+        v[p] = free ? vn : v[p];
+        w[p] = free ? wn : w[p];
+        x[p] = free ? xn : x[p];
     }
-    // exp_map of quaternion.hpp, series branch.
+}
+
+/// §5.3 step 2's rotation for the W particles from p on, after their kick: q ← exp(ω Δt) ⊗ q,
+/// normalised, lanes computed together (exp_map of quaternion.hpp, series branch). Free
+/// particles are written back one by one. Returns false, having written nothing, when some
+/// free particle's rotation leaves the series branch (|ω|Δt > 0.1): the caller then turns these
+/// particles by the reference.
+bool turn_batch(ParticleState& s, std::size_t p, double dt, const StrideOffsets& so) {
+    const double* w0 = &s.w[p].x;
+    const double* q0 = &s.q[p].w;
+    const Batch vdt(dt);
+    Batch th[3];
+    for (int c = 0; c < 3; ++c) th[c] = simd::gather(w0 + c, so.o3) * vdt;
     const Batch a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2];
     const Batch h2 = Batch(0.25) * a2;
     alignas(64) double h2v[kWidth];
@@ -84,28 +96,13 @@ bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, cons
     Batch ny = ec * qy - ex * qz + ey * qw + ez * qx;
     Batch nz = ec * qz + ex * qy - ey * qx + ez * qw;
     const Batch inv = one / xsimd::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-    nw = nw * inv;
-    nx = nx * inv;
-    ny = ny * inv;
-    nz = nz * inv;
-    alignas(64) double out[13][kWidth];
-    for (int c = 0; c < 3; ++c) {
-        v[c].store_aligned(out[c]);
-        w[c].store_aligned(out[3 + c]);
-        x[c].store_aligned(out[6 + c]);
-    }
-    nw.store_aligned(out[9]);
-    nx.store_aligned(out[10]);
-    ny.store_aligned(out[11]);
-    nz.store_aligned(out[12]);
-    for (std::size_t l = 0; l < kWidth; ++l) {
-        const std::size_t q = p + l;
-        if (s.kind[q] != ParticleKind::free) continue;
-        s.v[q] = {out[0][l], out[1][l], out[2][l]};
-        s.w[q] = {out[3][l], out[4][l], out[5][l]};
-        s.x[q] = {out[6][l], out[7][l], out[8][l]};
-        s.q[q] = {out[9][l], out[10][l], out[11][l], out[12][l]};
-    }
+    alignas(64) double out[4][kWidth];
+    (nw * inv).store_aligned(out[0]);
+    (nx * inv).store_aligned(out[1]);
+    (ny * inv).store_aligned(out[2]);
+    (nz * inv).store_aligned(out[3]);
+    for (std::size_t l = 0; l < kWidth; ++l)
+        if (s.kind[p + l] == ParticleKind::free) s.q[p + l] = {out[0][l], out[1][l], out[2][l], out[3][l]};
     return true;
 }
 }  // namespace
@@ -113,17 +110,25 @@ bool kick_drift_batch(ParticleState& s, std::size_t p, double h, double dt, cons
 void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     const std::size_t n = s.size();
     const double h = 0.5 * dt;
-    // Batches of W consecutive particles (a fixed partition, so each particle's path and result
-    // do not depend on the thread count); the last n mod W particles by the reference.
-    const int64_t batches = static_cast<int64_t>(n / kWidth);
+    // Blocks of 256 particles (a fixed partition, so each particle's path and result do not
+    // depend on the thread count): kicked and drifted in one contiguous pass, then turned in
+    // batches of W while their ω are still in L1; the last n mod W particles by the reference.
+    constexpr std::size_t kBlock = 256;
+    static_assert(kBlock % kWidth == 0);
+    const int64_t blocks = static_cast<int64_t>((n + kBlock - 1) / kBlock);
     const StrideOffsets so = stride_offsets();
 #pragma omp parallel for num_threads(lanes) schedule(static)
-    for (int64_t b = 0; b < batches; ++b) {
-        const std::size_t p = static_cast<std::size_t>(b) * kWidth;
-        if (!kick_drift_batch(s, p, h, dt, so))
-            for (std::size_t l = 0; l < kWidth; ++l) kick_drift_one(s, p + l, h, dt);
+    for (int64_t k = 0; k < blocks; ++k) {
+        const std::size_t b = static_cast<std::size_t>(k) * kBlock, e = std::min(n, b + kBlock);
+        kick_and_drift_range(s, b, e, h, dt);
+        std::size_t p = b;
+        for (; p + kWidth <= e; p += kWidth)
+            if (!turn_batch(s, p, dt, so))
+                for (std::size_t l = 0; l < kWidth; ++l)
+                    if (s.kind[p + l] == ParticleKind::free) turn(s, p + l, dt);
+        for (; p < e; ++p)
+            if (s.kind[p] == ParticleKind::free) turn(s, p, dt);
     }
-    for (std::size_t p = static_cast<std::size_t>(batches) * kWidth; p < n; ++p) kick_drift_one(s, p, h, dt);
 }
 
 void half_kick_and_drift(ParticleState& s, double dt, std::span<const int32_t> ids, Orientations orientations) {
