@@ -39,29 +39,25 @@ inline V3 apply(const M3& r, const V3& v) {
             r.m[6] * v.x + r.m[7] * v.y + r.m[8] * v.z};
 }
 
-/// Gathers of the particle arrays at W particle ids.
-inline V3 gather3(const Vec3* a, const GatherIndex& g) {
-    const double* base = reinterpret_cast<const double*>(a);
-    return {gather(base, g.v3), gather(base + 1, g.v3), gather(base + 2, g.v3)};
+/// W particles' Vec3 at the ids of W beam ends (load_columns of simd.hpp).
+inline V3 gather3(const Vec3* a, const int32_t* ids) {
+    Batch c[3];
+    load_columns<3>(reinterpret_cast<const double*>(a), 3, ids, c);
+    return {c[0], c[1], c[2]};
 }
-/// R(q) of W particles from their quaternions (rotation_matrix of quaternion.hpp): 4 gathers
-/// and 21 flops instead of 9 gathers of the stored matrix, 32 bytes instead of 72 per particle.
-inline M3 rotation_from(const Quat* q, const GatherIndex& g) {
-    const double* base = &q->w;
-    const Batch w = gather(base, g.q4), x = gather(base + 1, g.q4), y = gather(base + 2, g.q4),
-                z = gather(base + 3, g.q4);
+/// R(q) of W particles from their quaternions (rotation_matrix of quaternion.hpp): 32 bytes and
+/// 21 flops a particle instead of the stored matrix's 72 bytes.
+inline M3 rotation_from(const Quat* q, const int32_t* ids) {
+    Batch c[4];
+    load_columns<4>(&q->w, 4, ids, c);
+    const Batch &w = c[0], &x = c[1], &y = c[2], &z = c[3];
     const Batch xx = x * x, yy = y * y, zz = z * z, xy = x * y, xz = x * z, yz = y * z;
     const Batch wx = w * x, wy = w * y, wz = w * z;
     const Batch one(1.0), two(2.0);
     return {{one - two * (yy + zz), two * (xy - wz), two * (xz + wy), two * (xy + wz), one - two * (xx + zz),
              two * (yz - wx), two * (xz - wy), two * (yz + wx), one - two * (xx + yy)}};
 }
-inline M3 gather9(const Mat3* a, const GatherIndex& g) {
-    const double* base = reinterpret_cast<const double*>(a);
-    M3 r;
-    for (int k = 0; k < 9; ++k) r.m[k] = gather(base + k, g.m9);
-    return r;
-}
+/// Beam columns c[0..2] at W consecutive slots from s.
 inline V3 load3(const double* const c[3], std::size_t s) {
     return {Batch::load_unaligned(c[0] + s), Batch::load_unaligned(c[1] + s), Batch::load_unaligned(c[2] + s)};
 }

@@ -136,16 +136,16 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         for (std::size_t l = 0; l < kWidth && s + 2 * kWidth + l < range.end; ++l)
             prefetch_particle(c.j[s + 2 * kWidth + l], a);
         // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
-        const simd::GatherIndex gi = simd::gather_index(c.i + s), gj = simd::gather_index(c.j + s);
         const Batch L0 = Batch::load_unaligned(c.L0 + s);
         const simd::Deformation d =
-            simd::deformation(simd::gather3(a.x, gi), simd::gather3(a.x, gj), simd::rotation_from(a.q, gi),
-                              simd::rotation_from(a.q, gj), simd::load3(c.a, s), simd::load3(c.b, s), L0);
+            simd::deformation(simd::gather3(a.x, c.i + s), simd::gather3(a.x, c.j + s), simd::rotation_from(a.q, c.i + s),
+                              simd::rotation_from(a.q, c.j + s), simd::load3(c.a, s), simd::load3(c.b, s), L0);
         const simd::Mask valid = lane_of < Batch(static_cast<double>(count));
         if (!xsimd::all(d.series_ok | !valid)) {
             // Some beam of the batch is outside the small-angle series: the reference kernel
             // takes the whole batch (atan2 and the general rotation vector).
             for (std::size_t l = 0; l < count; ++l) energy += reference_beam(beams, s + l, p, a, settings, out);
+            out.fallback_beams += static_cast<int64_t>(count);
             continue;
         }
         Batch stretch, bend;
@@ -162,8 +162,8 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
         const Batch kb2 = c.kb2 ? Batch::load_unaligned(c.kb2 + s) : euler_bernoulli_kb2(kb4);
         const Batch ks6 = c.ks6 ? Batch::load_unaligned(c.ks6 + s) : euler_bernoulli_ks6(kb4);
         const Batch k_t = Batch::load_unaligned(c.k_t + s);
-        const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, gi),
-                                          simd::gather3(a.v, gj), simd::gather3(a.w, gi), simd::gather3(a.w, gj),
+        const simd::Loads l = simd::loads(d, L0, k_a, kb4, kb2, ks6, k_t, simd::gather3(a.v, c.i + s),
+                                          simd::gather3(a.v, c.j + s), simd::gather3(a.w, c.i + s), simd::gather3(a.w, c.j + s),
                                           beta);
         l.f_j.x.store_aligned(res.f[0]);
         l.f_j.y.store_aligned(res.f[1]);
@@ -209,6 +209,7 @@ void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buff
     const LaneRange range = lane_range(beams.size(), buffers.lanes(), lane);
     const LaneArrays a{p.x.data(), p.v.data(), p.w.data(), p.q.data(), buffers.force(p, lane), buffers.torque(p, lane)};
     out.breaks.clear();
+    out.fallback_beams = 0;
     if (settings.path == BeamKernelPath::reference)
         reference_lane(beams, p, a, range, settings, out);
     else

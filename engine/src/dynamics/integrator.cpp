@@ -29,19 +29,6 @@ using simd::Batch;
 using simd::kWidth;
 static_assert(sizeof(Quat) == 4 * sizeof(double), "quaternions are gathered as plain doubles");
 
-/// Offsets of W consecutive particles in arrays of 3, 4 and 9 doubles per particle.
-struct StrideOffsets {
-    simd::Offsets o3, o4;
-};
-StrideOffsets stride_offsets() {
-    alignas(64) int32_t k3[kWidth], k4[kWidth];
-    for (std::size_t l = 0; l < kWidth; ++l) {
-        k3[l] = static_cast<int32_t>(3 * l);
-        k4[l] = static_cast<int32_t>(4 * l);
-    }
-    return {simd::load_offsets(k3), simd::load_offsets(k4)};
-}
-
 /// §5.3 steps 1–2 without the rotation for particles [b, e), free ones only. Contiguous and
 /// branch-free, so the compiler vectorises it without gathers; clamped particles are written
 /// back unchanged. The same formulas as kick_and_drift.
@@ -70,12 +57,13 @@ void kick_and_drift_range(ParticleState& s, std::size_t b, std::size_t e, double
 /// particles are written back one by one. Returns false, having written nothing, when some
 /// free particle's rotation leaves the series branch (|ω|Δt > 0.1): the caller then turns these
 /// particles by the reference.
-bool turn_batch(ParticleState& s, std::size_t p, double dt, const StrideOffsets& so) {
-    const double* w0 = &s.w[p].x;
-    const double* q0 = &s.q[p].w;
+bool turn_batch(ParticleState& s, std::size_t p, double dt) {
+    alignas(64) int32_t ids[kWidth];
+    for (std::size_t l = 0; l < kWidth; ++l) ids[l] = static_cast<int32_t>(p + l);
     const Batch vdt(dt);
     Batch th[3];
-    for (int c = 0; c < 3; ++c) th[c] = simd::gather(w0 + c, so.o3) * vdt;
+    simd::load_columns<3>(&s.w.data()->x, 3, ids, th);
+    for (Batch& c : th) c = c * vdt;
     const Batch a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2];
     const Batch h2 = Batch(0.25) * a2;
     alignas(64) double h2v[kWidth];
@@ -88,8 +76,9 @@ bool turn_batch(ParticleState& s, std::size_t p, double dt, const StrideOffsets&
     const Batch ec = one - h2 * Batch(0.5) * (one - h2 * Batch(r12) * (one - h2 * Batch(r30) * (one - h2 * Batch(r56))));
     const Batch es = Batch(0.5) * (one - h2 * Batch(r6) * (one - h2 * Batch(r20) * (one - h2 * Batch(r42) * (one - h2 * Batch(r72)))));
     const Batch ex = th[0] * es, ey = th[1] * es, ez = th[2] * es;
-    const Batch qw = simd::gather(q0, so.o4), qx = simd::gather(q0 + 1, so.o4), qy = simd::gather(q0 + 2, so.o4),
-                qz = simd::gather(q0 + 3, so.o4);
+    Batch q[4];
+    simd::load_columns<4>(&s.q.data()->w, 4, ids, q);
+    const Batch &qw = q[0], &qx = q[1], &qy = q[2], &qz = q[3];
     // Hamilton product e ⊗ q, then normalised (quaternion.hpp).
     Batch nw = ec * qw - ex * qx - ey * qy - ez * qz;
     Batch nx = ec * qx + ex * qw + ey * qz - ez * qy;
@@ -116,14 +105,13 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     constexpr std::size_t kBlock = 256;
     static_assert(kBlock % kWidth == 0);
     const int64_t blocks = static_cast<int64_t>((n + kBlock - 1) / kBlock);
-    const StrideOffsets so = stride_offsets();
 #pragma omp parallel for num_threads(lanes) schedule(static)
     for (int64_t k = 0; k < blocks; ++k) {
         const std::size_t b = static_cast<std::size_t>(k) * kBlock, e = std::min(n, b + kBlock);
         kick_and_drift_range(s, b, e, h, dt);
         std::size_t p = b;
         for (; p + kWidth <= e; p += kWidth)
-            if (!turn_batch(s, p, dt, so))
+            if (!turn_batch(s, p, dt))
                 for (std::size_t l = 0; l < kWidth; ++l)
                     if (s.kind[p + l] == ParticleKind::free) turn(s, p + l, dt);
         for (; p < e; ++p)

@@ -31,17 +31,11 @@ inline const char* arch_name() { return xsimd::default_arch::name(); }
 static_assert(kWidth == 8);
 using Offsets = __m256i;
 inline Offsets load_offsets(const int32_t* o) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(o)); }
-inline Offsets times3(Offsets id) { return _mm256_add_epi32(_mm256_add_epi32(id, id), id); }
-inline Offsets times9(Offsets id) { return _mm256_add_epi32(_mm256_slli_epi32(id, 3), id); }
-inline Offsets times4(Offsets id) { return _mm256_slli_epi32(id, 2); }
 inline Batch gather(const double* base, Offsets o) { return _mm512_i32gather_pd(o, base, 8); }
 #elif XSIMD_WITH_AVX2
 static_assert(kWidth == 4);
 using Offsets = __m128i;
 inline Offsets load_offsets(const int32_t* o) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(o)); }
-inline Offsets times3(Offsets id) { return _mm_add_epi32(_mm_add_epi32(id, id), id); }
-inline Offsets times9(Offsets id) { return _mm_add_epi32(_mm_slli_epi32(id, 3), id); }
-inline Offsets times4(Offsets id) { return _mm_slli_epi32(id, 2); }
 inline Batch gather(const double* base, Offsets o) { return _mm256_i32gather_pd(base, o, 8); }
 #else
 struct Offsets {
@@ -52,18 +46,6 @@ inline Offsets load_offsets(const int32_t* o) {
     for (std::size_t l = 0; l < kWidth; ++l) r.o[l] = static_cast<std::size_t>(o[l]);
     return r;
 }
-inline Offsets times3(Offsets id) {
-    for (auto& v : id.o) v *= 3;
-    return id;
-}
-inline Offsets times9(Offsets id) {
-    for (auto& v : id.o) v *= 9;
-    return id;
-}
-inline Offsets times4(Offsets id) {
-    for (auto& v : id.o) v *= 4;
-    return id;
-}
 inline Batch gather(const double* base, const Offsets& o) {
     alignas(64) double v[kWidth];
     for (std::size_t l = 0; l < kWidth; ++l) v[l] = base[o.o[l]];
@@ -71,13 +53,42 @@ inline Batch gather(const double* base, const Offsets& o) {
 }
 #endif
 
-/// W particle ids as offsets into arrays of Vec3 (3 p), of Quat (4 p) and of Mat3 (9 p).
-struct GatherIndex {
-    Offsets v3, q4, m9;
-};
-inline GatherIndex gather_index(const int32_t* ids) {
-    const Offsets id = load_offsets(ids);
-    return {times3(id), times4(id), times9(id)};
+/// The first `C` (3 or 4) doubles of W rows, row l at base + stride · ids[l], as C batches (one
+/// per column): the gather of W particles' Vec3 (stride 3) or Quat (stride 4).
+template <int C>
+inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]);
+
+#if XSIMD_WITH_AVX512F && defined(__AVX512VL__)
+// With AVX-512 the rows are loaded whole (one 4-double load each, masked to C doubles so a
+// last Vec3 does not read past its array) and transposed in registers: 8 loads and 7–8
+// shuffles instead of C gathers, which are microcoded and several times slower.
+template <int C>
+inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]) {
+    static_assert(C == 3 || C == 4);
+    constexpr __mmask8 m = C == 4 ? 0xF : 0x7;
+    auto row = [&](int l) { return _mm256_maskz_loadu_pd(m, base + static_cast<std::ptrdiff_t>(stride) * ids[l]); };
+    // z_k = [row k | row k+4]
+    const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
+    const __m512d z1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
+    const __m512d z2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
+    const __m512d z3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
+    // t0 = [r0.0 r1.0 r0.2 r1.2 | r4.0 r5.0 r4.2 r5.2], t1 the odd elements; t2, t3 of rows 2, 3, 6, 7.
+    const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
+    const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
+    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    col[0] = _mm512_permutex2var_pd(t0, even, t2);
+    col[1] = _mm512_permutex2var_pd(t1, even, t3);
+    col[2] = _mm512_permutex2var_pd(t0, odd, t2);
+    if constexpr (C == 4) col[3] = _mm512_permutex2var_pd(t1, odd, t3);
 }
+#else
+template <int C>
+inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]) {
+    alignas(64) int32_t o[kWidth];
+    for (std::size_t l = 0; l < kWidth; ++l) o[l] = stride * ids[l];
+    const Offsets off = load_offsets(o);
+    for (int c = 0; c < C; ++c) col[c] = gather(base + c, off);
+}
+#endif
 
 }  // namespace rockdem::simd

@@ -167,6 +167,8 @@ TEST_CASE("batched beam kernel matches the scalar reference on real beams with s
             PathResult ref = evaluate(beams, deformed, lanes, settings, BeamKernelPath::reference);
             PathResult bat = evaluate(beams, deformed, lanes, settings, BeamKernelPath::batched);
             const std::size_t breaks = require_agreement(beams, ref, bat, lanes);
+            // Every batch ran the batched kernel: a fallback to the scalar one would hide it.
+            for (int lane = 0; lane < lanes; ++lane) CHECK(bat.out[lane].fallback_beams == 0);
             // Both outcomes occur: the comparison covers breaking and loaded beams alike.
             CHECK(breaks > beams.size() / 100);
             CHECK(breaks < beams.size() / 2);
@@ -182,8 +184,11 @@ TEST_CASE("batched beam kernel falls back to the reference for large rotations",
     BeamSet beams(sample, p, BeamParams{});
     ParticleState deformed = p;
     std::mt19937_64 rng(7);
-    // Rotations of ~0.1 rad leave the small-angle series for a good part of the beams.
-    deform(deformed, rng, 0.02, 0.1);
+    // Small motions everywhere, and every 50th particle turned by ≈ 0.2 rad more: its beams
+    // leave the small-angle series, so batches with one of them fall back and the others not.
+    deform(deformed, rng, 0.02, 0.01);
+    for (std::size_t q = 0; q < deformed.size(); q += 50)
+        deformed.q[q] = normalized(exp_map(Vec3{0.12, -0.1, 0.11}) * deformed.q[q]);
     BeamStageSettings settings;
     settings.beta = 0.1;
     settings.breaking = false;
@@ -191,6 +196,10 @@ TEST_CASE("batched beam kernel falls back to the reference for large rotations",
     PathResult ref = evaluate(beams, deformed, 2, settings, BeamKernelPath::reference);
     PathResult bat = evaluate(beams, deformed, 2, settings, BeamKernelPath::batched);
     CHECK(require_agreement(beams, ref, bat, 2) == 0);
+    // Both kinds of batch occurred.
+    const int64_t fallback = bat.out[0].fallback_beams + bat.out[1].fallback_beams;
+    CHECK(fallback > 0);
+    CHECK(fallback < static_cast<int64_t>(beams.size()));
 }
 
 TEST_CASE("beam columns keep every field of a beam through swap-removal", "[beam]") {
