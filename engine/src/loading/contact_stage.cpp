@@ -166,26 +166,33 @@ void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> 
         alignas(64) int32_t ki[kWidth], ii[kWidth], jj[kWidth];
         for (std::size_t l = 0; l < kWidth; ++l) {
             const int32_t k = hits_[b + std::min(l, lanes - 1)];
-            ki[l] = 10 * k;
-            ii[l] = 3 * pairs[k].i;
-            jj[l] = 3 * pairs[k].j;
+            ki[l] = k;
+            ii[l] = pairs[k].i;
+            jj[l] = pairs[k].j;
         }
-        const simd::Offsets ok = simd::load_offsets(ki), oi = simd::load_offsets(ii), oj = simd::load_offsets(jj);
+        // Rows of the pair data (10 doubles) and of the particle arrays, one batch per field.
         contact::PairLanes in;
-        in.k_n = simd::gather(pd + 0, ok);
-        in.damping = simd::gather(pd + 1, ok);
-        in.k_t = simd::gather(pd + 2, ok);
-        in.friction = simd::gather(pd + 3, ok);
-        in.r_i = simd::gather(pd + 4, ok);
-        in.r_j = simd::gather(pd + 5, ok);
-        in.reach = in.r_i + in.r_j - simd::gather(pd + 6, ok);
+        simd::Batch coef[4], radii[3], x_i[3], x_j[3], v_i[3], v_j[3];
+        simd::load_columns<4>(pd, 10, ki, coef);       // k_n, damping, k_t, friction
+        simd::load_columns<3>(pd + 4, 10, ki, radii);  // r_i, r_j, ξ0
+        simd::load_columns<3>(pd + 7, 10, ki, in.spring);
+        in.k_n = coef[0];
+        in.damping = coef[1];
+        in.k_t = coef[2];
+        in.friction = coef[3];
+        in.r_i = radii[0];
+        in.r_j = radii[1];
+        in.reach = in.r_i + in.r_j - radii[2];
         const double *x = &p.x.data()->x, *v = &p.v.data()->x, *w = &p.w.data()->x;
+        simd::load_columns<3>(x, 3, ii, x_i);
+        simd::load_columns<3>(x, 3, jj, x_j);
+        simd::load_columns<3>(v, 3, ii, v_i);
+        simd::load_columns<3>(v, 3, jj, v_j);
+        simd::load_columns<3>(w, 3, ii, in.w_i);
+        simd::load_columns<3>(w, 3, jj, in.w_j);
         for (int c = 0; c < 3; ++c) {
-            in.d[c] = simd::gather(x + c, oj) - simd::gather(x + c, oi);
-            in.dv[c] = simd::gather(v + c, oj) - simd::gather(v + c, oi);
-            in.w_i[c] = simd::gather(w + c, oi);
-            in.w_j[c] = simd::gather(w + c, oj);
-            in.spring[c] = simd::gather(pd + 7 + c, ok);
+            in.d[c] = x_j[c] - x_i[c];
+            in.dv[c] = v_j[c] - v_i[c];
         }
         const contact::ContactLanes out = contact::sphere_sphere_contact_batch(in, dt_);
         alignas(64) double o[13][kWidth];
