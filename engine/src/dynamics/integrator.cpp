@@ -32,23 +32,32 @@ static_assert(sizeof(Quat) == 4 * sizeof(double), "quaternions are gathered as p
 /// §5.3 steps 1–2 without the rotation for particles [b, e), free ones only. Contiguous and
 /// branch-free, so the compiler vectorises it without gathers; clamped particles are written
 /// back unchanged. The same formulas as kick_and_drift.
+constexpr std::size_t kBlock = 256;  ///< particles per block of the first half
+
 void kick_and_drift_range(ParticleState& s, std::size_t b, std::size_t e, double h, double dt) {
-    Vec3* __restrict v = s.v.data();
-    Vec3* __restrict w = s.w.data();
-    Vec3* __restrict x = s.x.data();
-    const Vec3* __restrict f = s.f.data();
-    const Vec3* __restrict t = s.t.data();
-    const double* __restrict inv_mass = s.inv_mass.data();
-    const double* __restrict inv_inertia = s.inv_inertia.data();
-    const ParticleKind* __restrict kind = s.kind.data();
-    for (std::size_t p = b; p < e; ++p) {
-        const bool free = kind[p] == ParticleKind::free;
-        const Vec3 vn = v[p] + f[p] * (h * inv_mass[p]);
-        const Vec3 wn = w[p] + t[p] * (h * inv_inertia[p]);
-        const Vec3 xn = x[p] + vn * dt;
-        v[p] = free ? vn : v[p];
-        w[p] = free ? wn : w[p];
-        x[p] = free ? xn : x[p];
+    // Per-component factors first, then one flat loop over the 3 (e − b) components with
+    // selects: the vectoriser takes neither a struct-valued select nor a per-particle factor
+    // inside a per-component loop.
+    alignas(64) double hm[3 * kBlock], hi[3 * kBlock];
+    alignas(64) uint8_t free[3 * kBlock];
+    for (std::size_t p = b; p < e; ++p)
+        for (std::size_t c = 0; c < 3; ++c) {
+            hm[3 * (p - b) + c] = h * s.inv_mass[p];
+            hi[3 * (p - b) + c] = h * s.inv_inertia[p];
+            free[3 * (p - b) + c] = s.kind[p] == ParticleKind::free;
+        }
+    double* __restrict v = &s.v[b].x;
+    double* __restrict w = &s.w[b].x;
+    double* __restrict x = &s.x[b].x;
+    const double* __restrict f = &s.f[b].x;
+    const double* __restrict t = &s.t[b].x;
+    for (std::size_t k = 0; k < 3 * (e - b); ++k) {
+        const double vn = v[k] + f[k] * hm[k];
+        const double wn = w[k] + t[k] * hi[k];
+        const double xn = x[k] + vn * dt;
+        v[k] = free[k] ? vn : v[k];
+        w[k] = free[k] ? wn : w[k];
+        x[k] = free[k] ? xn : x[k];
     }
 }
 
@@ -102,7 +111,6 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     // Blocks of 256 particles (a fixed partition, so each particle's path and result do not
     // depend on the thread count): kicked and drifted in one contiguous pass, then turned in
     // batches of W while their ω are still in L1; the last n mod W particles by the reference.
-    constexpr std::size_t kBlock = 256;
     static_assert(kBlock % kWidth == 0);
     const int64_t blocks = static_cast<int64_t>((n + kBlock - 1) / kBlock);
 #pragma omp parallel for num_threads(lanes) schedule(static)
