@@ -29,36 +29,43 @@ using simd::Batch;
 using simd::kWidth;
 static_assert(sizeof(Quat) == 4 * sizeof(double), "quaternions are gathered as plain doubles");
 
-/// §5.3 steps 1–2 without the rotation for particles [b, e), free ones only. Contiguous and
-/// branch-free, so the compiler vectorises it without gathers; clamped particles are written
-/// back unchanged. The same formulas as kick_and_drift.
-constexpr std::size_t kBlock = 256;  ///< particles per block of the first half
+constexpr std::size_t kBlock = 256;  ///< particles per block of the kick passes
 
-void kick_and_drift_range(ParticleState& s, std::size_t b, std::size_t e, double h, double dt) {
-    // Per-component factors first, then one flat loop over the 3 (e − b) components with
-    // selects: the vectoriser takes neither a struct-valued select nor a per-particle factor
-    // inside a per-component loop.
+/// Per-component kick factors h/m, h/I and free flags of a block of particles: filled once,
+/// so that the kick and drift loops of the first half run over plain doubles with selects,
+/// which the compiler vectorises (a struct-valued select or a per-particle factor inside a
+/// per-component loop it does not).
+struct BlockFactors {
     alignas(64) double hm[3 * kBlock], hi[3 * kBlock];
     alignas(64) uint8_t free[3 * kBlock];
+};
+
+/// v += F h/m and ω += T h/I (§5.3 step 1) for the free particles of [b, e), e − b ≤ kBlock;
+/// the same formulas as kick_and_drift. Leaves the block's factors in k.
+void kick_range(ParticleState& s, std::size_t b, std::size_t e, double h, BlockFactors& k) {
     for (std::size_t p = b; p < e; ++p)
         for (std::size_t c = 0; c < 3; ++c) {
-            hm[3 * (p - b) + c] = h * s.inv_mass[p];
-            hi[3 * (p - b) + c] = h * s.inv_inertia[p];
-            free[3 * (p - b) + c] = s.kind[p] == ParticleKind::free;
+            k.hm[3 * (p - b) + c] = h * s.inv_mass[p];
+            k.hi[3 * (p - b) + c] = h * s.inv_inertia[p];
+            k.free[3 * (p - b) + c] = s.kind[p] == ParticleKind::free;
         }
     double* __restrict v = &s.v[b].x;
     double* __restrict w = &s.w[b].x;
-    double* __restrict x = &s.x[b].x;
     const double* __restrict f = &s.f[b].x;
     const double* __restrict t = &s.t[b].x;
-    for (std::size_t k = 0; k < 3 * (e - b); ++k) {
-        const double vn = v[k] + f[k] * hm[k];
-        const double wn = w[k] + t[k] * hi[k];
-        const double xn = x[k] + vn * dt;
-        v[k] = free[k] ? vn : v[k];
-        w[k] = free[k] ? wn : w[k];
-        x[k] = free[k] ? xn : x[k];
+    for (std::size_t c = 0; c < 3 * (e - b); ++c) {
+        const double vn = v[c] + f[c] * k.hm[c];
+        const double wn = w[c] + t[c] * k.hi[c];
+        v[c] = k.free[c] ? vn : v[c];
+        w[c] = k.free[c] ? wn : w[c];
     }
+}
+
+/// x += v Δt (§5.3 step 2) for the free particles of the block kicked into k.
+void drift_range(ParticleState& s, std::size_t b, std::size_t e, double dt, const BlockFactors& k) {
+    double* __restrict x = &s.x[b].x;
+    const double* __restrict v = &s.v[b].x;
+    for (std::size_t c = 0; c < 3 * (e - b); ++c) x[c] = k.free[c] ? x[c] + v[c] * dt : x[c];
 }
 
 /// §5.3 step 2's rotation for the W particles from p on, after their kick: q ← exp(ω Δt) ⊗ q,
@@ -116,7 +123,9 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
 #pragma omp parallel for num_threads(lanes) schedule(static)
     for (int64_t k = 0; k < blocks; ++k) {
         const std::size_t b = static_cast<std::size_t>(k) * kBlock, e = std::min(n, b + kBlock);
-        kick_and_drift_range(s, b, e, h, dt);
+        BlockFactors factors;
+        kick_range(s, b, e, h, factors);
+        drift_range(s, b, e, dt, factors);
         std::size_t p = b;
         for (; p + kWidth <= e; p += kWidth)
             if (!turn_batch(s, p, dt))
@@ -174,10 +183,12 @@ int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffer
                                     std::size_t end, double max_step) {
     const double h = 0.5 * dt;
     const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
-    // Blocks of 256 particles: the lane sums of a block are still in L1 when it is kicked.
+    // Blocks of kBlock particles: the lane sums of a block are still in L1 when it is kicked.
+    // (The flat kick of the first half measured slower here: the probe reads every particle
+    // again.)
     int64_t bad = -1;
-    for (std::size_t b = begin; b < end; b += 256) {
-        const std::size_t e = std::min(end, b + 256);
+    for (std::size_t b = begin; b < end; b += kBlock) {
+        const std::size_t e = std::min(end, b + kBlock);
         buffers.reduce(s, b, e);
         for (std::size_t p = b; p < e; ++p)
             if (kick_and_probe(s, p, h, v_max2, w_max2) && bad < 0) bad = static_cast<int64_t>(p);
