@@ -1,0 +1,80 @@
+// The beam stage alone, on a fixed state: the intact peer sample with every particle moved,
+// turned and set moving by a small random amount (no beam breaks), the clamp layers in place,
+// particles in the loading's storage order. Repeats the stage and prints the time per beam, for
+// the batched kernel and the scalar reference; the loading step around it is bench_loading's.
+//
+//   bench_beam_stage [--particles 2000|5000|20000] [--reps R] [--peer-dir DIR] [--reference 1]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "beam/beam_set.hpp"
+#include "beam/beam_stage.hpp"
+#include "dynamics/force_buffers.hpp"
+#include "dynamics/particle_state.hpp"
+#include "loading/clamp_layers.hpp"
+#include "loading/spatial_order.hpp"
+#include "peer_samples.hpp"
+#include "rockdem/prepare.hpp"
+
+using namespace rockdem;
+
+int main(int argc, char** argv) try {
+    std::string particles = "2000", peer_dir;
+    int reps = 0;
+    bool reference = false;
+    for (int k = 1; k < argc; ++k) {
+        const std::string a = argv[k];
+        if (k + 1 >= argc) throw std::invalid_argument("missing value for " + a);
+        const std::string v = argv[++k];
+        if (a == "--particles") particles = v;
+        else if (a == "--reps") reps = std::stoi(v);
+        else if (a == "--peer-dir") peer_dir = v;
+        else if (a == "--reference") reference = v == "1";
+        else throw std::invalid_argument("unknown argument " + a);
+    }
+    const auto [file, beams_file] = bench::peer_sample_files(particles, peer_dir);
+    const Sample loaded = load_sample(file, beams_file, BeamParams{});
+    const Sample sample = reordered(loaded, morton_order(loaded, 8.0));  // as LoadingSimulation stores it
+    ParticleState p = make_particle_state(sample, 1.0);
+    select_clamp_layers(p, 15.0);
+    const BeamSet beams(sample, p, BeamParams{});
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> g;
+    auto small = [&](double s) { return Vec3{g(rng), g(rng), g(rng)} * s; };
+    for (std::size_t q = 0; q < p.size(); ++q) {
+        p.x[q] += small(1e-4);
+        p.q[q] = normalized(exp_map(small(1e-4)) * p.q[q]);
+        p.v[q] = small(1e-5);
+        p.w[q] = small(1e-5);
+    }
+    if (reps <= 0) reps = static_cast<int>(1.2e7 / static_cast<double>(beams.size())) + 1;
+    ForceBuffers buffers(1, p.size());
+    std::vector<BeamLaneOutput> out(1);
+    BeamStageSettings settings;
+    settings.beta = 0.1;
+    settings.path = reference ? BeamKernelPath::reference : BeamKernelPath::batched;
+    int64_t breaks = 0, fallback = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < reps; ++r) {
+        buffers.clear(p, 0);
+        beam_forces(beams, p, buffers, settings, out);
+        breaks += static_cast<int64_t>(out[0].breaks.size());
+        fallback += out[0].fallback_beams;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("sample %s: %zu particles, %zu beams; %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
+                p.size(), beams.size(), reference ? "reference" : "batched", beam_batch_arch(), beam_batch_width(),
+                reps);
+    std::printf("%.2f ns per beam, %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
+                seconds / reps / static_cast<double>(beams.size()) * 1e9, seconds / reps * 1e6,
+                static_cast<long long>(breaks), static_cast<long long>(fallback));
+    return 0;
+} catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_beam_stage: %s\n", e.what());
+    return 1;
+}
