@@ -4,7 +4,7 @@
 // a header that names what it belongs to and a checksum over everything. Resuming from one
 // continues bit for bit as the uninterrupted run would have (same thread count), because the
 // state includes everything that decides the floating-point order of the next steps: the
-// particles (positions, velocities, orientations and their matrices, the last forces and
+// particles (positions, velocities, orientations as quaternions, the last forces and
 // torques), the intact beams in their storage order, the Verlet list (pairs, reference
 // positions, excluded and pending pairs) with each pair's tangential spring and ξ0, the step,
 // the stress monitor's window, peak and stop-rule count, and the time scale. The loading phase

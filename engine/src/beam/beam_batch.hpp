@@ -3,8 +3,8 @@
 // doubles; W = 8 with AVX-512, 4 with AVX2, 2 with SSE2, fixed at compile time by the target).
 // The same formulas in the same order as the scalar reference; only the small-angle branches
 // are taken for the whole batch: `series_ok` says whether every beam of the batch lies inside
-// them, and the caller falls back to the scalar kernel when one does not (large bending or twist
-// angles: only where beams never break, in verification runs).
+// them, and the caller falls back to the scalar kernel when one does not (bending or twist
+// angles above ≈ 5.7°: with breaking off, in verification runs, or with Θ_th set above that).
 #include <cstddef>
 #include <cstdint>
 
@@ -16,8 +16,8 @@
 namespace rockdem::simd {
 
 static_assert(kWidth <= kBeamPadding, "beam columns are padded for batches of at most 8");
-static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double),
-              "particle arrays are gathered as plain doubles");
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
+              "particle arrays are loaded as plain doubles");
 
 struct V3 {
     Batch x, y, z;

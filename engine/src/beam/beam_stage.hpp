@@ -24,7 +24,7 @@ struct BeamLaneOutput {
     std::vector<PendingBreak> breaks;
     double energy = 0;  ///< Σ U of the lane's intact beams (only when asked for)
     /// Beams of batches that the batched path handed to the scalar kernel because a beam left
-    /// the small-angle series (large rotations, only with breaking off).
+    /// the small-angle series (angles above ≈ 5.7°: with breaking off, or a Θ_th above that).
     int64_t fallback_beams = 0;
     /// When set: f_break = (ε_eff/ε_th)² + max Θ/Θ_th of every beam the lane evaluates, by slot
     /// (diagnostics and the comparison of the two kernels; size ≥ BeamSet::size()).

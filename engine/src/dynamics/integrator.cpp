@@ -115,9 +115,10 @@ bool turn_batch(ParticleState& s, std::size_t p, double dt) {
 void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
     const std::size_t n = s.size();
     const double h = 0.5 * dt;
-    // Blocks of 256 particles (a fixed partition, so each particle's path and result do not
-    // depend on the thread count): kicked and drifted in one contiguous pass, then turned in
-    // batches of W while their ω are still in L1; the last n mod W particles by the reference.
+    // Blocks of kBlock particles (a fixed partition, so each particle's path and result do not
+    // depend on the thread count): kicked, then drifted, in flat passes over their components,
+    // then turned in batches of W while their ω are still in L1; the turn of the last n mod W
+    // particles, and of a batch with a fast spin, by the reference.
     static_assert(kBlock % kWidth == 0);
     const int64_t blocks = static_cast<int64_t>((n + kBlock - 1) / kBlock);
 #pragma omp parallel for num_threads(lanes) schedule(static)

@@ -14,11 +14,10 @@
 
 namespace rockdem {
 
-/// Steps 1–2 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T, x += Δt v, q ← exp(ωΔt) ⊗ q (renormalised),
-/// and R(q) refreshed for the force loop.
+/// Steps 1–2 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T, x += Δt v, q ← exp(ωΔt) ⊗ q (renormalised).
 void half_kick_and_drift(ParticleState& s, double dt, int lanes);
 
-/// Whether the drift also turns the orientations (loading) or leaves q and R(q) alone (deposition).
+/// Whether the drift also turns the orientations (loading) or leaves q alone (deposition).
 enum class Orientations { track, ignore };
 
 /// Steps 1–2 for the particles `ids` only (any order, no duplicates), on one thread.

@@ -1,8 +1,8 @@
 #pragma once
 // Unit quaternions (body → lab) and 3×3 rotation matrices for the particle orientations of
-// docs/model.md §5.2/§5.3. The hot loops never touch a quaternion directly: the integrator turns
-// each particle's q into its rotation matrix once per step and the beam kernel multiplies the
-// frozen body-frame vectors by it (9 mul + 6 add instead of two quaternion products).
+// docs/model.md §5.2/§5.3. Particles carry q alone; the beam kernels build R(q) for each beam end
+// (21 flops) and multiply the frozen body-frame vectors by it (9 mul + 6 add each instead of two
+// quaternion products).
 #include <cmath>
 
 #include "rockdem/vec3.hpp"

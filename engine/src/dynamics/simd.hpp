@@ -60,8 +60,9 @@ inline void load_columns(const double* base, int stride, const int32_t* ids, Bat
 
 #if XSIMD_WITH_AVX512F && defined(__AVX512VL__)
 // With AVX-512 the rows are loaded whole (one 4-double load each, masked to C doubles so a
-// last Vec3 does not read past its array) and transposed in registers: 8 loads and 7–8
-// shuffles instead of C gathers, which are microcoded and several times slower.
+// last Vec3 does not read past its array) and transposed in registers: 8 loads and 11–12
+// shuffles (4 inserts, 4 unpacks, 3–4 two-source permutes) instead of C gathers, which are
+// microcoded and measured several times slower (docs/performance.md).
 template <int C>
 inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]) {
     static_assert(C == 3 || C == 4);

@@ -202,24 +202,35 @@ TEST_CASE("batched beam kernel falls back to the reference for large rotations",
     CHECK(fallback < static_cast<int64_t>(beams.size()));
 }
 
-TEST_CASE("beam columns keep every field of a beam through swap-removal", "[beam]") {
+TEST_CASE("beam columns keep every field of a beam through swap-removal, for both beam theories", "[beam]") {
     const Sample sample = peer_sample();
     ParticleState p = make_particle_state(sample, 1.0);
-    BeamSet beams(sample, p, BeamParams{});
-    std::vector<BeamRecord> before(beams.active().begin(), beams.active().end());
-    std::vector<int32_t> gone = {0, 5, static_cast<int32_t>(beams.size()) - 1};
-    beams.remove(gone);
-    // Every remaining beam is found with all its fields intact, under its bond id.
-    for (const BeamRecord& r : beams.active()) {
-        const auto it = std::find_if(before.begin(), before.end(), [&](const BeamRecord& b) { return b.bond == r.bond; });
-        REQUIRE(it != before.end());
-        CHECK(it->i == r.i);
-        CHECK(it->j == r.j);
-        CHECK(it->L0 == r.L0);
-        CHECK(it->k.kb2 == r.k.kb2);
-        CHECK(it->frame.b_j.z == r.frame.b_j.z);
-        CHECK(it->clamped_end == r.clamped_end);
+    for (const bool timoshenko : {false, true}) {
+        INFO((timoshenko ? "Timoshenko" : "Euler-Bernoulli"));
+        BeamParams params;
+        params.theory = timoshenko ? BeamTheory::timoshenko : BeamTheory::euler_bernoulli;
+        BeamSet beams(sample, p, params);
+        std::vector<BeamRecord> before(beams.active().begin(), beams.active().end());
+        std::vector<int32_t> gone = {0, 5, static_cast<int32_t>(beams.size()) - 1};
+        beams.remove(gone);
+        // Every remaining beam is found with all its fields intact, under its bond id.
+        for (const BeamRecord& r : beams.active()) {
+            const auto it =
+                std::find_if(before.begin(), before.end(), [&](const BeamRecord& b) { return b.bond == r.bond; });
+            REQUIRE(it != before.end());
+            CHECK(it->i == r.i);
+            CHECK(it->j == r.j);
+            CHECK(it->L0 == r.L0);
+            CHECK(it->k.k_a == r.k.k_a);
+            CHECK(it->k.kb4 == r.k.kb4);
+            CHECK(it->k.kb2 == r.k.kb2);
+            CHECK(it->k.ks6 == r.k.ks6);
+            CHECK(it->k.k_t == r.k.k_t);
+            CHECK(norm(it->frame.a_i - r.frame.a_i) == 0);
+            CHECK(norm(it->frame.b_i - r.frame.b_i) == 0);
+            CHECK(it->clamped_end == r.clamped_end);
+        }
+        CHECK(beams.size() == before.size() - 3);
+        for (const int32_t s : {0, 5}) CHECK_FALSE(beams.intact(before[static_cast<std::size_t>(s)].bond));
     }
-    CHECK(beams.size() == before.size() - 3);
-    for (const int32_t s : {0, 5}) CHECK_FALSE(beams.intact(before[static_cast<std::size_t>(s)].bond));
 }

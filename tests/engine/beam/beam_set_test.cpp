@@ -110,14 +110,12 @@ TEST_CASE("a beam set holds the closed-form bending stiffnesses 4EI/L0, 2EI/L0, 
             CHECK(got.k_a == Approx(E * A / L0).epsilon(1e-14));
             CHECK(got.k_t == Approx(G * 2 * I / L0).epsilon(1e-14));
             if (timoshenko) CHECK(phi > 0.05);  // the two theories are told apart
-            // The frame: axis along the bonding chord, a unit normal across it, in both ends alike.
+            // The frame: axis along the bonding chord, a unit normal across it.
             const BeamFrame f = beams.frame(k);
             const Vec3 n0 = (p.x[beams.j(k)] - p.x[beams.i(k)]) / norm(p.x[beams.j(k)] - p.x[beams.i(k)]);
             CHECK(norm(f.a_i - n0) < 1e-15);
-            CHECK(norm(f.a_j - n0) < 1e-15);
             CHECK(std::fabs(dot(f.b_i, n0)) < 1e-15);
             CHECK(norm(f.b_i) == Approx(1).epsilon(1e-15));
-            CHECK(norm(f.b_j - f.b_i) == 0);
         }
     }
 }

@@ -1,7 +1,8 @@
 // The batched first half of velocity Verlet (half_kick_and_drift) against §5.3 written out with
 // the scalar pieces of quaternion.hpp, particle by particle: free particles agree to round-off,
-// clamped ones are left untouched bit for bit, a particle count that is not a multiple of the
-// batch width and a fast-spinning particle (outside exp_map's series) are covered.
+// clamped ones are left untouched bit for bit, particle counts that are not a multiple of the
+// batch width or of the 256-particle block (one block and three, on two threads) and a
+// fast-spinning particle in each block (outside exp_map's series) are covered.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,7 +14,8 @@
 using namespace rockdem;
 
 TEST_CASE("batched kick and drift matches the scalar formulas of 5.3", "[dynamics][simd]") {
-    const std::size_t n = 61;
+    const std::size_t n = GENERATE(61, 701);
+    INFO(n << " particles");
     ParticleState s;
     std::mt19937_64 rng(3);
     std::normal_distribution<double> g;
@@ -35,7 +37,7 @@ TEST_CASE("batched kick and drift matches the scalar formulas of 5.3", "[dynamic
         s.inv_inertia.push_back(1 / I);
         s.kind.push_back(p % 7 == 3 ? ParticleKind::top_clamp : ParticleKind::free);
     }
-    s.w[20] = {3, -2, 1};  // |ω|Δt ≈ 0.37: the general exp_map
+    for (std::size_t p = 20; p < n; p += 256) s.w[p] = {3, -2, 1};  // |ω|Δt ≈ 0.37: the general exp_map
     const double dt = 0.1, h = 0.05;
     const ParticleState before = s;
     half_kick_and_drift(s, dt, 2);
