@@ -1,6 +1,7 @@
 #include "loading/contact_stage.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <memory>
 
@@ -36,6 +37,20 @@ void ContactStage::update_neighbors(const ParticleState& p) {
 void ContactStage::rebuild(const ParticleState& p, std::span<const int32_t> window, std::span<const uint8_t> awake) {
     list_.rebuild(p.x, p.radius, window, awake);
     refresh_pair_data(p);
+    refresh_distance_test();
+}
+
+void ContactStage::refresh_distance_test() {
+    reach2_.resize(data_.size());
+    spring_set_.resize(data_.size());
+    for (std::size_t k = 0; k < data_.size(); ++k) {
+        const PairData& d = data_[k];
+        const double reach = d.c.r_i + d.c.r_j - d.xi0;
+        reach2_[k] = reach * reach;
+        // Bits, not values: a spring of −0 is not the +0 an erase writes.
+        const auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+        spring_set_[k] = (bits(d.spring.x) | bits(d.spring.y) | bits(d.spring.z)) != 0;
+    }
 }
 
 void ContactStage::refresh_pair_data(const ParticleState& p) {
@@ -135,91 +150,113 @@ void ContactStage::forces(ParticleState& p, ForceBuffers& buffers) {
     for (int lane = 0; lane < lanes; ++lane) forces_lane(p, buffers, lane);
 }
 
-void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> awake, std::span<uint8_t> touching,
-                                     double rolling_friction) {
-    // Three passes: the scalar distance test sorts out the listed pairs that do not touch
-    // (more than half of them at the deposition's skin); the touching ones go through the
-    // batched kernel W at a time; their forces are then added in pair order, as before.
+void ContactStage::collect_touching(const ParticleState& p, std::span<const uint8_t> awake, std::size_t begin,
+                                    std::size_t end) {
+    // Reads the compact reach² and spring flags only: the 80-byte pair data of a pair that
+    // does not touch stay out of the caches.
     const auto pairs = list_.pairs();
-    hits_.clear();
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
         const int32_t i = pairs[k].i, j = pairs[k].j;
         if (!awake[i] && !awake[j]) continue;
-        PairData& d = data_[k];
         const double dist2 = norm2(p.x[j] - p.x[i]);
-        const double reach = d.c.r_i + d.c.r_j - d.xi0;
-        if (dist2 >= reach * reach || dist2 == 0.0) {
-            d.spring = Vec3{};  // the contact opened: erase its history
+        if (dist2 >= reach2_[k] || dist2 == 0.0) {
+            if (spring_set_[k]) {  // the contact opened: erase its history
+                data_[k].spring = Vec3{};
+                spring_set_[k] = 0;
+            }
             continue;
         }
         hits_.push_back(static_cast<int32_t>(k));
     }
-    if (hits_.empty()) return;
+}
+
+void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching, const int32_t* hits,
+                                  std::size_t lanes, double rolling_friction) {
     using simd::kWidth;
     static_assert(sizeof(PairData) == 10 * sizeof(double), "pair data are gathered as 10 doubles");
     static_assert(offsetof(PairData, spring) == 7 * sizeof(double));
+    const auto pairs = list_.pairs();
     const double* pd = &data_.data()->c.k_n;
-    const std::size_t n_hits = hits_.size();
-    for (std::size_t b = 0; b < n_hits; b += kWidth) {
-        const std::size_t lanes = std::min(kWidth, n_hits - b);
-        // A short last batch repeats its last pair in the spare lanes (computed, not used).
-        alignas(64) int32_t ki[kWidth], ii[kWidth], jj[kWidth];
-        for (std::size_t l = 0; l < kWidth; ++l) {
-            const int32_t k = hits_[b + std::min(l, lanes - 1)];
-            ki[l] = 10 * k;
-            ii[l] = 3 * pairs[k].i;
-            jj[l] = 3 * pairs[k].j;
-        }
-        const simd::Offsets ok = simd::load_offsets(ki), oi = simd::load_offsets(ii), oj = simd::load_offsets(jj);
-        contact::PairLanes in;
-        in.k_n = simd::gather(pd + 0, ok);
-        in.damping = simd::gather(pd + 1, ok);
-        in.k_t = simd::gather(pd + 2, ok);
-        in.friction = simd::gather(pd + 3, ok);
-        in.r_i = simd::gather(pd + 4, ok);
-        in.r_j = simd::gather(pd + 5, ok);
-        in.reach = in.r_i + in.r_j - simd::gather(pd + 6, ok);
-        const double *x = &p.x.data()->x, *v = &p.v.data()->x, *w = &p.w.data()->x;
-        for (int c = 0; c < 3; ++c) {
-            in.d[c] = simd::gather(x + c, oj) - simd::gather(x + c, oi);
-            in.dv[c] = simd::gather(v + c, oj) - simd::gather(v + c, oi);
-            in.w_i[c] = simd::gather(w + c, oi);
-            in.w_j[c] = simd::gather(w + c, oj);
-            in.spring[c] = simd::gather(pd + 7 + c, ok);
-        }
-        const contact::ContactLanes out = contact::sphere_sphere_contact_batch(in, dt_);
-        alignas(64) double o[13][kWidth];
-        for (int c = 0; c < 3; ++c) {
-            out.force_on_j[c].store_aligned(o[c]);
-            out.torque_i[c].store_aligned(o[3 + c]);
-            out.torque_j[c].store_aligned(o[6 + c]);
-            out.spring[c].store_aligned(o[9 + c]);
-        }
-        out.normal_force.store_aligned(o[12]);
-        for (std::size_t l = 0; l < lanes; ++l) {
-            const int32_t k = hits_[b + l];
-            const int32_t i = pairs[k].i, j = pairs[k].j;
-            data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
-            const Vec3 f{o[0][l], o[1][l], o[2][l]};
-            Vec3 t_i{o[3][l], o[4][l], o[5][l]}, t_j{o[6][l], o[7][l], o[8][l]};
-            if (rolling_friction > 0) {
-                const double f_n = o[12][l];
-                const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-                // Below ω_reg the torque could flip ω_rel within one step (hertz_mindlin.hpp).
-                const double w_reg = std::max(
-                    rolling_friction * r_eff * f_n * dt_ * std::max(p.inv_inertia[i], p.inv_inertia[j]), 1e-300);
-                const Vec3 roll = contact::rolling_resistance_torque(rolling_friction, r_eff, f_n, p.w[j] - p.w[i], w_reg);
-                t_j += roll;
-                t_i -= roll;
-            }
-            p.f[i] -= f;
-            p.f[j] += f;
-            p.t[i] += t_i;
-            p.t[j] += t_j;
-            touching[i] = 1;
-            touching[j] = 1;
-        }
+    // A short batch repeats its last pair in the spare lanes (computed, not used).
+    alignas(64) int32_t ki[kWidth], ii[kWidth], jj[kWidth];
+    for (std::size_t l = 0; l < kWidth; ++l) {
+        const int32_t k = hits[std::min(l, lanes - 1)];
+        ki[l] = 10 * k;
+        ii[l] = 3 * pairs[k].i;
+        jj[l] = 3 * pairs[k].j;
     }
+    const simd::Offsets ok = simd::load_offsets(ki), oi = simd::load_offsets(ii), oj = simd::load_offsets(jj);
+    contact::PairLanes in;
+    in.k_n = simd::gather(pd + 0, ok);
+    in.damping = simd::gather(pd + 1, ok);
+    in.k_t = simd::gather(pd + 2, ok);
+    in.friction = simd::gather(pd + 3, ok);
+    in.r_i = simd::gather(pd + 4, ok);
+    in.r_j = simd::gather(pd + 5, ok);
+    in.reach = in.r_i + in.r_j - simd::gather(pd + 6, ok);
+    const double *x = &p.x.data()->x, *v = &p.v.data()->x, *w = &p.w.data()->x;
+    for (int c = 0; c < 3; ++c) {
+        in.d[c] = simd::gather(x + c, oj) - simd::gather(x + c, oi);
+        in.dv[c] = simd::gather(v + c, oj) - simd::gather(v + c, oi);
+        in.w_i[c] = simd::gather(w + c, oi);
+        in.w_j[c] = simd::gather(w + c, oj);
+        in.spring[c] = simd::gather(pd + 7 + c, ok);
+    }
+    const contact::ContactLanes out = contact::sphere_sphere_contact_batch(in, dt_);
+    alignas(64) double o[13][kWidth];
+    for (int c = 0; c < 3; ++c) {
+        out.force_on_j[c].store_aligned(o[c]);
+        out.torque_i[c].store_aligned(o[3 + c]);
+        out.torque_j[c].store_aligned(o[6 + c]);
+        out.spring[c].store_aligned(o[9 + c]);
+    }
+    out.normal_force.store_aligned(o[12]);
+    for (std::size_t l = 0; l < lanes; ++l) {
+        const int32_t k = hits[l];
+        const int32_t i = pairs[k].i, j = pairs[k].j;
+        data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
+        spring_set_[k] = 1;
+        const Vec3 f{o[0][l], o[1][l], o[2][l]};
+        Vec3 t_i{o[3][l], o[4][l], o[5][l]}, t_j{o[6][l], o[7][l], o[8][l]};
+        if (rolling_friction > 0) {
+            const double f_n = o[12][l];
+            const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+            // Below ω_reg the torque could flip ω_rel within one step (hertz_mindlin.hpp).
+            const double w_reg = std::max(
+                rolling_friction * r_eff * f_n * dt_ * std::max(p.inv_inertia[i], p.inv_inertia[j]), 1e-300);
+            const Vec3 roll = contact::rolling_resistance_torque(rolling_friction, r_eff, f_n, p.w[j] - p.w[i], w_reg);
+            t_j += roll;
+            t_i -= roll;
+        }
+        p.f[i] -= f;
+        p.f[j] += f;
+        p.t[i] += t_i;
+        p.t[j] += t_j;
+        touching[i] = 1;
+        touching[j] = 1;
+    }
+}
+
+void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> awake, std::span<uint8_t> touching,
+                                     double rolling_friction) {
+    // The scalar distance test sorts out the listed pairs that do not touch (more than half of
+    // them at the deposition's skin); the touching ones go through the batched kernel W at a
+    // time and their forces are added in pair order. Chunk by chunk of the list, so that a
+    // batch finds its pairs' data still in L1 where the test left them; fewer than W touching
+    // pairs left at the end of a chunk wait for the next one (each lane is computed on its own,
+    // so the grouping does not change a bit).
+    using simd::kWidth;
+    constexpr std::size_t kChunk = 256;
+    const std::size_t n_pairs = list_.pairs().size();
+    if (reach2_.size() != n_pairs) refresh_distance_test();  // the list came from update_neighbors
+    hits_.clear();
+    std::size_t done = 0;
+    for (std::size_t begin = 0; begin < n_pairs; begin += kChunk) {
+        collect_touching(p, awake, begin, std::min(n_pairs, begin + kChunk));
+        for (; hits_.size() - done >= kWidth; done += kWidth)
+            touching_batch(p, touching, hits_.data() + done, kWidth, rolling_friction);
+    }
+    if (done < hits_.size()) touching_batch(p, touching, hits_.data() + done, hits_.size() - done, rolling_friction);
 }
 
 }  // namespace rockdem

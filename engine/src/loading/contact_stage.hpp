@@ -83,12 +83,27 @@ private:
     void visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
                         OnContact&& on_contact);
 
+    /// Deposition, after a rebuild: reach2_ and spring_set_ from the pair data.
+    void refresh_distance_test();
+    /// Deposition: appends to hits_ the pairs of [begin, end) that touch (a member awake) and
+    /// erases the springs of those that do not.
+    void collect_touching(const ParticleState& particles, std::span<const uint8_t> awake, std::size_t begin,
+                          std::size_t end);
+    /// Deposition: the batched kernel for the `lanes` ≤ W touching pairs `hits`, their forces
+    /// added in order.
+    void touching_batch(ParticleState& particles, std::span<uint8_t> touching, const int32_t* hits,
+                        std::size_t lanes, double rolling_friction);
+
     const BeamSet* beams_;  ///< null during deposition
     ContactParams params_;
     double dt_;
     VerletList list_;
     std::vector<PairData> data_;
     std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)
+    /// Deposition, parallel to the pairs: (R_i + R_j − ξ0)², the distance test's bound, and
+    /// whether the spring may be non-zero (clear: it is +0, nothing to erase).
+    std::vector<double> reach2_;
+    std::vector<uint8_t> spring_set_;
 };
 
 }  // namespace rockdem
