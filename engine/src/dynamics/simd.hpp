@@ -71,6 +71,55 @@ inline Batch gather(const double* base, const Offsets& o) {
 }
 #endif
 
+/// Transposing loads: lane l of out[c] = base[offset_l + c] for the W `offsets` (in doubles),
+/// the same values as the gathers at base + c. For records of 3 (Vec3) or 8 doubles stored one
+/// after another: W loads of a record and a transpose in registers, which on AVX-512 is cheaper
+/// than one gather per component. The 3-record load reads nothing past the record.
+#if XSIMD_WITH_AVX512F
+inline void load_records3(const double* base, const int32_t* offsets, Batch out[3]) {
+    __m512d z[4];
+    for (int l = 0; l < 4; ++l)
+        z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_maskz_loadu_pd(0x7, base + offsets[l])),
+                                  _mm256_maskz_loadu_pd(0x7, base + offsets[l + 4]), 1);
+    // z[l] = r_l | r_{l+4}; unpacks pair the lanes, the permutes put the four pairs in order.
+    const __m512d t0 = _mm512_unpacklo_pd(z[0], z[1]), t1 = _mm512_unpackhi_pd(z[0], z[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(z[2], z[3]), t3 = _mm512_unpackhi_pd(z[2], z[3]);
+    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    out[0] = _mm512_permutex2var_pd(t0, even, t2);
+    out[1] = _mm512_permutex2var_pd(t1, even, t3);
+    out[2] = _mm512_permutex2var_pd(t0, odd, t2);
+}
+inline void load_records8(const double* base, const int32_t* offsets, Batch out[8]) {
+    __m512d r[8], t[8], u[8];
+    for (int l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(base + offsets[l]);
+    for (int l = 0; l < 8; l += 2) {
+        t[l] = _mm512_unpacklo_pd(r[l], r[l + 1]);
+        t[l + 1] = _mm512_unpackhi_pd(r[l], r[l + 1]);
+    }
+    for (int h = 0; h < 8; h += 4) {
+        u[h] = _mm512_shuffle_f64x2(t[h], t[h + 2], 0x88);
+        u[h + 1] = _mm512_shuffle_f64x2(t[h], t[h + 2], 0xdd);
+        u[h + 2] = _mm512_shuffle_f64x2(t[h + 1], t[h + 3], 0x88);
+        u[h + 3] = _mm512_shuffle_f64x2(t[h + 1], t[h + 3], 0xdd);
+    }
+    // u[0..3] hold columns {0,4}, {2,6}, {1,5}, {3,7} of records 0–3, u[4..7] those of 4–7.
+    constexpr int column[4][2] = {{0, 4}, {2, 6}, {1, 5}, {3, 7}};
+    for (int q = 0; q < 4; ++q) {
+        out[column[q][0]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0x88);
+        out[column[q][1]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0xdd);
+    }
+}
+#else
+inline void load_records3(const double* base, const int32_t* offsets, Batch out[3]) {
+    const Offsets o = load_offsets(offsets);
+    for (int c = 0; c < 3; ++c) out[c] = gather(base + c, o);
+}
+inline void load_records8(const double* base, const int32_t* offsets, Batch out[8]) {
+    const Offsets o = load_offsets(offsets);
+    for (int c = 0; c < 8; ++c) out[c] = gather(base + c, o);
+}
+#endif
+
 /// W particle ids as offsets into arrays of Vec3 (3 p), of Quat (4 p) and of Mat3 (9 p).
 struct GatherIndex {
     Offsets v3, q4, m9;

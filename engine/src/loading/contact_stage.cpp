@@ -185,22 +185,32 @@ void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching,
         ii[l] = 3 * pairs[k].i;
         jj[l] = 3 * pairs[k].j;
     }
-    const simd::Offsets ok = simd::load_offsets(ki), oi = simd::load_offsets(ii), oj = simd::load_offsets(jj);
+    // The first 8 doubles of a pair's data (coefficients, ξ0, s_x) and the particles' x, v, ω
+    // by transposing loads; s_y, s_z by gathers.
+    simd::Batch c[8];
+    simd::load_records8(pd, ki, c);
     contact::PairLanes in;
-    in.k_n = simd::gather(pd + 0, ok);
-    in.damping = simd::gather(pd + 1, ok);
-    in.k_t = simd::gather(pd + 2, ok);
-    in.friction = simd::gather(pd + 3, ok);
-    in.r_i = simd::gather(pd + 4, ok);
-    in.r_j = simd::gather(pd + 5, ok);
-    in.reach = in.r_i + in.r_j - simd::gather(pd + 6, ok);
-    const double *x = &p.x.data()->x, *v = &p.v.data()->x, *w = &p.w.data()->x;
-    for (int c = 0; c < 3; ++c) {
-        in.d[c] = simd::gather(x + c, oj) - simd::gather(x + c, oi);
-        in.dv[c] = simd::gather(v + c, oj) - simd::gather(v + c, oi);
-        in.w_i[c] = simd::gather(w + c, oi);
-        in.w_j[c] = simd::gather(w + c, oj);
-        in.spring[c] = simd::gather(pd + 7 + c, ok);
+    in.k_n = c[0];
+    in.damping = c[1];
+    in.k_t = c[2];
+    in.friction = c[3];
+    in.r_i = c[4];
+    in.r_j = c[5];
+    in.reach = in.r_i + in.r_j - c[6];
+    const simd::Offsets ok = simd::load_offsets(ki);
+    in.spring[0] = c[7];
+    in.spring[1] = simd::gather(pd + 8, ok);
+    in.spring[2] = simd::gather(pd + 9, ok);
+    simd::Batch x_i[3], x_j[3], v_i[3], v_j[3];
+    simd::load_records3(&p.x.data()->x, ii, x_i);
+    simd::load_records3(&p.x.data()->x, jj, x_j);
+    simd::load_records3(&p.v.data()->x, ii, v_i);
+    simd::load_records3(&p.v.data()->x, jj, v_j);
+    simd::load_records3(&p.w.data()->x, ii, in.w_i);
+    simd::load_records3(&p.w.data()->x, jj, in.w_j);
+    for (int k = 0; k < 3; ++k) {
+        in.d[k] = x_j[k] - x_i[k];
+        in.dv[k] = v_j[k] - v_i[k];
     }
     const contact::ContactLanes out = contact::sphere_sphere_contact_batch(in, dt_);
     alignas(64) double o[13][kWidth];

@@ -1,10 +1,12 @@
 // The deposition path runs on the loading engine's parts (sample/deposition.hpp): one particle
 // state, the velocity-Verlet integrator and the Hertz–Mindlin contact stage of the loading phase.
 // A head-on collision of two spheres stepped by Deposition::step (gravity off, no drag) must
-// last the closed-form Hertz contact time and, without damping, return the impact speed.
+// last the closed-form Hertz contact time and, without damping, return the impact speed; a pair
+// that parted and meets again starts with a fresh tangential spring.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
 #include "sample/deposition.hpp"
 
@@ -99,4 +101,54 @@ TEST_CASE("deposition contacts: damping A makes the collision inelastic", "[engi
     CHECK(weak.restitution < 0.99);
     CHECK(strong.restitution < weak.restitution);
     CHECK(strong.restitution > 0);
+}
+
+TEST_CASE("deposition contacts: a pair that separated meets again with a fresh tangential spring",
+          "[engine][sample][deposition][contact]") {
+    // An oblique, frictional collision, run twice from the same state: the second must repeat
+    // the first bit for bit, which it does only if the spring was erased when the pair parted.
+    // Undamped, so that the normal force (and with it the Coulomb limit on the spring) stays
+    // positive up to the parting step: the spring left behind is not zero.
+    SampleParams sp;
+    sp.particles = 500;
+    sp.deposition.drag = 0;
+    ContactParams c;
+    c.youngs_modulus = 1;
+    c.damping = 0;
+    DepositionControls ctl;
+    ctl.dt = 0.05;
+    Deposition d(sp, c, 1, ctl);
+    d.set_gravity(false);
+    const double r1 = 5, r2 = 3, z = 0.5 * sp.height();
+    const int32_t a = d.place_sphere({-r1 - 0.01, -1.0, z}, r1);
+    const int32_t b = d.place_sphere({r2 + 0.01, 1.0, z}, r2);
+    ParticleState& p = d.particles();
+    const Vec3 x_a = p.x[a], x_b = p.x[b];
+    auto collide_once = [&] {
+        p.x[a] = x_a;
+        p.x[b] = x_b;
+        p.v[a] = {1e-3, 2e-4, 0};
+        p.v[b] = {-2e-3, -4e-4, 0};
+        p.w[a] = p.w[b] = Vec3{};
+        bool touched = false;
+        for (int step = 0; step < 200000; ++step) {
+            d.step();
+            const bool overlap = norm(p.x[b] - p.x[a]) < r1 + r2;
+            touched = touched || overlap;
+            if (touched && !overlap) {
+                for (int k = 0; k < 10; ++k) d.step();
+                return std::vector<double>{p.v[a].x, p.v[a].y, p.v[b].x, p.v[b].y, p.w[a].z, p.w[b].z};
+            }
+        }
+        FAIL("the collision did not end");
+        return std::vector<double>{};
+    };
+    const std::vector<double> first = collide_once();
+    const std::vector<double> second = collide_once();
+    REQUIRE(first.size() == 6);
+    CHECK(first[4] != 0.0);  // the contact was frictional: the spring carried a force
+    for (std::size_t k = 0; k < first.size(); ++k) {
+        INFO("component " << k);
+        CHECK(second[k] == first[k]);
+    }
 }
