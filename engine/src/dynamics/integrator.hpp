@@ -7,7 +7,6 @@
 // Sample preparation (docs/model.md §2.2) runs the same integrator over the awake spheres only
 // (the `ids` overloads) and without orientations: bonding resets them to identity (§2.3), so
 // tracking q during the fall would cost an exponential map per sphere and step for nothing.
-#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -33,25 +32,6 @@ int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step
 /// Step 5 for the particles `ids` only, with the same probe; returns the first bad id in `ids`
 /// order, or −1.
 int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> ids, double max_step = 1e300);
-
-/// Step 5 for one particle at a time, with the probe of second_half_kick: for loops that do
-/// other per-particle work around the kick in the same pass (the deposition's drag and sleep).
-/// kick(s, p) returns true when p is bad afterwards.
-struct HalfKickProbe {
-    double h, v_max2, w_max2;
-    HalfKickProbe(double dt, double max_step)
-        : h(0.5 * dt), v_max2((max_step / dt) * (max_step / dt)), w_max2(1 / (dt * dt)) {}
-    bool operator()(ParticleState& s, std::size_t p) const {
-        if (s.kind[p] == ParticleKind::free) {
-            s.v[p] += s.f[p] * (h * s.inv_mass[p]);
-            s.w[p] += s.t[p] * (h * s.inv_inertia[p]);
-        }
-        // One sum of everything that can go bad: NaN/Inf anywhere makes it non-finite.
-        const double probe =
-            s.x[p].x + s.x[p].y + s.x[p].z + s.v[p].x + s.v[p].y + s.v[p].z + s.w[p].x + s.w[p].y + s.w[p].z;
-        return !std::isfinite(probe) || norm2(s.v[p]) > v_max2 || norm2(s.w[p]) > w_max2;
-    }
-};
 
 /// second_half_kick on particles [begin, end) only, with the lane reduction of `buffers` fused in
 /// front (one pass over the particle arrays instead of two). Call from one thread per range.

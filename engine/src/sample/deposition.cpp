@@ -281,104 +281,107 @@ void Deposition::rebuild_neighbors() {
     contacts_stage_->rebuild(p, window_, awake_);
 }
 
-void Deposition::gravity_and_walls() {
-    // One pass over the awake spheres: each sphere's force starts at its weight and takes its
-    // wall contacts, as the separate loops added them (the same sums, in the same order).
+void Deposition::clear_forces() {
     const double g = gravity_on_ ? sample_.deposition.gravity : 0.0;
     ParticleState& p = particles_;
     for (const int32_t i : active_) {
         p.f[i] = Vec3{0, 0, -p.mass[i] * g};
         p.t[i] = Vec3{};
         touching_[i] = 0;
-        wall_contacts(i);
     }
 }
 
-void Deposition::wall_contacts(int32_t i) {
-    ParticleState& p = particles_;
-    const double r = p.radius[i];
-    const Vec3& x = p.x[i];
-    const double xi_floor = r - x.z;
-    const double rho2 = x.x * x.x + x.y * x.y, reach = wall_radius_ - r;
-    if (xi_floor <= 0 && rho2 <= reach * reach) {  // touches neither (most spheres): no sqrt
-        floor_spring_[i] = Vec3{};
-        wall_spring_[i] = Vec3{};
-        return;
-    }
+void Deposition::wall_forces() {
     const double mu_r = sample_.deposition.rolling_friction;
-    const double rho = std::sqrt(rho2);
-    const double xi_wall = rho + r - wall_radius_;
-    const contact::PairCoefficients& wc = wall_coefficients_[i];
-    auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
-        contact::ContactForce cf;
-        if (!contact::sphere_wall_contact(wc, xi, normal, p.v[i], p.w[i], dt_, spring, cf)) return;
-        touching_[i] = 1;
-        p.f[i] += cf.force_on_j;
-        p.t[i] += cf.torque_i;
-        if (mu_r > 0) {
-            const double w_reg = std::max(mu_r * r * cf.normal_force * dt_ * p.inv_inertia[i], 1e-300);
-            p.t[i] += contact::rolling_resistance_torque(mu_r, r, cf.normal_force, p.w[i], w_reg);
+    ParticleState& p = particles_;
+    for (const int32_t i : active_) {
+        const double r = p.radius[i];
+        const Vec3& x = p.x[i];
+        const double xi_floor = r - x.z;
+        const double rho2 = x.x * x.x + x.y * x.y, reach = wall_radius_ - r;
+        if (xi_floor <= 0 && rho2 <= reach * reach) {  // touches neither (most spheres): no sqrt
+            floor_spring_[i] = Vec3{};
+            wall_spring_[i] = Vec3{};
+            continue;
         }
-    };
-    apply(xi_floor, Vec3{0, 0, -1}, floor_spring_[i]);
-    if (rho > 0) apply(xi_wall, Vec3{x.x / rho, x.y / rho, 0}, wall_spring_[i]);
+        const double rho = std::sqrt(rho2);
+        const double xi_wall = rho + r - wall_radius_;
+        const contact::PairCoefficients& wc = wall_coefficients_[i];
+        auto apply = [&](double xi, const Vec3& normal, Vec3& spring) {
+            contact::ContactForce cf;
+            if (!contact::sphere_wall_contact(wc, xi, normal, p.v[i], p.w[i], dt_, spring, cf)) return;
+            touching_[i] = 1;
+            p.f[i] += cf.force_on_j;
+            p.t[i] += cf.torque_i;
+            if (mu_r > 0) {
+                const double w_reg = std::max(mu_r * r * cf.normal_force * dt_ * p.inv_inertia[i], 1e-300);
+                p.t[i] += contact::rolling_resistance_torque(mu_r, r, cf.normal_force, p.w[i], w_reg);
+            }
+        };
+        apply(xi_floor, Vec3{0, 0, -1}, floor_spring_[i]);
+        if (rho > 0) apply(xi_wall, Vec3{x.x / rho, x.y / rho, 0}, wall_spring_[i]);
+    }
 }
 
 void Deposition::contact_forces() {
     contacts_stage_->deposition_forces(particles_, awake_, touching_, sample_.deposition.rolling_friction);
 }
 
-void Deposition::drag_kick_and_sleep() {
-    // One pass over the awake spheres: drag, the second half-kick and the sleep test of a sphere
-    // depend on that sphere alone, so doing them sphere by sphere gives the bits of three loops.
+void Deposition::add_drag() {
     // The drag γ_g acts on spheres in contact only: free fall stays ballistic. A global drag
     // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
     // while the seed's grains lose their energy in collisions (§2.1).
     const double drag = sample_.deposition.drag;
-    // A sphere crossing R_max in one step has blown up (the fastest impact moves ~1e-2 R_min).
-    const HalfKickProbe kick(dt_, r_max_);
-    const double depth = z_top_ - ctl_.sleep_depth_in_rmax * r_max_;
-    const double v2 = ctl_.sleep_speed * ctl_.sleep_speed;
     ParticleState& p = particles_;
-    int64_t bad = -1;
-    bool fell_asleep = false;
     for (const int32_t i : active_) {
-        if (touching_[i]) {
-            p.f[i] -= (drag * p.mass[i]) * p.v[i];
-            p.t[i] -= (drag * p.inertia[i]) * p.w[i];
-            landed_[i] = 1;
-        }
-        if (kick(p, i) && bad < 0) bad = i;
-        if (sleeping_enabled_) fell_asleep |= sleep_test(i, depth, v2);
+        if (!touching_[i]) continue;
+        p.f[i] -= (drag * p.mass[i]) * p.v[i];
+        p.t[i] -= (drag * p.inertia[i]) * p.w[i];
+        landed_[i] = 1;
     }
+}
+
+void Deposition::integrate_second_half() {
+    // A sphere crossing R_max in one step has blown up (the fastest impact moves ~1e-2 R_min).
+    const int64_t bad = second_half_kick(particles_, dt_, active_, r_max_);
     if (bad >= 0)
         throw std::runtime_error("deposition: non-finite or runaway state at step " + std::to_string(steps_) +
                                  ", sphere " + std::to_string(bad) + " (dt " + std::to_string(dt_) + " tau0)");
-    if (fell_asleep)
-        active_.erase(std::remove_if(active_.begin(), active_.end(), [&](int32_t i) { return !awake_[i]; }),
-                      active_.end());
 }
 
-bool Deposition::sleep_test(int32_t i, double depth, double v2) {
+void Deposition::update_sleep() {
+    if (!sleeping_enabled_) return;
+    const double depth = z_top_ - ctl_.sleep_depth_in_rmax * r_max_;
+    const double v2 = ctl_.sleep_speed * ctl_.sleep_speed;
     ParticleState& p = particles_;
-    if (!(p.x[i].z < depth && norm2(p.v[i]) < v2)) {
-        slow_steps_[i] = 0;
-        return false;
+    bool changed = false;
+    for (int32_t i : active_) {
+        if (p.x[i].z < depth && norm2(p.v[i]) < v2) {
+            if (++slow_steps_[i] >= ctl_.sleep_steps) {
+                contacts_stage_->retire(p, i);
+                awake_[i] = 0;
+                p.v[i] = Vec3{};
+                p.w[i] = Vec3{};
+                changed = true;
+            }
+        } else {
+            slow_steps_[i] = 0;
+        }
     }
-    if (++slow_steps_[i] < ctl_.sleep_steps) return false;
-    contacts_stage_->retire(p, i);
-    awake_[i] = 0;
-    p.v[i] = Vec3{};
-    p.w[i] = Vec3{};
-    return true;
+    if (changed)
+        active_.erase(std::remove_if(active_.begin(), active_.end(), [&](int32_t i) { return !awake_[i]; }),
+                      active_.end());
 }
 
 void Deposition::step() {
     integrate_first_half();
     update_neighbors();
-    gravity_and_walls();
+    clear_forces();
+    wall_forces();
     contact_forces();
-    drag_kick_and_sleep();
+    add_drag();
+    integrate_second_half();
+    update_sleep();
     stats_.active_steps += double(active_.size());
     stats_.pair_steps += double(contacts_stage_->candidate_pairs());
     ++steps_;

@@ -13,9 +13,8 @@
 // local pile surface by default (DepositionControls::insertion), not in the §2.2 slab.
 //
 // Stages of one step:
-//   half-kick + drift (awake spheres) → neighbours → gravity and walls → contacts →
-//   drag, half-kick (+ finiteness check) and sleep
-// (the per-sphere stages on either side of the contacts in one pass over the awake spheres each)
+//   half-kick + drift (awake spheres) → neighbours → gravity → walls → contacts → drag →
+//   half-kick (+ finiteness check) → sleep
 // One thread: the contact forces are added in pair order straight into the particle arrays,
 // so the result is deterministic per seed and independent of the thread count.
 //
@@ -147,14 +146,12 @@ private:
     void integrate_first_half();
     void update_neighbors();
     void rebuild_neighbors();
-    void gravity_and_walls();  ///< each awake sphere's force: its weight, then its wall contacts
-    void wall_contacts(int32_t i);  ///< floor and cylinder on sphere i
+    void clear_forces();   ///< gravity on the awake spheres
+    void wall_forces();
     void contact_forces();
-    /// Drag on the spheres in contact, the second half-kick (throws on a non-finite or runaway
-    /// state) and the sleep test, sphere by sphere.
-    void drag_kick_and_sleep();
-    /// Counts sphere i's slow steps; true when it falls asleep now (frozen, retired from the list).
-    bool sleep_test(int32_t i, double depth, double v2);
+    void add_drag();
+    void integrate_second_half();
+    void update_sleep();
     double max_speed(std::size_t from) const;
     double quantile_speed(std::size_t from, double q) const;  ///< q-quantile of |v|, spheres from..end
     double max_contact_speed() const;          ///< over spheres touching a sphere or a wall

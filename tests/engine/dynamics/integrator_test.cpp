@@ -155,34 +155,3 @@ TEST_CASE("the non-finite check names the first bad particle", "[dynamics]") {
     p.f[1] = {0, INFINITY, 0};
     CHECK(second_half_kick(p, 0.1, 2) == 1);
 }
-
-TEST_CASE("the one-particle half kick kicks free particles only and flags runaways and non-finite states",
-          "[dynamics]") {
-    Sample s;
-    s.position = {{0, 0, 0}, {5, 0, 0}, {10, 0, 0}, {15, 0, 0}};
-    s.radius = {1, 2, 1, 1};
-    ParticleState p = make_particle_state(s, 1);
-    p.kind[3] = ParticleKind::bottom_clamp;
-    const double dt = 0.1, max_step = 0.5;  // |v| above 5 runs away
-    for (int i = 0; i < 4; ++i) {
-        p.f[i] = {1, -2, 3};
-        p.t[i] = {0.5, 0, -0.5};
-    }
-    p.v[2] = {4, 0, 0};
-    p.f[2] = {1e3, 0, 0};  // v_x = 4 + 0.05 · 1e3 / m, far above 5
-    const HalfKickProbe kick(dt, max_step);
-    CHECK_FALSE(kick(p, 0));
-    CHECK(p.v[0].y == Approx(-2 * 0.5 * dt / p.mass[0]).epsilon(1e-15));
-    CHECK(p.w[0].x == Approx(0.5 * 0.5 * dt / p.inertia[0]).epsilon(1e-15));
-    CHECK_FALSE(kick(p, 1));
-    CHECK(p.v[1].z == Approx(3 * 0.5 * dt / p.mass[1]).epsilon(1e-15));
-    CHECK(kick(p, 2));
-    CHECK_FALSE(kick(p, 3));
-    CHECK((p.v[3].x == 0 && p.v[3].y == 0 && p.v[3].z == 0 && p.w[3].x == 0));  // clamped: not kicked
-    p.x[3].y = std::nan("");
-    CHECK(kick(p, 3));
-    // The batch form reports the same first bad particle.
-    ParticleState q = make_particle_state(s, 1);
-    q.v[2] = {6, 0, 0};
-    CHECK(second_half_kick(q, dt, 1, max_step) == 2);
-}
