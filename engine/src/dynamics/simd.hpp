@@ -53,8 +53,9 @@ inline Batch gather(const double* base, const Offsets& o) {
 }
 #endif
 
-/// The first `C` (3 or 4) doubles of W rows, row l at base + stride · ids[l], as C batches (one
-/// per column): the gather of W particles' Vec3 (stride 3) or Quat (stride 4).
+/// The first `C` (3, 4 or 8) doubles of W rows, row l at base + stride · ids[l], as C batches
+/// (one per column): the gather of W particles' Vec3 (stride 3) or Quat (stride 4), or of the
+/// first 8 doubles of W contact pairs' data (stride 10).
 template <int C>
 inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]);
 
@@ -65,22 +66,45 @@ inline void load_columns(const double* base, int stride, const int32_t* ids, Bat
 // microcoded and measured several times slower (docs/performance.md).
 template <int C>
 inline void load_columns(const double* base, int stride, const int32_t* ids, Batch (&col)[C]) {
-    static_assert(C == 3 || C == 4);
-    constexpr __mmask8 m = C == 4 ? 0xF : 0x7;
-    auto row = [&](int l) { return _mm256_maskz_loadu_pd(m, base + static_cast<std::ptrdiff_t>(stride) * ids[l]); };
-    // z_k = [row k | row k+4]
-    const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
-    const __m512d z1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
-    const __m512d z2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
-    const __m512d z3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
-    // t0 = [r0.0 r1.0 r0.2 r1.2 | r4.0 r5.0 r4.2 r5.2], t1 the odd elements; t2, t3 of rows 2, 3, 6, 7.
-    const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
-    const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
-    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-    col[0] = _mm512_permutex2var_pd(t0, even, t2);
-    col[1] = _mm512_permutex2var_pd(t1, even, t3);
-    col[2] = _mm512_permutex2var_pd(t0, odd, t2);
-    if constexpr (C == 4) col[3] = _mm512_permutex2var_pd(t1, odd, t3);
+    static_assert(C == 3 || C == 4 || C == 8);
+    if constexpr (C == 8) {
+        // An 8 × 8 transpose: unpacks pair the rows, two rounds of 128-bit lane shuffles put the
+        // pairs in order.
+        __m512d r[8], t[8], u[8];
+        for (int l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(base + static_cast<std::ptrdiff_t>(stride) * ids[l]);
+        for (int l = 0; l < 8; l += 2) {
+            t[l] = _mm512_unpacklo_pd(r[l], r[l + 1]);
+            t[l + 1] = _mm512_unpackhi_pd(r[l], r[l + 1]);
+        }
+        for (int h = 0; h < 8; h += 4) {
+            u[h] = _mm512_shuffle_f64x2(t[h], t[h + 2], 0x88);
+            u[h + 1] = _mm512_shuffle_f64x2(t[h], t[h + 2], 0xdd);
+            u[h + 2] = _mm512_shuffle_f64x2(t[h + 1], t[h + 3], 0x88);
+            u[h + 3] = _mm512_shuffle_f64x2(t[h + 1], t[h + 3], 0xdd);
+        }
+        // u[0..3] hold columns {0,4}, {2,6}, {1,5}, {3,7} of rows 0–3, u[4..7] those of rows 4–7.
+        constexpr int column[4][2] = {{0, 4}, {2, 6}, {1, 5}, {3, 7}};
+        for (int q = 0; q < 4; ++q) {
+            col[column[q][0]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0x88);
+            col[column[q][1]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0xdd);
+        }
+    } else {
+        constexpr __mmask8 m = C == 4 ? 0xF : 0x7;
+        auto row = [&](int l) { return _mm256_maskz_loadu_pd(m, base + static_cast<std::ptrdiff_t>(stride) * ids[l]); };
+        // z_k = [row k | row k+4]
+        const __m512d z0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
+        const __m512d z1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
+        const __m512d z2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
+        const __m512d z3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
+        // t0 = [r0.0 r1.0 r0.2 r1.2 | r4.0 r5.0 r4.2 r5.2], t1 the odd elements; t2, t3 of rows 2, 3, 6, 7.
+        const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
+        const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
+        const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        col[0] = _mm512_permutex2var_pd(t0, even, t2);
+        col[1] = _mm512_permutex2var_pd(t1, even, t3);
+        col[2] = _mm512_permutex2var_pd(t0, odd, t2);
+        if constexpr (C == 4) col[3] = _mm512_permutex2var_pd(t1, odd, t3);
+    }
 }
 #else
 template <int C>

@@ -1,5 +1,5 @@
-// The particle loads of the batched kernels: load_columns turns W rows of Vec3 or Quat at
-// arbitrary particle ids into one batch per component, whatever the target's width and path
+// The loads of the batched kernels: load_columns turns W rows of Vec3, Quat or contact pair data at
+// arbitrary row ids into one batch per component, whatever the target's width and path
 // (register transpose with AVX-512, gathers elsewhere).
 #include <catch2/catch.hpp>
 
@@ -66,4 +66,24 @@ TEST_CASE("load_columns reads no byte past a Vec3 array that ends at an unreadab
         for (std::size_t l = 0; l < kWidth; ++l) CHECK(got[l] == x[ids[l]][k]);
     }
     munmap(mem, 2 * page);
+}
+
+TEST_CASE("load_columns gives the first 8 doubles of W rows of 10 (contact pair data) at arbitrary ids",
+          "[simd]") {
+    using simd::Batch;
+    using simd::kWidth;
+    const int n = 25;
+    std::vector<double> data(10 * n);
+    for (std::size_t k = 0; k < data.size(); ++k) data[k] = 0.5 + static_cast<double>(k);
+    const int32_t pattern[] = {24, 3, 3, 11, 0, 19, 7, 24, 1, 2, 23, 22, 5, 5, 5, 9};
+    for (std::size_t from = 0; from + kWidth <= std::size(pattern); from += kWidth) {
+        const int32_t* ids = pattern + from;
+        Batch c[8];
+        simd::load_columns<8>(data.data(), 10, ids, c);
+        alignas(64) double got[kWidth];
+        for (int k = 0; k < 8; ++k) {
+            c[k].store_aligned(got);
+            for (std::size_t l = 0; l < kWidth; ++l) CHECK(got[l] == data[10 * ids[l] + k]);
+        }
+    }
 }
