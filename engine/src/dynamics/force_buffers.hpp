@@ -30,14 +30,17 @@ public:
         for (std::size_t p = 0; p < n; ++p) f[p] = t[p] = Vec3{};
     }
 
-    /// s.f[p] += Σ_{k=1..T−1} lane_k[p] for p in [begin, end), lanes in fixed order.
-    void reduce(ParticleState& s, std::size_t begin, std::size_t end) const {
+    /// s.f[p] += Σ_{k=1..T−1} lane_k[p] for p in [begin, end), lanes in fixed order, and
+    /// lane_k[p] = 0 for those p: the thread that reduces a range also clears it there, while it
+    /// holds its cache lines, so lanes k > 0 need no clear of their own before the next step.
+    void reduce_and_clear(ParticleState& s, std::size_t begin, std::size_t end) {
         for (std::size_t k = 0; k < f_.size(); ++k) {
-            const Vec3* f = f_[k].data();
-            const Vec3* t = t_[k].data();
+            Vec3* f = f_[k].data();
+            Vec3* t = t_[k].data();
             for (std::size_t p = begin; p < end; ++p) {
                 s.f[p] += f[p];
                 s.t[p] += t[p];
+                f[p] = t[p] = Vec3{};
             }
         }
     }

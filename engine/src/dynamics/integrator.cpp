@@ -112,7 +112,7 @@ bool turn_batch(ParticleState& s, std::size_t p, double dt) {
 }
 }  // namespace
 
-void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
+void half_kick_and_drift(ParticleState& s, double dt, int lanes, bool clear_forces) {
     const std::size_t n = s.size();
     const double h = 0.5 * dt;
     // Blocks of kBlock particles (a fixed partition, so each particle's path and result do not
@@ -127,6 +127,8 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes) {
         BlockFactors factors;
         kick_range(s, b, e, h, factors);
         drift_range(s, b, e, dt, factors);
+        if (clear_forces)
+            for (std::size_t p = b; p < e; ++p) s.f[p] = s.t[p] = Vec3{};
         std::size_t p = b;
         for (; p + kWidth <= e; p += kWidth)
             if (!turn_batch(s, p, dt))
@@ -180,7 +182,7 @@ int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> i
     return bad;
 }
 
-int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffers, double dt, std::size_t begin,
+int64_t reduce_and_second_half_kick(ParticleState& s, ForceBuffers& buffers, double dt, std::size_t begin,
                                     std::size_t end, double max_step) {
     const double h = 0.5 * dt;
     const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
@@ -190,7 +192,7 @@ int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffer
     int64_t bad = -1;
     for (std::size_t b = begin; b < end; b += kBlock) {
         const std::size_t e = std::min(end, b + kBlock);
-        buffers.reduce(s, b, e);
+        buffers.reduce_and_clear(s, b, e);
         for (std::size_t p = b; p < e; ++p)
             if (kick_and_probe(s, p, h, v_max2, w_max2) && bad < 0) bad = static_cast<int64_t>(p);
     }

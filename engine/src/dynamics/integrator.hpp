@@ -15,7 +15,9 @@
 namespace rockdem {
 
 /// Steps 1–2 of §5.3: v += Δt/(2m) F, ω += Δt/(2I) T, x += Δt v, q ← exp(ωΔt) ⊗ q (renormalised).
-void half_kick_and_drift(ParticleState& s, double dt, int lanes);
+/// With `clear_forces`, F and T are zeroed once used, block by block on the thread that kicked
+/// them: the force stage of the step adds into them (ForceBuffers lane 0).
+void half_kick_and_drift(ParticleState& s, double dt, int lanes, bool clear_forces = false);
 
 /// Whether the drift also turns the orientations (loading) or leaves q alone (deposition).
 enum class Orientations { track, ignore };
@@ -32,10 +34,11 @@ int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step
 /// order, or −1.
 int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> ids, double max_step = 1e300);
 
-/// second_half_kick on particles [begin, end) only, with the lane reduction of `buffers` fused in
-/// front (one pass over the particle arrays instead of two). Call from one thread per range.
+/// second_half_kick on particles [begin, end) only, with the lane reduction (and clear) of
+/// `buffers` fused in front (one pass over the particle arrays instead of two). Call from one
+/// thread per range.
 class ForceBuffers;
-int64_t reduce_and_second_half_kick(ParticleState& s, const ForceBuffers& buffers, double dt, std::size_t begin,
+int64_t reduce_and_second_half_kick(ParticleState& s, ForceBuffers& buffers, double dt, std::size_t begin,
                                     std::size_t end, double max_step);
 
 /// ½ Σ (m v² + I ω²) over all particles, summed in id order.

@@ -170,7 +170,10 @@ void LoadingSimulation::step(EventSink& sink) {
 
 void LoadingSimulation::integrate_first_half() {
     const auto t0 = Clock::now();
-    half_kick_and_drift(particles_, setup_.dt, setup_.lanes);
+    // F and T are cleared here, where each block's are last read, and the other lanes' buffers
+    // where they are reduced: each thread clears what it already holds in its cache, and the
+    // force stage finds every lane at zero.
+    half_kick_and_drift(particles_, setup_.dt, setup_.lanes, /*clear_forces=*/true);
     first_half_time_ += seconds_since(t0);
     times_.integrate = first_half_time_ + lane_times_[0].integrate;
 }
@@ -219,7 +222,6 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
         const int threads = omp_get_num_threads(), tid = omp_get_thread_num();
         const double cpu0 = this_thread_cpu_seconds();
         for (int lane = tid; lane < lanes; lane += threads) {
-            clear_forces_lane(lane);
             beam_forces_lane(lane);
             contact_forces_lane(lane);
         }
@@ -241,12 +243,6 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
                              "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
                                  std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.dt) +
                                  " τ0 too large?)");
-}
-
-void LoadingSimulation::clear_forces_lane(int lane) {
-    const auto t0 = Clock::now();
-    buffers_.clear(particles_, lane);
-    lane_times_[lane].beams += seconds_since(t0);
 }
 
 void LoadingSimulation::beam_forces_lane(int lane) {

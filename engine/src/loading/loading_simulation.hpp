@@ -120,7 +120,6 @@ private:
     void apply_clamp_kinematics();
     void update_neighbors();
     void forces_and_second_half(bool want_energy);
-    void clear_forces_lane(int lane);
     void beam_forces_lane(int lane);
     void contact_forces_lane(int lane);
     void measure_boundary();

@@ -68,7 +68,7 @@ double energy_excursion(double dt, int steps, int lanes) {
     auto forces = [&] {
         for (int l = 0; l < lanes; ++l) buffers.clear(p, l);
         beam_forces(beams, p, buffers, settings, out);
-        buffers.reduce(p, 0, p.size());
+        buffers.reduce_and_clear(p, 0, p.size());
     };
     forces();
     const double e0 = kinetic_energy(p) + total_beam_energy(beams, p);

@@ -63,7 +63,7 @@ EnergyRun free_vibration(const Sample& s, double dt, int steps) {
     auto forces = [&] {
         buffers.clear(p, 0);
         beam_forces(beams, p, buffers, settings, out);
-        buffers.reduce(p, 0, p.size());
+        buffers.reduce_and_clear(p, 0, p.size());
     };
     forces();
     const double e0 = kinetic_energy(p) + beam_energy_of(beams, p);
