@@ -2,7 +2,9 @@
 // Per-thread force and torque buffers for deterministic parallel accumulation. Work is split
 // into `lanes` fixed contiguous chunks (one per thread); lane 0 writes straight into the
 // particle arrays, lane k > 0 into its own scratch, and the reduction adds lanes 1..T−1 in
-// that order. The result therefore depends on the thread count but never on scheduling.
+// that order. The result therefore depends on the thread count but never on scheduling. In the
+// loading, lanes k > 0 are cleared by that reduction and lane 0 (the particle arrays) by the
+// integrator's first half, each by the thread that last touched the range.
 #include <cstddef>
 #include <vector>
 
