@@ -37,7 +37,6 @@ void ContactStage::update_neighbors(const ParticleState& p) {
 void ContactStage::rebuild(const ParticleState& p, std::span<const int32_t> window, std::span<const uint8_t> awake) {
     list_.rebuild(p.x, p.radius, window, awake);
     refresh_pair_data(p);
-    refresh_distance_test();
 }
 
 void ContactStage::refresh_distance_test() {
@@ -51,10 +50,12 @@ void ContactStage::refresh_distance_test() {
         const auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
         spring_set_[k] = (bits(d.spring.x) | bits(d.spring.y) | bits(d.spring.z)) != 0;
     }
+    distance_test_stale_ = false;
 }
 
 void ContactStage::refresh_pair_data(const ParticleState& p) {
     list_.carry(data_);
+    distance_test_stale_ = true;
     const auto pairs = list_.pairs();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         PairData& d = data_[k];
@@ -259,7 +260,7 @@ void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> 
     using simd::kWidth;
     constexpr std::size_t kChunk = 256;
     const std::size_t n_pairs = list_.pairs().size();
-    if (reach2_.size() != n_pairs) refresh_distance_test();  // the list came from update_neighbors
+    if (distance_test_stale_) refresh_distance_test();  // the list was rebuilt since
     hits_.clear();
     std::size_t done = 0;
     for (std::size_t begin = 0; begin < n_pairs; begin += kChunk) {

@@ -83,7 +83,7 @@ private:
     void visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
                         OnContact&& on_contact);
 
-    /// Deposition, after a rebuild: reach2_ and spring_set_ from the pair data.
+    /// Deposition, after the pair data changed: reach2_ and spring_set_ from them.
     void refresh_distance_test();
     /// Deposition: appends to hits_ the pairs of [begin, end) that touch (a member awake) and
     /// erases the springs of those that do not.
@@ -104,6 +104,7 @@ private:
     /// whether the spring may be non-zero (clear: it is +0, nothing to erase).
     std::vector<double> reach2_;
     std::vector<uint8_t> spring_set_;
+    bool distance_test_stale_ = true;  ///< pair data changed since refresh_distance_test
 };
 
 }  // namespace rockdem
