@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README command (1): set up, build, and run the main job — the HTTP service on an embedded
-# SQLite store (./rockdem.sqlite) with a default small run (N = 2000) queued, so the page has
+# SQLite store (./rockdem.sqlite) with a small run of the default configuration (the paper's
+# experiment as reproduced, at N = 2000) queued, so the page has
 # a live run to show. Re-running it reuses the store and does not queue the run twice (the
 # submission carries a fixed Idempotency-Key). Ctrl-C stops the service gracefully.
 set -euo pipefail
@@ -22,9 +23,9 @@ for _ in $(seq 1 150); do
   sleep 0.2
 done
 
-echo "submitting the default run (N = 2000, the seed paper's parameters):" >&2
+echo "submitting the paper's experiment at N = 2000 (the default configuration, preset kun2014):" >&2
 curl -fsS -X POST "$url/jobs" -H 'Content-Type: application/json' \
-     -H 'Idempotency-Key: readme-default-run-n2000' \
+     -H 'Idempotency-Key: readme-kun2014-n2000' \
      --data '{"sample": {"particles": 2000}}' >&2
 echo >&2
 cat >&2 <<MSG

@@ -108,8 +108,10 @@ ROCKDEM_COMMAND(Command{
     "prepare (or reuse) a sample and compress it to failure, streaming events into the store",
     "usage: rockdem run CONFIG.json [--db PATH] [--threads N] [--stop-exit CODE]\n"
     "       rockdem run --resume RUN_ID [--db PATH] [--stop-exit CODE]\n\n"
-    "Reads a run configuration (docs/model.md; every field optional; {\"preset\": \"kun2014\"}\n"
-    "is the paper's set-up in physical time), reuses the stored\n"
+    "Reads a run configuration (docs/model.md §13; every field optional). Without a preset it is\n"
+    "the paper's experiment as rockdem reproduces it (preset kun2014: physical time, adiabatic\n"
+    "driving, stopped at 0.3 sigma_c); {\"preset\": \"literal\"} reads the paper's numerics\n"
+    "literally (dt 0.1, 1.8e-7 strain per step, t_c 25 steps). It reuses the stored\n"
     "sample with the same seed and sample configuration or prepares one, and runs the loading\n"
     "in the foreground with a progress bar on stderr. Break events, curve points and the run\n"
     "summary go into the SQLite store; the run id is printed on stdout.\n\n"

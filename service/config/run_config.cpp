@@ -212,7 +212,7 @@ void read_loading(ObjectReader r, LoadingParams& l) {
         l.ramp_steps = -1;
     else
         r.integer("ramp_steps", l.ramp_steps, 0, 100000000);
-    r.number("stop_stress_fraction", l.stop_stress_fraction, 0, true, 1, true);
+    r.number("stop_stress_fraction", l.stop_stress_fraction, 0, false, 1, true);  // 0: on to max_strain
     r.number("max_strain", l.max_strain, 0, true, 1, false);
     if (int k = r.choice("time_mode", kTimeModes); k >= 0) l.time_mode = static_cast<TimeMode>(k);
     // In physical time Δt is purely numerical (§6.5): unless given, the largest stable one.

@@ -157,7 +157,9 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
         auto parsed = config::parse_run_config_text(body, options_.limits);
         tc = parsed.analysis.tc;
         effective = config::to_json(parsed);
-        canonical = nlohmann::json::parse(body).dump();
+        // Queued expanded, so that the job runs what was accepted even if a default changes
+        // before it starts.
+        canonical = effective.dump();
     } catch (const config::SyntaxError& e) {
         throw bad_request(std::string("the body is not JSON: ") + e.what(), {{"body", e.what()}});
     } catch (const config::ValidationError& e) {

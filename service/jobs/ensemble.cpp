@@ -149,7 +149,7 @@ EnsemblePlan plan_ensemble(nlohmann::json config, const std::vector<int64_t>& se
         // The configuration's errors are the same for every seed: the first member reports them.
         RunConfig parsed = config::parse_run_config_text(text, limits);
         if (k == 0) plan.tc = parsed.analysis.tc;
-        plan.member_configs.push_back(text);
+        plan.member_configs.push_back(config::to_json(parsed).dump());  // expanded, as a job's
     }
     return plan;
 }

@@ -49,7 +49,7 @@ void write(const std::filesystem::path& p, const std::string& text) { std::ofstr
 
 TEST_CASE("rockdem ensemble --wait runs one run per seed and pools them as rockdem stats --run does", "[cli][ensemble]") {
     Dir dir;
-    write(dir.path / "members.json", R"({"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":1})");
+    write(dir.path / "members.json", R"({"preset":"literal","sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":1})");
     auto made = run("ensemble members.json --seeds 3-4 --wait --db e.sqlite", dir.path);
     INFO(last_stderr(dir.path));
     REQUIRE(made.code == 0);

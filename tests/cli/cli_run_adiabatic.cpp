@@ -42,7 +42,7 @@ TEST_CASE("rockdem run with adiabatic driving records its hold, and each stored 
           "[cli][adiabatic]") {
     TempDir dir;
     const auto db = dir.path / "rockdem.sqlite", config = dir.path / "run.json";
-    std::ofstream(config) << R"({"seed": 1, "sample": {"particles": 300}, "threads": 1,
+    std::ofstream(config) << R"({"preset": "literal", "seed": 1, "sample": {"particles": 300}, "threads": 1,
         "loading": {"strain_rate_per_step": 1e-6, "driving": "adiabatic", "quiet_tc": 2}, "analysis": {"tc": 40}})";
     const int code = rockdem_run(config, db, dir.path / "run.log");
     INFO(std::ifstream(dir.path / "run.log").rdbuf());

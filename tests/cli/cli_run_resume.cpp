@@ -34,7 +34,7 @@ namespace {
 
 /// N = 300, about 25 000 steps, checkpoints every 500 steps, two threads.
 const char* kConfig =
-    R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":2,)"
+    R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":2,)"
     R"("checkpoint":{"every_steps":500}})";
 
 struct TempDir {
@@ -363,7 +363,7 @@ TEST_CASE("rockdem run --resume without a usable checkpoint exits 2 saying why",
 
     // Killed before its first checkpoint (none configured): interrupted, and nothing to resume from.
     const auto config = p.dir.path / "none.json";
-    std::ofstream(config) << R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":2,)"
+    std::ofstream(config) << R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"threads":2,)"
                              R"("checkpoint":{"every_steps":null,"every_seconds":0}})";
     {
         Child child({"run", config.string(), "--db", p.db.string()}, p.dir.path / "none.log");

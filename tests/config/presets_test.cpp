@@ -27,8 +27,7 @@ TEST_CASE("the kun2014 preset expands to physical time at the stable time step, 
     CHECK(c.loading.max_strain == Approx(0.02));
     CHECK(c.loading.driving == Driving::adiabatic);
     CHECK(c.loading.quiet_tc == 1);
-    CHECK(RunConfig{}.loading.driving == Driving::constant);
-    CHECK(RunConfig{}.loading.stop_stress_fraction == Approx(0.05));  // a bare configuration keeps the default
+    CHECK(c.analysis.tc_auto);
     // What a run stores names every field and no preset.
     const nlohmann::json stored = to_json(c);
     CHECK_FALSE(stored.contains("preset"));
@@ -55,4 +54,36 @@ TEST_CASE("an unknown preset is named with the known ones", "[config][preset]") 
     errs = errors_of(R"({"preset": 3})");
     REQUIRE(errs.size() == 1);
     CHECK(errs[0].field == "preset");
+}
+
+TEST_CASE("a configuration without a preset is the reproduction, stored as the same expanded fields", "[config][preset]") {
+    const RunConfig bare = parse_run_config_text(R"({"seed": 4, "sample": {"particles": 2000}})");
+    const RunConfig named = parse_run_config_text(R"({"preset": "kun2014", "seed": 4, "sample": {"particles": 2000}})");
+    CHECK(to_json(bare) == to_json(named));
+    CHECK(bare.loading.time_mode == TimeMode::physical);
+    CHECK(bare.loading.driving == Driving::adiabatic);
+    CHECK(bare.loading.dt_auto);
+    CHECK(bare.analysis.tc_auto);
+    CHECK(bare.loading.stop_stress_fraction == Approx(0.3));
+    // The engine's own parameter defaults are the literal reading; only the configuration layer
+    // chooses the reproduction.
+    CHECK(RunConfig{}.loading.time_mode == TimeMode::literal);
+}
+
+TEST_CASE("the literal preset is the paper's numerics read literally, undoing every field of the default", "[config][preset]") {
+    const RunConfig c = parse_run_config_text(R"({"preset": "literal", "sample": {"particles": 2000}})");
+    const RunConfig engine_defaults{};
+    CHECK(c.loading.time_mode == TimeMode::literal);
+    CHECK(c.loading.driving == Driving::constant);
+    CHECK_FALSE(c.loading.dt_auto);
+    CHECK(c.loading.dt == Approx(0.1));
+    CHECK(c.loading.strain_rate_per_step == Approx(1.8e-7));
+    CHECK(c.loading.stop_stress_fraction == Approx(0.05));
+    CHECK(c.loading.max_strain == Approx(engine_defaults.loading.max_strain));
+    CHECK_FALSE(c.analysis.tc_auto);
+    CHECK(c.analysis.tc == Approx(25));
+    CHECK(c.sample.particles == 2000);
+    // Stored expanded: parsing the stored form (which names no preset) gives the literal run back.
+    CHECK(to_json(parse_run_config(to_json(c))) == to_json(c));
+    CHECK(parse_run_config(to_json(c)).loading.time_mode == TimeMode::literal);
 }

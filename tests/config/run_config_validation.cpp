@@ -23,7 +23,7 @@ bool has_error(const std::vector<FieldError>& errs, const std::string& field, co
 }
 }  // namespace
 
-TEST_CASE("an empty configuration gives the seed paper's defaults", "[config]") {
+TEST_CASE("an empty configuration gives the paper's model parameters", "[config]") {
     RunConfig c = parse_run_config_text("{}");
     CHECK(c.seed == 1);
     CHECK(c.sample.particles == 20000);
@@ -31,11 +31,11 @@ TEST_CASE("an empty configuration gives the seed paper's defaults", "[config]") 
     CHECK(c.beams.eps_th == Approx(0.003));
     CHECK(c.beams.theta_th_deg == Approx(2.0));
     CHECK(c.beams.network == BeamNetwork::contact);
-    CHECK(c.loading.strain_rate_per_step == Approx(1.8e-7));
-    CHECK(c.analysis.tc == Approx(25));
+    CHECK(c.loading.strain_per_tc == Approx(4.5e-6));
+    CHECK(c.analysis.tc_auto);
 }
 
-TEST_CASE("the contract's example configuration is read field by field", "[config]") {
+TEST_CASE("the documented example configuration is read field by field", "[config]") {
     RunConfig c = parse_run_config_text(R"({"seed": 7, "sample": {"particles": 2000},
         "loading": {"strain_rate_per_step": 3.6e-7, "dt": "auto"}, "analysis": {"tc": 30},
         "beams": {"network": "delaunay", "theory": "timoshenko", "tension_only": true}})");
@@ -121,8 +121,8 @@ TEST_CASE("physical time mode defaults to the stable dt, the run's own tc and 4.
     CHECK(doc["analysis"]["tc"] == "auto");
     CHECK(doc["loading"]["wave_speed"] == "measured");
     CHECK(to_json(parse_run_config(doc)) == doc);
-    // Literal mode keeps the seed's numbers: Δt 0.1 τ0 and t_c = 25 steps, written as numbers.
-    const RunConfig lit = parse_run_config_text("{}");
+    // The literal reading keeps the paper's numbers: Δt 0.1 τ0 and t_c = 25 steps, written as numbers.
+    const RunConfig lit = parse_run_config_text(R"({"preset": "literal"})");
     CHECK_FALSE(lit.loading.dt_auto);
     CHECK_FALSE(lit.analysis.tc_auto);
     CHECK(to_json(lit)["analysis"]["tc"] == 25);
@@ -152,11 +152,11 @@ TEST_CASE("bad strain_per_tc, wave_speed and tc are reported with their field", 
     CHECK(errs.size() == 3);
 }
 
-TEST_CASE("the platen is driven at its constant rate unless adiabatic driving is asked for", "[config]") {
-    const RunConfig plain = parse_run_config_text("{}");
+TEST_CASE("the literal reading drives the platen at its constant rate, and adiabatic driving is read", "[config]") {
+    const RunConfig plain = parse_run_config_text(R"({"preset": "literal"})");
     CHECK(plain.loading.driving == Driving::constant);
     CHECK(to_json(plain)["loading"]["driving"] == "constant");
-    const RunConfig c = parse_run_config_text(R"({"loading": {"driving": "adiabatic", "quiet_tc": 2.5}})");
+    const RunConfig c = parse_run_config_text(R"({"preset": "literal", "loading": {"driving": "adiabatic", "quiet_tc": 2.5}})");
     CHECK(c.loading.driving == Driving::adiabatic);
     CHECK(c.loading.quiet_tc == 2.5);
     const auto doc = to_json(c);
@@ -196,4 +196,10 @@ TEST_CASE("bad checkpoint fields are rejected naming the field", "[config]") {
     CHECK(has_error(errors_of(R"({"checkpoint": {"every_seconds": null}})"), "checkpoint.every_seconds", "number"));
     CHECK(has_error(errors_of(R"({"checkpoint": {"every": 5}})"), "checkpoint.every", "unknown field"));
     CHECK(has_error(errors_of(R"({"checkpoint": 5})"), "checkpoint", "must be an object"));
+}
+
+TEST_CASE("stop_stress_fraction 0 loads on to max_strain, and below 0 or from 1 on is refused", "[config]") {
+    CHECK(parse_run_config_text(R"({"loading": {"stop_stress_fraction": 0}})").loading.stop_stress_fraction == 0);
+    CHECK(has_error(errors_of(R"({"loading": {"stop_stress_fraction": -0.1}})"), "loading.stop_stress_fraction", "[0, 1)"));
+    CHECK(has_error(errors_of(R"({"loading": {"stop_stress_fraction": 1}})"), "loading.stop_stress_fraction", "[0, 1)"));
 }

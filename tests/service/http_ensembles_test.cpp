@@ -16,7 +16,7 @@ using namespace std::chrono_literals;
 namespace {
 
 const char* kEnsemble =
-    R"({"seeds": "1-2", "config": {"sample": {"particles": 300}, "loading": {"strain_rate_per_step": 1e-6}, "threads": 1}})";
+    R"({"seeds": "1-2", "config": {"preset": "literal", "sample": {"particles": 300}, "loading": {"strain_rate_per_step": 1e-6}, "threads": 1}})";
 
 nlohmann::json post(const test::TestServer& server, const std::string& body, int expected) {
     auto c = server.client();

@@ -104,7 +104,7 @@ TEST_CASE("POST /jobs answers with the job's queued run, served by GET /runs and
     test::TestServer server(setup);
     auto busy = submit_job(server, test::kSmallJob);
     REQUIRE(test::wait_until([&] { return server.get_json("/jobs/" + std::to_string(busy.job_id))["state"] == "running"; }, 5s));
-    auto waiting = submit_job(server, R"({"seed":5,"sample":{"particles":300},"analysis":{"tc":40}})");
+    auto waiting = submit_job(server, R"({"preset":"literal","seed":5,"sample":{"particles":300},"analysis":{"tc":40}})");
     CHECK(waiting.run_id != busy.run_id);
 
     auto job = server.get_json("/jobs/" + std::to_string(waiting.job_id));

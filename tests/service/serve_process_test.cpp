@@ -193,7 +193,7 @@ TEST_CASE("serve killed with SIGKILL during a checkpointed job: on restart the j
     auto log = dir / "serve.log";
     test::copy_prepared_store(db);
     const std::string config =
-        R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25},)"
+        R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25},)"
         R"("threads":2,"checkpoint":{"every_steps":500}})";
     int64_t job = 0, run_id = 0, killed_checkpoint = 0;
     {

@@ -25,9 +25,9 @@ namespace rockdem::test {
 /// A small job: N ≈ 300 and a fast strain rate. Every job of these tests uses seed 1 and this
 /// sample, so they all reuse the one prepared by prepared_store_template().
 inline const char* kSmallJob =
-    R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25}})";
+    R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-6},"analysis":{"tc":25}})";
 /// The same sample loaded so slowly that the job is still running whenever a test acts on it.
-inline const char* kSlowJob = R"({"seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-9}})";
+inline const char* kSlowJob = R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-9}})";
 
 class TempDir {
 public:

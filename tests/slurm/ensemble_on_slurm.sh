@@ -41,7 +41,7 @@ main="$tmp/main.sqlite"
 # N = 400 prepares in a few seconds; the slow platen keeps the loading going long enough to be
 # interrupted mid-run. One engine thread: a run is deterministic for a seed and thread count.
 cat >"$tmp/ensemble.json" <<'JSON'
-{"sample": {"particles": 400}, "loading": {"strain_rate_per_step": 3e-7}, "threads": 1,
+{"preset": "literal", "sample": {"particles": 400}, "loading": {"strain_rate_per_step": 3e-7}, "threads": 1,
  "checkpoint": {"every_steps": 4000},
  "slurm": {"cpus_per_task": 1, "time": "00:20:00", "signal_seconds": 60}}
 JSON

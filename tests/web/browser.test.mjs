@@ -34,7 +34,7 @@ const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 // the stress drop like a full-size sample.
 const SMALL_RUN = process.env.ROCKDEM_WEB_TEST_CONFIG
   ? JSON.parse(process.env.ROCKDEM_WEB_TEST_CONFIG)
-  : { seed: 1, sample: { particles: 300 }, loading: { strain_rate_per_step: 1e-6 }, analysis: { tc: 25 } };
+  : { preset: 'literal', seed: 1, sample: { particles: 300 }, loading: { strain_rate_per_step: 1e-6 }, analysis: { tc: 25 } };
 // A second run of the same sample (reused from the store, so it starts loading at once) at a
 // faster rate, for the compare view.
 const SECOND_RUN = { ...SMALL_RUN, loading: { ...(SMALL_RUN.loading ?? {}), strain_rate_per_step: 2 * (SMALL_RUN.loading?.strain_rate_per_step ?? 1e-6) } };
@@ -616,6 +616,12 @@ test('the job form shows the service’s validation error beside the field, subm
   // A valid submission: a sample large enough (N = 2000) that its job is still queued or
   // running while the page shows its progress, and is then cancelled from the page.
   await page.fill('#f-sample-particles', '2000');
+  // The form offers the presets and the main knobs; choosing the literal reading's driving on
+  // top of the default preset reaches the service as those fields.
+  await page.selectOption('#f-preset', 'kun2014');
+  await page.selectOption('#f-loading-driving', 'constant');
+  assert.match(await page.locator('#job-preview').textContent(), /"preset": "kun2014"[\s\S]*"driving": "constant"/);
+  await page.selectOption('#f-loading-driving', '');
   await page.click('#job-submit');
   await page.waitForURL(/#\/runs\/[^/]+$/, { timeout: 10_000 });
   const newRun = decodeURIComponent(new URL(page.url()).hash.split('/').pop());
@@ -625,6 +631,11 @@ test('the job form shows the service’s validation error beside the field, subm
   assert.ok(job, `GET /jobs lists a job for run ${newRun}`);
   const jobId = model.jobFields.id(job);
   const jobState = async () => model.jobFields.state((await api('GET', `/jobs/${jobId}`)).json);
+  // Queued expanded: the default is the reproduction (physical time, adiabatic driving).
+  const queued = (await api('GET', `/jobs/${jobId}`)).json.config;
+  assert.equal(queued.loading.time_mode, 'physical', 'the form’s job runs in physical time');
+  assert.equal(queued.loading.driving, 'adiabatic', 'the form’s job is driven adiabatically');
+  assert.equal(queued.sample.particles, 2000);
   assert.ok(['queued', 'running'].includes(await jobState()), 'the N = 2000 job is still active');
 
   await page.goto(`${ctx.base}/#/runs`);

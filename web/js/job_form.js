@@ -1,5 +1,5 @@
-// #/new — the job form. It sends only the fields the user filled in (every field is optional,
-// defaults are the seed's), leaves all validation to the service, and shows the service's 422
+// #/new — the job form. It sends only the fields the user filled in (every field is optional;
+// the defaults are the paper's experiment as reproduced, preset kun2014), leaves all validation to the service, and shows the service's 422
 // errors ({field, message}) beside the inputs they name.
 import { ApiError, api } from './api.js';
 import { el, errorBox } from './format.js';
@@ -7,17 +7,20 @@ import { jobFields } from './model.js';
 
 // name: the JSON path in the run configuration (docs/model.md §13).
 const FIELDS = [
+  { group: 'Run and sample', name: 'preset', label: 'preset', hint: 'kun2014: the paper’s experiment as reproduced (the default); literal: its numerics read literally', type: 'choice', choices: ['kun2014', 'literal'] },
   { group: 'Run and sample', name: 'seed', label: 'seed', hint: 'RNG seed of radii and insertion', placeholder: '1', type: 'int' },
   { group: 'Run and sample', name: 'sample.particles', label: 'particles N', hint: 'target count; geometry ∝ (N/20000)^⅓', placeholder: '20000', type: 'int' },
-  { group: 'Run and sample', name: 'analysis.tc', label: 't_c [steps]', hint: 'burst correlation time', placeholder: '25', type: 'number' },
+  { group: 'Run and sample', name: 'analysis.tc', label: 't_c [steps]', hint: 'burst correlation time: number or "auto" (one wave crossing time)', placeholder: 'auto', type: 'number-or-word' },
   { group: 'Beams', name: 'beams.network', label: 'beam network', type: 'choice', choices: ['contact', 'delaunay'] },
   { group: 'Beams', name: 'beams.eps_th', label: 'ε_th', hint: 'stretching threshold', placeholder: '0.003', type: 'number' },
   { group: 'Beams', name: 'beams.theta_th_deg', label: 'Θ_th [deg]', hint: 'bending threshold', placeholder: '2.0', type: 'number' },
-  { group: 'Loading', name: 'loading.strain_rate_per_step', label: 'ε̇Δt', hint: 'strain per step', placeholder: '1.8e-7', type: 'number' },
-  { group: 'Loading', name: 'loading.dt', label: 'Δt [τ₀]', hint: 'number or "auto"', placeholder: '0.1', type: 'number-or-word' },
-  { group: 'Loading', name: 'loading.max_strain', label: 'max strain', hint: 'safety cap', placeholder: '0.05', type: 'number' },
-  { group: 'Loading', name: 'loading.stop_stress_fraction', label: 'stop at σ/σ_c', hint: 'after the peak', placeholder: '0.05', type: 'number' },
-  { group: 'Loading', name: 'loading.time_mode', label: 'time mode', type: 'choice', choices: ['literal', 'physical'] },
+  { group: 'Loading', name: 'loading.time_mode', label: 'time mode', hint: 'physical: t_c from the measured wave speed', type: 'choice', choices: ['physical', 'literal'] },
+  { group: 'Loading', name: 'loading.driving', label: 'driving', hint: 'adiabatic: the platen stands still while a burst runs', type: 'choice', choices: ['adiabatic', 'constant'] },
+  { group: 'Loading', name: 'loading.strain_per_tc', label: 'strain per t_c', hint: 'physical time', placeholder: '4.5e-6', type: 'number' },
+  { group: 'Loading', name: 'loading.strain_rate_per_step', label: 'ε̇Δt', hint: 'strain per step (literal time)', placeholder: '1.8e-7', type: 'number' },
+  { group: 'Loading', name: 'loading.dt', label: 'Δt [τ₀]', hint: 'number or "auto"', placeholder: 'auto', type: 'number-or-word' },
+  { group: 'Loading', name: 'loading.max_strain', label: 'max strain', hint: 'safety cap', placeholder: '0.02', type: 'number' },
+  { group: 'Loading', name: 'loading.stop_stress_fraction', label: 'stop at σ/σ_c', hint: 'after the peak', placeholder: '0.3', type: 'number' },
 ];
 
 function setPath(obj, path, value) {
@@ -86,7 +89,7 @@ export function mountJobForm(view) {
     el('fieldset', {}, el('legend', {}, 'Other configuration fields (JSON object, merged over the fields above)'),
       el('div', { class: 'field wide', dataset: { field: 'extra' } }, extra, extraError)),
     general,
-    el('div', { class: 'form-actions' }, submit, el('span', { class: 'muted' }, 'Empty fields take the seed paper’s defaults.')),
+    el('div', { class: 'form-actions' }, submit, el('span', { class: 'muted' }, 'Empty fields take the defaults: the paper’s experiment as reproduced (preset kun2014).')),
     result);
 
   view.replaceChildren(
