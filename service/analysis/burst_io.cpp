@@ -28,7 +28,9 @@ nlohmann::json burst_to_json(const Burst& b) {
             {"y", b.y},
             {"z", b.z},
             {"strain", number_or_null(b.strain)},
-            {"phase", b.phase ? nlohmann::json(phase_name(*b.phase)) : nlohmann::json(nullptr)}};
+            {"phase", b.phase ? nlohmann::json(phase_name(*b.phase)) : nlohmann::json(nullptr)},
+            {"rg", b.rg ? nlohmann::json(*b.rg) : nlohmann::json(nullptr)},
+            {"clusters", b.clusters ? nlohmann::json(*b.clusters) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json bursts_to_json(std::span<const Burst> bursts) {
@@ -50,7 +52,7 @@ std::ostream& operator<<(std::ostream& os, Num n) {
 }  // namespace
 
 void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts) {
-    os << "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase\n";
+    os << "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters\n";
     for (const auto& b : bursts) {
         os << b.index << ',' << Num{b.first_t} << ',' << Num{b.last_t} << ',' << b.size << ',' << Num{b.energy} << ','
            << Num{b.duration} << ',';
@@ -61,6 +63,10 @@ void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts) {
         if (std::isfinite(b.strain)) os << Num{b.strain};
         os << ',';
         if (b.phase) os << phase_name(*b.phase);
+        os << ',';
+        if (b.rg) os << Num{*b.rg};
+        os << ',';
+        if (b.clusters) os << *b.clusters;
         os << '\n';
     }
 }

@@ -1,7 +1,8 @@
 #pragma once
 // The burst catalogue as the contract spells it: JSON objects and CSV rows with the fields
-// index, first_t, last_t, size, energy, duration, wait_before, wait_after, x, y, z, strain, phase.
-// Missing values (first/last waits, strain and phase of imported runs) are null / empty.
+// index, first_t, last_t, size, energy, duration, wait_before, wait_after, x, y, z, strain, phase,
+// and the shape fields rg, clusters. Missing values (first/last waits, strain and phase of
+// imported runs, shapes not computed, clusters without a linking length) are null / empty.
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <span>

@@ -97,14 +97,33 @@ std::vector<EventPoint> unclamped_event_points(const store::Store& store, int64_
 }
 }  // namespace
 
-RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc_opt, ClampedBreaks clamped) {
+namespace {
+void check_positive(const char* name, const std::optional<double>& v) {
+    if (v && (!(*v > 0) || !std::isfinite(*v)))
+        throw std::invalid_argument(std::string(name) + " = " + std::to_string(*v) + " must be a finite number > 0");
+}
+
+// The bursts of `points` under (tc, options), with their shapes when asked for.
+std::vector<Burst> cut_bursts(std::span<const EventPoint> points, double tc, const std::optional<Peak>& peak,
+                              const BurstOptions& options) {
+    const BurstDefinition def{tc, options.rc};
+    auto bursts = find_bursts(points, def, peak);
+    if (options.shapes) add_burst_shapes(points, burst_labels(points, def), bursts, options.link);
+    return bursts;
+}
+}  // namespace
+
+RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc_opt, ClampedBreaks clamped,
+                     const BurstOptions& options) {
     const auto run = require_run(store, run_id);
     const double tc = tc_opt.value_or(run.tc);
-    if (!(tc > 0) || !std::isfinite(tc))
-        throw std::invalid_argument("tc = " + std::to_string(tc) + " must be a finite number > 0");
+    check_positive("tc", tc);
+    check_positive("rc", options.rc);
+    check_positive("link", options.link);
     RunBursts out;
     out.run_id = run_id;
     out.tc = tc;
+    out.options = options;
     out.peak = load_peak(store, run_id);
     if (run.sample_id)
         if (auto s = store.get_sample(*run.sample_id)) out.geometry = SampleGeometry{s->diameter, s->height};
@@ -112,7 +131,13 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
     if (clamped == ClampedBreaks::exclude) {
         const auto points = unclamped_event_points(store, run_id, run.kind == store::RunKind::simulated, out);
         if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
-        out.bursts = find_bursts(points, tc, out.peak);
+        out.bursts = cut_bursts(points, tc, out.peak, options);
+        return out;
+    }
+    if (options.rc) {  // the cache holds temporal bursts only
+        const auto points = load_event_points(store, run_id);
+        if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
+        out.bursts = cut_bursts(points, tc, out.peak, options);
         return out;
     }
 
@@ -126,9 +151,13 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
             if (covered == events) {
                 out.bursts.reserve(cached->size());
                 for (const auto& r : *cached) out.bursts.push_back(from_row(r));
-                if (run.kind == store::RunKind::imported) {
-                    // The resolution comes from the events; only imported runs need it.
-                    out.time_resolution = time_resolution(load_event_points(store, run_id));
+                if (run.kind == store::RunKind::imported || options.shapes) {
+                    // The resolution comes from the events (only imported runs need it), and
+                    // so do the shapes: the cache holds neither.
+                    const auto points = load_event_points(store, run_id);
+                    out.time_resolution = run.kind == store::RunKind::imported ? time_resolution(points) : 1.0;
+                    if (options.shapes)
+                        add_burst_shapes(points, burst_labels(points, {tc, std::nullopt}), out.bursts, options.link);
                 }
                 return out;
             }
@@ -136,7 +165,7 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
     }
     const auto points = load_event_points(store, run_id);
     if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
-    out.bursts = find_bursts(points, tc, out.peak);
+    out.bursts = cut_bursts(points, tc, out.peak, options);
     if (finished && !store.read_only()) {
         std::vector<store::BurstRow> rows;
         rows.reserve(out.bursts.size());
@@ -157,10 +186,64 @@ nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, 
         const double t = tc.value_or(run.tc);
         if (common_tc && *common_tc != t) same_tc = false;
         common_tc = t;
-        runs.push_back(run_bursts(store, id, t, options.clamped));
+        runs.push_back(run_bursts(store, id, t, options.clamped, {.rc = options.rc}));
     }
     auto out = compute_stats(runs, *common_tc, options);
     if (!same_tc) out["tc"] = nullptr;
+    out["rc"] = options.rc ? nlohmann::json(*options.rc) : nlohmann::json(nullptr);
+    return out;
+}
+
+ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double> tc, std::optional<double> rc) {
+    const auto run = require_run(store, run_id);
+    const std::string name = "run " + std::to_string(run_id);
+    if (!run.sample_id) throw std::invalid_argument(name + " has no sample (imported): its particle count N is unknown");
+    const auto sample = store.get_sample(*run.sample_id);
+    if (!sample) throw std::invalid_argument(name + ": its sample is missing from the store");
+    ScalingRun out;
+    out.run_id = run_id;
+    out.particles = static_cast<double>(sample->figures.particles);
+    out.group_n = sample->figures.particles;
+    // Runs of one configuration differ in their actual N by a few per cent (the fall packs
+    // each seed differently): they are grouped by the N they were configured with.
+    const auto config = nlohmann::json::parse(run.config_json, nullptr, false);
+    if (config.is_object() && config.contains("sample") && config["sample"].is_object() &&
+        config["sample"].contains("particles") && config["sample"]["particles"].is_number_integer())
+        out.group_n = config["sample"]["particles"].get<int64_t>();
+    const auto rb = run_bursts(store, run_id, tc, ClampedBreaks::include, {.rc = rc});
+    if (!rb.peak) throw std::invalid_argument(name + " has no stress peak: its bursts cannot be split pre/post");
+    out.peak_strain = rb.peak->strain;
+    out.peak_stress = rb.peak->stress;
+    for (const auto& b : rb.bursts) {
+        ++out.bursts;
+        out.breaks += b.size;
+        if (b.phase && *b.phase == BurstPhase::pre) {
+            out.pre_sizes.push_back(static_cast<double>(b.size));
+        } else {
+            ++out.post_bursts;
+            out.post_breaks += b.size;
+        }
+    }
+    const auto events = load_event_points(store, run_id);
+    if (events.size() >= 5 && std::isfinite(events[4].strain)) out.onset_strain = events[4].strain;
+    return out;
+}
+
+nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
+                           std::optional<double> rc, const ScalingOptions& options) {
+    std::vector<ScalingRun> runs;
+    std::optional<double> common_tc;
+    bool same_tc = true;
+    for (int64_t id : run_ids) {
+        const auto run = require_run(store, id);
+        const double t = tc.value_or(run.tc);
+        if (common_tc && *common_tc != t) same_tc = false;
+        common_tc = t;
+        runs.push_back(scaling_run(store, id, t, rc));
+    }
+    auto out = finite_size_scaling(runs, options);
+    out["tc"] = same_tc && common_tc ? nlohmann::json(*common_tc) : nlohmann::json(nullptr);
+    out["rc"] = rc ? nlohmann::json(*rc) : nlohmann::json(nullptr);
     return out;
 }
 

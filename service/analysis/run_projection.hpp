@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "analysis/finite_size_scaling.hpp"
 #include "analysis/stats.hpp"
 #include "store/store.hpp"
 
@@ -31,15 +32,30 @@ std::optional<Peak> load_peak(const store::Store& store, int64_t run_id);
 /// stored event; otherwise the bursts are rebuilt from the events and, if the store is
 /// writable and the run finished, cached. With ClampedBreaks::exclude the events flagged
 /// `clamped` are dropped before the bursts are cut (never cached: the cache holds the bursts
-/// of every event). Throws UnknownRun, std::invalid_argument for tc ≤ 0.
+/// of every event). `options`: with rc the bursts are linked in space too (computed from the
+/// events, never cached); with shapes each burst gets rg (and clusters at options.link).
+/// Throws UnknownRun, std::invalid_argument for tc, rc or link ≤ 0 (the message names it).
 RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt,
-                     ClampedBreaks clamped = ClampedBreaks::include);
+                     ClampedBreaks clamped = ClampedBreaks::include, const BurstOptions& options = {});
 
 /// The contract's `stats` answer for one run, or pooled over several (bootstrap over runs).
 /// With several runs and no tc each run uses its own; "tc" in the answer is then null unless
-/// they agree. options.clamped chooses whether clamp-adjacent breaks are kept.
+/// they agree. options.clamped chooses whether clamp-adjacent breaks are kept, options.rc the
+/// spatial linking length (reported as "rc", null for temporal bursts).
 nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
                          const StatsOptions& options = {});
+
+/// What finite_size_scaling needs of a stored simulated run: grouped by the configured particle
+/// count (`sample.particles`, else the sample's count), its pre-peak sizes under (tc, rc), counts,
+/// onset (strain of the 5th break) and peak. Throws UnknownRun, std::invalid_argument naming
+/// the run when it has no sample (imported) or no peak.
+ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt,
+                       std::optional<double> rc = std::nullopt);
+
+/// finite_size_scaling of stored runs; the answer also carries "tc" (null unless the runs agree)
+/// and "rc".
+nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
+                           std::optional<double> rc = std::nullopt, const ScalingOptions& options = {});
 
 /// Conversions between the projection and the cache rows.
 store::BurstRow to_row(const Burst& b);

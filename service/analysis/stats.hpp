@@ -43,6 +43,7 @@ struct RunBursts {
     /// run whose flag is not stored (NULL; kept, as nothing says they are clamped).
     int64_t clamped_excluded = 0;
     int64_t clamped_unknown = 0;
+    BurstOptions options;                     ///< rc and shape fields the bursts were cut with
 };
 
 struct StatsOptions {
@@ -59,6 +60,8 @@ struct StatsOptions {
     std::vector<std::string> phases = {"all", "pre", "post"};
     /// Used by run_stats when it cuts the bursts; compute_stats only reports it.
     ClampedBreaks clamped = ClampedBreaks::include;
+    /// Spatial linking length of the bursts (docs/model.md §7.2); used by run_stats, none = temporal.
+    std::optional<double> rc;
 };
 
 /// Statistics of one run (one entry) or of an ensemble pooled over runs (bootstrap over whole

@@ -65,4 +65,11 @@ std::optional<double> optional_tc(const Args& args) {
     return tc;
 }
 
+std::optional<double> optional_length(const Args& args, const std::string& name, const std::string& what) {
+    if (!args.has(name)) return std::nullopt;
+    double v = args.get_double(name, 0, -HUGE_VAL, HUGE_VAL);
+    if (!(v > 0)) throw UsageError("--" + name + ": " + *args.get(name) + " must be a number > 0 (" + what + ")");
+    return v;
+}
+
 }  // namespace rockdem::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Options shared by the commands that read runs from the store (bursts, stats, import):
-// --db, --run, --tc, validated into values or UsageError naming the option.
+// --db, --run, --tc, --rc, validated into values or UsageError naming the option.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,5 +22,7 @@ int64_t required_run_id(const Args& args);
 std::vector<int64_t> required_run_ids(const Args& args);
 /// --tc T, optional; when given a finite number > 0.
 std::optional<double> optional_tc(const Args& args);
+/// --NAME L, optional; when given a finite number > 0 (a length: --rc, --link).
+std::optional<double> optional_length(const Args& args, const std::string& name, const std::string& what);
 
 }  // namespace rockdem::cli

@@ -180,7 +180,7 @@ struct HttpServer::Impl {
                  {R"(/runs/(\d+)/events)", "GET, HEAD"}, {R"(/runs/(\d+)/bursts)", "GET, HEAD"},
                  {R"(/runs/(\d+)/stats)", "GET, HEAD"}, {R"(/runs/(\d+)/paraview)", "GET, HEAD"},
                  {"/ensembles", "GET, HEAD, POST"}, {R"(/ensembles/(\d+))", "GET, HEAD"},
-                 {R"(/ensembles/(\d+)/stats)", "GET, HEAD"}})
+                 {R"(/ensembles/(\d+)/stats)", "GET, HEAD"}, {"/scaling", "GET, HEAD"}})
             known.push_back({std::regex(pattern), methods});
         s.Get("/healthz", wrap([&a](auto&) { return a.health(); }, false));
         s.Get("/openapi.json", wrap([](auto&) { return jobs::Reply{200, jobs::openapi_document(), {}, {}, {}}; }, false));
@@ -213,6 +213,7 @@ struct HttpServer::Impl {
         s.Get("/ensembles", wrap([&a](auto& r) { return a.list_ensembles(r.params); }, false));
         s.Get(R"(/ensembles/(\d+))", wrap([&a](auto& r) { return a.get_ensemble(r.matches[1], r.params); }, false));
         s.Get(R"(/ensembles/(\d+)/stats)", wrap([&a](auto& r) { return a.ensemble_stats(r.matches[1], r.params); }, false));
+        s.Get("/scaling", wrap([&a](auto& r) { return a.scaling(r.params); }, false));
     }
 
     /// The page's own files only (static_files.hpp), after every API route.

@@ -225,13 +225,14 @@ store::RunRecord Api::find_run(const store::Store& reader, const std::string& id
 }
 
 std::shared_ptr<const analysis::RunBursts> Api::bursts_for(store::Store& reader, const store::RunRecord& run,
-                                                           double tc) {
+                                                           double tc, const analysis::BurstOptions& options) {
     // The reader is read-only, so run_bursts uses a stored catalogue but never stores one;
     // finished runs' catalogues are kept in memory instead (bounded).
     bool finished = run.status != store::RunStatus::running && run.status != store::RunStatus::queued;
     if (finished)
-        if (auto hit = bursts_.find(run.id, tc)) return hit;
-    auto computed = std::make_shared<const analysis::RunBursts>(analysis::run_bursts(reader, run.id, tc));
+        if (auto hit = bursts_.find(run.id, tc, options)) return hit;
+    auto computed = std::make_shared<const analysis::RunBursts>(
+        analysis::run_bursts(reader, run.id, tc, analysis::ClampedBreaks::include, options));
     if (finished) bursts_.put(computed);
     return computed;
 }
@@ -291,9 +292,14 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
 }
 
 Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
-    Query q(query, {"tc", "phase", "min_size", "limit", "offset", "format"});
+    Query q(query, {"tc", "rc", "link", "phase", "min_size", "limit", "offset", "format"});
     auto format = q.choice("format", "json", {"json", "csv"});
     auto tc_arg = q.number("tc", 0, std::numeric_limits<double>::max(), true);
+    // Spatial linking length of the bursts and of their clusters field (docs/model.md §7.2–7.3).
+    analysis::BurstOptions options;
+    options.rc = q.number("rc", 0, std::numeric_limits<double>::max(), true);
+    options.link = q.number("link", 0, std::numeric_limits<double>::max(), true);
+    options.shapes = true;
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     auto min_size = q.integer("min_size", 1, 1, std::numeric_limits<int64_t>::max());
     auto limit = q.integer("limit", std::numeric_limits<int64_t>::max(), 1, std::numeric_limits<int64_t>::max());
@@ -302,7 +308,7 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
     double tc = tc_arg.value_or(run.tc);
-    auto all = bursts_for(*reader, run, tc);
+    auto all = bursts_for(*reader, run, tc, options);
     std::vector<analysis::Burst> selected;
     for (const auto& b : all->bursts) {
         if (b.size < min_size) continue;
@@ -322,7 +328,9 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
         r.headers.emplace_back("X-Total-Count", std::to_string(total));
         return r;
     }
-    return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"phase", phase}, {"min_size", min_size},
+    auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+    return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"rc", or_null(options.rc)}, {"link", or_null(options.link)},
+                            {"phase", phase}, {"min_size", min_size},
                             {"offset", offset}, {"total", total}, {"bursts", analysis::bursts_to_json(page)}});
 }
 

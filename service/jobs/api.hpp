@@ -62,6 +62,8 @@ public:
     Reply run_events(const std::string& id, const QueryParams& query);
     Reply run_bursts(const std::string& id, const QueryParams& query);
     Reply run_stats(const std::string& id, const QueryParams& query);
+    /// GET /scaling?runs=1,2,3: the finite-size-scaling collapse over runs of several N (api_stats.cpp).
+    Reply scaling(const QueryParams& query);
     /// GET /runs/<id>/paraview?frames=K: the ParaView files of `rockdem export` as one tar.
     Reply run_paraview(const std::string& id, const QueryParams& query);
     /// POST /runs/import?tc=T with a CSV body.
@@ -80,7 +82,8 @@ private:
     nlohmann::json run_summary(store::Store& reader, const store::RunRecord& run);
     /// The bursts of `run` for `tc` without writing: the stored catalogue, the in-memory cache
     /// (finished runs), or computed from the events on the reader's connection.
-    std::shared_ptr<const analysis::RunBursts> bursts_for(store::Store& reader, const store::RunRecord& run, double tc);
+    std::shared_ptr<const analysis::RunBursts> bursts_for(store::Store& reader, const store::RunRecord& run, double tc,
+                                                          const analysis::BurstOptions& options = {});
 
     std::filesystem::path db_path_;
     JobQueue* queue_;

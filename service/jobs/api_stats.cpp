@@ -1,15 +1,21 @@
-// GET /runs/<id>/stats: the analysis library's stats answer for one run and one phase;
-// query clamped=exclude drops the clamp-adjacent breaks first (docs/model.md §6.3a).
+// GET /runs/<id>/stats and GET /scaling (the finite-size-scaling collapse over runs). /stats: the analysis library's stats answer for one run and one phase;
+// query clamped=exclude drops the clamp-adjacent breaks first (docs/model.md §6.3a), rc links
+// the bursts in space too (§7.2).
+#include <algorithm>
+#include <charconv>
 #include <limits>
+#include <vector>
 
 #include "analysis/run_projection.hpp"
 #include "jobs/api.hpp"
+#include "jobs/problem.hpp"
 
 namespace rockdem::jobs {
 
 Reply Api::run_stats(const std::string& id, const QueryParams& query) {
-    Query q(query, {"tc", "phase", "clamped"});
+    Query q(query, {"tc", "rc", "phase", "clamped"});
     auto tc_arg = q.number("tc", 0, std::numeric_limits<double>::max(), true);
+    auto rc = q.number("rc", 0, std::numeric_limits<double>::max(), true);
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     auto clamped = q.choice("clamped", "include", {"include", "exclude"});
     q.finish();
@@ -19,10 +25,60 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     analysis::StatsOptions options;
     options.phases = {phase};
     options.clamped = analysis::parse_clamped(clamped);
+    options.rc = rc;
     const int64_t ids[] = {run.id};
     Reply r;
     r.body = analysis::run_stats(*reader, ids, tc, options);  // read-only: computes, never stores
     return r;
+}
+
+namespace {
+// "1,2,3" → ids; an entry that is not a positive integer, or one listed twice, is an error
+// naming `runs`.
+std::vector<int64_t> parse_run_list(const std::string& text) {
+    std::vector<int64_t> ids;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t comma = text.find(',', start);
+        const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        int64_t id = 0;
+        auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), id);
+        if (item.empty() || ec != std::errc() || end != item.data() + item.size() || id < 1)
+            throw unprocessable("runs: '" + item + "' is not a run id", {{"runs", "'" + item + "' is not a positive integer"}});
+        if (std::find(ids.begin(), ids.end(), id) != ids.end())
+            throw unprocessable("runs: run " + item + " is listed twice", {{"runs", "run " + item + " is listed twice"}});
+        ids.push_back(id);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return ids;
+}
+}  // namespace
+
+Reply Api::scaling(const QueryParams& query) {
+    Query q(query, {"runs", "tc", "rc", "bootstrap", "xmin"});
+    q.require("runs", "a comma-separated list of run ids of at least two particle counts");
+    auto runs_text = q.text("runs", "", 100000);
+    auto tc = q.number("tc", 0, std::numeric_limits<double>::max(), true);
+    auto rc = q.number("rc", 0, std::numeric_limits<double>::max(), true);
+    // Fewer replicates than the CLI's default: the answer is computed while the request waits.
+    const int bootstrap = static_cast<int>(q.integer("bootstrap", 50, 0, 1000));
+    auto xmin = q.number("xmin", 1, 1e9);
+    q.finish();
+    const auto ids = parse_run_list(runs_text);
+    analysis::ScalingOptions options;
+    options.bootstrap = bootstrap;
+    if (xmin) options.xmin = *xmin;
+    auto reader = readers_.acquire();
+    try {
+        Reply r;
+        r.body = analysis::run_scaling(*reader, ids, tc, rc, options);  // read-only: computes, never stores
+        return r;
+    } catch (const analysis::UnknownRun& e) {
+        throw unprocessable(e.what(), {{"runs", e.what()}});
+    } catch (const std::invalid_argument& e) {
+        throw unprocessable(e.what(), {{"runs", e.what()}});
+    }
 }
 
 }  // namespace rockdem::jobs

@@ -2,10 +2,11 @@
 
 namespace rockdem::jobs {
 
-std::shared_ptr<const analysis::RunBursts> BurstCache::find(int64_t run_id, double tc) {
+std::shared_ptr<const analysis::RunBursts> BurstCache::find(int64_t run_id, double tc,
+                                                            const analysis::BurstOptions& options) {
     std::lock_guard lock(mutex_);
     for (auto it = lru_.begin(); it != lru_.end(); ++it) {
-        if ((*it)->run_id != run_id || (*it)->tc != tc) continue;
+        if ((*it)->run_id != run_id || (*it)->tc != tc || !((*it)->options == options)) continue;
         auto hit = *it;
         lru_.splice(lru_.begin(), lru_, it);
         return hit;
@@ -17,7 +18,7 @@ void BurstCache::put(std::shared_ptr<const analysis::RunBursts> bursts) {
     if (!bursts || bursts->bursts.size() > max_bursts_ || max_entries_ == 0) return;
     std::lock_guard lock(mutex_);
     for (auto it = lru_.begin(); it != lru_.end(); ++it) {
-        if ((*it)->run_id == bursts->run_id && (*it)->tc == bursts->tc) {
+        if ((*it)->run_id == bursts->run_id && (*it)->tc == bursts->tc && (*it)->options == bursts->options) {
             bursts_ -= (*it)->bursts.size();
             lru_.erase(it);
             break;

@@ -17,7 +17,8 @@ class BurstCache {
 public:
     BurstCache(std::size_t max_entries, std::size_t max_bursts) : max_entries_(max_entries), max_bursts_(max_bursts) {}
 
-    std::shared_ptr<const analysis::RunBursts> find(int64_t run_id, double tc);
+    /// The catalogue of (run, tc, options) when kept.
+    std::shared_ptr<const analysis::RunBursts> find(int64_t run_id, double tc, const analysis::BurstOptions& options = {});
     /// Keeps `bursts` unless it alone exceeds the bound.
     void put(std::shared_ptr<const analysis::RunBursts> bursts);
 

@@ -37,6 +37,12 @@ json tc_param() {
                        "correlation time in the run's time unit (default: the run's tc)");
 }
 
+json rc_param() {
+    return query_param("rc", {{"type", "number"}, {"exclusiveMinimum", 0}},
+                       "spatial linking length of the bursts, in the run's length unit: breaks closer than tc in "
+                       "time AND rc in space are linked (docs/model.md 7.2); default none = temporal bursts");
+}
+
 json phase_param() {
     return query_param("phase", {{"type", "string"}, {"enum", {"pre", "post", "all"}}, {"default", "all"}},
                        "bursts before or after the stress peak");
@@ -92,7 +98,9 @@ json schemas() {
                                   {"size", {{"type", "integer"}}}, {"energy", {{"type", "number"}}}, {"duration", {{"type", "number"}}},
                                   {"wait_before", {{"type", {"number", "null"}}}}, {"wait_after", {{"type", {"number", "null"}}}},
                                   {"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}},
-                                  {"strain", {{"type", {"number", "null"}}}}, {"phase", {{"type", {"string", "null"}}, {"enum", {"pre", "post", nullptr}}}}}}};
+                                  {"strain", {{"type", {"number", "null"}}}}, {"phase", {{"type", {"string", "null"}}, {"enum", {"pre", "post", nullptr}}}},
+                                  {"rg", {{"type", {"number", "null"}}, {"description", "radius of gyration of the breaks' positions"}}},
+                                  {"clusters", {{"type", {"integer", "null"}}, {"description", "single-linkage clusters of the breaks at `link`; null without it"}}}}}};
     json curve_point = {{"type", "object"},
                         {"properties", {{"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}},
                                         {"stress", {{"type", "number"}}}, {"broken", {{"type", "integer"}}}}}};
@@ -134,16 +142,19 @@ json paths() {
                                       query_param("limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}, {"default", 1000}}, "events per page")});
     p["/runs/{id}/events"]["get"] = {{"summary", "break events, paged by seq"}, {"parameters", events_params},
                                      {"responses", common_errors({{"200", json_response("{events, next_after, total}", {{"type", "object"}})}}, true, false)}};
-    json burst_params = json::array({id_param("run id"), tc_param(), phase_param(),
+    json burst_params = json::array({id_param("run id"), tc_param(), rc_param(),
+                                     query_param("link", {{"type", "number"}, {"exclusiveMinimum", 0}},
+                                                 "linking length of each burst's `clusters` field (default none: null)"),
+                                     phase_param(),
                                      query_param("min_size", {{"type", "integer"}, {"minimum", 1}, {"default", 1}}, "smallest size"),
                                      query_param("limit", {{"type", "integer"}, {"minimum", 1}}, "bursts per page (default all)"),
                                      query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "bursts skipped"),
                                      query_param("format", {{"type", "string"}, {"enum", {"json", "csv"}}, {"default", "json"}},
                                                  "csv: the columns of `rockdem bursts --format csv`, total in X-Total-Count")});
     p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"parameters", burst_params},
-                                     {"responses", common_errors({{"200", json_response("{run_id, tc, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
+                                     {"responses", common_errors({{"200", json_response("{run_id, tc, rc, link, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
     p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"},
-                                    {"parameters", json::array({id_param("run id"), tc_param(), phase_param(),
+                                    {"parameters", json::array({id_param("run id"), tc_param(), rc_param(), phase_param(),
                                                                 query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
                                                                             "keep or drop the breaks of beams with an end in a clamped layer")})},
                                     {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
@@ -180,6 +191,15 @@ json paths() {
                                          {"responses", common_errors({{"200", json_response("{ensemble, tc, runs, members, pooled, spread}", {{"type", "object"}})},
                                                                       {"409", problem_response("no member has finished yet")}},
                                                                      true, false)}};
+    p["/scaling"]["get"] = {
+        {"summary", "finite-size scaling of the pre-peak burst sizes over runs of several particle counts N: tau and D of "
+                    "Delta^tau p_N(Delta) = F(Delta/N^D), bootstrap over the runs of each N, and per N the power laws, the "
+                    "paper's form, burst counts, post-peak shares, onset and peak (service/analysis/README.md)"},
+        {"parameters", json::array({query_param("runs", {{"type", "string"}}, "comma-separated run ids (simulated, at least two N)", true),
+                                    tc_param(), rc_param(),
+                                    query_param("bootstrap", {{"type", "integer"}, {"minimum", 0}, {"maximum", 1000}, {"default", 50}}, "bootstrap replicates"),
+                                    query_param("xmin", {{"type", "number"}, {"minimum", 1}, {"default", 2}}, "smallest size in the collapse")})},
+        {"responses", common_errors({{"200", json_response("the scaling answer", {{"type", "object"}})}}, false, false)}};
     p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"},
                             {"responses", {{"200", json_response("ok", {{"type", "object"}})}, {"503", problem_response("the store is not reachable")}}}};
     p["/openapi.json"]["get"] = {{"summary", "this document"}, {"responses", {{"200", json_response("OpenAPI 3.1", {{"type", "object"}})}}}};

@@ -143,8 +143,10 @@ TEST_CASE("burst JSON and CSV carry every contract field, nulls for the missing"
     auto b = find_bursts(e, 10);
     auto j = burst_to_json(b[0]);
     for (auto key : {"index", "first_t", "last_t", "size", "energy", "duration", "wait_before", "wait_after", "x",
-                     "y", "z", "strain", "phase"})
+                     "y", "z", "strain", "phase", "rg", "clusters"})
         CHECK(j.contains(key));
+    CHECK(j["rg"].is_null());  // shapes only when asked for (add_burst_shapes)
+    CHECK(j["clusters"].is_null());
     CHECK(j["wait_before"].is_null());
     CHECK(j["wait_after"] == 99);
     CHECK(j["strain"].is_null());
@@ -152,6 +154,13 @@ TEST_CASE("burst JSON and CSV carry every contract field, nulls for the missing"
     std::ostringstream os;
     write_bursts_csv(os, b);
     CHECK(os.str() ==
-          "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase\n"
-          "0,1,1,1,2,0,,99,1,2,3,,\n1,100,100,1,3,0,99,,0,0,0,,\n");
+          "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters\n"
+          "0,1,1,1,2,0,,99,1,2,3,,,,\n1,100,100,1,3,0,99,,0,0,0,,,,\n");
+    add_burst_shapes(e, burst_labels(e, {.tc = 10}), b, 5.0);
+    std::ostringstream shaped;
+    write_bursts_csv(shaped, b);
+    CHECK(shaped.str() ==
+          "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters\n"
+          "0,1,1,1,2,0,,99,1,2,3,,,0,1\n1,100,100,1,3,0,99,,0,0,0,,,0,1\n");
+    CHECK(burst_to_json(b[0])["clusters"] == 1);
 }

@@ -6,7 +6,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -85,7 +87,7 @@ TEST_CASE("rockdem import stores a catalogue, bursts and stats read it back", "[
 
     auto csv = s.run("bursts --run 1 --db ae.sqlite --format csv");
     REQUIRE(csv.code == 0);
-    CHECK(csv.out.rfind("index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase\n", 0) == 0);
+    CHECK(csv.out.rfind("index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters\n", 0) == 0);
     CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 401);
 
     // A larger tc merges bursts: 1.5 + 3u gaps are all < 5.
@@ -210,4 +212,50 @@ TEST_CASE("one answer per question on the command line: duplicates, ranges, help
         CHECK(dir.err.find("'adir' is a directory") != std::string::npos);
         CHECK(s.run(std::string(cmd) + " --db missing.sqlite").code == (std::string(cmd).rfind("import", 0) == 0 ? 0 : 2));
     }
+}
+
+TEST_CASE("bursts and stats --rc link breaks in space: two simultaneous cascades become two bursts", "[cli][bursts][stats]") {
+    Scratch s;
+    {
+        // Two cascades at the same times, 1000 apart; breaks of each 0.5 time units and 2
+        // lengths apart. With tc = 1 they are one burst of 40; with --rc 100 two of 20.
+        std::ofstream f(s / "two.csv");
+        f << "t,x,y,z,energy\n";
+        for (int k = 0; k < 20; ++k) f << 0.5 * k << "," << 2 * k << ",0,0,1\n" << 0.5 * k + 0.1 << "," << 1000 + 2 * k << ",0,0,3\n";
+    }
+    REQUIRE(s.run("import two.csv --tc 1 --db two.sqlite").code == 0);
+    auto one = nlohmann::json::parse(s.run("bursts --run 1 --db two.sqlite --link 50").out);
+    REQUIRE(one.size() == 1);
+    CHECK(one[0]["size"] == 40);
+    CHECK(one[0]["clusters"] == 2);
+    CHECK(one[0]["rg"].get<double>() == Approx(std::sqrt(500.0 * 500.0 + 4 * (20.0 * 20 - 1) / 12)));
+    auto two = nlohmann::json::parse(s.run("bursts --run 1 --db two.sqlite --rc 100").out);
+    REQUIRE(two.size() == 2);
+    CHECK(two[0]["size"] == 20);
+    CHECK(two[0]["energy"] == Approx(20));
+    CHECK(two[1]["energy"] == Approx(60));
+    CHECK(two[1]["x"] == Approx(1019));
+    CHECK(two[0]["clusters"].is_null());  // no --link
+    auto csv = s.run("bursts --run 1 --db two.sqlite --rc 100 --link 1 --format csv");
+    REQUIRE(csv.code == 0);
+    CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 3);
+    CHECK(csv.out.find(",20\n") != std::string::npos);  // 20 clusters at a link below the spacing
+
+    auto st = nlohmann::json::parse(s.run("stats --run 1 --db two.sqlite --rc 100 --phase all --bootstrap 0").out);
+    CHECK(st["rc"] == 100);
+    CHECK(st["phases"]["all"]["bursts"] == 2);
+    CHECK(st["phases"]["all"]["breaks"] == 40);
+    auto plain = nlohmann::json::parse(s.run("stats --run 1 --db two.sqlite --phase all --bootstrap 0").out);
+    CHECK(plain["rc"].is_null());
+    CHECK(plain["phases"]["all"]["bursts"] == 1);
+
+    for (const std::string bad : {"--rc 0", "--rc -5", "--rc abc", "--link 0"}) {
+        auto r = s.run("bursts --run 1 --db two.sqlite " + bad);
+        INFO(bad);
+        CHECK(r.code == 2);
+        CHECK(r.err.find(bad.substr(0, bad.find(' '))) != std::string::npos);
+    }
+    auto bad_stats = s.run("stats --run 1 --db two.sqlite --rc -1");
+    CHECK(bad_stats.code == 2);
+    CHECK(bad_stats.err.find("--rc") != std::string::npos);
 }

@@ -126,7 +126,7 @@ TEST_CASE("GET /runs/<id>/bursts?format=csv is the catalogue as CSV rows, with t
     std::istringstream lines(res->body);
     std::string header, line;
     std::getline(lines, header);
-    CHECK(header == "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase");
+    CHECK(header == "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters");
     // The planted bursts at tc = 25: steps {60, 60, 61, 70}, {128}, {200, 210, 210, 220}, {256},
     // {300, 301}, {400}, {500} → index, first_t, last_t, size.
     const std::vector<std::string> expected = {"0,60,70,4,", "1,128,128,1,", "2,200,220,4,", "3,256,256,1,",
