@@ -256,8 +256,13 @@ json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions&
             ok = rc.back().log_size.size() >= 2;
         }
         if (!ok) continue;
+        // Each replicate is minimised afresh (grid, then Nelder–Mead): Q is rugged in D (points
+        // enter and leave the overlaps), and a search started at the point estimate stays in
+        // its basin, which shrank the spread well below the scatter between catalogues.
         try {
-            const auto r = minimise(sorted_curves(rc), opt, best);
+            const auto sc = sorted_curves(rc);
+            auto r = minimise(sc, opt, std::nullopt);
+            if (const auto local = minimise(sc, opt, best); local.quality < r.quality) r = local;
             if (std::isfinite(r.quality)) taus.push_back(r.tau), ds.push_back(r.d);
         } catch (const std::invalid_argument&) {
         }

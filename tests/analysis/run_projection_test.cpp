@@ -131,3 +131,33 @@ TEST_CASE("a simulated run: peak from the stored curve splits pre/post and geome
     CHECK(s["phases"]["pre"]["bursts"] == 2);
     CHECK(s["peak_strain"].get<double>() == rb.peak->strain);  // the stats split at the run's one peak
 }
+
+TEST_CASE("bursts linked in space are never cached, and shapes come with cached bursts too", "[analysis][store]") {
+    TempDir dir;
+    auto st = store::Store::open(dir / "r.sqlite");
+    const int64_t id = import_run(st);  // x = step: the two breaks of {100, 124} are 24 apart
+    auto temporal = run_bursts(st, id);  // cuts and caches the temporal bursts
+    REQUIRE(temporal.bursts.size() == 5);
+    CHECK_FALSE(temporal.bursts[0].rg.has_value());
+    // Served from the cache, with shapes from the events: {100, 124} has rg 12 and, at link
+    // 10, two clusters.
+    auto shaped = run_bursts(st, id, std::nullopt, ClampedBreaks::include, {.shapes = true, .link = 10.0});
+    REQUIRE(shaped.bursts.size() == 5);
+    CHECK(*shaped.bursts[2].rg == Approx(12));
+    CHECK(*shaped.bursts[2].clusters == 2);
+    CHECK(*shaped.bursts[0].clusters == 1);  // {10, 12, 12}
+    // rc = 10 splits {100, 124}; the cache of tc = 25 still holds the five temporal bursts.
+    auto linked = run_bursts(st, id, std::nullopt, ClampedBreaks::include, {.rc = 10.0});
+    CHECK(linked.bursts.size() == 6);
+    CHECK(linked.options.rc == 10.0);
+    CHECK(st.count_bursts(id, 25) == 5);
+    CHECK(run_bursts(st, id).bursts.size() == 5);
+    CHECK_THROWS_WITH(run_bursts(st, id, std::nullopt, ClampedBreaks::include, {.rc = -1.0}), Catch::Contains("rc"));
+    int64_t ids[] = {id};
+    StatsOptions opt;
+    opt.bootstrap = 0;
+    opt.rc = 10.0;
+    auto s = run_stats(st, ids, std::nullopt, opt);
+    CHECK(s["rc"] == 10);
+    CHECK(s["phases"]["all"]["bursts"] == 6);
+}
