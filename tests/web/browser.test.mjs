@@ -486,6 +486,9 @@ test('two runs side by side: σ(ε) and the densities overlaid in their colours,
     }
   }
   assert.equal(await page.locator('#compare-exponents tbody tr').count(), 2);
+  // Both runs have the same N: the collapse panel says why there is none (the service's 422).
+  await page.waitForFunction(() => document.getElementById('cmp-plot-scaling')?.dataset.state === 'empty', null, { timeout: 30_000 });
+  assert.match(await page.locator('#cmp-plot-scaling').textContent(), /at least two different N/);
 });
 
 // The spread table for one phase, row by row, against each member's own stats answer: mean,

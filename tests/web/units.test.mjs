@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import { continuousNorm, discreteNorm, fittedDensity, scalingLine } from '../../web/js/fitcurve.js';
 import { withError } from '../../web/js/format.js';
 import { normaliseField } from '../../web/js/job_form.js';
-import { QUANTITIES, bins, fitOf, scalingOf, statsQuantity, timeKeeping } from '../../web/js/model.js';
+import { QUANTITIES, bins, collapseOf, fitOf, scalingOf, statsQuantity, timeKeeping } from '../../web/js/model.js';
 
 const close = (actual, expected, rel, what) =>
   assert.ok(Math.abs(actual - expected) <= rel * Math.abs(expected), `${what}: ${actual} vs ${expected}`);
@@ -171,4 +171,22 @@ test('a tint keeps the given share of the colour over white', async () => {
   assert.equal(tint('#000000', 0.5), '#808080');
   assert.equal(tint('#1f5fa8', 1), '#1f5fa8');
   assert.equal(tint('#1f5fa8', 0), '#ffffff');
+});
+
+test('the scaling answer becomes one collapse series per N: (Δ/N^D, Δ^τ p), empty or bad points dropped', () => {
+  const answer = {
+    tau: 1.8, tau_err: 0.02, D: 0.9, D_err: 0.1,
+    groups: [
+      { n: 2000, particles: 2010, runs: [1, 2], collapse: [{ size: 2, p: 0.2, count: 40, x: 2 / 2010 ** 0.9, y: 2 ** 1.8 * 0.2 }, { size: 3, p: 0, count: 0, x: 1, y: 0 }] },
+      { n: 5000, particles: 5000, runs: [3], collapse: [] },
+    ],
+  };
+  const c = collapseOf(answer);
+  assert.equal(c.tau, 1.8);
+  assert.equal(c.dErr, 0.1);
+  assert.equal(c.series.length, 2);
+  assert.equal(c.series[0].runs, 2);
+  assert.deepEqual(c.series[0].bins, [{ x: 2 / 2010 ** 0.9, p: 2 ** 1.8 * 0.2, count: 40 }]);
+  assert.deepEqual(c.series[1].bins, []);
+  assert.deepEqual(collapseOf(null).series, []);
 });

@@ -92,6 +92,8 @@ export const api = {
   ensembles: async () => listOf(await getJson('ensembles'), 'ensembles', '/ensembles'),
   ensemble: (id) => getJson(`ensembles/${encodeURIComponent(id)}`),
   ensembleStats: (id, params) => getJson(`ensembles/${encodeURIComponent(id)}/stats${query(params)}`),
+  // The finite-size-scaling collapse over runs of several N (docs/model.md §8.6).
+  scaling: (ids, params) => getJson(`scaling${query({ runs: ids.join(','), ...params })}`),
 };
 
 // The whole burst catalogue, read in pages (`limit`, `offset`) so no single answer is huge. It

@@ -2,13 +2,13 @@
 // one plot, p(Δ), p(E), p(T), p(t_w) overlaid with the fitted curves, and one table of their
 // exponents. Each run keeps one colour throughout; imported catalogues have no curve and no
 // peak, so they always contribute all their bursts.
-import { api } from './api.js';
+import { ApiError, api } from './api.js';
 import { compareHash, parseRunIds } from './compare_route.js';
 import { RUN_COLORS } from './colors.js';
 import { el, errorBox, int, num, withError } from './format.js';
 import { exponentCell, fitLegend } from './fit_display.js';
 import { fittedDensity } from './fitcurve.js';
-import { QUANTITIES, SCALINGS, bins, curveColumns, fitOf, runFields, scalingOf, statsQuantity } from './model.js';
+import { QUANTITIES, SCALINGS, bins, collapseOf, curveColumns, fitOf, runFields, scalingOf, statsQuantity } from './model.js';
 import { disposePlot, drawCurves, drawDensity, emptyPlot } from './plots.js';
 
 const PHASES = { pre: 'pre-peak', post: 'post-peak', all: 'all bursts' };
@@ -38,6 +38,7 @@ export function mountCompare(view, { params }) {
   const table = el('div', { class: 'fit-slot', id: 'compare-table' });
   const curveFig = figure('curve', 'Constitutive curves σ(ε)');
   const densityFigs = QUANTITIES.map((q) => ({ q, ...figure(q.key, `p(${q.symbol}) — ${q.title.toLowerCase()}`) }));
+  const scalingFig = figure('scaling', 'Collapse of p_N(Δ)');
   const picker = el('details', { class: 'compare-picker' }, el('summary', {}, 'Choose runs…'), el('p', { class: 'muted' }, 'Loading runs…'));
 
   view.replaceChildren(
@@ -51,8 +52,11 @@ export function mountCompare(view, { params }) {
       el('p', { class: 'muted' }, 'Log-binned densities (points) with each run’s maximum-likelihood fit (lines), in the run’s colour. Times in each run’s own unit.'),
       el('div', { class: 'grid2' }, ...densityFigs.map((f) => f.node))),
     el('section', { class: 'panel' }, el('h2', {}, 'Exponents'), table),
+    el('section', { class: 'panel' }, el('h2', {}, 'Finite-size scaling'),
+      el('p', { class: 'muted' }, 'Pre-peak size densities of the runs, grouped by N, collapsed as Δ^τ p_N(Δ) = F(Δ/N^D) (docs/model.md §8.6).'),
+      scalingFig.node),
   );
-  const plots = [curveFig.plot, ...densityFigs.map((f) => f.plot)];
+  const plots = [curveFig.plot, ...densityFigs.map((f) => f.plot), scalingFig.plot];
 
   if (ids.length === 0) {
     for (const p of plots) emptyPlot(p, 'No runs chosen: tick runs in the list, or choose them above.');
@@ -74,6 +78,8 @@ export function mountCompare(view, { params }) {
   }).catch((e) => picker.replaceChildren(picker.querySelector('summary'), errorBox(e, 'Runs')));
 
   if (ids.length === 0) return () => { state.stopped = true; };
+
+  drawCollapse(scalingFig, ids, state);
 
   // Each run's summary, curve and stats, each on its own so one failing run shows its error.
   Promise.all(ids.map(async (id) => {
@@ -147,4 +153,28 @@ export function mountCompare(view, { params }) {
     state.stopped = true;
     for (const p of plots) disposePlot(p);
   };
+}
+
+// The collapse of the chosen runs. Runs of a single N (or imported ones) cannot be collapsed:
+// the service says so with a 422, shown as the plot's note rather than as a failure.
+function drawCollapse(fig, ids, state) {
+  api.scaling(ids, { bootstrap: 20 }).then((answer) => {
+    if (state.stopped) return;
+    const c = collapseOf(answer);
+    const caption = fig.node.querySelector('figcaption strong');
+    caption.textContent = `Collapse of p_N(Δ): τ = ${withError(c.tau, c.tauErr)}, D = ${withError(c.d, c.dErr)}`;
+    const series = c.series.map((s, k) => ({
+      label: `N = ${int(s.particles)} (${s.runs} run${s.runs === 1 ? '' : 's'})`, color: RUN_COLORS[k % RUN_COLORS.length], bins: s.bins,
+    }));
+    drawDensity(fig.plot, { symbol: 'Δ/N^D', series, yLabel: 'Δ^τ p_N(Δ)' });
+  }).catch((e) => {
+    if (state.stopped) return;
+    if (e instanceof ApiError && e.status === 422) {
+      const reason = e.fieldErrors.map((f) => f.message).join('; ') || e.message;
+      emptyPlot(fig.plot, `No collapse for these runs: ${reason}`);
+    } else {
+      fig.plot.replaceChildren(errorBox(e, 'Finite-size scaling'));
+      fig.plot.dataset.state = 'failed';
+    }
+  });
 }

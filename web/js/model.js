@@ -211,3 +211,22 @@ export function scalingOf(stats, phase, s) {
 export function peakStrainOf(stats) {
   return numberOrUndefined(first(stats, 'peak_strain', 'peak.strain', 'split_strain'));
 }
+
+// ---- finite-size scaling (GET /scaling) -----------------------------------------------------
+
+// The collapse as the page draws it: one series per N of the points (Δ/N^D, Δ^τ p_N(Δ)), and
+// the title with τ and D (± their bootstrap errors when the answer has them).
+export function collapseOf(answer) {
+  const tau = numberOrUndefined(answer?.tau);
+  const d = numberOrUndefined(answer?.D);
+  const groups = Array.isArray(answer?.groups) ? answer.groups : [];
+  const series = groups.map((g) => ({
+    n: numberOrUndefined(g.n),
+    particles: numberOrUndefined(g.particles),
+    runs: Array.isArray(g.runs) ? g.runs.length : 0,
+    bins: (Array.isArray(g.collapse) ? g.collapse : [])
+      .map((p) => ({ x: numberOrUndefined(p.x), p: numberOrUndefined(p.y), count: numberOrUndefined(p.count) }))
+      .filter((p) => p.x > 0 && p.p > 0),
+  }));
+  return { tau, tauErr: numberOrUndefined(answer?.tau_err), d, dErr: numberOrUndefined(answer?.D_err), series };
+}

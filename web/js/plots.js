@@ -296,7 +296,8 @@ function annotate(labels) {
 // Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel, faint}],
 // drawn in order (the first one lowest).
 // time: durations and waiting times, labelled in steps below and in t_c above.
-export function drawDensity(container, { symbol, unit, series, time = false, tc, timeUnit = 'step' }) {
+// yLabel replaces p(symbol) on the left axis (the scaling collapse plots Δ^τ p_N(Δ)).
+export function drawDensity(container, { symbol, unit, series, time = false, tc, timeUnit = 'step', yLabel }) {
   if (!uPlot) return plotUnavailable(container);
   const shown = series.filter((s) => s.bins.length);
   if (!shown.length) {
@@ -318,7 +319,7 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc,
   const xLabel = time ? `${symbol} [${timeLabel(timeUnit)}]` : unit ? `${symbol} [${unit}]` : symbol;
   const axes = [
     axis({ label: xLabel, values: logValues, space: 40 }),
-    axis({ label: `p(${symbol})`, values: logValues, size: 60, space: 30 }),
+    axis({ label: yLabel ?? `p(${symbol})`, values: logValues, size: 60, space: 30 }),
   ];
   if (time && Number.isFinite(tc) && tc > 0) {
     axes.push(axis({ scale: 'x', side: 0, label: `${symbol} / t_c   (t_c = ${num(tc, 3)} ${timeUnit === 'step' ? 'Δt' : timeUnit})`, grid: { show: false },
