@@ -29,6 +29,7 @@ int run_scaling(const Args& args, store::Store& store, const std::vector<int64_t
     so.seed = opt.seed;
     so.xmin = args.get_double("scaling-xmin", so.xmin, 1, 1e9);
     if (args.has("phase")) throw UsageError("--phase: the scaling uses the pre-peak bursts; leave --phase out");
+    if (args.has("clamped")) throw UsageError("--clamped: the scaling cuts the bursts of every break; leave --clamped out");
     nlohmann::json out;
     try {
         out = analysis::run_scaling(store, ids, tc, opt.rc, so);

@@ -64,5 +64,6 @@ TEST_CASE("stats --scaling collapses runs of several N and refuses a single N", 
     CHECK(one_n.code == 2);
     CHECK(one_n.err.find("at least two different N") != std::string::npos);
     CHECK(run_in(dir.path(), "stats --db s.sqlite --run 1,3 --scaling --phase pre").code == 2);
+    CHECK(run_in(dir.path(), "stats --db s.sqlite --run 1,3 --scaling --clamped exclude").code == 2);
     CHECK(run_in(dir.path(), "stats --db s.sqlite --run 1,3 --scaling --scaling-xmin 0").code == 2);
 }
