@@ -295,7 +295,7 @@ json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions&
     out["min_bin_count"] = opt.min_bin_count;
     out["bins_per_decade"] = opt.bins_per_decade;
 
-    std::vector<double> ns, all_counts, pre_counts;
+    std::vector<double> ns, all_counts, pre_counts, cutoff_ns, cutoffs;
     out["groups"] = json::array();
     for (std::size_t g = 0; g < groups.size(); ++g) {
         const auto& G = groups[g];
@@ -323,6 +323,9 @@ json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions&
                               {"y", std::pow(p.x, best.tau) * p.p}});
         }
         const auto bm = mean_sd(bursts), pm = mean_sd(pre_bursts);
+        const json form = paper_form(sizes, run_of, static_cast<int>(G.runs.size()), opt);
+        if (!form.is_null() && form["cutoff"].is_number() && !form.value("cutoff_at_bound", false))
+            cutoff_ns.push_back(curves[g].n), cutoffs.push_back(form["cutoff"].get<double>());
         ns.push_back(curves[g].n);
         all_counts.push_back(bm["mean"].get<double>());
         pre_counts.push_back(pm["mean"].get<double>());
@@ -337,10 +340,14 @@ json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions&
                                  {"peak_strain", mean_sd(eps)},
                                  {"peak_stress", mean_sd(sig)},
                                  {"power_law", power_laws_from(sizes)},
-                                 {"fit", paper_form(sizes, run_of, static_cast<int>(G.runs.size()), opt)},
+                                 {"fit", form},
                                  {"collapse", points}});
     }
     out["burst_count_vs_n"] = {{"all", power_fit(ns, all_counts)}, {"pre", power_fit(ns, pre_counts)}};
+    // A second view of D: the paper's form's cutoff Δ* of each N against N (groups whose
+    // cutoff ended at its bound left out). It rests on the largest bursts as the collapse does,
+    // but needs no overlap between the curves.
+    out["cutoff_vs_n"] = power_fit(cutoff_ns, cutoffs);
     return out;
 }
 

@@ -4,7 +4,7 @@
 // minimise the collapse quality Q (below) on a grid and then by Nelder–Mead; their errors come
 // from a bootstrap over the runs within each N group. Beside the collapse, per N: pure power
 // laws from xmin 2, 3, 5, the paper's form, burst counts, post-peak shares, onset and peak; and
-// the burst count's power of N. A pure function of plain values: run_projection gathers them.
+// the burst count's and the paper's-form cutoff's powers of N. A pure function of plain values: run_projection gathers them.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -88,6 +88,9 @@ TEST_CASE("the collapse of planted catalogues recovers tau and D within its boot
     REQUIRE(g0["power_law"].size() == 3);
     CHECK(g0["power_law"][2]["xmin"] == 5);
     CHECK(g0["fit"]["exponent"].is_number());
+    // The paper's form's cutoffs follow the planted c·N^D.
+    CHECK(out["cutoff_vs_n"]["points"] == 4);
+    CHECK(out["cutoff_vs_n"]["exponent"].get<double>() == Approx(truth.d).margin(0.15));
     // The burst counts were planted flat in N.
     CHECK(out["burst_count_vs_n"]["pre"]["exponent"].get<double>() == Approx(0).margin(1e-9));
     // The rescaled points: x = Δ / N^D, y = Δ^τ p.
