@@ -103,6 +103,13 @@ void check_positive(const char* name, const std::optional<double>& v) {
         throw std::invalid_argument(std::string(name) + " = " + std::to_string(*v) + " must be a finite number > 0");
 }
 
+// Bursts linked in space by `rc` (none: temporal), without shapes.
+BurstOptions linked_by(std::optional<double> rc) {
+    BurstOptions o;
+    o.rc = rc;
+    return o;
+}
+
 // The bursts of `points` under (tc, options), with their shapes when asked for.
 std::vector<Burst> cut_bursts(std::span<const EventPoint> points, double tc, const std::optional<Peak>& peak,
                               const BurstOptions& options) {
@@ -186,7 +193,7 @@ nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, 
         const double t = tc.value_or(run.tc);
         if (common_tc && *common_tc != t) same_tc = false;
         common_tc = t;
-        runs.push_back(run_bursts(store, id, t, options.clamped, {.rc = options.rc}));
+        runs.push_back(run_bursts(store, id, t, options.clamped, linked_by(options.rc)));
     }
     auto out = compute_stats(runs, *common_tc, options);
     if (!same_tc) out["tc"] = nullptr;
@@ -210,7 +217,7 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
     if (config.is_object() && config.contains("sample") && config["sample"].is_object() &&
         config["sample"].contains("particles") && config["sample"]["particles"].is_number_integer())
         out.group_n = config["sample"]["particles"].get<int64_t>();
-    const auto rb = run_bursts(store, run_id, tc, ClampedBreaks::include, {.rc = rc});
+    const auto rb = run_bursts(store, run_id, tc, ClampedBreaks::include, linked_by(rc));
     if (!rb.peak) throw std::invalid_argument(name + " has no stress peak: its bursts cannot be split pre/post");
     out.peak_strain = rb.peak->strain;
     out.peak_stress = rb.peak->stress;
