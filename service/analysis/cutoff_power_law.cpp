@@ -175,13 +175,22 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
         start.shape = 1;
     }
     if (!opt.free_shape) start.shape = 1;
+    if (opt.fixed_exponent) start.exponent = *opt.fixed_exponent;
     start.log_cutoff = std::clamp(start.log_cutoff, bounds.v_lo + 1e-6, bounds.v_hi - 1e-6);
     start.shape = std::clamp(start.shape, 0.1 + 1e-6, 5.0 - 1e-6);
 
     const auto K = static_cast<Eigen::Index>(cells.log_x.size());
     Eigen::Map<const Eigen::ArrayXd> u(cells.log_x.data(), K), w(cells.weight.data(), K);
+    // With the exponent fixed (a profile) the optimiser sees only the cutoff coordinates.
+    auto full = [&](const Eigen::VectorXd& p) {
+        if (!opt.fixed_exponent) return p;
+        Eigen::VectorXd f(p.size() + 1);
+        f[0] = *opt.fixed_exponent;
+        f.tail(p.size()) = p;
+        return f;
+    };
     auto nll = [&](const Eigen::VectorXd& p) {
-        CutoffModel m = bounds.model(p, opt.free_shape);
+        CutoffModel m = bounds.model(full(p), opt.free_shape);
         if (std::abs(m.exponent) > 20) return std::numeric_limits<double>::infinity();
         // Σ w (x/x*)^c, vectorised: the only per-cell work of an evaluation.
         const double cut = (w * (m.shape * (u - m.log_cutoff)).exp()).sum();
@@ -193,7 +202,9 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
     nm.f_tolerance = 1e-12;
     nm.x_tolerance = opt.x_tolerance;
     nm.max_evaluations = 3000;
-    auto r = nelder_mead(nll, bounds.coords(start, opt.free_shape), nm);
+    Eigen::VectorXd x0 = bounds.coords(start, opt.free_shape);
+    if (opt.fixed_exponent) x0 = Eigen::VectorXd(x0.tail(x0.size() - 1));
+    auto r = nelder_mead(nll, x0, nm);
     if (opt.restart) {
         // A restart from the optimum guards against a collapsed simplex (Nelder–Mead's known
         // failure mode) at little cost.
@@ -202,7 +213,7 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
     }
 
     CutoffFit fit;
-    fit.model = bounds.model(r.x, opt.free_shape);
+    fit.model = bounds.model(full(r.x), opt.free_shape);
     fit.log_likelihood = -r.value * n;
     fit.converged = r.converged;
     fit.evaluations = r.evaluations;
@@ -214,6 +225,77 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
     if (opt.free_shape)
         check_bound(fit.at_bound, "shape", std::log(fit.model.shape), bounds.lc_lo, bounds.lc_hi, 0.02, 0.1, 5.0);
     return fit;
+}
+
+namespace {
+
+// ln L of the profile at exponent a: the fit of the cutoff and shape with a held, started
+// from `start` (the neighbouring profile point) so the profile is followed continuously.
+CutoffFit profile_point(const TailCells& cells, double a, const CutoffModel& start) {
+    CutoffModel s = start;
+    s.exponent = a;
+    return fit_cutoff_power_law(cells, {.free_shape = true, .start = s, .fixed_exponent = a, .x_tolerance = 1e-6,
+                                        .initial_step = 0.1, .restart = true});
+}
+
+// One end of the interval: the a on `direction`'s side of the optimum where the profile has
+// dropped by `drop`. Bracketed by doubling steps (from `step`), then found by the Illinois
+// variant of regula falsi on √(deficit) − √drop, which is nearly linear in a where the
+// profile is nearly quadratic. NaN when no bracket is found within kMaxReach of the optimum.
+double profile_end(const TailCells& cells, const CutoffFit& best, double drop, double direction, double step) {
+    constexpr double kMaxReach = 5, kTolerance = 1e-4;
+    auto deficit = [&](double a, CutoffModel& warm) {
+        CutoffFit f = profile_point(cells, a, warm);
+        warm = f.model;
+        // The profile cannot exceed the joint optimum; a tiny negative is the optimiser's noise.
+        return std::sqrt(std::max(0.0, best.log_likelihood - f.log_likelihood)) - std::sqrt(drop);
+    };
+    CutoffModel warm = best.model;
+    double a_in = best.model.exponent, g_in = -std::sqrt(drop);
+    double a_out = NAN, g_out = NAN;
+    for (double d = step; d <= kMaxReach; d *= 2) {
+        const double a = best.model.exponent + direction * d;
+        const double g = deficit(a, warm);
+        if (g >= 0) {
+            a_out = a, g_out = g;
+            break;
+        }
+        a_in = a, g_in = g;
+    }
+    if (!std::isfinite(a_out)) return NAN;
+    CutoffModel warm_in = warm;
+    int side = 0;
+    for (int it = 0; it < 40 && std::abs(a_out - a_in) > kTolerance; ++it) {
+        const double a = a_out - g_out * (a_out - a_in) / (g_out - g_in);
+        const double g = deficit(a, warm_in);
+        if (g >= 0) {
+            a_out = a, g_out = g;
+            if (side == +1) g_in *= 0.5;
+            side = +1;
+        } else {
+            a_in = a, g_in = g;
+            if (side == -1) g_out *= 0.5;
+            side = -1;
+        }
+        if (std::abs(g) < 1e-6) return a;
+    }
+    return 0.5 * (a_in + a_out);
+}
+
+}  // namespace
+
+double profile_log_likelihood(const TailCells& cells, double exponent, const CutoffModel& start) {
+    return profile_point(cells, exponent, start).log_likelihood;
+}
+
+ProfileInterval profile_exponent_interval(const TailCells& cells, const CutoffFit& best, double drop, double step) {
+    if (!(drop > 0)) throw std::invalid_argument("profile_exponent_interval: drop must be > 0");
+    ProfileInterval p;
+    p.drop = drop;
+    const double h = std::isfinite(step) && step > 0 ? step : 0.05;
+    p.lo = profile_end(cells, best, drop, -1, h);
+    p.hi = profile_end(cells, best, drop, +1, h);
+    return p;
 }
 
 }  // namespace rockdem::analysis

@@ -10,6 +10,7 @@
 // Fit: Nelder–Mead on (a, ln x*, ln c) mapped smoothly into bounds: ln x* within
 // [ln xmin − 3, ln max_x + 7] and c within [0.1, 5]. A cutoff at the upper bound means the data
 // show no cutoff within their range (reported, not hidden).
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -48,6 +49,8 @@ struct CutoffFit {
 struct CutoffFitOptions {
     bool free_shape = true;          ///< false: c fixed at 1 (exponentially truncated)
     std::optional<CutoffModel> start;  ///< default: a from the pure power law, x* = max_x, c = 1
+    /// Hold the exponent at this value and fit only the cutoff (and shape): a profile point.
+    std::optional<double> fixed_exponent;
     double x_tolerance = 1e-5;       ///< in the optimiser's coordinates (a itself, logits of the rest)
     double initial_step = 0.2;
     bool restart = true;             ///< restart once from the optimum
@@ -55,6 +58,23 @@ struct CutoffFitOptions {
 
 /// Maximum-likelihood fit. Throws std::invalid_argument on an empty tail.
 CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& options = {});
+
+/// ln L maximised over the cutoff and shape with the exponent held at `exponent`, from `start`.
+double profile_log_likelihood(const TailCells& cells, double exponent, const CutoffModel& start);
+
+/// The profile-likelihood interval of the exponent: the a on either side of the joint optimum
+/// `best` (a fit with free shape) where the profile ln L has dropped by `drop` below
+/// best.log_likelihood. drop = 1.92 (χ²₁ 95 % / 2) gives a 95 % interval, 0.5 a 68 % one.
+/// `step` is the first probe's distance from the optimum (e.g. a bootstrap error; default 0.05).
+/// An end not reached within 5 of the optimum is NaN. The profile's nuisance parameters stay
+/// inside the fit's search box, so where they sit at a bound the interval is conditional on it.
+struct ProfileInterval {
+    double lo = NAN, hi = NAN;
+    double drop = 0;
+};
+inline constexpr double kProfileDrop95 = 1.92;
+ProfileInterval profile_exponent_interval(const TailCells& cells, const CutoffFit& best, double drop = kProfileDrop95,
+                                          double step = NAN);
 
 // ---------------------------------------------------------------------------------------------
 inline double cutoff_log_pdf(const CutoffModel& m, double log_x, double log_z) {

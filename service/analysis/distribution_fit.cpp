@@ -118,6 +118,19 @@ json unreliable_reasons(const PowerLawFit& pl, const TailCells& cells, const Cut
     for (const auto& h : fit.at_bound)
         if (h.parameter == "cutoff" && !h.upper) cutoff_low = true;
     if (cutoff_low) reasons.push_back("the cutoff (" + text(cutoff) + ") lies below xmin (" + text(pl.xmin) + ")");
+    else if (cutoff < kReliableMinSpan * pl.xmin)
+        reasons.push_back("the cutoff (" + text(cutoff) + ") lies inside the fitted range less than a decade above xmin (" +
+                          text(pl.xmin) + "): no power-law regime before it");
+    // A shape at the lower edge of its search box is a degenerate form: (x/x*)^c ≈ 1 + c ln(x/x*)
+    // trades c against the exponent, so the exponent is conditional on the bound. At the upper
+    // edge (c = 5, a hard edge) the exponent is set by the body below x* and stands (on draws of
+    // the paper's τ = 2.22, Δ* = 1200, c = 1.5 with n = 3000–20000 the fit mostly ends at c = 5
+    // with τ within its interval); the bound is marked, and a hard edge close above xmin is
+    // caught by the cutoff rule above.
+    for (const auto& h : fit.at_bound)
+        if (h.parameter == "shape" && !h.upper)
+            reasons.push_back("the shape (" + text(fit.model.shape) +
+                              ") sits at the lower bound of its search box [0.1, 5]: it trades against the exponent");
     return reasons;
 }
 
@@ -182,11 +195,15 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     }
     const Spread e_alpha = spread(b_alpha), e_a = spread(b_a), e_cut = spread(b_cut), e_shape = spread(b_shape),
                  e_ta = spread(b_ta), e_tl = spread(b_tlambda);
+    // The profile-likelihood 95 % interval of the exponent (first probe at the bootstrap error).
+    const ProfileInterval profile = profile_exponent_interval(cells, seed_form, kProfileDrop95, e_a.sd);
 
     out["fit"] = {{"form", "x^-exponent exp(-(x/cutoff)^shape)"},
                   {"exponent", seed_form.model.exponent},
                   {"exponent_err", finite_or_null(e_a.sd)},
                   {"exponent_ci68", {finite_or_null(e_a.lo), finite_or_null(e_a.hi)}},
+                  {"exponent_profile_ci95", {finite_or_null(profile.lo), finite_or_null(profile.hi)}},
+                  {"profile_drop", profile.drop},
                   {"cutoff", std::exp(seed_form.model.log_cutoff)},
                   {"cutoff_err", finite_or_null(e_cut.sd)},
                   {"cutoff_ci68", {finite_or_null(e_cut.lo), finite_or_null(e_cut.hi)}},

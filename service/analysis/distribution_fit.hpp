@@ -23,8 +23,9 @@ namespace rockdem::analysis {
 inline constexpr int64_t kReliableMinTail = 50;
 /// ... spanning at least this factor above xmin (one decade) ...
 inline constexpr double kReliableMinSpan = 10;
-/// ... and a cutoff not below xmin nor at its lower bound. The reasons a fit falls short,
-/// as the answer's "unreliable" list (empty = reliable).
+/// ... a cutoff at least a decade above xmin (not below it, not at its lower bound) and a shape
+/// above the lower bound of its search box. The reasons a fit falls short, as the answer's
+/// "unreliable" list (empty = reliable).
 nlohmann::json unreliable_reasons(const PowerLawFit& pl, const TailCells& cells, const CutoffFit& fit);
 
 struct DistributionOptions {
