@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     auto t0 = std::chrono::steady_clock::now();
     double c0 = cpu_seconds();
     auto peak = find_peak(curve);
-    RunBursts run{1, static_cast<double>(tc), find_bursts(events, tc, peak), peak, SampleGeometry{D0, H0}, 1.0};
+    RunBursts run{1, static_cast<double>(tc), find_bursts(events, tc, peak), peak, SampleGeometry{D0, H0}};
     const double t_bursts = seconds_since(t0), c_bursts = cpu_seconds() - c0;
 
     t0 = std::chrono::steady_clock::now();

@@ -16,14 +16,16 @@ store::RunRecord require_run(const store::Store& store, int64_t run_id) {
     return *run;
 }
 
-// The smallest positive gap between event times: an imported catalogue's time resolution.
-double time_resolution(std::span<const EventPoint> events) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 1; k < events.size(); ++k) {
-        double d = events[k].t - events[k - 1].t;
-        if (d > 0) best = std::min(best, d);
-    }
-    return std::isfinite(best) ? best : 1.0;
+// The breaks the onset counts against: those of the pre-peak bursts, or all without a peak.
+int64_t pre_peak_breaks(std::span<const Burst> bursts) {
+    int64_t n = 0;
+    for (const auto& b : bursts)
+        if (!b.phase || *b.phase == BurstPhase::pre) n += b.size;
+    return n;
+}
+
+EventPoint event_point(const store::StoredBreak& e) {
+    return {e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())};
 }
 }  // namespace
 
@@ -60,8 +62,7 @@ std::vector<EventPoint> load_event_points(const store::Store& store, int64_t run
     auto stored = store.load_events(run_id);
     std::vector<EventPoint> out;
     out.reserve(stored.size());
-    for (const auto& e : stored)
-        out.push_back({e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())});
+    for (const auto& e : stored) out.push_back(event_point(e));
     return out;
 }
 
@@ -91,7 +92,7 @@ std::vector<EventPoint> unclamped_event_points(const store::Store& store, int64_
             continue;
         }
         if (simulated && !e.clamped) ++out.clamped_unknown;
-        points.push_back({e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())});
+        points.push_back(event_point(e));
     }
     return points;
 }
@@ -109,10 +110,16 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
     if (run.sample_id)
         if (auto s = store.get_sample(*run.sample_id)) out.geometry = SampleGeometry{s->diameter, s->height};
 
+    // The onset reads the first breaks of the same events the bursts were cut from.
+    auto set_onset = [&](std::span<const EventPoint> points) {
+        const int64_t pre = pre_peak_breaks(out.bursts);
+        const auto k = std::min<std::size_t>(points.size(), static_cast<std::size_t>(onset_breaks_needed(pre)));
+        out.onset = find_onset(points.first(k), pre);
+    };
     if (clamped == ClampedBreaks::exclude) {
         const auto points = unclamped_event_points(store, run_id, run.kind == store::RunKind::simulated, out);
-        if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
         out.bursts = find_bursts(points, tc, out.peak);
+        set_onset(points);
         return out;
     }
 
@@ -126,17 +133,18 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
             if (covered == events) {
                 out.bursts.reserve(cached->size());
                 for (const auto& r : *cached) out.bursts.push_back(from_row(r));
-                if (run.kind == store::RunKind::imported) {
-                    // The resolution comes from the events; only imported runs need it.
-                    out.time_resolution = time_resolution(load_event_points(store, run_id));
-                }
+                // Only the first breaks are read (events are stored in time order).
+                std::vector<EventPoint> first;
+                for (const auto& e : store.load_events(run_id, 0, onset_breaks_needed(pre_peak_breaks(out.bursts))))
+                    first.push_back(event_point(e));
+                set_onset(first);
                 return out;
             }
         }
     }
     const auto points = load_event_points(store, run_id);
-    if (run.kind == store::RunKind::imported) out.time_resolution = time_resolution(points);
     out.bursts = find_bursts(points, tc, out.peak);
+    set_onset(points);
     if (finished && !store.read_only()) {
         std::vector<store::BurstRow> rows;
         rows.reserve(out.bursts.size());

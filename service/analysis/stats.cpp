@@ -21,7 +21,6 @@ using nlohmann::json;
 // post-peak ones the rest: each phase is a view, nothing is copied.
 struct PhaseSelection {
     std::vector<std::span<const Burst>> per_run;
-    std::vector<double> time_resolution;  ///< per run
     bool available = true;
 };
 
@@ -38,7 +37,6 @@ PhaseSelection select_phase(std::span<const RunBursts> runs, const std::string& 
         const auto split = static_cast<std::size_t>(first_post - all.begin());
         const bool has_phase = !all.empty() && all.front().phase.has_value();
         any_phase = any_phase || has_phase;
-        s.time_resolution.push_back(r.time_resolution);
         if (phase == "all") s.per_run.push_back(all);
         else if (!has_phase) s.per_run.push_back({});
         else if (phase == "pre") s.per_run.push_back(all.first(split));
@@ -48,14 +46,17 @@ PhaseSelection select_phase(std::span<const RunBursts> runs, const std::string& 
     return s;
 }
 
-// Values of one quantity with the run each came from.
+// Values of one quantity with the run each came from. Distributions are fitted on values > 0:
+// `excluded` counts the phase's bursts left out (no value, 0 or not finite), `single_break`
+// those of them that are single breaks (T = 0 by definition).
 struct Column {
     std::vector<double> values;
     std::vector<int> group;
+    int64_t excluded = 0, single_break = 0;
 };
 
-// A quantity of a burst; dt is its run's time resolution (for durations).
-using Getter = std::optional<double> (*)(const Burst&, double dt);
+// A quantity of a burst.
+using Getter = std::optional<double> (*)(const Burst&);
 
 Column column(const PhaseSelection& sel, Getter get) {
     Column c;
@@ -64,27 +65,35 @@ Column column(const PhaseSelection& sel, Getter get) {
     c.values.reserve(n);
     c.group.reserve(n);
     for (std::size_t r = 0; r < sel.per_run.size(); ++r)
-        for (const auto& b : sel.per_run[r])
-            if (auto v = get(b, sel.time_resolution[r]); v && *v > 0 && std::isfinite(*v)) c.values.push_back(*v), c.group.push_back(static_cast<int>(r));
+        for (const auto& b : sel.per_run[r]) {
+            if (auto v = get(b); v && *v > 0 && std::isfinite(*v)) {
+                c.values.push_back(*v), c.group.push_back(static_cast<int>(r));
+            } else {
+                ++c.excluded;
+                c.single_break += b.size == 1;
+            }
+        }
     return c;
 }
 
-std::optional<double> size_of(const Burst& b, double) { return static_cast<double>(b.size); }
-std::optional<double> energy_of(const Burst& b, double) { return b.energy; }
-std::optional<double> duration_of(const Burst& b, double dt) { return b.duration + dt; }
-std::optional<double> waiting_of(const Burst& b, double) { return b.wait_after; }
-std::optional<double> wait_before_of(const Burst& b, double) { return b.wait_before; }
+std::optional<double> size_of(const Burst& b) { return static_cast<double>(b.size); }
+std::optional<double> energy_of(const Burst& b) { return b.energy; }
+// T = t_Δ − t_1 (docs/model.md §7.3): 0 for a single break, so durations are fitted over the
+// bursts with T > 0 and ⟨T⟩(Δ) over Δ ≥ 2.
+std::optional<double> duration_of(const Burst& b) { return b.duration; }
+std::optional<double> waiting_of(const Burst& b) { return b.wait_after; }
+std::optional<double> wait_before_of(const Burst& b) { return b.wait_before; }
 
-json scaling_of(const PhaseSelection& sel, Getter get, int bpd) {
+json scaling_of(const PhaseSelection& sel, Getter get, int bpd, double min_size = 1) {
     std::vector<double> x, y;
     std::size_t n = 0;
     for (const auto& run : sel.per_run) n += run.size();
     x.reserve(n);
     y.reserve(n);
-    for (std::size_t r = 0; r < sel.per_run.size(); ++r)
-        for (const auto& b : sel.per_run[r])
-            if (auto v = get(b, sel.time_resolution[r])) x.push_back(static_cast<double>(b.size)), y.push_back(*v);
-    return scaling_relation(x, y, {.bins_per_decade = bpd});
+    for (const auto& run : sel.per_run)
+        for (const auto& b : run)
+            if (auto v = get(b)) x.push_back(static_cast<double>(b.size)), y.push_back(*v);
+    return scaling_relation(x, y, {.bins_per_decade = bpd, .min_size = min_size});
 }
 
 // α_pred = (τ + ν − 1)/ν with first-order error propagation, against the measured exponent.
@@ -133,7 +142,8 @@ json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOption
         json peak = r.peak ? json{{"step", r.peak->step}, {"strain", r.peak->strain}, {"stress", r.peak->stress}}
                            : json(nullptr);
         out["runs"].push_back({{"run", r.run_id}, {"tc", r.tc}, {"bursts", r.bursts.size()}, {"peak", peak},
-                               {"clamped_excluded", r.clamped_excluded}, {"clamped_unknown", r.clamped_unknown}});
+                               {"clamped_excluded", r.clamped_excluded}, {"clamped_unknown", r.clamped_unknown},
+                               {"onset", onset_json(r.onset)}});
     }
     out["clamped"] = clamped_name(opt.clamped);
     out["peak_strain"] = runs.size() == 1 && runs[0].peak ? json(runs[0].peak->strain) : json(nullptr);
@@ -173,6 +183,8 @@ json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOption
                 d.bins_per_decade = opt.bins_per_decade;
                 dist[p][q] = analyse_distribution(c.values, by_run ? std::span<const int>(c.group) : std::span<const int>{},
                                                   static_cast<int>(runs.size()), d);
+                dist[p][q]["excluded"] = c.excluded;
+                if (quantities[q].get == duration_of) dist[p][q]["single_break"] = c.single_break;
             });
         jobs.push_back([&, p] {
             const auto& sel = selections[p];
@@ -186,7 +198,7 @@ json compute_stats(std::span<const RunBursts> runs, double tc, const StatsOption
             P["bursts"] = bursts;
             P["breaks"] = breaks;
             P["energy_vs_size"] = scaling_of(sel, energy_of, opt.bins_per_decade);
-            P["duration_vs_size"] = scaling_of(sel, duration_of, opt.bins_per_decade);
+            P["duration_vs_size"] = scaling_of(sel, duration_of, opt.bins_per_decade, 2);
             P["wait_after_vs_size"] = scaling_of(sel, waiting_of, opt.bins_per_decade);
             P["wait_before_vs_size"] = scaling_of(sel, wait_before_of, opt.bins_per_decade);
             // Sequences in time are per run: windows never straddle two runs.

@@ -1,14 +1,14 @@
 #pragma once
 // The contract's `stats` answer: every statistic of §8 as a projection of a run's bursts (or of
 // an ensemble of runs). Layout (documented for users in service/analysis/README.md):
-//   {"tc", "runs": [{"run", "bursts", "peak"}], "peak_strain", "bootstrap", "bootstrap_unit",
+//   {"tc", "runs": [{"run", "bursts", "peak", "onset"}], "peak_strain", "bootstrap", "bootstrap_unit",
 //    "phases": {"all": P, "pre": P|null, "post": P|null}}
 //   P = {"bursts", "breaks", "size", "energy", "duration", "waiting",        ← distribution_fit
 //        "energy_vs_size", "duration_vs_size", "wait_after_vs_size", "wait_before_vs_size",
 //        "consecutive_distance_vs_strain", "correlation_integral", "scaling_checks"}
-// Quantities: size Δ (integer); energy E > 0; duration T + 1 step (the number of steps a burst
-// spans, so single-tick bursts have a logarithm; imported catalogues add their time
-// resolution instead); waiting t_w^a (continuous).
+// Quantities: size Δ (integer); energy E > 0; duration T = t_Δ − t_1 (docs/model.md §7.3), fitted
+// over T > 0 (single breaks, T = 0, are counted and left out; ⟨T⟩(Δ) is taken over Δ ≥ 2);
+// waiting t_w^a (continuous).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "analysis/bursts.hpp"
+#include "analysis/onset.hpp"
 #include "analysis/peak.hpp"
 #include "analysis/spatial.hpp"
 
@@ -36,13 +37,11 @@ struct RunBursts {
     std::vector<Burst> bursts;
     std::optional<Peak> peak;                 ///< none for imported runs
     std::optional<SampleGeometry> geometry;   ///< none for imported runs
-    /// δt added to durations for their statistics (T + δt > 0): 1 step for simulated runs,
-    /// the catalogue's time resolution for imported ones.
-    double time_resolution = 1;
     /// With ClampedBreaks::exclude: the flagged breaks removed, and the breaks of a simulated
     /// run whose flag is not stored (NULL; kept, as nothing says they are clamped).
     int64_t clamped_excluded = 0;
     int64_t clamped_unknown = 0;
+    std::optional<Onset> onset;               ///< none for imported runs (no strain)
 };
 
 struct StatsOptions {

@@ -1,5 +1,6 @@
 #include "analysis/stats_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -69,6 +70,14 @@ struct QuantityRows {
     bool in_tc;
 };
 
+// " (95 % profile lo–hi)" beside the bootstrap error; an open end prints as "…".
+std::string profile_interval(const json& fit) {
+    const json& ci = at(fit, {"exponent_profile_ci95"});
+    if (!ci.is_array() || ci.size() != 2 || (!ci[0].is_number() && !ci[1].is_number())) return "";
+    auto end = [](const json& v) { return v.is_number() ? fmt(v.get<double>()) : std::string("…"); };
+    return " (95 % profile " + end(ci[0]) + "–" + end(ci[1]) + ")";
+}
+
 // A fit the answer marks unreliable (docs/model.md §8.5) stays out of the table; its numbers
 // and reasons go to the notes under it.
 bool unreliable(const json& fit) { return at(fit, {"reliable"}).is_boolean() && !fit["reliable"].get<bool>(); }
@@ -99,8 +108,8 @@ void distribution_rows(std::vector<Row>& rows, std::vector<std::string>& notes, 
     auto mark = [&](std::string s, const char* parameter) {
         return at_bound(fit, parameter) && s != kNone ? s + " (at bound)" : s;
     };
-    rows.push_back({q.exponent, fmt(number(at(fit, {"exponent"}))), fmt_err(number(at(fit, {"exponent_err"}))), xmin, n,
-                    q.seed_exponent});
+    rows.push_back({q.exponent, fmt(number(at(fit, {"exponent"}))),
+                    fmt_err(number(at(fit, {"exponent_err"}))) + profile_interval(fit), xmin, n, q.seed_exponent});
     rows.push_back({q.shape, mark(fmt(number(at(fit, {"shape"}))), "shape"), fmt_err(number(at(fit, {"shape_err"}))), xmin,
                     n, q.seed_shape});
     const auto cutoff = number(at(fit, {"cutoff"})), cutoff_err = number(at(fit, {"cutoff_err"}));
@@ -119,6 +128,41 @@ void scaling_row(std::vector<Row>& rows, const json& phase, const char* relation
         range = "Δ " + fmt(number(r["range"][0])) + "–" + fmt(number(r["range"][1]));
     rows.push_back({label, fmt(number(at(r, {"exponent"}))), fmt_err(number(at(r, {"exponent_err"}))), range,
                     fmt(number(at(r, {"n"})), "%.0f"), seed});
+}
+
+// The onset strains of the answer's runs (docs/model.md §8.1): one run's value, or the mean
+// over an ensemble's runs with their range.
+void onset_rows(std::vector<Row>& rows, const json& runs) {
+    struct Item {
+        const char* label, *key, *seed;
+    };
+    const Item items[] = {{"first break ε", "first_break_strain", "≈ 0.0015"},
+                          {"ε at the 5th break", "fifth_break_strain", kNone},
+                          {"ε at 0.5 % of the pre-peak breaks", "fraction_break_strain", kNone}};
+    for (const auto& item : items) {
+        std::vector<double> v;
+        double breaks = 0, rank = 0;
+        if (runs.is_array())
+            for (const auto& r : runs)
+                if (auto x = number(at(r, {"onset", item.key}))) {
+                    v.push_back(*x);
+                    breaks += number(at(r, {"onset", "pre_peak_breaks"})).value_or(0);
+                    rank = number(at(r, {"onset", "fraction_break"})).value_or(0);
+                }
+        Row row{item.label, kNone, kNone, kNone, kNone, item.seed};
+        if (v.size() == 1) {
+            row.ours = fmt(v[0]);
+            if (std::string(item.key) == "fraction_break_strain") row.xmin = "break " + fmt(rank, "%.0f");
+            row.n = fmt(breaks, "%.0f");
+        } else if (v.size() > 1) {
+            double sum = 0, lo = v[0], hi = v[0];
+            for (double x : v) sum += x, lo = std::min(lo, x), hi = std::max(hi, x);
+            row.ours = fmt(sum / static_cast<double>(v.size())) + " (mean of " + std::to_string(v.size()) + " runs)";
+            row.xmin = fmt(lo) + "–" + fmt(hi);
+            row.n = fmt(breaks, "%.0f");
+        }
+        rows.push_back(row);
+    }
 }
 
 // D2 of the last four C(r) windows: one run's slope, or the mean over an ensemble's runs.
@@ -158,6 +202,7 @@ std::string stats_markdown(const json& s) {
     rows.push_back({"post-peak share of broken beams",
                     percent(number(at(post, {"breaks"})), number(at(all, {"breaks"}))), kNone, kNone, kNone,
                     "≈ 12 %"});
+    onset_rows(rows, at(s, {"runs"}));
     distribution_rows(rows, notes, P, main_phase, {"size", "size exponent τ", "size shape c", "size cutoff Δ*", "2.22", "1.5", "1200", false}, tc);
     distribution_rows(rows, notes, P, main_phase, {"energy", "energy exponent α", "energy shape c_E", "energy cutoff E* (code units)", "2.02",
                                 "1.0", "1.1e7 (not comparable)", false}, tc);
@@ -189,14 +234,17 @@ std::string stats_markdown(const json& s) {
     out << "Run" << (runs == 1 ? " " : "s ") << ids << ": tc = " << fmt(tc) << ", phase " << main_phase
         << " unless stated, clamp-adjacent breaks " << (at(s, {"clamped"}) == "exclude" ? "excluded" : "included")
         << ", ± = bootstrap standard deviation (" << at(s, {"bootstrap"}).dump() << " replicates, by "
-        << (at(s, {"bootstrap_unit"}).is_string() ? s["bootstrap_unit"].get<std::string>() : std::string(kNone)) << ").\n\n";
+        << (at(s, {"bootstrap_unit"}).is_string() ? s["bootstrap_unit"].get<std::string>() : std::string(kNone))
+        << ") for the distribution fits, beside the exponent's 95 % profile-likelihood interval; for the ν rows the "
+           "standard error of the unweighted log-bin fit over the stated Δ range; n of the onset rows: pre-peak breaks.\n\n";
     out << "| observable | ours | ± | xmin / range | n | seed |\n";
     out << "| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& r : rows)
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
             << r.seed << " |\n";
     if (!notes.empty()) {
-        out << "\nUnreliable fits (too few values, too little range or a degenerate cutoff; docs/model.md §8.5):\n\n";
+        out << "\nUnreliable fits (too few values, too little range, a degenerate cutoff or a shape at its bound; "
+               "docs/model.md §8.5):\n\n";
         for (const auto& n : notes) out << "- " << n << "\n";
     }
     return out.str();

@@ -46,7 +46,6 @@ TEST_CASE("bursts of a stored run are cached per (run, tc) and rebuilt for a new
     CHECK_FALSE(a.peak.has_value());            // imported: no curve
     CHECK_FALSE(a.bursts[0].phase.has_value());
     CHECK(std::isnan(a.bursts[0].strain));
-    CHECK(a.time_resolution == 1);              // smallest positive gap between event times
     CHECK(st.count_bursts(id, 25) == 5);
 
     // Served from the cache: equal field by field.
