@@ -229,13 +229,26 @@ CutoffFit fit_cutoff_power_law(const TailCells& cells, const CutoffFitOptions& o
 
 namespace {
 
-// ln L of the profile at exponent a: the fit of the cutoff and shape with a held, started
-// from `start` (the neighbouring profile point) so the profile is followed continuously.
+// ln L of the profile at exponent a: the best fit of the cutoff and shape with a held, from
+// `start` (the neighbouring profile point, so the profile is followed continuously) and from
+// four spread starts (x* near or far above the data, c = 0.5 or 2): with a held away from the
+// optimum the likelihood over (x*, c) can have several maxima — a shallow stretched cutoff
+// inside the range or a steep one beyond it — and one start can miss the higher one, which
+// would make the interval too narrow.
 CutoffFit profile_point(const TailCells& cells, double a, const CutoffModel& start) {
-    CutoffModel s = start;
-    s.exponent = a;
-    return fit_cutoff_power_law(cells, {.free_shape = true, .start = s, .fixed_exponent = a, .x_tolerance = 1e-6,
-                                        .initial_step = 0.1, .restart = true});
+    const double lmin = std::log(cells.xmin), lmax = std::log(std::max(cells.max_x, cells.xmin));
+    CutoffModel starts[] = {start, {a, 0.5 * (lmin + lmax), 0.5}, {a, 0.5 * (lmin + lmax), 2.0}, {a, lmax + 2, 0.5},
+                            {a, lmax + 2, 2.0}};
+    CutoffFit best;
+    bool first = true;
+    for (auto& s : starts) {
+        s.exponent = a;
+        CutoffFit f = fit_cutoff_power_law(cells, {.free_shape = true, .start = s, .fixed_exponent = a,
+                                                   .x_tolerance = 1e-6, .initial_step = 0.1, .restart = true});
+        if (first || f.log_likelihood > best.log_likelihood) best = std::move(f);
+        first = false;
+    }
+    return best;
 }
 
 // One end of the interval: the a on `direction`'s side of the optimum where the profile has

@@ -126,8 +126,9 @@ void scaling_row(std::vector<Row>& rows, const json& phase, const char* relation
     std::string range = kNone;
     if (at(r, {"range"}).is_array() && r["range"].size() == 2 && r["range"][0].is_number())
         range = "Δ " + fmt(number(r["range"][0])) + "–" + fmt(number(r["range"][1]));
+    // n: the bursts in the fitted bins.
     rows.push_back({label, fmt(number(at(r, {"exponent"}))), fmt_err(number(at(r, {"exponent_err"}))), range,
-                    fmt(number(at(r, {"n"})), "%.0f"), seed});
+                    fmt(number(at(r, {"n_fitted"})), "%.0f"), seed});
 }
 
 // The onset strains of the answer's runs (docs/model.md §8.1): one run's value, or the mean
@@ -243,7 +244,7 @@ std::string stats_markdown(const json& s) {
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
             << r.seed << " |\n";
     if (!notes.empty()) {
-        out << "\nUnreliable fits (too few values, too little range, a degenerate cutoff or a shape at its bound; "
+        out << "\nUnreliable fits (too few values, too little range, a degenerate cutoff or a shape at its lower bound; "
                "docs/model.md §8.5):\n\n";
         for (const auto& n : notes) out << "- " << n << "\n";
     }
