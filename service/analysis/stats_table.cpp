@@ -243,6 +243,12 @@ std::string stats_markdown(const json& s) {
     for (const auto& r : rows)
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
             << r.seed << " |\n";
+    // Durations are T = t_Δ − t_1 (0 for a single break): say how many bursts the fit leaves out.
+    if (const auto excluded = number(at(P, {"duration", "excluded"}))) {
+        out << "\nDurations T = t_last − t_first, fitted over T > 0: " << fmt(excluded, "%.0f") << " of the "
+            << fmt(number(at(P, {"bursts"})), "%.0f") << " bursts (phase " << main_phase << ") have T = 0 and are left out ("
+            << fmt(number(at(P, {"duration", "single_break"})), "%.0f") << " single breaks); ⟨T⟩(Δ) starts at Δ = 2.\n";
+    }
     if (!notes.empty()) {
         out << "\nUnreliable fits (too few values, too little range, a degenerate cutoff or a shape at its lower bound; "
                "docs/model.md §8.5):\n\n";

@@ -11,6 +11,7 @@
 #include "analysis/bursts.hpp"
 #include "analysis/scaling_relation.hpp"
 #include "analysis/stats.hpp"
+#include "analysis/stats_table.hpp"
 #include "synthetic.hpp"
 
 using namespace rockdem::analysis;
@@ -101,6 +102,10 @@ TEST_CASE("durations are t_last − t_first: single breaks have T = 0 and are le
     CHECK(dvs["n"] == 3000 - single);
     for (const auto& b : dvs["bins"]) CHECK(b["x"].get<double>() >= 2);
     CHECK(dvs["range"][0].get<double>() == 2);
+    // The Markdown table says so under its rows.
+    const std::string md = stats_markdown(stats_of(run));
+    CHECK(md.find("fitted over T > 0: " + std::to_string(single) + " of the 3000 bursts (phase all) have T = 0 and are left out (" +
+                  std::to_string(single) + " single breaks)") != std::string::npos);
     // The energy relation keeps Δ = 1.
     CHECK(all["energy_vs_size"]["range"][0].get<double>() == 1);
     CHECK(all["energy_vs_size"]["n"] == 3000);
