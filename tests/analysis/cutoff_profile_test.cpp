@@ -67,7 +67,7 @@ TEST_CASE("profile 95 % intervals of τ cover the truth at about their rate", "[
     CHECK(static_cast<double>(covered) / reps >= 0.95 - 3 * std::sqrt(0.95 * 0.05 / reps));
 }
 
-TEST_CASE("the answer's fit carries the profile interval; degenerate cutoffs are flagged unreliable",
+TEST_CASE("the answer's fit carries the profile interval, and degenerate cutoffs are flagged unreliable",
           "[analysis][cutoff][profile][fits]") {
     DistributionOptions opt;
     opt.discrete = true;
