@@ -2,14 +2,19 @@
 // turned and set moving by a small random amount (no beam breaks), the clamp layers in place,
 // particles in the loading's storage order. Repeats the stage and prints the time per beam, for
 // the batched kernel and the scalar reference; the loading step around it is bench_loading's.
+// --broken X first removes a random share X of the beams the way breaks remove them (the last
+// slot moves into the hole), so the slots are no longer in particle order, as late in a run.
 //
 //   bench_beam_stage [--particles 2000|5000|20000] [--reps R] [--peer-dir DIR] [--reference 1]
+//                    [--file PARTICLES --beams-file BEAMS] [--broken X]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "beam/beam_set.hpp"
@@ -25,7 +30,9 @@ using namespace rockdem;
 
 int main(int argc, char** argv) try {
     std::string particles = "2000", peer_dir;
+    std::string file, beams_file;
     int reps = 0;
+    double broken = 0;
     bool reference = false;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
@@ -35,15 +42,34 @@ int main(int argc, char** argv) try {
         else if (a == "--reps") reps = std::stoi(v);
         else if (a == "--peer-dir") peer_dir = v;
         else if (a == "--reference") reference = v == "1";
+        else if (a == "--file") file = v;
+        else if (a == "--beams-file") beams_file = v;
+        else if (a == "--broken") broken = std::stod(v);
         else throw std::invalid_argument("unknown argument " + a);
     }
-    const auto [file, beams_file] = bench::peer_sample_files(particles, peer_dir);
+    if (file.empty() != beams_file.empty()) throw std::invalid_argument("--file and --beams-file go together");
+    if (!(broken >= 0 && broken < 1)) throw std::invalid_argument("--broken must be in [0, 1)");
+    if (file.empty()) std::tie(file, beams_file) = bench::peer_sample_files(particles, peer_dir);
     const Sample loaded = load_sample(file, beams_file, BeamParams{});
     const Sample sample = reordered(loaded, morton_order(loaded, 8.0));  // as LoadingSimulation stores it
     ParticleState p = make_particle_state(sample, 1.0);
     select_clamp_layers(p, 15.0);
-    const BeamSet beams(sample, p, BeamParams{});
+    BeamSet beams(sample, p, BeamParams{});
     std::mt19937_64 rng(1);
+    if (broken > 0) {
+        // In steps of a few breaks each, as the loading removes them.
+        std::uniform_real_distribution<double> u(0, 1);
+        const auto target = static_cast<std::size_t>(broken * static_cast<double>(beams.size()));
+        std::vector<int32_t> slots;
+        for (std::size_t removed = 0; removed < target;) {
+            slots.clear();
+            for (int k = 0; k < 4 && removed < target; ++k, ++removed) {
+                const auto s = static_cast<int32_t>(u(rng) * static_cast<double>(beams.size()));
+                if (std::find(slots.begin(), slots.end(), s) == slots.end()) slots.push_back(s);
+            }
+            beams.remove(slots);
+        }
+    }
     std::normal_distribution<double> g;
     auto small = [&](double s) { return Vec3{g(rng), g(rng), g(rng)} * s; };
     for (std::size_t q = 0; q < p.size(); ++q) {
@@ -67,8 +93,8 @@ int main(int argc, char** argv) try {
         fallback += out[0].fallback_beams;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("sample %s: %zu particles, %zu beams; %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
-                p.size(), beams.size(), reference ? "reference" : "batched", beam_batch_arch(), beam_batch_width(),
+    std::printf("sample %s: %zu particles, %zu beams (%lld removed first); %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
+                p.size(), beams.size(), static_cast<long long>(beams.broken_count()), reference ? "reference" : "batched", beam_batch_arch(), beam_batch_width(),
                 reps);
     std::printf("%.2f ns per beam, %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
                 seconds / reps / static_cast<double>(beams.size()) * 1e9, seconds / reps * 1e6,

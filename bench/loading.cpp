@@ -110,11 +110,14 @@ struct RunSink final : EventSink {
 void print_stages(const StageTimes& t, double total) {
     auto row = [&](const char* name, double s) { std::printf("  %-10s %8.3f s  %5.1f %%\n", name, s, 100 * s / total); };
     row("integrate", t.integrate);
+    row("driving", t.driving);
     row("neighbors", t.neighbors);
     row("beams", t.beams);
     row("contacts", t.contacts);
     row("boundary", t.boundary);
     row("events", t.events);
+    row("sink", t.sink);
+    row("monitor", t.monitor);
     row("(serial)", t.serial);
 }
 

@@ -20,8 +20,18 @@ namespace rockdem {
 /// outside parallel regions (clamp kinematics, neighbour check, boundary, events): Amdahl's
 /// serial fraction is serial / (sum of the stages).
 struct StageTimes {
-    double integrate = 0, neighbors = 0, beams = 0, contacts = 0, boundary = 0, events = 0;
-    double serial = 0;
+    double integrate = 0;  ///< first half (stage 1) and second half-kick (stage 5)
+    double driving = 0;    ///< clamp kinematics and the platen's hold bookkeeping (stage 2)
+    double neighbors = 0, beams = 0, contacts = 0, boundary = 0;
+    double events = 0;       ///< removal of broken beams, sorting, curve point and progress (stage 7)
+    double sink = 0;         ///< inside the EventSink's calls (stage 7, apart from events)
+    double monitor = 0;      ///< the stop rule's stress monitor (run_loading's loop)
+    double checkpoints = 0;  ///< checkpoint writes (run_loading's loop)
+    double serial = 0;       ///< time outside the parallel regions (part of the figures above)
+    /// Sum of the stages (serial is part of them).
+    double total() const {
+        return integrate + driving + neighbors + beams + contacts + boundary + events + sink + monitor + checkpoints;
+    }
 };
 
 /// The pulse of the wave-speed measurement (docs/model.md §6.5).
@@ -149,6 +159,38 @@ struct BenchOptions {
 
 /// Times `steps` loading steps (breaking on, from the intact sample).
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps, BenchOptions options = {});
+
+/// One strain band of a whole-experiment benchmark: what the steps between two strains cost.
+struct ExperimentBand {
+    double strain_begin = 0, strain_end = 0;  ///< the platen's strain at the band's first and last step
+    int64_t steps = 0;
+    int64_t held_steps = 0;        ///< of them, steps in which the platen stood still (adiabatic driving)
+    int64_t breaks = 0;            ///< beams broken in the band
+    int64_t contact_pairs = 0;     ///< the Verlet list's candidate pairs at the band's end
+    int64_t neighbor_builds = 0;   ///< Verlet list rebuilds in the band
+    double seconds = 0;            ///< wall time
+    double cpu_seconds = 0;        ///< process CPU time (all threads)
+    StageTimes stages;             ///< the stages' wall time in the band
+};
+
+struct ExperimentOptions {
+    double band_strain = 1e-3;  ///< width of a strain band (> 0)
+};
+
+struct ExperimentResult {
+    LoadingResult run;                 ///< as run_loading reports it (stages include monitor and checkpoints)
+    TimeScale time_scale;
+    double time_scale_seconds = 0;     ///< resolving the time scale (the c_L measurement), wall
+    double cpu_seconds = 0;            ///< process CPU time of the loading
+    int64_t neighbor_builds = 0;       ///< Verlet list rebuilds in the whole loading
+    std::vector<ExperimentBand> bands;
+};
+
+/// The whole experiment as `rockdem run` drives it (time scale, stop rule or loading.max_strain,
+/// adiabatic holds), timed in strain bands of options.band_strain: steps per second, the held
+/// share and the stages per band. Events go to `sink`.
+ExperimentResult bench_experiment(const Sample& sample, const RunConfig& config, EventSink& sink,
+                                  ExperimentOptions options = {});
 
 /// The stable Δt bound of §5.4 for this sample (C = 0.3), for density ρ = 1 (it scales with √ρ).
 double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);

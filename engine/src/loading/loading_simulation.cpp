@@ -191,8 +191,7 @@ void LoadingSimulation::apply_clamp_kinematics() {
                       moving ? platen_.speed(drive_step_, setup_.dt) : 0.0);
     }
     const double dt = seconds_since(t0);
-    first_half_time_ += dt;
-    times_.integrate += dt;
+    times_.driving += dt;
     times_.serial += dt;
 }
 
@@ -274,6 +273,7 @@ void LoadingSimulation::measure_boundary() {
 
 void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
     const auto t0 = Clock::now();
+    double sink_time = 0;
     step_breaks_.clear();
     removed_slots_.clear();
     double energy = 0;
@@ -304,7 +304,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             first_break_step_ = step_;
             first_break_strain_ = eps;
         }
+        const auto s0 = Clock::now();
         sink.on_breaks(step_breaks_);
+        sink_time += seconds_since(s0);
     }
     if (curve_step) {
         CurvePoint c;
@@ -316,7 +318,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         c.broken = beams_.broken_count();
         c.kinetic_energy = kinetic_energy(particles_);
         c.beam_energy = energy;
+        const auto s0 = Clock::now();
         sink.on_curve(c);
+        sink_time += seconds_since(s0);
     }
     if (step_ % setup_.progress_interval == 0) {
         Progress pr;
@@ -326,10 +330,13 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         // 1 is reported once, by the caller, when the run has really ended.
         last_fraction_ = std::max(last_fraction_, std::min(0.99, strain() / setup_.expected_end_strain));
         pr.fraction = last_fraction_;
+        const auto s0 = Clock::now();
         sink.on_progress(pr);
+        sink_time += seconds_since(s0);
     }
     const double dt = seconds_since(t0);
-    times_.events += dt;
+    times_.events += dt - sink_time;
+    times_.sink += sink_time;
     times_.serial += dt;
 }
 

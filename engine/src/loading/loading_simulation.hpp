@@ -84,6 +84,9 @@ public:
     int64_t first_break_step() const { return first_break_step_; }
     double first_break_strain() const { return first_break_strain_; }
     const StageTimes& stage_times() const { return times_; }
+    /// Candidate pairs of the Verlet list (contacts are tested on these) and its rebuilds so far.
+    int64_t contact_pairs() const { return static_cast<int64_t>(contacts_.candidate_pairs()); }
+    int64_t neighbor_builds() const { return contacts_.builds(); }
     /// CPU seconds spent by OpenMP thread k inside the force + second-kick region (k < lanes).
     const std::vector<double>& thread_cpu_seconds() const { return lane_cpu_; }
     /// Particle state in storage order; sample_id(k) is the sample id of storage index k.
@@ -138,7 +141,7 @@ private:
     std::vector<BeamLaneOutput> lane_out_;
     std::vector<StageTimes> lane_times_;  ///< beams/contacts/second-kick time of each lane; lane 0 is reported
     std::vector<double> lane_cpu_;        ///< CPU seconds of each OpenMP thread inside the force region
-    double first_half_time_ = 0;          ///< wall time of stages 1–2
+    double first_half_time_ = 0;          ///< wall time of stage 1
     std::vector<BreakEvent> step_breaks_;
     std::vector<int32_t> removed_slots_;
     double area_ = 1;  ///< A0 = π D0²/4

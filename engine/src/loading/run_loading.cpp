@@ -6,6 +6,7 @@
 
 #include "checkpoint/checkpoint_file.hpp"
 #include "loading/checkpointing.hpp"
+#include "loading/experiment_bands.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
 #include "rockdem/checkpoint.hpp"
@@ -52,13 +53,18 @@ StressMonitor make_monitor(const RunConfig& config, const LoadingSetup& setup) {
 
 namespace {
 
-/// The loop from the simulation's current step to the stop rule.
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The loop from the simulation's current step to the stop rule. `bands`, when given, is told
+/// of every step (the whole-experiment benchmark).
 LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeScale& time_scale,
                     LoadingSimulation& sim, StressMonitor& monitor, EventSink& sink, const CancelFlag* cancel,
-                    const CheckpointPolicy* policy, Clock::time_point t0) {
+                    const CheckpointPolicy* policy, Clock::time_point t0, ExperimentBands* bands = nullptr) {
     const LoadingSetup& setup = sim.setup();
     const bool checkpoints = policy && policy->path_for;
     auto last_checkpoint = Clock::now();
+    double monitor_seconds = 0, checkpoint_seconds = 0;
+    if (bands) bands->start(sim, ExperimentBands::loop_times(sim, monitor_seconds, checkpoint_seconds));
     std::string reason;
     while (reason.empty()) {
         if (checkpoints && policy->stop && policy->stop->load(std::memory_order_relaxed)) {
@@ -68,6 +74,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
         }
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         sim.step(sink);
+        const auto m0 = Clock::now();
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
         // Progress needs the end strain before it is known. Under the calibrated defaults the
         // stop rule ends runs near 2 ε_c ≈ 0.02 (README "Calibration"); the running peak
@@ -75,7 +82,9 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
         // (3 × the running peak made the bar jump to 50 % during the ramp and then stall.)
         sim.set_expected_end_strain(
             std::min(config.loading.max_strain, std::max(kExpectedEndStrain, 2 * monitor.peak_strain())));
+        monitor_seconds += seconds_since(m0);
         if (checkpoints && reason.empty()) {
+            const auto c0 = Clock::now();
             const bool by_steps = policy->every_steps > 0 && sim.steps() % policy->every_steps == 0;
             const bool by_time =
                 policy->every_seconds > 0 &&
@@ -84,8 +93,12 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
                 sink.on_checkpoint(write_checkpoint(*policy, time_scale, sim, monitor));
                 last_checkpoint = Clock::now();
             }
+            checkpoint_seconds += seconds_since(c0);
         }
+        if (bands) bands->after_step(sim, monitor_seconds, checkpoint_seconds);
     }
+    const StageTimes times = ExperimentBands::loop_times(sim, monitor_seconds, checkpoint_seconds);
+    if (bands) bands->finish(sim, times);
     Progress done;
     done.phase = Phase::loading;
     done.step = sim.steps();
@@ -115,7 +128,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
     r.beams = static_cast<int64_t>(sample.bonds.size());
     r.stop_reason = reason;
     r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    r.stages = sim.stage_times();
+    r.stages = times;
     r.threads = setup.lanes;
     r.state_hash = sim.state_hash();
     return r;
@@ -213,6 +226,25 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
                                                   : "batched " + std::string(beam_batch_arch()) + " x" +
                                                         std::to_string(beam_batch_width());
     return b;
+}
+
+ExperimentResult bench_experiment(const Sample& sample, const RunConfig& config, EventSink& sink,
+                                  ExperimentOptions options) {
+    ExperimentBands bands(options.band_strain);
+    ExperimentResult out;
+    const auto s0 = Clock::now();
+    out.time_scale = resolve_time_scale(sample, config);
+    out.time_scale_seconds = seconds_since(s0);
+    const LoadingSetup setup = resolve_setup(sample, config, out.time_scale);
+    LoadingSimulation sim(sample, config, setup);
+    StressMonitor monitor = make_monitor(config, setup);
+    const int64_t builds0 = sim.neighbor_builds();
+    const std::clock_t c0 = std::clock();
+    out.run = drive(sample, config, out.time_scale, sim, monitor, sink, nullptr, nullptr, Clock::now(), &bands);
+    out.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    out.neighbor_builds = sim.neighbor_builds() - builds0;
+    out.bands = bands.bands();
+    return out;
 }
 
 }  // namespace rockdem
