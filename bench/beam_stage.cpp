@@ -9,6 +9,7 @@
 //                    [--file PARTICLES --beams-file BEAMS] [--broken X]
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -86,6 +87,7 @@ int main(int argc, char** argv) try {
     settings.path = reference ? BeamKernelPath::reference : BeamKernelPath::batched;
     int64_t breaks = 0, fallback = 0;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int r = 0; r < reps; ++r) {
         buffers.clear(p, 0);
         beam_forces(beams, p, buffers, settings, out);
@@ -93,11 +95,14 @@ int main(int argc, char** argv) try {
         fallback += out[0].fallback_beams;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // On a shared machine the wall time includes other processes' time slices.
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::printf("sample %s: %zu particles, %zu beams (%lld removed first); %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
                 p.size(), beams.size(), static_cast<long long>(beams.broken_count()), reference ? "reference" : "batched", beam_batch_arch(), beam_batch_width(),
                 reps);
-    std::printf("%.2f ns per beam, %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
-                seconds / reps / static_cast<double>(beams.size()) * 1e9, seconds / reps * 1e6,
+    std::printf("%.2f ns per beam (%.2f ns CPU), %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
+                seconds / reps / static_cast<double>(beams.size()) * 1e9,
+                cpu / reps / static_cast<double>(beams.size()) * 1e9, seconds / reps * 1e6,
                 static_cast<long long>(breaks), static_cast<long long>(fallback));
     return 0;
 } catch (const std::exception& e) {
