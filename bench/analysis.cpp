@@ -1,5 +1,5 @@
 // bench_analysis: bursts and the full statistics of a synthetic run with 10^6 break events
-// (the budget is ≤ 2 s for both). The catalogue has the seed's statistics: burst
+// (the budget is ≤ 2 s for both). The catalogue has the paper's statistics: burst
 // sizes from p(Δ) ∝ Δ^-2.22 e^{−(Δ/1200)^1.5}, breaks within a burst 0..tc−1 steps apart,
 // gaps between bursts tc + Pareto, energies Pareto(α = 2), positions uniform in the cylinder,
 // a stress peak at 88 % of the loading.

@@ -1,5 +1,5 @@
 #pragma once
-// The burst catalogue as the contract spells it: JSON objects and CSV rows with the fields
+// The burst catalogue as docs/model.md spells it: JSON objects and CSV rows with the fields
 // index, first_t, last_t, size, energy, duration, wait_before, wait_after, x, y, z, strain, phase,
 // and the shape fields rg, clusters. Missing values (first/last waits, strain and phase of
 // imported runs, shapes not computed, clusters without a linking length) are null / empty.

@@ -1,5 +1,5 @@
 #pragma once
-// The burst projection (docs/model.md §7.2–7.4, contract "Burst fields"): consecutive breaks closer
+// The burst projection (docs/model.md §7.2–7.4, the burst fields of docs/model.md): consecutive breaks closer
 // in time than tc (strict <) form one burst. With a spatial linking length rc, two breaks are
 // linked only when they are closer than tc in time and closer than rc in space, and a burst is
 // a connected group of linked breaks. A pure function of the events, recomputable for any tc, rc.

@@ -1,5 +1,5 @@
 #pragma once
-// The seed's form p(x) = x^-a · exp(−(x/x*)^c) / Z on x ≥ xmin (docs/model.md §8.2), its
+// The paper's form p(x) = x^-a · exp(−(x/x*)^c) / Z on x ≥ xmin (docs/model.md §8.2), its
 // exponentially truncated special case c = 1 (the `powerlaw` package's truncated_power_law,
 // λ = 1/x*), and their maximum-likelihood fits on TailCells.
 //

@@ -1,12 +1,12 @@
 #pragma once
-// One quantity's distribution as the contract's `stats` answer gives it: the log-binned
-// density, the seed form fitted above the KS-chosen xmin with bootstrap uncertainties, the pure
+// One quantity's distribution as the `stats` answer gives it: the log-binned
+// density, the paper's form fitted above the KS-chosen xmin with bootstrap uncertainties, the pure
 // and exponentially truncated power laws in `powerlaw`'s vocabulary, their likelihood-ratio
 // comparisons and the exponent against xmin.
 //
 // Bootstrap: xmin is held at its KS value (re-scanning it per replicate would dominate the
 // cost); each replicate resamples the whole sample (single run: the values; ensemble: whole
-// runs, docs/model.md §8.2) and refits α, the truncated law and the seed form from the point
+// runs, docs/model.md §8.2) and refits α, the truncated law and the paper's form from the point
 // estimate. Errors are the replicates' standard deviations, ci68 their 16th–84th percentiles.
 #include <cstdint>
 #include <nlohmann/json.hpp>

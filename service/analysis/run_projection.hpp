@@ -38,7 +38,7 @@ std::optional<Peak> load_peak(const store::Store& store, int64_t run_id);
 RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> tc = std::nullopt,
                      ClampedBreaks clamped = ClampedBreaks::include, const BurstOptions& options = {});
 
-/// The contract's `stats` answer for one run, or pooled over several (bootstrap over runs).
+/// The `stats` answer for one run, or pooled over several (bootstrap over runs).
 /// With several runs and no tc each run uses its own; "tc" in the answer is then null unless
 /// they agree. options.clamped chooses whether clamp-adjacent breaks are kept, options.rc the
 /// spatial linking length (reported as "rc", null for temporal bursts).

@@ -1,5 +1,5 @@
 #pragma once
-// The contract's `stats` answer: every statistic of §8 as a projection of a run's bursts (or of
+// The `stats` answer: every statistic of §8 as a projection of a run's bursts (or of
 // an ensemble of runs). Layout (documented for users in service/analysis/README.md):
 //   {"tc", "runs": [{"run", "bursts", "peak", "onset"}], "peak_strain", "bootstrap", "bootstrap_unit",
 //    "phases": {"all": P, "pre": P|null, "post": P|null}}

@@ -32,7 +32,7 @@ const json& at(const json& j, std::initializer_list<const char*> path) {
     return *p;
 }
 
-// Four significant digits for values, two for errors: enough to compare with the seed's
+// Four significant digits for values, two for errors: enough to compare with the paper's
 // two-to-three-digit figures, and what the test reads back.
 std::string fmt(std::optional<double> v, const char* spec = "%.4g") {
     if (!v || !std::isfinite(*v)) return kNone;
@@ -62,7 +62,7 @@ bool at_bound(const json& fit, const char* parameter) {
 }
 
 // Exponent, shape and cutoff of one quantity's seed-form fit. `per` divides the cutoff (tc for
-// durations and waiting times, which the seed gives in units of tc).
+// durations and waiting times, which the paper gives in units of tc).
 struct QuantityRows {
     const char* quantity;
     const char* exponent, *shape, *cutoff;
@@ -116,7 +116,7 @@ void distribution_rows(std::vector<Row>& rows, std::vector<std::string>& notes, 
     std::string c = q.in_tc ? ratio(cutoff, tc) : fmt(cutoff);
     std::string ce = q.in_tc ? (cutoff_err && tc ? fmt_err(*cutoff_err / *tc) : kNone) : fmt_err(cutoff_err);
     // A shape at its bound makes the cutoff a hard edge (c = 5) or a pure exponential limit
-    // (c = 0.1), not the seed's stretched form: the cutoff row says so too.
+    // (c = 0.1), not the paper's stretched form: the cutoff row says so too.
     if (!at_bound(fit, "cutoff") && at_bound(fit, "shape") && c != kNone) c += " (shape at bound)";
     rows.push_back({q.cutoff, mark(c, "cutoff"), ce, xmin, n, q.seed_cutoff});
 }
@@ -183,7 +183,7 @@ std::string d2_of(const json& phase) {
 std::string stats_markdown(const json& s) {
     const json& phases = at(s, {"phases"});
     const bool has_pre = at(phases, {"pre"}).is_object();
-    // The table's phase: pre-peak as the seed reports, else the one phase the answer holds
+    // The table's phase: pre-peak as the paper reports, else the one phase the answer holds
     // (`--phase post`), else all.
     const bool only_post = !has_pre && !at(phases, {"all"}).is_object() && at(phases, {"post"}).is_object();
     const char* main_phase = has_pre ? "pre" : only_post ? "post" : "all";
@@ -238,7 +238,7 @@ std::string stats_markdown(const json& s) {
         << (at(s, {"bootstrap_unit"}).is_string() ? s["bootstrap_unit"].get<std::string>() : std::string(kNone))
         << ") for the distribution fits, beside the exponent's 95 % profile-likelihood interval; for the ν rows the "
            "standard error of the unweighted log-bin fit over the stated Δ range; n of the onset rows: pre-peak breaks.\n\n";
-    out << "| observable | ours | ± | xmin / range | n | seed |\n";
+    out << "| observable | ours | ± | xmin / range | n | paper |\n";
     out << "| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& r : rows)
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "

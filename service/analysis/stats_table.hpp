@@ -1,11 +1,11 @@
 #pragma once
-// The README's comparison "our exponents beside the seed's" (docs/model.md §8.1) as a Markdown
+// The README's comparison "our exponents beside the paper's" (docs/model.md §8.1) as a Markdown
 // table, read from a finished `stats` answer: nothing is recomputed, every number in the table
 // is a number of the answer (or a ratio of two: shares, cutoffs in units of tc).
 //
-// Rows are pre-peak, as the seed's targets are, unless the row says otherwise; an answer
+// Rows are pre-peak, as the paper's targets are, unless the row says otherwise; an answer
 // without a pre phase (imported runs, or --phase all) uses "all" and says so in the caption.
-// Columns: observable | ours | ± (bootstrap standard deviation) | xmin | n | seed. A fitted
+// Columns: observable | ours | ± (bootstrap standard deviation) | xmin | n | paper. A fitted
 // parameter that ended at its optimiser bound is marked "(at bound)" instead of being passed
 // off as an estimate.
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 // `rockdem bursts --run ID [--db PATH] [--tc T] [--rc R] [--link L] [--format json|csv]`: the
-// burst catalogue of a run (contract "Burst fields"), from the store's cache or rebuilt for a tc
+// burst catalogue of a run (the burst fields of docs/model.md), from the store's cache or rebuilt for a tc
 // it does not hold; --rc links the breaks in space too (never cached), --link sets the linking
 // length of the clusters field.
 #include <filesystem>

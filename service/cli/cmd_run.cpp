@@ -21,7 +21,7 @@ std::atomic<bool> g_stop{false};
 
 // Ctrl-C or SIGTERM: during the loading a checkpoint is written at the next step boundary and
 // the run ends 'interrupted' (resumable). Before the loading's first step (sample preparation,
-// time scale) there is nothing to resume: a runtime failure (exit 1) by the contract, or the
+// time scale) there is nothing to resume: a runtime failure (exit 1, docs/model.md §14), or the
 // code --stop-exit names, which an ensemble task sets so that it can tell "run it again" (what a
 // preempted Slurm task does after its requeue) from a failure.
 extern "C" void request_stop(int) {

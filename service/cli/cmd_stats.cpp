@@ -1,6 +1,6 @@
 // `rockdem stats --run ID[,ID...] [--db PATH] [--tc T]`: the statistics of a run, or pooled
 // over an ensemble of runs, as the JSON the HTTP endpoint serves (service/analysis/README.md),
-// or with --format markdown the README's table of our exponents beside the seed's.
+// or with --format markdown the README's table of our exponents beside the paper's.
 #include <iostream>
 #include <limits>
 
@@ -86,7 +86,7 @@ ROCKDEM_COMMAND({"stats",
                  "--phase X holds only X. --clamped exclude drops the breaks of beams with an end in a\n"
                  "clamped layer before the bursts are cut (docs/model.md 6.3a). --rc R links breaks in\n"
                  "space too (docs/model.md 7.2). --format markdown prints,\n"
-                 "instead of the JSON, the table of our exponents beside the seed's (docs/model.md 8.1).\n"
+                 "instead of the JSON, the table of our exponents beside the paper's (docs/model.md 8.1).\n"
                  "--scaling answers instead the finite-size-scaling collapse of runs of several particle\n"
                  "counts N (docs/model.md 8.6): tau and D of Delta^tau p_N(Delta) = F(Delta/N^D) with\n"
                  "bootstrap errors over the runs of each N, and per N the power laws, the paper's form,\n"

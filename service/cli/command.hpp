@@ -10,7 +10,7 @@
 
 namespace rockdem::cli {
 
-/// Exit codes of the contract: 0 success, 1 runtime failure, 2 bad usage or invalid input.
+/// The documented exit codes (docs/model.md §14): 0 success, 1 runtime failure, 2 bad usage or invalid input.
 /// kStoppedBeforeCheckpoint (EX_TEMPFAIL) is not one of them: an ensemble task runs
 /// `rockdem run --stop-exit 75`, so that a stop request that ended the run before anything
 /// resumable was stored tells its check "run it again" rather than "failed".

@@ -270,7 +270,7 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
     {
         ObjectReader a = top.object("analysis");
         // "auto" = the run's own t_c: the crossing time of D0/2 in physical mode (the default
-        // there), the seed's 25 steps in literal mode.
+        // there), the paper's 25 steps in literal mode.
         const bool tc_given = a.peek("tc") != nullptr;
         if (a.take_auto("tc"))
             c.analysis.tc_auto = true;

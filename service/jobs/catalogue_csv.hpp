@@ -1,5 +1,5 @@
 #pragma once
-// An external event catalogue as CSV (contract: `POST /runs/import`, `rockdem import`): the
+// An external event catalogue as CSV (`POST /runs/import`, `rockdem import`): the
 // header `t,x,y,z,energy`, then one row of five finite numbers per event.
 #include <string>
 #include <vector>

@@ -188,7 +188,7 @@ struct CurveRow {
     double kinetic_energy = 0, beam_energy = 0;
 };
 
-/// One burst of the projection cache (contract: "Burst fields").
+/// One burst of the projection cache (the burst fields of docs/model.md).
 struct BurstRow {
     int64_t idx = 0;                    ///< 0-based, in time order
     double first_t = 0, last_t = 0;

@@ -62,7 +62,7 @@ Store::Enqueued Store::enqueue_job(const std::string& config_json, double tc, co
         s.bind(1, *key);
         if (s.step()) return {*select_job(db, s.int64(0)), false};
     }
-    // The job's run exists from now on, so the client gets its id with the 202 (contract).
+    // The job's run exists from now on, so the client gets its id with the 202.
     const int64_t run_id = insert_queued_run(db, config_json, tc);
     Stmt ins(db, "INSERT INTO jobs (state, config, idempotency_key, run_id) VALUES ('queued', ?1, ?2, ?3)");
     ins.bind(1, config_json).bind(2, key).bind(3, run_id).run();

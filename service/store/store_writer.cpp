@@ -1,5 +1,5 @@
 // StoreWriter: bounded hand-off from the stepping thread to one writer thread that owns a
-// connection and commits batches. See store_writer.hpp for the contract.
+// connection and commits batches. See store_writer.hpp for what it guarantees.
 #include "store/store_writer.hpp"
 
 #include <algorithm>

@@ -138,7 +138,7 @@ TEST_CASE("peak: the 1000-step moving average ignores a one-row spike and sits o
     CHECK_FALSE(find_peak(std::span<const CurveRow>{}).has_value());
 }
 
-TEST_CASE("burst JSON and CSV carry every contract field, nulls for the missing", "[analysis][bursts]") {
+TEST_CASE("burst JSON and CSV carry every documented field, nulls for the missing", "[analysis][bursts]") {
     std::vector<EventPoint> e = {ev(1, 2.0, 1, 2, 3), ev(100, 3.0)};
     auto b = find_bursts(e, 10);
     auto j = burst_to_json(b[0]);

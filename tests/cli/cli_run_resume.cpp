@@ -377,7 +377,7 @@ TEST_CASE("rockdem run --resume without a usable checkpoint exits 2 saying why",
     CHECK(run_record(p.db, 2)->status == store::RunStatus::interrupted);  // recovered, not resumed
 }
 
-TEST_CASE("rockdem run stopped while preparing its sample stores nothing and exits 1, the contract's runtime failure",
+TEST_CASE("rockdem run stopped while preparing its sample stores nothing and exits 1, the documented runtime failure",
           "[cli][resume]") {
     TempDir dir;
     const auto config = dir.path / "run.json", db = dir.path / "rockdem.sqlite", log = dir.path / "run.log";

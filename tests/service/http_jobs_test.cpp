@@ -170,7 +170,7 @@ TEST_CASE("a small job runs to succeeded under 50 concurrent readers, and its ru
     }
     CHECK(seen == breaks);
 
-    // Bursts at the run's tc: a partition of the events, fields as the contract defines them.
+    // Bursts at the run's tc: a partition of the events, fields as docs/model.md defines them.
     auto bursts = server.get_json(run_path + "/bursts");
     CHECK(bursts["tc"] == 25);
     const auto& list = bursts["bursts"];

@@ -1,4 +1,4 @@
-// A job's run exists from the moment the job is enqueued (contract: POST /jobs answers with its
+// A job's run exists from the moment the job is enqueued (docs/model.md §15: POST /jobs answers with its
 // run_id): it is 'queued' with no sample, is started by the worker once the sample is ready,
 // and ends with its job when the job ends (or is recovered) before the run started.
 #include <catch2/catch.hpp>

@@ -61,7 +61,7 @@ export async function postJson(url, value) {
 }
 
 // Collections may come as a bare array or wrapped ({runs: [...]}, {items: [...]}); anything
-// else is a contract mismatch worth reporting, not an empty list.
+// else is a mismatch with the documented API worth reporting, not an empty list.
 export function listOf(body, key, url) {
   if (Array.isArray(body)) return body;
   if (body && typeof body === 'object') {

@@ -1,4 +1,4 @@
-// Reading the service's JSON. The contract fixes which figures exist, not every key's spelling;
+// Reading the service's JSON. docs/model.md fixes which figures exist, not every key's spelling;
 // each accessor names the keys it accepts (web/README.md lists them), first match wins, and a
 // missing figure shows as "—" instead of a made-up value.
 
@@ -139,7 +139,7 @@ export function bins(quantity) {
     .filter((b) => b.x > 0 && b.p > 0);
 }
 
-// The seed's fit p(x) ∝ x^-a exp(-(x/x*)^c) with its uncertainties.
+// The paper's fit p(x) ∝ x^-a exp(-(x/x*)^c) with its uncertainties.
 export function fitOf(quantity) {
   const f = quantity?.fit ?? quantity?.stretched ?? quantity?.fit_stretched;
   if (!f || typeof f !== 'object') return undefined;

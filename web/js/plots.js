@@ -1,5 +1,5 @@
 // The run's figures, drawn with uPlot (served by rockdem at /vendor/uplot, see web/README.md):
-// σ(ε) with burst sizes as bars at their strain (seed Fig. 2), log-log densities with the fits
+// σ(ε) with burst sizes as bars at their strain (the paper's Fig. 2), log-log densities with the fits
 // (Fig. 3), and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Each builder fills one container, records how many
 // data points it drew in data-points (the browser test reads it), and follows the container's width.
 import { COLORS } from './colors.js';
@@ -134,7 +134,7 @@ export function emptyPlot(container, message) {
   container.append(note);
 }
 
-// Centred moving average of the burst sizes over `window` consecutive bursts (the seed's blue
+// Centred moving average of the burst sizes over `window` consecutive bursts (the paper's blue
 // line, 50 bursts of ≈2000); null where the window does not fit.
 function movingAverage(values, window) {
   const out = new Array(values.length).fill(null);
@@ -148,7 +148,7 @@ function movingAverage(values, window) {
   return out;
 }
 
-// The seed's window, shortened for small runs so the line still shows their trend.
+// The paper's window, shortened for small runs so the line still shows their trend.
 function averageWindowFor(n, seedWindow) {
   return Math.max(1, Math.min(seedWindow, Math.max(5, Math.floor(n / 5)), n));
 }
@@ -270,7 +270,7 @@ export function drawCurves(container, curves) {
 }
 
 // Writes each label beside its point (data coordinates) in its colour: the exponents beside
-// the fitted curves, as the seed's figures carry them.
+// the fitted curves, as the paper's figures carry them.
 function annotate(labels) {
   return (u) => {
     const ctx = u.ctx;

@@ -1,4 +1,4 @@
-// #/runs/<id>[?tc=T] — one run: its summary, σ(ε) with the bursts (seed Fig. 2), the four
+// #/runs/<id>[?tc=T] — one run: its summary, σ(ε) with the bursts (the paper's Fig. 2), the four
 // log-log densities with their fits (Fig. 3) and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Every section
 // loads on its own, so one failing endpoint shows its error without hiding the others.
 import { allBursts, api } from './api.js';
@@ -157,7 +157,7 @@ export function mountRunDetail(view, { id, params }) {
       const brokenPost = post.reduce((s, b) => s + (Number(b.size) || 0), 0);
       if (bursts.some((b) => b.phase)) {
         items.push(summaryItem('post-peak share', `${pct(post.length / bursts.length)} of bursts, ${pct(broken ? brokenPost / broken : NaN)} of breaks`,
-          'the seed: ≈3 % of bursts, ≈12 % of broken beams'));
+          'the paper: ≈3 % of bursts, ≈12 % of broken beams'));
       }
     }
     summary.replaceChildren(...items);

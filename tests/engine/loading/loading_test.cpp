@@ -19,7 +19,7 @@ using rockdem::testing::lattice_sample;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-/// Keeps everything; checks the per-call ordering contract on the way.
+/// Keeps everything; checks the per-call ordering guarantee on the way.
 struct RecordingSink final : EventSink {
     std::vector<BreakEvent> breaks;
     std::vector<CurvePoint> curve;
