@@ -58,7 +58,7 @@ struct Collapse {
 };
 
 // Minimises Q: on the grid (when `start` is none), then by Nelder–Mead from the best point.
-Collapse minimise(std::span<const CollapseCurve> curves, const ScalingOptions& opt, std::optional<Collapse> start) {
+Collapse minimise(std::span<const CollapseCurve> curves, const CollapseOptions& opt, std::optional<Collapse> start) {
     Collapse best;
     if (start) {
         best = *start;
@@ -87,7 +87,7 @@ struct Group {
 };
 
 // The density curve of a group from the runs `pick` (indices into runs, repeats allowed).
-CollapseCurve curve_of(std::span<const ScalingRun> runs, std::span<const std::size_t> pick, const ScalingOptions& opt,
+CollapseCurve curve_of(std::span<const ScalingRun> runs, std::span<const std::size_t> pick, const CollapseOptions& opt,
                        std::vector<DensityPoint>* density = nullptr) {
     std::vector<double> sizes;
     double particles = 0;
@@ -155,7 +155,7 @@ json power_laws_from(const std::vector<double>& sizes) {
 }
 
 // The paper's form on the group's pooled pre-peak sizes (the stats answer's "fit" block, KS xmin).
-json paper_form(const std::vector<double>& sizes, const std::vector<int>& run_of, int runs, const ScalingOptions& opt) {
+json paper_form(const std::vector<double>& sizes, const std::vector<int>& run_of, int runs, const CollapseOptions& opt) {
     DistributionOptions d;
     d.discrete = true;
     d.bootstrap = 0;
@@ -188,7 +188,7 @@ double collapse_quality(std::span<const CollapseCurve> curves, double tau, doubl
     return used > 0 ? sum / static_cast<double>(used) : kInf;
 }
 
-json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions& opt) {
+json finite_size_scaling(std::span<const ScalingRun> runs, const CollapseOptions& opt) {
     std::map<int64_t, Group> by_n;
     for (std::size_t k = 0; k < runs.size(); ++k) {
         auto& g = by_n[runs[k].group_n];

@@ -26,7 +26,7 @@ struct ScalingRun {
     std::optional<double> peak_strain, peak_stress;  ///< ε_c, σ_c
 };
 
-struct ScalingOptions {
+struct CollapseOptions {
     int bins_per_decade = 10;
     double xmin = 2;                  ///< smallest Δ in the collapse (Δ ~ 1 is lattice, not scaling)
     int64_t min_bin_count = 3;        ///< bins with fewer bursts are left out (ln p too noisy)
@@ -56,7 +56,7 @@ double collapse_quality(std::span<const CollapseCurve> curves, double tau, doubl
 /// The answer of `rockdem stats --scaling` / GET /scaling (service/analysis/README.md).
 /// Throws std::invalid_argument when the runs form fewer than two N groups, or when a group
 /// has no pre-peak burst of size ≥ xmin.
-nlohmann::json finite_size_scaling(std::span<const ScalingRun> runs, const ScalingOptions& options = {});
+nlohmann::json finite_size_scaling(std::span<const ScalingRun> runs, const CollapseOptions& options = {});
 
 /// The answer as Markdown (`rockdem stats --scaling --format markdown`): τ and D of the collapse,
 /// then one row per N.

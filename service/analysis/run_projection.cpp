@@ -248,7 +248,7 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
 }
 
 nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
-                           std::optional<double> rc, const ScalingOptions& options) {
+                           std::optional<double> rc, const CollapseOptions& options) {
     std::vector<ScalingRun> runs;
     std::optional<double> common_tc;
     bool same_tc = true;

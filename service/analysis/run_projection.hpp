@@ -55,7 +55,7 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
 /// finite_size_scaling of stored runs; the answer also carries "tc" (null unless the runs agree)
 /// and "rc".
 nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
-                           std::optional<double> rc = std::nullopt, const ScalingOptions& options = {});
+                           std::optional<double> rc = std::nullopt, const CollapseOptions& options = {});
 
 /// Conversions between the projection and the cache rows.
 store::BurstRow to_row(const Burst& b);

@@ -44,7 +44,7 @@ CorrelationWindows correlation_windows(std::span<const Burst> bursts, const std:
 /// {"window", "r": [...], "windows": [{"index", "t", "strain", "C", "slope"}],
 ///  "last_windows": {"count", "C", "slope"}}, D2 = least-squares slope of ln C on ln r over the
 /// radii with 0.005 ≤ C ≤ 0.5, per window and for the phase's last four windows pooled (the
-/// seed's Fig. 4 uses the last four before failure).
+/// paper's Fig. 4 uses the last four before failure).
 nlohmann::json correlation_integral_json(const CorrelationWindows& w, std::optional<BurstPhase> phase);
 
 }  // namespace rockdem::analysis

@@ -61,7 +61,7 @@ bool at_bound(const json& fit, const char* parameter) {
     return false;
 }
 
-// Exponent, shape and cutoff of one quantity's seed-form fit. `per` divides the cutoff (tc for
+// Exponent, shape and cutoff of one quantity's paper's-form fit. `per` divides the cutoff (tc for
 // durations and waiting times, which the paper gives in units of tc).
 struct QuantityRows {
     const char* quantity;

@@ -85,13 +85,14 @@ void print_stage_rows(const StageTimes& st) {
     row("(serial)", st.serial);
 }
 
-/// The run configuration of --experiment: --config FILE or the preset kun2014, with the
-/// command line's sample, threads and strain on top.
+/// The run configuration of --experiment: --config FILE or the default configuration, with the
+/// command line's sample, threads and strain on top (a configuration's threads stay unless
+/// --threads is given; without either, one thread).
 RunConfig experiment_config(const Args& args) {
     RunConfig config = args.has("config") ? load_config_file(args.get_or("config", "")).config
-                                          : config::parse_run_config(nlohmann::json{{"preset", "kun2014"}});
+                                          : config::parse_run_config(nlohmann::json::object());
     if (args.has("particles")) config.sample.particles = static_cast<int>(args.get_int("particles", 20000, 20, 2000000));
-    config.threads = static_cast<int>(args.get_int("threads", 1, 1, 256));
+    if (args.has("threads") || !args.has("config") || config.threads <= 0) config.threads = static_cast<int>(args.get_int("threads", 1, 1, 256));
     if (args.has("seed")) config.seed = static_cast<uint64_t>(args.get_int("seed", 1, 0, int64_t{1} << 53));
     if (args.has("file")) config.sample.file = args.get_or("file", "");
     if (args.has("beams-file")) config.sample.beams_file = args.get_or("beams-file", "");
@@ -103,7 +104,8 @@ int experiment_command(const Args& args) {
     if (args.has("steps")) throw UsageError("--steps does not go with --experiment (it runs to the stop rule or --max-strain)");
     const RunConfig config = experiment_config(args);
     ExperimentOptions options;
-    options.band_strain = args.get_double("band", 1e-3, 1e-9, 1.0);
+    // Down to 1e-6: a band of fewer steps than that would print a row every few hundred steps.
+    options.band_strain = args.get_double("band", 1e-3, 1e-6, 1.0);
     bool reused = false;
     double prepare_seconds = 0;
     const Sample sample = bench_sample(args, config, reused, prepare_seconds);

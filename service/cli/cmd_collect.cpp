@@ -16,8 +16,11 @@ int run_collect(const Args& args) {
     const std::filesystem::path source = args.positionals()[0];
     if (!std::filesystem::is_regular_file(source)) throw UsageError("no store at '" + source.string() + "'");
     const auto ids = required_run_ids(args);
+    const std::filesystem::path db = db_path(args);
+    if (std::filesystem::weakly_canonical(source) == std::filesystem::weakly_canonical(db))
+        throw UsageError("SOURCE and --db are the same store '" + db.string() + "'");
     // Every run is checked before anything is copied, so a wrong id changes nothing.
-    {
+    try {
         const auto src = store::Store::open_readonly(source);
         for (const int64_t id : ids) {
             const auto run = src.get_run(id);
@@ -26,8 +29,10 @@ int run_collect(const Args& args) {
                 throw UsageError("--run: run " + std::to_string(id) + " of " + source.string() + " is '" +
                                  store::name(run->status) + "'; only succeeded runs are collected");
         }
+    } catch (const store::StoreError& e) {
+        throw UsageError(std::string("SOURCE: ") + e.what());
     }
-    auto store = store::Store::open(db_path(args));
+    auto store = store::Store::open(db);
     for (const int64_t id : ids) {
         const auto c = store.collect_run(source, id);
         std::cout << c.run_id << "\n";

@@ -24,7 +24,7 @@ std::vector<std::string> parse_phases(const Args& args) {
 // --scaling: the finite-size-scaling collapse over the runs (grouped by N) instead of the stats.
 int run_scaling(const Args& args, store::Store& store, const std::vector<int64_t>& ids, std::optional<double> tc,
                 const analysis::StatsOptions& opt, const std::string& format) {
-    analysis::ScalingOptions so;
+    analysis::CollapseOptions so;
     so.bootstrap = opt.bootstrap;
     so.seed = opt.seed;
     so.xmin = args.get_double("scaling-xmin", so.xmin, 1, 1e9);

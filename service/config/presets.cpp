@@ -63,8 +63,8 @@ json preset_fields(const std::string& name) {
     return nullptr;
 }
 
-json expand_preset(const json& doc) {
-    if (!doc.is_object()) return doc;
+json expand_preset(const json& doc, bool default_preset) {
+    if (!doc.is_object() || (!default_preset && !doc.contains("preset"))) return doc;
     std::string known;
     for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
     const json name = doc.contains("preset") ? doc["preset"] : json(kDefaultPreset);

@@ -24,6 +24,7 @@ nlohmann::json preset_fields(const std::string& name);
 /// `doc` with its "preset" member replaced by the preset's fields (user fields win, objects
 /// merged member by member); without a "preset" member, the default preset's fields. Throws
 /// std::invalid_argument naming the preset when it is unknown or not a string.
-nlohmann::json expand_preset(const nlohmann::json& doc);
+/// With `default_preset` false, a document without a "preset" member is returned unchanged.
+nlohmann::json expand_preset(const nlohmann::json& doc, bool default_preset = true);
 
 }  // namespace rockdem::config

@@ -246,7 +246,7 @@ ValidationError::ValidationError(std::vector<FieldError> errs)
       }()),
       errors(std::move(errs)) {}
 
-RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
+RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits, Origin origin) {
     std::vector<FieldError> errors;
     RunConfig c;
     if (!doc.is_object()) {
@@ -255,7 +255,7 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
     }
     json expanded;
     try {
-        expanded = expand_preset(doc);
+        expanded = expand_preset(doc, origin == Origin::submitted);
     } catch (const std::invalid_argument& e) {
         errors.push_back({"preset", e.what()});
         throw ValidationError(std::move(errors));
@@ -285,7 +285,7 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits) {
     return c;
 }
 
-RunConfig parse_run_config_text(const std::string& text, const Limits& limits) {
+RunConfig parse_run_config_text(const std::string& text, const Limits& limits, Origin origin) {
     // nlohmann's parser accepts a trailing NUL byte; a document carrying one is not JSON text.
     if (text.find('\0') != std::string::npos) throw SyntaxError("not valid JSON: the text contains a NUL byte");
     nlohmann::json doc;
@@ -294,7 +294,7 @@ RunConfig parse_run_config_text(const std::string& text, const Limits& limits) {
     } catch (const nlohmann::json::parse_error& e) {
         throw SyntaxError(std::string("not valid JSON: ") + e.what());
     }
-    return parse_run_config(doc, limits);
+    return parse_run_config(doc, limits, origin);
 }
 
 nlohmann::json to_json(const RunConfig& c) {

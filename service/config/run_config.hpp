@@ -37,11 +37,19 @@ struct Limits {
     bool allow_sample_files = true;   ///< sample.file / sample.beams_file (off for untrusted callers)
 };
 
+/// Where a configuration comes from. A submitted one (a file given to `rockdem run`, a POST
+/// body, an ensemble's members) without a preset gets the default preset. A stored one (a queued
+/// job, a run being resumed) is read as it was stored: since the default became the
+/// reproduction, configurations are stored expanded, and one stored before that, without a
+/// preset, meant the engine's own defaults (the literal reading), which it keeps.
+enum class Origin { submitted, stored };
+
 /// Maps a configuration document onto RunConfig; absent fields keep docs/model.md's defaults.
 /// Throws ValidationError listing every invalid field.
-RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits = {});
+RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits = {}, Origin origin = Origin::submitted);
 /// Same, from text; throws SyntaxError when the text is not JSON.
-RunConfig parse_run_config_text(const std::string& text, const Limits& limits = {});
+RunConfig parse_run_config_text(const std::string& text, const Limits& limits = {},
+                                Origin origin = Origin::submitted);
 
 /// The full configuration with every default written out, in a fixed key order.
 nlohmann::json to_json(const RunConfig& config);

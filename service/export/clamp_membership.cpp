@@ -11,7 +11,7 @@ std::optional<double> clamp_thickness_of(const std::string& run_config_json) {
     try {
         // The run happened: the limits of whoever submitted it do not apply any more.
         const config::Limits any{std::numeric_limits<int64_t>::max(), true};
-        return config::parse_run_config_text(run_config_json, any).loading.clamp_thickness;
+        return config::parse_run_config_text(run_config_json, any, config::Origin::stored).loading.clamp_thickness;
     } catch (const std::exception&) {
         return std::nullopt;  // e.g. a configuration written by an older, incompatible version
     }

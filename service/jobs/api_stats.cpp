@@ -66,7 +66,7 @@ Reply Api::scaling(const QueryParams& query) {
     auto xmin = q.number("xmin", 1, 1e9);
     q.finish();
     const auto ids = parse_run_list(runs_text);
-    analysis::ScalingOptions options;
+    analysis::CollapseOptions options;
     options.bootstrap = bootstrap;
     if (xmin) options.xmin = *xmin;
     auto reader = readers_.acquire();

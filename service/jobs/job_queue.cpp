@@ -237,7 +237,7 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
 
     RunConfig config;
     try {
-        config = config::parse_run_config_text(job.config_json, options_.limits);
+        config = config::parse_run_config_text(job.config_json, options_.limits, config::Origin::stored);
     } catch (const config::ValidationError& e) {
         settle(store::JobState::failed, config_error_text(e));
         leave(job.id);

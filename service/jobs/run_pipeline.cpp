@@ -304,7 +304,7 @@ RunOutcome resume_run(const std::filesystem::path& db_path, int64_t run_id, cons
 
     RunConfig effective;
     try {
-        effective = config::parse_run_config_text(run->config_json);
+        effective = config::parse_run_config_text(run->config_json, {}, config::Origin::stored);
     } catch (const std::exception& e) {
         throw ResumeRefused(name + ": its stored configuration is not valid here: " + e.what());
     }

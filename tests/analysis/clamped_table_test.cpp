@@ -115,7 +115,7 @@ std::map<std::string, std::vector<std::string>> rows_of(const std::string& md) {
 }
 double cell_number(const std::string& c) { return std::strtod(c.c_str(), nullptr); }
 
-// A planted run with a peak: sizes of the seed form, breaks 1 step apart, gaps tc + Pareto.
+// A planted run with a peak: sizes of the paper's form, breaks 1 step apart, gaps tc + Pareto.
 RunBursts planted(std::size_t n, uint64_t seed) {
     std::mt19937_64 rng(seed);
     test::DiscreteSampler sizes(1.8, 1, 100, 1.5);
@@ -137,7 +137,7 @@ RunBursts planted(std::size_t n, uint64_t seed) {
 }
 }  // namespace
 
-TEST_CASE("the Markdown table holds the answer's own numbers beside the seed's", "[analysis][table]") {
+TEST_CASE("the Markdown table holds the answer's own numbers beside the paper's", "[analysis][table]") {
     auto run = planted(6000, 21);
     StatsOptions opt;
     opt.bootstrap = 20;
@@ -187,7 +187,7 @@ TEST_CASE("the Markdown table holds the answer's own numbers beside the seed's",
 
 TEST_CASE("the table marks a cutoff at its bound and shows missing phases as a dash", "[analysis][table]") {
     // Sizes whose tail bends upwards (integer power laws 2.5 and 1.8 mixed 4:1), no peak (so no
-    // pre/post): the seed form's cutoff is unresolved, at its bound or a hard edge c = 5.
+    // pre/post): the paper's form's cutoff is unresolved, at its bound or a hard edge c = 5.
     std::mt19937_64 rng(4);
     test::DiscreteSampler steep(2.5, 1, 0, 1), flat(1.8, 1, 0, 1);
     std::vector<EventPoint> ev;

@@ -1,4 +1,4 @@
-// The seed form's profile-likelihood interval of the exponent, and the fits it flags: on
+// The paper's form's profile-likelihood interval of the exponent, and the fits it flags: on
 // catalogues drawn from p(Δ) ∝ Δ^-τ exp(−(Δ/Δ*)^c) with known τ, Δ*, c.
 #include <catch2/catch.hpp>
 

@@ -116,7 +116,7 @@ TEST_CASE("likelihood ratio against the log-normal picks the true family", "[ana
         CHECK(c["p"].get<double>() < 0.01);
         CHECK(comparison(q, "truncated_power_law", "lognormal")["R"].get<double>() < 0);
     }
-    SECTION("truth the seed form (τ = 1.8, Δ* = 100, c = 1.5, integers, n = 20000, KS xmin): R(stretched, lognormal) > 0, p < 0.01") {
+    SECTION("truth the paper's form (τ = 1.8, Δ* = 100, c = 1.5, integers, n = 20000, KS xmin): R(stretched, lognormal) > 0, p < 0.01") {
         DiscreteSampler d(1.8, 1, 100, 1.5);
         auto q = analyse(d.draw(20000, rng), true);
         const auto& c = comparison(q, "stretched_cutoff", "lognormal");
@@ -138,7 +138,7 @@ TEST_CASE("a fitted parameter at its optimiser bound is flagged per fit", "[anal
     SECTION("a tail bending upwards (power laws α = 2.5 and 1.8 mixed 4:1): x*, c and σ at their upper bounds") {
         // A pure power law puts the MLE of 1/x* on its boundary 0 only about half of the time
         // (the nested model's boundary); a tail heavier than any power law does so always. The
-        // seed form then has the cutoff at its bound or, equivalently, a hard edge c = 5 beyond
+        // paper's form then has the cutoff at its bound or, equivalently, a hard edge c = 5 beyond
         // the data; the truncated form (c = 1) has only x*; the log-normal needs σ² < 0.
         auto v = draw_continuous(4000, 2.5, 1.0, 0, 1, rng);
         auto w = draw_continuous(1000, 1.8, 1.0, 0, 1, rng);
@@ -164,7 +164,7 @@ TEST_CASE("a fitted parameter at its optimiser bound is flagged per fit", "[anal
         CHECK(fit.at_bound[0].upper);
         CHECK(fit.at_bound[0].limit == 5.0);
     }
-    SECTION("the seed form with a resolved cutoff (τ = 1.8, Δ* = 100, c = 1.5): no parameter at a bound") {
+    SECTION("the paper's form with a resolved cutoff (τ = 1.8, Δ* = 100, c = 1.5): no parameter at a bound") {
         DiscreteSampler d(1.8, 1, 100, 1.5);
         auto q = analyse(d.draw(20000, rng), true);
         CHECK(q["fit"]["at_bound"].empty());

@@ -151,7 +151,7 @@ TEST_CASE("bootstrap intervals cover the true exponent at about their nominal ra
         CHECK(rate >= 0.683 - 3 * sd);
         CHECK(rate <= 0.683 + 3 * sd);
     }
-    SECTION("seed form, integer sizes τ = 1.8, Δ* = 100, c = 1.5, n = 3000, B = 60, 80 samples: ci68") {
+    SECTION("paper's form, integer sizes τ = 1.8, Δ* = 100, c = 1.5, n = 3000, B = 60, 80 samples: ci68") {
         const int reps = 80;
         int covered = 0;
         DiscreteSampler d(1.8, 1, 100, 1.5);
@@ -172,7 +172,7 @@ TEST_CASE("bootstrap intervals cover the true exponent at about their nominal ra
 }
 
 namespace {
-// A run with planted bursts: sizes from the seed form, breaks 0..tc−1 steps apart inside a
+// A run with planted bursts: sizes from the paper's form, breaks 0..tc−1 steps apart inside a
 // burst, tc + geometric gaps between bursts, event energies uniform in [0.5, 1.5] (so
 // ⟨E⟩ = Δ exactly in expectation: ν_E = 1 and α = τ by the scaling relation).
 RunBursts planted_run(int64_t id, std::size_t n_bursts, uint64_t seed, double tau) {
@@ -299,7 +299,7 @@ TEST_CASE("a fit's bound flags agree, and a fit with too few points or too littl
     DistributionOptions opt;
     opt.discrete = true;
     opt.bootstrap = 0;
-    // A clean, large sample of the seed form: reliable, no reasons.
+    // A clean, large sample of the paper's form: reliable, no reasons.
     std::mt19937_64 rng(11);
     auto big = DiscreteSampler(2.2, 1, 1200, 1.5).draw(20000, rng);
     auto good = analyse_distribution(big, {}, 1, opt);

@@ -1,5 +1,5 @@
 #pragma once
-// Samplers with known truth for the analysis tests: the seed's form p(x) ∝ x^-a e^{−(x/x*)^c}
+// Samplers with known truth for the analysis tests: the paper's form p(x) ∝ x^-a e^{−(x/x*)^c}
 // on x ≥ xmin, continuous (exact rejection from a Pareto proposal) and discrete (exact inverse
 // CDF over the tabulated probabilities).
 #include <algorithm>

@@ -93,4 +93,12 @@ TEST_CASE("rockdem collect refuses a missing source or run with exit 2 and copie
     CHECK(unknown.err.find("no run 9") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(s / "main.sqlite"));  // checked before anything was opened
     CHECK(s.run("collect source.sqlite --db main.sqlite").code == 2);  // --run is required
+    const auto itself = s.run("collect source.sqlite --run 1 --db source.sqlite");
+    CHECK(itself.code == 2);
+    CHECK(itself.err.find("same store") != std::string::npos);
+    { std::ofstream(s / "text.sqlite") << "not a store\n"; }
+    const auto text = s.run("collect text.sqlite --run 1 --db main.sqlite");
+    CHECK(text.code == 2);
+    CHECK(text.err.find("SOURCE") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(s / "main.sqlite"));
 }

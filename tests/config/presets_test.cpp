@@ -87,3 +87,20 @@ TEST_CASE("the literal preset is the paper's numerics read literally, undoing ev
     CHECK(to_json(parse_run_config(to_json(c))) == to_json(c));
     CHECK(parse_run_config(to_json(c)).loading.time_mode == TimeMode::literal);
 }
+
+TEST_CASE("a stored configuration is read as stored: without a preset it keeps the engine's literal defaults", "[config][preset]") {
+    // A queued job or an interrupted run stored before the default became the reproduction
+    // named no preset and meant the literal reading; it must run and resume as it was.
+    const std::string old_job = R"({"sample": {"particles": 300}})";
+    const RunConfig stored = parse_run_config_text(old_job, {}, Origin::stored);
+    CHECK(stored.loading.time_mode == TimeMode::literal);
+    CHECK(stored.loading.driving == Driving::constant);
+    CHECK_FALSE(stored.analysis.tc_auto);
+    // The same text submitted now is the reproduction.
+    CHECK(parse_run_config_text(old_job).loading.time_mode == TimeMode::physical);
+    // What is stored today is expanded, so both readings agree on it.
+    const auto expanded = to_json(parse_run_config_text(old_job));
+    CHECK(to_json(parse_run_config(expanded, {}, Origin::stored)) == expanded);
+    // A stored configuration that names a preset still expands it.
+    CHECK(parse_run_config_text(R"({"preset": "kun2014"})", {}, Origin::stored).loading.driving == Driving::adiabatic);
+}

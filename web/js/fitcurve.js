@@ -1,4 +1,4 @@
-// Draws the server's fit of the paper's form p(x) ∝ x^-a exp(-(x/x*)^c) on x ≥ xmin over the
+// Draws the server's fit of the paper’s form p(x) ∝ x^-a exp(-(x/x*)^c) on x ≥ xmin over the
 // binned density. The parameters are the server's; only the normalisation for display is done
 // here: the fit describes the n events above xmin, the density the N events of the phase, so
 // the drawn curve is (n/N)·f(x)/Z with Z the integral (sum, for discrete sizes) of f on [xmin, ∞).

@@ -139,7 +139,7 @@ export function bins(quantity) {
     .filter((b) => b.x > 0 && b.p > 0);
 }
 
-// The paper's fit p(x) ∝ x^-a exp(-(x/x*)^c) with its uncertainties.
+// The paper’s fit p(x) ∝ x^-a exp(-(x/x*)^c) with its uncertainties.
 export function fitOf(quantity) {
   const f = quantity?.fit ?? quantity?.stretched ?? quantity?.fit_stretched;
   if (!f || typeof f !== 'object') return undefined;

@@ -1,5 +1,5 @@
 // The run's figures, drawn with uPlot (served by rockdem at /vendor/uplot, see web/README.md):
-// σ(ε) with burst sizes as bars at their strain (the paper's Fig. 2), log-log densities with the fits
+// σ(ε) with burst sizes as bars at their strain (the paper’s Fig. 2), log-log densities with the fits
 // (Fig. 3), and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Each builder fills one container, records how many
 // data points it drew in data-points (the browser test reads it), and follows the container's width.
 import { COLORS } from './colors.js';
@@ -134,7 +134,7 @@ export function emptyPlot(container, message) {
   container.append(note);
 }
 
-// Centred moving average of the burst sizes over `window` consecutive bursts (the paper's blue
+// Centred moving average of the burst sizes over `window` consecutive bursts (the paper’s blue
 // line, 50 bursts of ≈2000); null where the window does not fit.
 function movingAverage(values, window) {
   const out = new Array(values.length).fill(null);
@@ -148,12 +148,12 @@ function movingAverage(values, window) {
   return out;
 }
 
-// The paper's window, shortened for small runs so the line still shows their trend.
-function averageWindowFor(n, seedWindow) {
-  return Math.max(1, Math.min(seedWindow, Math.max(5, Math.floor(n / 5)), n));
+// The paper’s window, shortened for small runs so the line still shows their trend.
+function averageWindowFor(n, paperWindow) {
+  return Math.max(1, Math.min(paperWindow, Math.max(5, Math.floor(n / 5)), n));
 }
 
-// Seed Fig. 2. curve: {strain, stress, broken}; bursts: [{strain, size}]; peakStrain marks ε_c.
+// The paper’s Fig. 2. curve: {strain, stress, broken}; bursts: [{strain, size}]; peakStrain marks ε_c.
 export function drawCurveWithBursts(container, curve, bursts, { peakStrain, logSizes = false, averageWindow = 50 } = {}) {
   if (!uPlot) return plotUnavailable(container);
   const burstRows = bursts
@@ -270,7 +270,7 @@ export function drawCurves(container, curves) {
 }
 
 // Writes each label beside its point (data coordinates) in its colour: the exponents beside
-// the fitted curves, as the paper's figures carry them.
+// the fitted curves, as the paper’s figures carry them.
 function annotate(labels) {
   return (u) => {
     const ctx = u.ctx;
@@ -293,7 +293,7 @@ function annotate(labels) {
   };
 }
 
-// Seed Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel, faint}],
+// The paper’s Fig. 3, one panel. series: [{label, color, bins: [{x, p}], fitPoints: [[x, p]], fitLabel, faint}],
 // drawn in order (the first one lowest).
 // time: durations and waiting times, labelled in steps below and in t_c above.
 // yLabel replaces p(symbol) on the left axis (the scaling collapse plots Δ^τ p_N(Δ)).
@@ -341,7 +341,7 @@ export function drawDensity(container, { symbol, unit, series, time = false, tc,
   mount(container, opts, data, shown.reduce((n, s) => n + s.bins.length, 0));
 }
 
-// Seed Fig. 4a: ⟨E⟩(Δ) on the left axis, ⟨T⟩(Δ) on the right, log-log, with the fitted lines.
+// The paper’s Fig. 4a: ⟨E⟩(Δ) on the left axis, ⟨T⟩(Δ) on the right, log-log, with the fitted lines.
 // series: [{label, color, axis: 'E'|'T', points: [{x, y}], line: [[x, y]], lineLabel, dash}]
 export function drawScaling(container, { series, tc, timeUnit = 'step' }) {
   if (!uPlot) return plotUnavailable(container);

@@ -1,4 +1,4 @@
-// #/runs/<id>[?tc=T] — one run: its summary, σ(ε) with the bursts (the paper's Fig. 2), the four
+// #/runs/<id>[?tc=T] — one run: its summary, σ(ε) with the bursts (the paper’s Fig. 2), the four
 // log-log densities with their fits (Fig. 3) and ⟨E⟩, ⟨T⟩ against Δ (Fig. 4a). Every section
 // loads on its own, so one failing endpoint shows its error without hiding the others.
 import { allBursts, api } from './api.js';
@@ -71,7 +71,7 @@ export function mountRunDetail(view, { id, params }) {
   el('span', { class: 'muted' }, ' bursts and statistics are projections of the break events, recomputed for any t_c'));
 
   const logToggle = el('input', { type: 'checkbox', id: 'log-sizes' });
-  const fig2 = figure('curve', 'Constitutive curve σ(ε) and burst sizes Δ', 'red bars: size of each burst at the strain of its first break; blue: centred moving average over 50 consecutive bursts (fewer for small runs); dashed: peak ε_c (cf. seed Fig. 2)',
+  const fig2 = figure('curve', 'Constitutive curve σ(ε) and burst sizes Δ', 'red bars: size of each burst at the strain of its first break; blue: centred moving average over 50 consecutive bursts (fewer for small runs); dashed: peak ε_c (cf. the paper’s Fig. 2)',
     el('label', { class: 'toggle' }, logToggle, ' logarithmic Δ axis'));
   const fig2note = el('div', { class: 'fig-note' });
   fig2.node.append(fig2note);
@@ -81,7 +81,7 @@ export function mountRunDetail(view, { id, params }) {
     f.node.append(table);
     return { q, ...f, table };
   });
-  const fig4 = figure('scaling', '⟨E⟩ and ⟨T⟩ against burst size Δ', 'binned means with the fitted power laws ⟨E⟩ ∝ Δ^ν_E, ⟨T⟩ ∝ Δ^ν_T (cf. seed Fig. 4a)');
+  const fig4 = figure('scaling', '⟨E⟩ and ⟨T⟩ against burst size Δ', 'binned means with the fitted power laws ⟨E⟩ ∝ Δ^ν_E, ⟨T⟩ ∝ Δ^ν_T (cf. the paper’s Fig. 4a)');
   const fig4table = el('div', { class: 'fit-slot' });
   const statsErrors = el('div');
   fig4.node.append(fig4table);
@@ -101,7 +101,7 @@ export function mountRunDetail(view, { id, params }) {
       el('p', { class: 'muted' }, 'Every break event at its position in the sample (the midpoint of its beam), inside the outline of the cylinder and its clamped layers (shaded). Move the slider or press play to grow the cloud as the loading proceeds; the σ(ε) plot above follows with its cursor.'),
       cascadeSlot),
     el('section', { class: 'panel' }, el('h2', {}, 'Burst statistics'),
-      el('p', { class: 'muted' }, 'Log-binned probability densities before and after the stress peak, with maximum-likelihood fits of p(x) ∝ x^−a exp[−(x/x*)^c] on x ≥ x_min (cf. seed Fig. 3). Durations and waiting times in steps (bottom axis) and in units of t_c (top axis).'),
+      el('p', { class: 'muted' }, 'Log-binned probability densities before and after the stress peak, with maximum-likelihood fits of p(x) ∝ x^−a exp[−(x/x*)^c] on x ≥ x_min (cf. the paper’s Fig. 3). Durations and waiting times in steps (bottom axis) and in units of t_c (top axis).'),
       statsErrors,
       el('div', { class: 'grid2' }, ...fig3.map((f) => f.node))),
     el('section', { class: 'panel' }, fig4.node),

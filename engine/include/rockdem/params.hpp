@@ -24,7 +24,7 @@ struct DepositionParams {
 struct SampleParams {
     int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
     double radius_ratio = 20;       ///< R_max/R_min
-    double radius_mode = 5;         ///< R̄, mode of the seed's p(R)
+    double radius_mode = 5;         ///< R̄, mode of the paper's p(R)
     double radius_sigma = 0.68;     ///< σ_R (docs/model.md §2.2 caveat (b): Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
     double density = 1;             ///< ρ
     DepositionParams deposition;
@@ -92,7 +92,7 @@ struct LoadingParams {
     double max_strain = 0.05;           ///< safety cap
     TimeMode time_mode = TimeMode::literal;
     /// Physical mode: strain per crossing time T_r = (D0/2)/c_L, so ε̇ = strain_per_tc / T_r
-    /// (the seed's 25 × 1.8e-7, §6.5).
+    /// (the paper's 25 × 1.8e-7, §6.5).
     double strain_per_tc = 4.5e-6;
     WaveSpeedSource wave_speed = WaveSpeedSource::measured;
     int curve_interval = 20;            ///< steps between curve points
@@ -105,7 +105,7 @@ struct LoadingParams {
 
 struct AnalysisParams {
     double tc = 25;                 ///< correlation time in steps (§7.2)
-    /// t_c is the run's own: the crossing time of D0/2 in steps in physical mode, the seed's
+    /// t_c is the run's own: the crossing time of D0/2 in steps in physical mode, the paper's
     /// 25 steps in literal mode (`tc` is then ignored).
     bool tc_auto = false;
 };

@@ -25,7 +25,7 @@ struct SampleFigures {
     std::vector<int64_t> contact_histogram;  ///< [n] = particles with n beams
     std::vector<double> radius_bin_edges;    ///< log bins of R
     std::vector<double> radius_density;      ///< measured p(R) per bin
-    std::vector<double> radius_target;       ///< target p(R) per bin (seed's form)
+    std::vector<double> radius_target;       ///< target p(R) per bin (the paper's form)
     double final_height = 0;        ///< max(z + R) after trimming
     int64_t deposition_steps = 0;
     double wall_seconds = 0;        ///< preparation wall time

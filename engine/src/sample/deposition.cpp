@@ -330,7 +330,7 @@ void Deposition::contact_forces() {
 void Deposition::add_drag() {
     // The drag γ_g acts on spheres in contact only: free fall stays ballistic. A global drag
     // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
-    // while the seed's grains lose their energy in collisions (§2.1).
+    // while the paper's grains lose their energy in collisions (§2.1).
     const double drag = sample_.deposition.drag;
     ParticleState& p = particles_;
     for (const int32_t i : active_) {

@@ -1,5 +1,5 @@
 #pragma once
-// The seed's radius density (docs/model.md §1.1): p(R) ∝ exp[−(ln R − ln R̄)²/(2σ_R²)] on
+// The paper's radius density (docs/model.md §1.1): p(R) ∝ exp[−(ln R − ln R̄)²/(2σ_R²)] on
 // [1, R_max/R_min], WITHOUT the 1/R prefactor of the textbook log-normal. Equivalently
 // ln R ~ Normal(ln R̄ + σ², σ²) truncated to [0, ln(R_max/R_min)], which is how it is sampled
 // (rejection) and how its CDF is written in closed form.

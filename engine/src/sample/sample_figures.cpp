@@ -13,7 +13,7 @@ namespace {
 constexpr int kRadiusBins = 20;
 
 /// Least-squares slope of ln p(n) over n > 3 (bins with at least one particle): the decay rate
-/// λ of the seed's exponential tail p(n_c) ∝ e^{−λ n_c}.
+/// λ of the paper's exponential tail p(n_c) ∝ e^{−λ n_c}.
 double tail_rate(const std::vector<int64_t>& histogram) {
     double sn = 0, sy = 0, snn = 0, sny = 0;
     int m = 0;
@@ -59,7 +59,7 @@ void measure_sample(Sample& sample, const SampleParams& params) {
     f.mean_contacts = n ? 2.0 * double(sample.bonds.size()) / double(n) : 0.0;
     f.contact_tail_rate = tail_rate(f.contact_histogram);
 
-    // p(R) on log bins against the seed's density integrated over each bin.
+    // p(R) on log bins against the paper's density integrated over each bin.
     const RadiusDistribution target(params);
     double r_hi = target.r_max();
     for (double r : sample.radius) r_hi = std::max(r_hi, r);

@@ -1,6 +1,6 @@
 // The calibrated defaults (docs/model.md §11.3, README "Calibration (calib)") on a real packing: a
 // core cut from the N = 2000 peer sample, compressed with the default beams, breaking rule,
-// damping and Δt, must show the seed's brittle life cycle — linear start, breaks before the
+// damping and Δt, must show the paper's brittle life cycle — linear start, breaks before the
 // peak, a peak, a drop of σ to about zero, and the stop rule (§6.4) ending the run on the drop
 // rather than on a strain cap. Only the strain rate is raised (fewer steps; the test must stay
 // fast); the full-rate figures are measured by bench_failure.
@@ -94,7 +94,7 @@ TEST_CASE("calibrated defaults: a core of the peer packing peaks, drops to zero 
     CHECK(r.peak_strain == tracker.peak()->strain);
     // Linear start: elastic up to the first break (secant moduli at half and full first-break
     // strain agree within 5 %), and no early plateau: the secant modulus at the peak keeps
-    // more than 0.45 of the initial one (measured 0.6; the seed's curve is nearly linear).
+    // more than 0.45 of the initial one (measured 0.6; the paper's curve is nearly linear).
     auto at = [&](double eps) {
         return *std::find_if(sink.curve.begin(), sink.curve.end(), [&](const CurvePoint& p) { return p.strain >= eps; });
     };

@@ -171,7 +171,7 @@ TEST_CASE("physical time mode takes dt from the stable bound and t_c and the rat
     CHECK(a.wave_speed == Approx(estimated_wave_speed(s, config.beams, 1.0)).epsilon(1e-12));
     CHECK(a.tc_steps * a.dt * a.wave_speed == Approx(half_d).epsilon(1e-12));
 
-    // Literal mode: the seed's 25 steps and ε̇Δt, c_L still measured for Q_H.
+    // Literal mode: the paper's 25 steps and ε̇Δt, c_L still measured for Q_H.
     RunConfig literal = config;
     literal.loading.time_mode = TimeMode::literal;
     const LoadingSetup l = resolve_setup(s, literal);

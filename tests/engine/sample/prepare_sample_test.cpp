@@ -86,7 +86,7 @@ TEST_CASE("N = 2000 sample: inside the container, small overlaps, counts and con
     check_overlaps(s);
     const SampleFigures& f = s.figures;
     INFO("N " << f.particles << " beams " << f.beams << " <n_c> " << f.mean_contacts << " Phi " << f.porosity);
-    // N between the seed's Φ = 0.56 and a dense frictional packing Φ = 0.35 at the default
+    // N between the paper's Φ = 0.56 and a dense frictional packing Φ = 0.35 at the default
     // σ_R = 0.68 (⟨R³⟩ = 1091, §1.2: N = 2000·(1−Φ)/0.44·800/1091 = 1470 … 2170), with 10 %
     // slack for the wall layer of a small container.
     CHECK(f.particles >= 1320);

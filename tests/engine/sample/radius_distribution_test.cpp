@@ -1,4 +1,4 @@
-// The radius sampler (docs/model.md §1.1) against the seed's density in closed form.
+// The radius sampler (docs/model.md §1.1) against the paper's density in closed form.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -9,7 +9,7 @@
 
 using namespace rockdem;
 
-TEST_CASE("radii follow the seed's truncated form (Kolmogorov-Smirnov, alpha = 0.001)", "[engine][sample]") {
+TEST_CASE("radii follow the paper's truncated form (Kolmogorov-Smirnov, alpha = 0.001)", "[engine][sample]") {
     SampleParams p;  // ratio 20, mode 5, sigma 0.56
     const std::size_t n = 40000;
     std::vector<double> r = sample_radii(p, 42, n);
@@ -30,7 +30,7 @@ TEST_CASE("radii follow the seed's truncated form (Kolmogorov-Smirnov, alpha = 0
 TEST_CASE("the target density has its maximum at R-bar and integrates to 1", "[engine][sample]") {
     SampleParams p;
     const RadiusDistribution target(p);
-    // The seed's form without 1/R: mode exactly at R̄ = 5.
+    // The paper's form without 1/R: mode exactly at R̄ = 5.
     CHECK(target.density(5.0) > target.density(4.95));
     CHECK(target.density(5.0) > target.density(5.05));
     double integral = 0;
