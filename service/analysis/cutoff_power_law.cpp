@@ -266,7 +266,9 @@ double profile_end(const TailCells& cells, const CutoffFit& best, double drop, d
     CutoffModel warm = best.model;
     double a_in = best.model.exponent, g_in = -std::sqrt(drop);
     double a_out = NAN, g_out = NAN;
-    for (double d = step; d <= kMaxReach; d *= 2) {
+    // A bootstrap sd above the reach would skip the bracket; a collapsed one would cost ~30
+    // doublings: the first step is kept to a sensible range of exponents.
+    for (double d = std::clamp(step, 0.01, 1.0); d <= kMaxReach; d *= 2) {
         const double a = best.model.exponent + direction * d;
         const double g = deficit(a, warm);
         if (g >= 0) {

@@ -58,6 +58,7 @@ int run_stats(const Args& args) {
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--") + e.what());
     }
+    if (args.has("scaling-xmin") && !args.has("scaling")) throw UsageError("--scaling-xmin goes with --scaling");
     auto store = open_existing_store(args);
     if (args.has("scaling")) return run_scaling(args, store, ids, tc, opt, format);
     nlohmann::json out;

@@ -62,7 +62,7 @@ Reply Api::scaling(const QueryParams& query) {
     auto tc = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto rc = q.number("rc", 0, std::numeric_limits<double>::max(), true);
     // Fewer replicates than the CLI's default: the answer is computed while the request waits.
-    const int bootstrap = static_cast<int>(q.integer("bootstrap", 50, 0, 1000));
+    const int bootstrap = static_cast<int>(q.integer("bootstrap", 50, 0, 200));
     auto xmin = q.number("xmin", 1, 1e9);
     q.finish();
     const auto ids = parse_run_list(runs_text);

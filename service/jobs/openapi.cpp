@@ -201,7 +201,7 @@ json paths() {
                     "paper's form, burst counts, post-peak shares, onset and peak (service/analysis/README.md)"},
         {"parameters", json::array({query_param("runs", {{"type", "string"}}, "comma-separated run ids (simulated, at least two N)", true),
                                     tc_param(), rc_param(),
-                                    query_param("bootstrap", {{"type", "integer"}, {"minimum", 0}, {"maximum", 1000}, {"default", 50}}, "bootstrap replicates"),
+                                    query_param("bootstrap", {{"type", "integer"}, {"minimum", 0}, {"maximum", 200}, {"default", 50}}, "bootstrap replicates (at most 200: computed while the request waits)"),
                                     query_param("xmin", {{"type", "number"}, {"minimum", 1}, {"default", 2}}, "smallest size in the collapse")})},
         {"responses", common_errors({{"200", json_response("the scaling answer", {{"type", "object"}})}}, false, false)}};
     p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"},

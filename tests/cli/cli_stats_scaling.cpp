@@ -60,6 +60,8 @@ TEST_CASE("stats --scaling collapses runs of several N and refuses a single N", 
     CHECK(md.out.find("τ = ") != std::string::npos);
     CHECK(md.out.find("| 1004 | 2 | 1520 | 1500 |") != std::string::npos);
 
+    auto alone = run_in(dir.path(), "stats --db s.sqlite --run 1,2 --scaling-xmin 3");
+    CHECK(alone.code == 2);
     auto one_n = run_in(dir.path(), "stats --db s.sqlite --run 1,2 --scaling");
     CHECK(one_n.code == 2);
     CHECK(one_n.err.find("at least two different N") != std::string::npos);
