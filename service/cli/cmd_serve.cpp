@@ -165,8 +165,9 @@ ROCKDEM_COMMAND(Command{
     "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]\n\n"
     "Serves the HTTP API (docs/model.md §15; GET /openapi.json describes it) and the page at /,\n"
     "found beside the executable (../share/rockdem/web) unless --web names it. Jobs are stored in\n"
-    "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: running jobs end at\n"
-    "their next step as failed with an 'interrupted' error (their events stay). A job whose\n"
+    "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: a running job writes\n"
+    "a checkpoint at its next step and is re-queued, and the next start resumes it from there\n"
+    "(its events stay; one stopped while its sample was being prepared fails). A job whose\n"
     "process died (SIGKILL, crash) is re-queued once (by this service's periodic sweep or at its\n"
     "start) and failed after a second death. A host other than loopback needs a token.",
     {{"db", true, "store file (default rockdem.sqlite)"},
