@@ -2,7 +2,7 @@
 // copied into another with their events, and read back there as they were.
 #include <catch2/catch.hpp>
 
-#include "shell_command.hpp"
+#include "scratch_dir.hpp"
 
 #include <stdlib.h>
 
@@ -11,35 +11,7 @@
 #include <string>
 
 namespace {
-struct Result {
-    int code;
-    std::string out;
-    std::string err;
-};
-
-class Scratch {
-public:
-    Scratch() {
-        std::string tmpl = (std::filesystem::temp_directory_path() / "rockdem-collect-XXXXXX").string();
-        REQUIRE(mkdtemp(tmpl.data()) != nullptr);
-        dir_ = tmpl;
-    }
-    ~Scratch() {
-        std::error_code ec;
-        std::filesystem::remove_all(dir_, ec);
-    }
-    std::string operator/(const std::string& name) const { return (dir_ / name).string(); }
-    Result run(const std::string& args) const {
-        const std::string err_file = *this / "stderr.txt";
-        const auto r = rockdem::test::run_shell("cd '" + dir_.string() + "' && " + ROCKDEM_BINARY + " " + args +
-                                                " 2>'" + err_file + "'");
-        std::ifstream e(err_file);
-        return {r.code, r.out, std::string((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>())};
-    }
-
-private:
-    std::filesystem::path dir_;
-};
+using Scratch = rockdem::test::ScratchDir;
 
 // `bursts` bursts of 1, 2, 3, ... breaks (cycling to 4), 0.1 apart inside a burst and 5 apart between.
 void write_catalogue(const std::string& path, int bursts) {

@@ -2,7 +2,7 @@
 // temporary SQLite file: a synthetic catalogue whose bursts are known by construction.
 #include <catch2/catch.hpp>
 
-#include "shell_command.hpp"
+#include "scratch_dir.hpp"
 
 #include <unistd.h>
 
@@ -18,36 +18,7 @@
 #include <sys/wait.h>
 
 namespace {
-struct Result {
-    int code;
-    std::string out;   ///< stdout
-    std::string err;   ///< stderr
-};
-
-class Scratch {
-public:
-    Scratch() {
-        std::string tmpl = (std::filesystem::temp_directory_path() / "rockdem-cli-XXXXXX").string();
-        REQUIRE(mkdtemp(tmpl.data()) != nullptr);
-        dir_ = tmpl;
-    }
-    ~Scratch() {
-        std::error_code ec;
-        std::filesystem::remove_all(dir_, ec);
-    }
-    std::string operator/(const std::string& name) const { return (dir_ / name).string(); }
-    Result run(const std::string& args) const {
-        const std::string err_file = *this / "stderr.txt";
-        const auto r = rockdem::test::run_shell("cd '" + dir_.string() + "' && " + ROCKDEM_BINARY + " " + args + " 2>'" +
-                                                err_file + "'");
-        std::ifstream e(err_file);
-        std::string err((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
-        return {r.code, r.out, err};
-    }
-
-private:
-    std::filesystem::path dir_;
-};
+using Scratch = rockdem::test::ScratchDir;
 
 // 400 planted bursts: inside one, events 0–0.9 time units apart; between, ≥ 1.5 apart; tc = 1.
 // Sizes cycle 1..5 so the catalogue has 1200 events and burst k has size k % 5 + 1.
