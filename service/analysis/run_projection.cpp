@@ -242,8 +242,8 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
             out.post_breaks += b.size;
         }
     }
-    const auto events = load_event_points(store, run_id);
-    if (events.size() >= 5 && std::isfinite(events[4].strain)) out.onset_strain = events[4].strain;
+    // The onset the bursts were cut with already holds the 5th break's strain.
+    if (rb.onset && std::isfinite(rb.onset->rank_strain)) out.onset_strain = rb.onset->rank_strain;
     return out;
 }
 
