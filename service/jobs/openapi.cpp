@@ -20,6 +20,12 @@ json json_response(const std::string& description, json schema) {
     return {{"description", description}, {"content", {{"application/json", {{"schema", std::move(schema)}}}}}};
 }
 
+/// An object whose fields this document does not list (JSON Schema allows any; said outright,
+/// because client generators otherwise type it as an object without fields).
+json open_object(const std::string& description) {
+    return {{"type", "object"}, {"additionalProperties", true}, {"description", description}};
+}
+
 json query_param(const std::string& name, json schema, const std::string& description, bool required = false) {
     return {{"name", name}, {"in", "query"}, {"required", required}, {"schema", std::move(schema)}, {"description", description}};
 }
@@ -81,8 +87,12 @@ json schemas() {
                        {"description", "the run configuration (docs/model.md); every field optional, unknown fields rejected; "
                                        "expanded from its preset (default kun2014, the paper's experiment as reproduced)"},
                        {"properties", {{"preset", {{"type", "string"}, {"enum", config::preset_names()}, {"default", config::kDefaultPreset}}},
-                                       {"seed", {{"type", "integer"}}}, {"sample", {{"type", "object"}}}, {"beams", {{"type", "object"}}},
-                                       {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}},
+                                       {"seed", {{"type", "integer"}}}, {"sample", open_object("sample preparation (docs/model.md)")},
+                                       {"beams", open_object("the beam model (docs/model.md)")},
+                                       {"contacts", open_object("the Hertz-Mindlin contacts (docs/model.md)")},
+                                       {"loading", open_object("the uniaxial loading (docs/model.md)")},
+                                       {"analysis", open_object("the burst analysis (docs/model.md)")},
+                                       {"threads", {{"type", "integer"}, {"description", "engine threads (docs/model.md)"}}},
                                        {"checkpoint", {{"type", "object"},
                                                        {"description", "when the loading writes a checkpoint: every_steps (integer >= 1 or null = never by steps, default null), every_seconds (wall seconds, 0 = never by time, default 300)"},
                                                        {"properties", {{"every_steps", {{"type", {"integer", "null"}}, {"minimum", 1}}},
@@ -108,7 +118,25 @@ json schemas() {
     json curve_point = {{"type", "object"},
                         {"properties", {{"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}},
                                         {"stress", {{"type", "number"}}}, {"broken", {{"type", "integer"}}}}}};
-    return {{"FieldError", field_error}, {"Problem", problem}, {"Progress", progress}, {"Job", job},
+    json stats_run = {{"type", "object"},
+                      {"properties", {{"run", {{"type", "integer"}}}, {"tc", {{"type", "number"}}}, {"bursts", {{"type", "integer"}}},
+                                      {"peak", {{"type", {"object", "null"}},
+                                                {"properties", {{"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}}, {"stress", {{"type", "number"}}}}}}},
+                                      {"onset", open_object("strains of the first, the 5th and the first 0.5 % of the pre-peak breaks")}}},
+                      {"additionalProperties", true}};
+    json stats_phase = {{"type", "object"},
+                        {"description", "one phase's distributions, fits and scaling relations (service/analysis/README.md)"},
+                        {"properties", {{"breaks", {{"type", "integer"}}}, {"bursts", {{"type", "integer"}}},
+                                        {"size", open_object("burst sizes: binned density, fits")}, {"energy", open_object("burst energies")},
+                                        {"duration", open_object("burst durations")}, {"waiting", open_object("waiting times")}}},
+                        {"additionalProperties", true}};
+    json stats = {{"type", "object"}, {"description", "the stats answer (service/analysis/README.md)"},
+                  {"properties", {{"tc", {{"type", "number"}}}, {"rc", {{"type", {"number", "null"}}}},
+                                  {"runs", {{"type", "array"}, {"items", stats_run}}},
+                                  {"phases", {{"type", "object"}, {"description", "by phase: all, pre, post (as asked)"},
+                                              {"additionalProperties", stats_phase}}}}},
+                  {"additionalProperties", true}};
+    return {{"FieldError", field_error}, {"Problem", problem}, {"Stats", stats}, {"Progress", progress}, {"Job", job},
             {"RunConfig", run_config}, {"Run", run}, {"Burst", burst}, {"CurvePoint", curve_point}};
 }
 
@@ -117,7 +145,7 @@ json paths() {
     json idem = {{"name", "Idempotency-Key"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "string"}, {"maxLength", 200}}},
                  {"description", "the same key returns the same job (422 if reused with another configuration)"}};
     p["/jobs"]["post"] = {
-        {"summary", "submit a run configuration as a job"},
+        {"summary", "submit a run configuration as a job"}, {"operationId", "submitJob"},
         {"parameters", json::array({idem})},
         {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", ref("RunConfig")}}}}}}},
         {"responses", common_errors({{"202", json_response("queued; Location: /jobs/<id>",
@@ -126,26 +154,30 @@ json paths() {
                                      {"413", problem_response("the body is too large")},
                                      {"415", problem_response("Content-Type is not application/json")}},
                                     false, true)}};
-    p["/jobs"]["get"] = {{"summary", "jobs, newest first"}, {"parameters", paging()},
+    p["/jobs"]["get"] = {{"summary", "jobs, newest first"}, {"operationId", "listJobs"}, {"parameters", paging()},
                          {"responses", common_errors({{"200", json_response("a page of jobs", {{"type", "object"}, {"properties", {{"jobs", {{"type", "array"}, {"items", ref("Job")}}}, {"total", {{"type", "integer"}}}}}})}}, false, false)}};
-    p["/jobs/{id}"]["get"] = {{"summary", "one job with its progress"}, {"parameters", json::array({id_param("job id")})},
+    p["/jobs/{id}"]["get"] = {{"summary", "one job with its progress"}, {"operationId", "getJob"}, {"parameters", json::array({id_param("job id")})},
                               {"responses", common_errors({{"200", json_response("the job", ref("Job"))}}, true, false)}};
-    p["/jobs/{id}/cancel"]["post"] = {{"summary", "cancel a queued or running job (stops at the next step; stored events stay)"},
+    p["/jobs/{id}/cancel"]["post"] = {{"summary", "cancel a queued or running job (stops at the next step; stored events stay)"}, {"operationId", "cancelJob"},
                                       {"parameters", json::array({id_param("job id")})},
                                       {"responses", common_errors({{"200", json_response("the job, now cancelled (or already final)", ref("Job"))},
                                                                    {"202", json_response("the job, running until its next step boundary", ref("Job"))}},
                                                                   true, true)}};
-    p["/runs"]["get"] = {{"summary", "run summaries, newest first"}, {"parameters", paging()},
+    p["/runs"]["get"] = {{"summary", "run summaries, newest first"}, {"operationId", "listRuns"}, {"parameters", paging()},
                          {"responses", common_errors({{"200", json_response("a page of runs", {{"type", "object"}, {"properties", {{"runs", {{"type", "array"}, {"items", ref("Run")}}}, {"total", {{"type", "integer"}}}}}})}}, false, false)}};
-    p["/runs/{id}"]["get"] = {{"summary", "run summary"}, {"parameters", json::array({id_param("run id")})},
+    p["/runs/{id}"]["get"] = {{"summary", "run summary"}, {"operationId", "getRun"}, {"parameters", json::array({id_param("run id")})},
                               {"responses", common_errors({{"200", json_response("the run", ref("Run"))}}, true, false)}};
-    p["/runs/{id}/curve"]["get"] = {{"summary", "the constitutive curve"}, {"parameters", json::array({id_param("run id")})},
+    p["/runs/{id}/curve"]["get"] = {{"summary", "the constitutive curve"}, {"operationId", "getRunCurve"}, {"parameters", json::array({id_param("run id")})},
                                     {"responses", common_errors({{"200", json_response("curve points", {{"type", "array"}, {"items", ref("CurvePoint")}})}}, true, false)}};
     json events_params = json::array({id_param("run id"),
                                       query_param("after", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "events with seq > after"),
                                       query_param("limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}, {"default", 1000}}, "events per page")});
-    p["/runs/{id}/events"]["get"] = {{"summary", "break events, paged by seq"}, {"parameters", events_params},
-                                     {"responses", common_errors({{"200", json_response("{events, next_after, total}", {{"type", "object"}})}}, true, false)}};
+    json events_page = {{"type", "object"},
+                        {"properties", {{"events", {{"type", "array"}, {"items", open_object("one break event (docs/model.md)")}}},
+                                        {"next_after", {{"type", {"integer", "null"}}, {"description", "the `after` of the next page; null on the last"}}},
+                                        {"total", {{"type", "integer"}}}}}};
+    p["/runs/{id}/events"]["get"] = {{"summary", "break events, paged by seq"}, {"operationId", "listRunEvents"}, {"parameters", events_params},
+                                     {"responses", common_errors({{"200", json_response("a page of break events", events_page)}}, true, false)}};
     json burst_params = json::array({id_param("run id"), tc_param(), rc_param(),
                                      query_param("link", {{"type", "number"}, {"exclusiveMinimum", 0}},
                                                  "linking length of each burst's `clusters` field (default none: null)"),
@@ -155,19 +187,25 @@ json paths() {
                                      query_param("offset", {{"type", "integer"}, {"minimum", 0}, {"default", 0}}, "bursts skipped"),
                                      query_param("format", {{"type", "string"}, {"enum", {"json", "csv"}}, {"default", "json"}},
                                                  "csv: the columns of `rockdem bursts --format csv`, total in X-Total-Count")});
-    p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"parameters", burst_params},
-                                     {"responses", common_errors({{"200", json_response("{run_id, tc, rc, link, phase, total, bursts}", {{"type", "object"}, {"properties", {{"bursts", {{"type", "array"}, {"items", ref("Burst")}}}, {"total", {{"type", "integer"}}}}}})}}, true, false)}};
-    p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"},
+    json bursts_page = {{"type", "object"},
+                        {"properties", {{"run_id", {{"type", "integer"}}}, {"tc", {{"type", "number"}}}, {"rc", {{"type", {"number", "null"}}}},
+                                        {"link", {{"type", {"number", "null"}}}}, {"phase", {{"type", "string"}, {"enum", {"pre", "post", "all"}}}},
+                                        {"min_size", {{"type", "integer"}}}, {"offset", {{"type", "integer"}}},
+                                        {"total", {{"type", "integer"}, {"description", "bursts of the phase and min_size, over all pages"}}},
+                                        {"bursts", {{"type", "array"}, {"items", ref("Burst")}}}}}};
+    p["/runs/{id}/bursts"]["get"] = {{"summary", "the burst catalogue (a projection of the break events)"}, {"operationId", "getRunBursts"}, {"parameters", burst_params},
+                                     {"responses", common_errors({{"200", json_response("a page of the catalogue", bursts_page)}}, true, false)}};
+    p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"}, {"operationId", "getRunStats"},
                                     {"parameters", json::array({id_param("run id"), tc_param(), rc_param(), phase_param(),
                                                                 query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
                                                                             "keep or drop the breaks of beams with an end in a clamped layer")})},
-                                    {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
-    p["/runs/{id}/paraview"]["get"] = {{"summary", "the ParaView files of `rockdem export` (sample.vtu, beams.vtu, breaks_NNNN.vtu, breaks.pvd) as one tar"},
+                                    {"responses", common_errors({{"200", json_response("the stats answer", ref("Stats"))}}, true, false)}};
+    p["/runs/{id}/paraview"]["get"] = {{"summary", "the ParaView files of `rockdem export` (sample.vtu, beams.vtu, breaks_NNNN.vtu, breaks.pvd) as one tar"}, {"operationId", "getRunParaview"},
                                        {"parameters", json::array({id_param("run id"),
                                                                    query_param("frames", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}, {"default", 20}},
                                                                                "break frames at evenly spaced strains")})},
                                        {"responses", common_errors({{"200", {{"description", "application/x-tar, one folder run-<id>-paraview"}}}}, true, false)}};
-    p["/runs/import"]["post"] = {{"summary", "store an external event catalogue as a run"},
+    p["/runs/import"]["post"] = {{"summary", "store an external event catalogue as a run"}, {"operationId", "importRun"},
                                  {"parameters", json::array({query_param("tc", {{"type", "number"}, {"exclusiveMinimum", 0}}, "correlation time, catalogue unit", true),
                                                              query_param("source", {{"type", "string"}, {"maxLength", 200}}, "the catalogue's name")})},
                                  {"requestBody", {{"required", true}, {"content", {{"text/csv", {{"schema", {{"type", "string"}, {"description", "header t,x,y,z,energy"}}}}}}}}},
@@ -178,36 +216,57 @@ json paths() {
                                                                                {{"type", "string"}, {"description", "e.g. 1-10 or 1,3,5"}}})}}},
                                              {"executor", {{"type", "string"}, {"enum", {"local"}}, {"default", "local"}}}}}};
     p["/ensembles"]["post"] = {
-        {"summary", "one run per seed of a configuration (without seed), each a job of this service's queue"},
+        {"summary", "one run per seed of a configuration (without seed), each a job of this service's queue"}, {"operationId", "submitEnsemble"},
         {"parameters", json::array({idem})},
         {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", ensemble_request}}}}}}},
-        {"responses", common_errors({{"202", json_response("the ensemble with its members' jobs and runs; Location: /ensembles/<id>", {{"type", "object"}})},
+        {"responses", common_errors({{"202", json_response("the ensemble with its members' jobs and runs; Location: /ensembles/<id>", open_object("the ensemble"))},
                                      {"400", problem_response("the body is not JSON")},
                                      {"415", problem_response("Content-Type is not application/json")}},
                                     false, true)}};
-    p["/ensembles"]["get"] = {{"summary", "ensembles, newest first"}, {"parameters", paging()},
-                              {"responses", common_errors({{"200", json_response("a page of ensembles", {{"type", "object"}})}}, false, false)}};
-    p["/ensembles/{id}"]["get"] = {{"summary", "an ensemble: its members (seed, job, run, state)"},
+    p["/ensembles"]["get"] = {{"summary", "ensembles, newest first"}, {"operationId", "listEnsembles"}, {"parameters", paging()},
+                              {"responses", common_errors({{"200", json_response("a page of ensembles", open_object("{ensembles, total}"))}}, false, false)}};
+    p["/ensembles/{id}"]["get"] = {{"summary", "an ensemble: its members (seed, job, run, state)"}, {"operationId", "getEnsemble"},
                                    {"parameters", json::array({id_param("ensemble id")})},
-                                   {"responses", common_errors({{"200", json_response("the ensemble", {{"type", "object"}})}}, true, false)}};
-    p["/ensembles/{id}/stats"]["get"] = {{"summary", "statistics pooled over the finished members (as rockdem stats --run a,b,c), and the mean and sd of the members' exponents"},
+                                   {"responses", common_errors({{"200", json_response("the ensemble", open_object("the ensemble and its members"))}}, true, false)}};
+    p["/ensembles/{id}/stats"]["get"] = {{"summary", "statistics pooled over the finished members (as rockdem stats --run a,b,c), and the mean and sd of the members' exponents"}, {"operationId", "getEnsembleStats"},
                                          {"parameters", json::array({id_param("ensemble id"), tc_param(), phase_param()})},
-                                         {"responses", common_errors({{"200", json_response("{ensemble, tc, runs, members, pooled, spread}", {{"type", "object"}})},
+                                         {"responses", common_errors({{"200", json_response("the pooled statistics", open_object("{ensemble, tc, runs, members, pooled, spread}"))},
                                                                       {"409", problem_response("no member has finished yet")}},
                                                                      true, false)}};
     p["/scaling"]["get"] = {
         {"summary", "finite-size scaling of the pre-peak burst sizes over runs of several particle counts N: tau and D of "
                     "Delta^tau p_N(Delta) = F(Delta/N^D), bootstrap over the runs of each N, and per N the power laws, the "
                     "paper's form, burst counts, post-peak shares, onset and peak (service/analysis/README.md)"},
+        {"operationId", "getScaling"},
         {"parameters", json::array({query_param("runs", {{"type", "string"}}, "comma-separated run ids (simulated, at least two N)", true),
                                     tc_param(), rc_param(),
                                     query_param("bootstrap", {{"type", "integer"}, {"minimum", 0}, {"maximum", 200}, {"default", 50}}, "bootstrap replicates (at most 200: computed while the request waits)"),
                                     query_param("xmin", {{"type", "number"}, {"minimum", 1}, {"default", 2}}, "smallest size in the collapse")})},
-        {"responses", common_errors({{"200", json_response("the scaling answer", {{"type", "object"}})}}, false, false)}};
-    p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"},
-                            {"responses", {{"200", json_response("ok", {{"type", "object"}})}, {"503", problem_response("the store is not reachable")}}}};
-    p["/openapi.json"]["get"] = {{"summary", "this document"}, {"responses", {{"200", json_response("OpenAPI 3.1", {{"type", "object"}})}}}};
+        {"responses", common_errors({{"200", json_response("the scaling answer", open_object("service/analysis/README.md, the scaling answer"))}}, false, false)}};
+    p["/healthz"]["get"] = {{"summary", "200 when the store is reachable"}, {"operationId", "getHealth"},
+                            {"responses", {{"200", json_response("ok", open_object("the store's state"))}, {"503", problem_response("the store is not reachable")}}}};
+    p["/openapi.json"]["get"] = {{"summary", "this document"}, {"operationId", "getOpenApi"}, {"responses", {{"200", json_response("OpenAPI 3.1", open_object("an OpenAPI 3.1 document"))}}}};
     return p;
+}
+
+/// What every operation has besides its own answers, so that a generated client knows them:
+/// the token on the methods that change the store (http_server.cpp admits every other method
+/// without one: reads stay open), and the answers of the HTTP layer under every route — a
+/// malformed request (transport, request_head.cpp) and a failure inside the handler.
+void add_common_parts(json& paths) {
+    for (auto& [path, operations] : paths.items())
+        for (auto& [method, op] : operations.items()) {
+            op["security"] = method == "get" ? json::array() : json::array({{{"bearer", json::array()}}});
+            auto& answers = op["responses"];
+            if (!answers.contains("400")) answers["400"] = {{"$ref", "#/components/responses/MalformedRequest"}};
+            answers["500"] = {{"$ref", "#/components/responses/InternalFailure"}};
+        }
+}
+
+json shared_responses() {
+    return {{"MalformedRequest", problem_response("a malformed request: request target, percent-escapes, headers or body framing "
+                                                  "(errors name the part)")},
+            {"InternalFailure", problem_response("the service failed to answer (detail names the failure); the server stays up")}};
 }
 
 }  // namespace
@@ -218,10 +277,16 @@ const nlohmann::json& openapi_document() {
         {"info", {{"title", "rockdem"}, {"version", rockdem::version()},
                   {"description", "Bonded-particle DEM of a porous sandstone under uniaxial compression: jobs, runs, "
                                   "break events and their burst projections. Errors are application/problem+json."}}},
-        {"components", {{"schemas", schemas()},
+        {"servers", json::array({{{"url", "/"}, {"description", "the service that serves this document"}}})},
+        {"components", {{"schemas", schemas()}, {"responses", shared_responses()},
                         {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"},
-                                                         {"description", "required on POST when the service runs with --token"}}}}}}},
-        {"paths", paths()}};
+                                                         {"description", "required on POST when the service runs with a token "
+                                                                         "(--token-file, ROCKDEM_TOKEN, --token); reads need none"}}}}}}},
+        {"paths", [] {
+             json p = paths();
+             add_common_parts(p);
+             return p;
+         }()}};
     return doc;
 }
 
