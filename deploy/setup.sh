@@ -45,12 +45,23 @@ if [ ${#web_missing[@]} -gt 0 ]; then
   "${SUDO[@]}" apt-get update -qq
   "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${web_missing[@]}" >/dev/null
 fi
-web_dir="$(cd "$(dirname "$0")/.." && pwd)/web"
-web_stamp="$web_dir/node_modules/.rockdem-lock.sha256"
-web_lock_sum="$(sha256sum "$web_dir/package-lock.json" | cut -d' ' -f1)"
-if [ ! -f "$web_stamp" ] || [ "$(cat "$web_stamp")" != "$web_lock_sum" ]; then
-  echo "setup: npm ci in web/" >&2
-  (cd "$web_dir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
-  echo "$web_lock_sum" > "$web_stamp"
-fi
+# `npm ci` in DIR (relative to the repository) when DIR/node_modules is missing or DIR's lock
+# file changed since the last one: the only step that reaches the npm registry; the tests then
+# use the installed packages offline.
+npm_ci_once() {
+  local dir stamp sum
+  dir="$(cd "$(dirname "$0")/.." && pwd)/$1"
+  stamp="$dir/node_modules/.rockdem-lock.sha256"
+  sum="$(sha256sum "$dir/package-lock.json" | cut -d' ' -f1)"
+  if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$sum" ]; then
+    echo "setup: npm ci in $1/" >&2
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+    echo "$sum" > "$stamp"
+  fi
+}
+npm_ci_once web
 echo "setup: web packages present" >&2
+# The generated-client test of the API description (tests/service/openapi_client/):
+# openapi-typescript, openapi-fetch, TypeScript and Redocly's lint engine, pinned in its lock.
+npm_ci_once tests/service/openapi_client
+echo "setup: API client test packages present" >&2

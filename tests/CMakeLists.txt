@@ -75,6 +75,13 @@ if(ROCKDEM_HTTP_SOURCES)
     COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/page_failure.test.mjs
             --binary $<TARGET_FILE:rockdem> --web ${ROCKDEM_WEB_OUT} --source ${CMAKE_SOURCE_DIR})
   set_tests_properties(web_page_survives_missing_scripts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # A TypeScript client generated from the live GET /openapi.json (openapi-typescript,
+  # openapi-fetch and tsc from tests/service/openapi_client/node_modules, which deploy/setup.sh
+  # installs), type-checked and run against a real `rockdem serve`; the description linted.
+  add_test(NAME openapi_generated_client_typechecks_and_runs_a_job_against_serve
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/service/openapi_client/client.test.mjs
+            --binary $<TARGET_FILE:rockdem> --out ${CMAKE_CURRENT_BINARY_DIR}/openapi_client)
+  set_tests_properties(openapi_generated_client_typechecks_and_runs_a_job_against_serve PROPERTIES TIMEOUT 300)
 endif()
 
 # The repository alone: no path outside it (tests/repo/self_contained.sh).
