@@ -76,6 +76,24 @@ install(DIRECTORY ${CMAKE_BINARY_DIR}/share/rockdem/web DESTINATION ${CMAKE_INST
 install(FILES README.md ARCHITECTURE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
 install(FILES schema/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME schema.md)
+# The manual page rockdem(1) (deploy/rockdem.1.in with the version) and the package's changelog
+# and copyright, in the places and form Debian's policy wants: gzip -9n (no name, no time stamp)
+# for the page and the changelog.
+set(ROCKDEM_PACKAGE_MAINTAINER "rockdem maintainers <maintainers@rockdem.example.org>" CACHE STRING
+    "Maintainer of the Debian package (name <address>), also the signer of its changelog")
+set(ROCKDEM_VERSION ${PROJECT_VERSION})
+set(ROCKDEM_PACKAGE_DIR ${CMAKE_BINARY_DIR}/package)
+configure_file(deploy/rockdem.1.in ${ROCKDEM_PACKAGE_DIR}/rockdem.1 @ONLY)
+configure_file(deploy/changelog.in ${ROCKDEM_PACKAGE_DIR}/changelog @ONLY)
+find_program(GZIP_EXECUTABLE gzip REQUIRED)
+foreach(f rockdem.1 changelog)
+  add_custom_command(OUTPUT ${ROCKDEM_PACKAGE_DIR}/${f}.gz
+    COMMAND ${GZIP_EXECUTABLE} -9nkf ${ROCKDEM_PACKAGE_DIR}/${f}
+    DEPENDS ${ROCKDEM_PACKAGE_DIR}/${f} VERBATIM)
+endforeach()
+add_custom_target(rockdem_package_docs ALL DEPENDS ${ROCKDEM_PACKAGE_DIR}/rockdem.1.gz ${ROCKDEM_PACKAGE_DIR}/changelog.gz)
+install(FILES ${ROCKDEM_PACKAGE_DIR}/rockdem.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${ROCKDEM_PACKAGE_DIR}/changelog.gz deploy/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The unit names the installed binary, so it is written at install time for the prefix then in
 # force (cmake --install --prefix, or /usr in the Debian package).
 install(CODE "
@@ -91,9 +109,18 @@ install(CODE "
 # store. Build it from a portable build (no -DROCKDEM_NATIVE=ON) to ship it to other machines.
 set(CPACK_PACKAGE_NAME rockdem)
 set(CPACK_PACKAGE_VENDOR "rockdem")
-set(CPACK_PACKAGE_CONTACT "rockdem maintainers")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "bonded-particle DEM of a porous rock under uniaxial compression, with its burst statistics")
-set(CPACK_PACKAGE_DESCRIPTION "rockdem simulates how a porous sedimentary rock breaks under uniaxial compression (bonded-sphere DEM), turns the cascade of beam breaks into burst catalogues and statistics, and serves them: SQLite store, HTTP API with job queue, a web page and the rockdem command line.")
+set(CPACK_PACKAGE_CONTACT "${ROCKDEM_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${ROCKDEM_PACKAGE_MAINTAINER}")
+# Debian ships binaries without their symbol tables (debug symbols belong in a -dbgsym package).
+set(CPACK_STRIP_FILES ON)
+# Directories 0755 whatever the builder's umask (lintian: non-standard-dir-perm).
+set(CPACK_INSTALL_DEFAULT_DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+# Debian's form: a synopsis under 80 characters, the extended description in lines under 80.
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "bonded-particle DEM of a rock under compression, with burst statistics")
+set(CPACK_PACKAGE_DESCRIPTION "rockdem simulates how a porous sedimentary rock breaks under uniaxial
+compression (bonded-sphere DEM), turns the cascade of beam breaks into burst
+catalogues and statistics, and serves them: SQLite store, HTTP API with job
+queue, a web page and the rockdem command line.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)

@@ -13,6 +13,8 @@ packages=(
   # The ensemble tests start a single-node Slurm of their own (tests/slurm/); python3 reads
   # their JSON answers.
   slurm-wlm munge python3
+  # The Debian package's test (tests/install/deb_package.sh) runs Debian's checker on it.
+  lintian
 )
 
 if [ "$(id -u)" -eq 0 ]; then SUDO=(); else SUDO=(sudo); fi

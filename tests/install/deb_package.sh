@@ -27,7 +27,8 @@ for p in libc6 libstdc++6 libgomp1 libsqlite3-0 libcpp-httplib0.11 sqlite3; do
 done
 for f in ./usr/bin/rockdem ./usr/share/rockdem/web/index.html ./usr/share/rockdem/web/js/app.js \
          ./usr/share/rockdem/web/vendor/uplot/uPlot.esm.js ./usr/share/doc/rockdem/README.md \
-         ./usr/share/doc/rockdem/model.md ./usr/lib/systemd/system/rockdem.service; do
+         ./usr/share/doc/rockdem/model.md ./usr/lib/systemd/system/rockdem.service \
+         ./usr/share/man/man1/rockdem.1.gz ./usr/share/doc/rockdem/changelog.gz ./usr/share/doc/rockdem/copyright; do
   grep -q " $f\$" "$out/deb-contents.txt" || fail "the package lacks $f"
 done
 if grep -q node_modules "$out/deb-contents.txt"; then fail "the package holds node_modules"; fi
@@ -35,4 +36,20 @@ dpkg-deb -x "$deb" "$tmp/root"
 grep -q '^ExecStart=/usr/bin/rockdem serve ' "$tmp/root/usr/lib/systemd/system/rockdem.service" \
   || fail "the packaged unit does not start /usr/bin/rockdem: $(grep ExecStart "$tmp/root/usr/lib/systemd/system/rockdem.service")"
 "$tmp/root/usr/bin/rockdem" --version | grep -q '^rockdem ' || fail "the packaged rockdem does not run"
+# The maintainer with an address, the same in the control file and the changelog's signature.
+maintainer=$(field Maintainer)
+echo "$maintainer" | grep -qE '^[^<>]+ <[^<>@ ]+@[^<>@ ]+\.[a-z]+>$' || fail "Maintainer has no address: $maintainer"
+zcat "$tmp/root/usr/share/doc/rockdem/changelog.gz" | grep -qF -- " -- $maintainer  " \
+  || fail "the changelog is not signed by the maintainer $maintainer"
+zcat "$tmp/root/usr/share/doc/rockdem/changelog.gz" | head -1 | grep -qF "rockdem ($(field Version))" \
+  || fail "the changelog's first entry is not version $(field Version)"
+# The manual page as man shows it: rockdem(1) with its commands.
+zcat "$tmp/root/usr/share/man/man1/rockdem.1.gz" | grep -q '^\.TH ROCKDEM 1 .*rockdem '"$(field Version)" \
+  || fail "the manual page is not rockdem(1) of version $(field Version)"
+# Debian's package checker: no error (its warnings are explained in deploy/README.md).
+if command -v lintian >/dev/null 2>&1; then
+  lintian --tag-display-limit 0 "$deb" >"$out/lintian.txt" 2>&1 || true
+  if grep -q '^E: ' "$out/lintian.txt"; then cat "$out/lintian.txt" >&2; fail "lintian reports errors"; fi
+  echo "deb_package: lintian: $(grep -c '^E: ' "$out/lintian.txt") errors, $(grep -c '^W: ' "$out/lintian.txt") warnings"
+fi
 echo "deb_package: $(basename "$deb"): Depends: $depends"
