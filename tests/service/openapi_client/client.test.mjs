@@ -155,22 +155,22 @@ test('types generated from the description accept the client program and refuse 
   const gen = tool('openapi-typescript', [join(OUT, 'openapi.json'), '-o', join(OUT, 'api.d.ts')]);
   assert.equal(gen.status, 0, gen.output);
   for (const f of ['program.ts', 'wrong_calls.ts', 'tsconfig.json']) copyFileSync(join(HERE, f), join(OUT, f));
-  const good = tool('tsc', ['--noEmit', '-p', 'tsconfig.json']);
-  assert.equal(good.status, 0, `tsc --noEmit on program.ts:\n${good.output}`);
-
-  // Each line marked WRONG, and only those, is a type error.
-  writeFileSync(join(OUT, 'tsconfig.wrong.json'), JSON.stringify({ extends: './tsconfig.json', files: ['wrong_calls.ts'] }));
-  const wrong = tool('tsc', ['--noEmit', '-p', 'tsconfig.wrong.json']);
-  assert.notEqual(wrong.status, 0, 'tsc accepted wrong_calls.ts');
-  const lines = new Set([...wrong.output.matchAll(/^wrong_calls\.ts\((\d+),\d+\): error/gm)].map((m) => Number(m[1])));
+  // One type check of both programs: program.ts without an error, wrong_calls.ts with one on
+  // each line marked WRONG and on no other.
+  writeFileSync(join(OUT, 'tsconfig.check.json'), JSON.stringify({ extends: './tsconfig.json', files: ['program.ts', 'wrong_calls.ts'] }));
+  const check = tool('tsc', ['--noEmit', '-p', 'tsconfig.check.json']);
+  const errors = [...check.output.matchAll(/^([\w.]+)\((\d+),\d+\): error/gm)].map((m) => ({ file: m[1], line: Number(m[2]) }));
+  assert.deepEqual(errors.filter((e) => e.file !== 'wrong_calls.ts'), [], `tsc --noEmit on program.ts:\n${check.output}`);
   const source = readFileSync(join(HERE, 'wrong_calls.ts'), 'utf8').split('\n');
-  const marked = new Set(source.flatMap((l, i) => (/\/\/ WRONG/.test(l) ? [i + 1] : [])));
-  assert.equal(marked.size, 4);
-  assert.deepEqual([...lines].sort(), [...marked].sort(), wrong.output);
+  const marked = source.flatMap((l, i) => (/\/\/ WRONG/.test(l) ? [i + 1] : []));
+  assert.equal(marked.length, 4);
+  assert.deepEqual([...new Set(errors.map((e) => e.line))].sort((a, b) => a - b), marked, check.output);
+  assert.notEqual(check.status, 0);
 });
 
 test('the generated client submits a job with the token and reads its run, bursts and stats', async () => {
-  const build = tool('tsc', ['-p', 'tsconfig.json']);
+  // Checked above; emitted here without a second check.
+  const build = tool('tsc', ['-p', 'tsconfig.json', '--noCheck']);
   assert.equal(build.status, 0, build.output);
   const program = spawn(process.execPath, [join(OUT, 'out', 'program.js')], {
     cwd: OUT, env: { ...process.env, ROCKDEM_BASE: ctx.base, ROCKDEM_TOKEN: TOKEN, ROCKDEM_CONFIG: JSON.stringify(SMALL_RUN) },
