@@ -1,8 +1,8 @@
 // Run to failure with the defaults (docs/model.md §6, §11.3): the calibration benchmark.
 //
-//   bench_failure [--particles N] [--seed S] [--threads T]
-//       prepares an N-particle sample (default 2000) with the default sample and beam
-//       parameters, compresses it to failure with the default loading and breaking rule and
+//   bench_failure [--config F] [--set PATH=VALUE]... [--particles N] [--seed S] [--threads T]
+//       prepares an N-particle sample (default 2000) with the configuration's sample and beam
+//       parameters (without --config: the literal preset), compresses it to failure and
 //       prints first-break strain, peak strain and stress, breaks, bursts at t_c = 25 steps,
 //       post-peak shares, break modes, steps, wall and CPU time and the load average.
 //   --file F --beams-file B      load the sample instead of preparing it (sample.file, §13);
@@ -14,7 +14,9 @@
 //   --tension-only, --compression, --beta X, --dt X, --friction X, --max-strain X,
 //   --stop-fraction X, --ep X (Hertz E_p), --twist (Θ includes twist), --timoshenko,
 //   --no-contacts (unbonded pairs never touch: how much load do the Hertz contacts carry?).
-//   Time: --physical (physical time mode, §6.5; t_c = the crossing time of D0/2), --rate X
+//   Every short flag is a --set of one configuration field, read and checked as `rockdem run`
+//   reads a configuration (bench_config.hpp). Time: --physical (physical time mode, §6.5; Δt
+//   and t_c "auto" unless given), --rate X
 //   (ε̇Δt), --strain-per-tc X (the physical mode's strain per t_c), --dt-auto, --adiabatic
 //   [--quiet-tc Q] (the platen holds from each break until Q t_c have passed quietly; t_c is the
 //   run's own, not --tc's); --tc T overrides the t_c bursts are cut with; --events out.csv
@@ -34,9 +36,11 @@
 
 #include "analysis/power_law.hpp"
 #include "bench_clock.hpp"
+#include "bench_config.hpp"
 #include "peer_samples.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
+#include "rockdem/enum_names.hpp"
 #include "rockdem/prepare.hpp"
 #include "rockdem/simulation.hpp"
 
@@ -183,10 +187,35 @@ struct Options {
     bool contacts = true;
 };
 
+/// The configuration's short flags; every other field through --set (bench_config.hpp).
+bench::BenchConfig bench_config() {
+    return bench::BenchConfig({{"--particles", "sample.particles"},
+                        {"--seed", "seed"},
+                        {"--threads", "threads"},
+                        {"--network", "beams.network"},
+                        {"--lambda", "beams.radius_factor"},
+                        {"--gtol", "beams.gap_tolerance"},
+                        {"--tension-only", "beams.tension_only", "true"},
+                        {"--compression", "beams.tension_only", "false"},
+                        {"--beta", "beams.damping"},
+                        {"--dt", "loading.dt"},
+                        {"--friction", "contacts.friction"},
+                        {"--max-strain", "loading.max_strain"},
+                        {"--stop-fraction", "loading.stop_stress_fraction"},
+                        {"--ep", "contacts.youngs_modulus"},
+                        {"--twist", "beams.theta_includes_twist", "true"},
+                        {"--timoshenko", "beams.theory", "timoshenko"},
+                        {"--physical", "loading.time_mode", "physical"},
+                        {"--rate", "loading.strain_rate_per_step"},
+                        {"--strain-per-tc", "loading.strain_per_tc"},
+                        {"--dt-auto", "loading.dt", "auto"},
+                        {"--adiabatic", "loading.driving", "adiabatic"},
+                        {"--quiet-tc", "loading.quiet_tc"}});
+}
+
 Options parse(int argc, char** argv) {
     Options o;
-    o.config.sample.particles = 2000;
-    o.config.threads = 1;
+    bench::BenchConfig config = bench_config();
     std::string bonding_option;  // --network or --gtol: how a prepared sample is bonded
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
@@ -194,54 +223,23 @@ Options parse(int argc, char** argv) {
             if (k + 1 >= argc) throw std::invalid_argument(a + " needs a value");
             return argv[++k];
         };
-        RunConfig& c = o.config;
-        if (a == "--particles") c.sample.particles = std::stoi(next());
-        else if (a == "--seed") c.seed = std::stoull(next());
-        else if (a == "--threads") c.threads = std::stoi(next());
-        else if (a == "--file") o.file = next();
+        if (a == "--network" || a == "--gtol") bonding_option = a;
+        if (config.take(a, next)) continue;
+        if (a == "--file") o.file = next();
         else if (a == "--beams-file") o.beams_file = next();
-        else if (a == "--peer") {
-            o.peer = next();
-        } else if (a == "--peer-dir") o.peer_dir = next(); else if (a == "--save") o.save = next();
+        else if (a == "--peer") o.peer = next();
+        else if (a == "--peer-dir") o.peer_dir = next();
+        else if (a == "--save") o.save = next();
         else if (a == "--curve") o.curve_file = next();
         else if (a == "--label") o.label = next();
-        else if (a == "--network") {
-            bonding_option = a;
-            const std::string n = next();
-            if (n == "contact") c.beams.network = BeamNetwork::contact;
-            else if (n == "delaunay") c.beams.network = BeamNetwork::delaunay;
-            else if (n == "regular") c.beams.network = BeamNetwork::regular;
-            else throw std::invalid_argument("--network " + n + ": expected contact, delaunay or regular");
-        } else if (a == "--lambda") c.beams.radius_factor = std::stod(next());
-        else if (a == "--gtol") {
-            bonding_option = a;
-            c.beams.gap_tolerance = std::stod(next());
-        }
-        else if (a == "--tension-only") c.beams.tension_only = true;
-        else if (a == "--compression") c.beams.tension_only = false;
-        else if (a == "--beta") c.beams.damping = std::stod(next());
-        else if (a == "--dt") c.loading.dt = std::stod(next());
-        else if (a == "--friction") c.contacts.friction = std::stod(next());
-        else if (a == "--max-strain") c.loading.max_strain = std::stod(next());
-        else if (a == "--stop-fraction") c.loading.stop_stress_fraction = std::stod(next());
-        else if (a == "--ep") c.contacts.youngs_modulus = std::stod(next());
-        else if (a == "--twist") c.beams.theta_includes_twist = true;
-        else if (a == "--timoshenko") c.beams.theory = BeamTheory::timoshenko;
         else if (a == "--no-contacts") o.contacts = false;
-        else if (a == "--physical") {
-            // As a configuration with "time_mode": "physical" reads: t_c is the run's crossing time.
-            c.loading.time_mode = TimeMode::physical;
-            c.analysis.tc_auto = true;
-        }
-        else if (a == "--rate") c.loading.strain_rate_per_step = std::stod(next());
-        else if (a == "--strain-per-tc") c.loading.strain_per_tc = std::stod(next());
-        else if (a == "--dt-auto") c.loading.dt_auto = true;
-        else if (a == "--adiabatic") c.loading.driving = Driving::adiabatic;
-        else if (a == "--quiet-tc") c.loading.quiet_tc = std::stod(next());
         else if (a == "--tc") o.tc = std::stod(next());
         else if (a == "--events") o.events_file = next();
-        else throw std::invalid_argument("unknown argument " + a + " (see the comment at the top of bench/failure.cpp)");
+        else
+            throw std::invalid_argument("unknown argument " + a + " (the options:\n" + config.usage() +
+                                        "and those at the top of bench/failure.cpp)");
     }
+    o.config = config.config();
     if (!o.peer.empty()) std::tie(o.file, o.beams_file) = bench::peer_sample_files(o.peer, o.peer_dir);
     if (!bonding_option.empty() && !o.beams_file.empty())
         throw std::invalid_argument(bonding_option + " bonds a prepared sample; a loaded sample's beams come from its bonds file " +
@@ -314,7 +312,7 @@ int main(int argc, char** argv) try {
 
     std::printf("config: network %s, lambda %.2f, tension_only %d, twist %d, beta %.3f, dt %.3f, stop fraction %.3f, "
                 "E_p %.1f, mu %.2f, contacts %d, threads %d\n",
-                config.beams.network == BeamNetwork::contact ? "contact" : "delaunay", config.beams.radius_factor,
+                name_of(config.beams.network).c_str(), config.beams.radius_factor,
                 config.beams.tension_only ? 1 : 0, config.beams.theta_includes_twist ? 1 : 0, config.beams.damping,
                 setup.dt, config.loading.stop_stress_fraction, config.contacts.youngs_modulus, config.contacts.friction,
                 o.contacts ? 1 : 0, setup.lanes);
@@ -331,7 +329,7 @@ int main(int argc, char** argv) try {
                 tc, static_cast<long long>(bursts.bursts));
     std::printf("time: %s, dt %.4f tau0, strain per step %.3e, t_c %.0f steps, c_L %.4f (affine %.4f), D0/2 crossing "
                 "%.1f steps, Q_H %.2e\n",
-                time_scale.mode == TimeMode::physical ? "physical" : "literal", setup.dt, setup.strain_per_step, tc,
+                name_of(time_scale.mode).c_str(), setup.dt, setup.strain_per_step, tc,
                 time_scale.wave_speed, time_scale.wave_speed_affine, time_scale.crossing_steps, time_scale.q_h);
     std::printf("catalogue: pre-peak bursts %lld (mean size %.2f, largest %lld), gap CV %.2f, "
                 "tau (pure power law above the KS xmin, pre-peak sizes) %s, z (pre-peak waiting times) %s\n",

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_config.hpp"
 #include "peer_samples.hpp"
 #include "rockdem/simulation.hpp"
 
@@ -123,21 +124,31 @@ void print_stages(const StageTimes& t, double total) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    int particles = 2000, threads = 1;
+int main(int argc, char** argv) try {
+    int particles = 2000;
     long steps = 2000;
     bool run = false;
     BenchOptions options;
     std::string file, beams_file, curve_file, peer_dir;
-    RunConfig config;
+    // The run's fields through the configuration reader (bench_config.hpp); --particles picks
+    // the reference sample.
+    bench::BenchConfig bench_config({{"--threads", "threads"},
+                                     {"--dt", "loading.dt"},
+                                     {"--rate", "loading.strain_rate_per_step"},
+                                     {"--ramp", "loading.ramp_steps"},
+                                     {"--max-strain", "loading.max_strain"},
+                                     {"--tension-only", "beams.tension_only", "true"},
+                                     {"--beta", "beams.damping"},
+                                     {"--friction", "contacts.friction"},
+                                     {"--dt-auto", "loading.dt", "auto"}});
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         auto next = [&]() -> std::string {
             if (k + 1 >= argc) throw std::invalid_argument(a + " needs a value");
             return argv[++k];
         };
+        if (bench_config.take(a, next)) continue;
         if (a == "--particles") particles = std::stoi(next());
-        else if (a == "--threads") threads = std::stoi(next());
         else if (a == "--steps") steps = std::stol(next());
         else if (a == "--file") file = next();
         else if (a == "--beams-file") beams_file = next();
@@ -145,25 +156,17 @@ int main(int argc, char** argv) {
         else if (a == "--run") run = true;
         else if (a == "--reference-beams") options.reference_beam_kernel = true;
         else if (a == "--curve") curve_file = next();
-        else if (a == "--dt") config.loading.dt = std::stod(next());
-        else if (a == "--rate") config.loading.strain_rate_per_step = std::stod(next());
-        else if (a == "--ramp") config.loading.ramp_steps = std::stol(next());
-        else if (a == "--max-strain") config.loading.max_strain = std::stod(next());
-        else if (a == "--tension-only") config.beams.tension_only = true;
-        else if (a == "--beta") config.beams.damping = std::stod(next());
-        else if (a == "--friction") config.contacts.friction = std::stod(next());
-        else if (a == "--dt-auto") config.loading.dt_auto = true;
         else {
-            std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+            std::fprintf(stderr, "unknown argument %s; the run's options:\n%s", a.c_str(), bench_config.usage().c_str());
             return 2;
         }
     }
+    const RunConfig config = bench_config.config();
     if (file.empty()) {
         const int n = particles >= 12000 ? 20000 : particles >= 3500 ? 5000 : 2000;
         std::tie(file, beams_file) = bench::peer_sample_files(std::to_string(n), peer_dir);
     }
     const Sample sample = read_peer_sample(file, beams_file);
-    config.threads = threads;
     std::printf("sample %s: %zu particles, %zu beams, D %.2f, H %.2f\n", file.c_str(), sample.size(),
                 sample.bonds.size(), sample.diameter, sample.height);
     std::printf("stable dt bound (C = 0.3): %.4f tau0; affine c_L estimate %.3f\n",
@@ -215,4 +218,7 @@ int main(int argc, char** argv) {
                 << p.broken << ',' << p.kinetic_energy << ',' << p.beam_energy << '\n';
     }
     return 0;
+} catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_loading: %s\n", e.what());
+    return 2;
 }

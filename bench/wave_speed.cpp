@@ -15,6 +15,7 @@
 #include <string>
 
 #include "bench_clock.hpp"
+#include "bench_config.hpp"
 #include "loading/loading_simulation.hpp"
 #include "rockdem/prepare.hpp"
 #include "rockdem/simulation.hpp"
@@ -31,23 +32,21 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    o.config.sample.particles = 2000;
-    o.config.threads = 1;
+    bench::BenchConfig config({{"--particles", "sample.particles"}, {"--seed", "seed"}, {"--threads", "threads"}});
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         auto next = [&]() -> std::string {
             if (k + 1 >= argc) throw std::invalid_argument(a + " needs a value");
             return argv[++k];
         };
-        if (a == "--particles") o.config.sample.particles = std::stoi(next());
-        else if (a == "--seed") o.config.seed = std::stoull(next());
-        else if (a == "--threads") o.config.threads = std::stoi(next());
-        else if (a == "--file") o.file = next();
+        if (config.take(a, next)) continue;
+        if (a == "--file") o.file = next();
         else if (a == "--beams-file") o.beams_file = next();
         else if (a == "--pulse") o.pulse.duration = std::stod(next());
         else if (a == "--amplitude") o.pulse.amplitude = std::stod(next());
-        else throw std::invalid_argument("unknown option " + a);
+        else throw std::invalid_argument("unknown option " + a + "; the configuration's:\n" + config.usage());
     }
+    o.config = config.config();
     if (o.file.empty() != o.beams_file.empty()) throw std::invalid_argument("--file and --beams-file go together");
     return o;
 }

@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "analysis/run_projection.hpp"
@@ -69,27 +70,48 @@ nlohmann::json read_config_json(const std::string& path) {
     }
 }
 
-/// Command-line Slurm options override the configuration's `slurm` section.
-void apply_slurm_args(const Args& args, jobs::SlurmOptions& o) {
-    auto text = [&](const char* name, std::optional<std::string>& into) {
-        if (auto v = args.get(name)) {
-            if (v->empty()) throw UsageError(std::string("--") + name + ": empty");
-            into = *v;
+/// The command-line Slurm options (`--cpus-per-task`, ...) as the configuration's `slurm` object
+/// spells them, so that one reader (jobs::parse_slurm_options) checks both.
+struct SlurmFlag {
+    const char* option;
+    const char* key;
+};
+constexpr SlurmFlag kSlurmFlags[] = {{"partition", "partition"}, {"account", "account"},   {"time", "time"},
+                                     {"qos", "qos"},             {"mem", "mem"},           {"work-dir", "work_dir"},
+                                     {"rockdem", "rockdem"},     {"cpus-per-task", "cpus_per_task"},
+                                     {"signal-seconds", "signal_seconds"}, {"sbatch-args", "sbatch_args"}};
+
+/// Merges the flags into config["slurm"]: the flags win, and `--sbatch-args` adds its flags after
+/// the configuration's (sbatch takes the last of a repeated flag).
+void merge_slurm_flags(const Args& args, nlohmann::json& config) {
+    if (!config.is_object()) return;
+    for (const SlurmFlag& f : kSlurmFlags) {
+        const auto v = args.get(f.option);
+        if (!v) continue;
+        nlohmann::json value = *v;
+        if (std::string_view(f.key) == "sbatch_args") {
+            const nlohmann::json* given = config.contains("slurm") && config["slurm"].is_object() &&
+                                                  config["slurm"].contains("sbatch_args")
+                                              ? &config["slurm"]["sbatch_args"]
+                                              : nullptr;
+            value = given && given->is_array() ? *given : nlohmann::json::array();
+            std::istringstream words(*v);
+            for (std::string w; words >> w;) value.push_back(w);
+        } else if (std::string_view(f.key) == "cpus_per_task" || std::string_view(f.key) == "signal_seconds") {
+            // A number when it reads as one; anything else goes on as text and is refused by name.
+            const auto number = nlohmann::json::parse(*v, nullptr, false);
+            if (number.is_number()) value = number;
         }
-    };
-    text("partition", o.partition);
-    text("account", o.account);
-    text("time", o.time_limit);
-    text("qos", o.qos);
-    text("mem", o.memory);
-    text("work-dir", o.work_dir);
-    text("rockdem", o.rockdem);
-    if (args.has("cpus-per-task")) o.cpus_per_task = args.get_int("cpus-per-task", 1, 1, 1024);
-    if (args.has("signal-seconds")) o.signal_seconds = args.get_int("signal-seconds", 120, 0, 65535);
-    if (auto v = args.get("sbatch-args")) {
-        std::istringstream words(*v);
-        for (std::string w; words >> w;) o.extra_args.push_back(w);
+        if (!config.contains("slurm") || !config["slurm"].is_object()) config["slurm"] = nlohmann::json::object();
+        config["slurm"][f.key] = std::move(value);
     }
+}
+
+/// "slurm.cpus_per_task" → "slurm.cpus_per_task (--cpus-per-task)" when the flag was given.
+std::string field_with_flag(const Args& args, const std::string& field) {
+    for (const SlurmFlag& f : kSlurmFlags)
+        if (field == std::string("slurm.") + f.key && args.has(f.option)) return field + " (--" + f.option + ")";
+    return field;
 }
 
 void print_members(const nlohmann::json& e) {
@@ -150,15 +172,17 @@ int create(const Args& args) {
     const std::string path = args.positionals()[0];
     jobs::EnsemblePlan plan;
     try {
-        plan = jobs::plan_ensemble(read_config_json(path), seeds, {});
+        nlohmann::json config = read_config_json(path);
+        merge_slurm_flags(args, config);
+        plan = jobs::plan_ensemble(std::move(config), seeds, {});
     } catch (const config::ValidationError& e) {
         std::string msg = path + ": invalid configuration";
-        for (const auto& f : e.errors) msg += "\n  " + (f.field.empty() ? std::string("(document)") : f.field) + ": " + f.message;
+        for (const auto& f : e.errors)
+            msg += "\n  " + (f.field.empty() ? std::string("(document)") : field_with_flag(args, f.field)) + ": " + f.message;
         throw UsageError(msg);
     } catch (const config::SyntaxError& e) {
         throw UsageError(path + ": " + e.what());
     }
-    apply_slurm_args(args, plan.slurm);
     const std::string db = db_path(args);
     auto store = store::Store::open(db);
 

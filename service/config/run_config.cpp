@@ -1,7 +1,10 @@
 #include "config/run_config.hpp"
 
 #include "config/presets.hpp"
+#include "rockdem/config_rules.hpp"
+#include "rockdem/enum_names.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -12,12 +15,6 @@ namespace rockdem::config {
 namespace {
 
 using nlohmann::json;
-
-std::string describe_range(double lo, bool lo_open, double hi, bool hi_open) {
-    std::ostringstream os;
-    os << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
-    return os.str();
-}
 
 const char* type_name(const json& v) {
     if (v.is_null()) return "null";
@@ -35,28 +32,22 @@ public:
     ObjectReader(const json* obj, std::string path, std::vector<FieldError>& errors)
         : obj_(obj), path_(std::move(path)), errors_(errors) {}
 
-    void number(const char* name, double& out, double lo, bool lo_open, double hi, bool hi_open) {
+    /// A number in the range check_run_config holds for this field (config_rules.hpp).
+    template <class Num>
+    void number(const char* name, Num& out) {
         const json* v = take(name);
         if (!v) return;
-        if (!v->is_number()) return fail(name, std::string("must be a number, got ") + type_name(*v));
-        double x = v->get<double>();
-        bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-        if (!ok) return fail(name, "must be in " + describe_range(lo, lo_open, hi, hi_open) + ", got " + v->dump());
-        out = x;
-    }
-
-    template <class Int>
-    void integer(const char* name, Int& out, int64_t lo, int64_t hi) {
-        const json* v = take(name);
-        if (!v) return;
-        if (!v->is_number_integer() && !(v->is_number_float() && is_integral(v->get<double>())))
-            return fail(name, std::string("must be an integer, got ") + (v->is_number() ? v->dump() : type_name(*v)));
-        if (v->is_number_unsigned() && v->get<uint64_t>() > static_cast<uint64_t>(hi))
-            return fail(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v->dump());
-        int64_t x = v->is_number_float() ? static_cast<int64_t>(v->get<double>()) : v->get<int64_t>();
-        if (x < lo || x > hi)
-            return fail(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v->dump());
-        out = static_cast<Int>(x);
+        const FieldRange* range = find_field_range(field(name));
+        if (!range) throw std::logic_error(field(name) + " has no row in the field ranges");
+        if (!v->is_number())
+            return fail(name, std::string(range->integer ? "must be an integer, got " : "must be a number, got ") +
+                                  type_name(*v));
+        if (range->integer && !v->is_number_integer() && !(v->is_number_float() && is_integral(v->get<double>())))
+            return fail(name, std::string("must be an integer, got ") + v->dump());
+        // An unsigned beyond int64 (or a float) is compared as a double: the bounds are below 2^53.
+        const double x = v->get<double>();
+        if (!range->admits(x)) return fail(name, "must be in " + range->interval() + ", got " + v->dump());
+        out = static_cast<Num>(x);
     }
 
     void boolean(const char* name, bool& out) {
@@ -86,6 +77,13 @@ public:
                 if (v->get<std::string>() == options[k]) return static_cast<int>(k);
         fail(name, "must be one of " + all + ", got " + v->dump());
         return -1;
+    }
+
+    /// One of an enum's words (rockdem/enum_names.hpp).
+    template <class E>
+    void choice(const char* name, E& out) {
+        const std::vector<std::string> words = enum_names<E>();
+        if (int k = choice(name, words); k >= 0) out = static_cast<E>(k);
     }
 
     /// The value without consuming it, for fields that accept a second type ("auto").
@@ -141,28 +139,27 @@ private:
 };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-const std::vector<std::string> kNetworks = {"contact", "delaunay", "regular"};
-const std::vector<std::string> kTheories = {"euler-bernoulli", "timoshenko"};
-const std::vector<std::string> kTimeModes = {"literal", "physical"};
-const std::vector<std::string> kMethods = {"dynamic", "geometric"};
-const std::vector<std::string> kWaveSpeeds = {"measured", "affine"};
-const std::vector<std::string> kDrivings = {"constant", "adiabatic"};
+const std::vector<std::string> kMethods = {"dynamic"};
 
 void read_sample(ObjectReader r, SampleParams& s, const Limits& limits) {
-    r.integer("particles", s.particles, 20, limits.max_particles);
-    r.number("radius_ratio", s.radius_ratio, 1, false, 100, false);
-    r.number("radius_mode", s.radius_mode, 1, false, 100, false);
-    r.number("radius_sigma", s.radius_sigma, 0, true, 5, false);
-    r.number("density", s.density, 0, true, 1e6, false);
-    if (s.radius_mode > s.radius_ratio) r.fail("radius_mode", "must not exceed sample.radius_ratio");
+    r.number("particles", s.particles);
+    if (s.particles > limits.max_particles) {
+        const auto lo = static_cast<int64_t>(find_field_range("sample.particles")->lo);
+        r.fail("particles", "must be in [" + std::to_string(lo) + ", " + std::to_string(limits.max_particles) +
+                                "] here, got " + std::to_string(s.particles));
+    }
+    r.number("radius_ratio", s.radius_ratio);
+    r.number("radius_mode", s.radius_mode);
+    r.number("radius_sigma", s.radius_sigma);
+    r.number("density", s.density);
     {
         ObjectReader d = r.object("deposition");
         auto& p = s.deposition;
-        d.number("friction", p.friction, 0, false, 10, false);
-        d.number("rolling_friction", p.rolling_friction, 0, false, 1, false);
-        d.number("gravity", p.gravity, 0, true, 1e-2, false);
-        d.number("drag", p.drag, 0, false, 1, false);
-        d.integer("batch", p.batch, 1, 100000);
+        d.number("friction", p.friction);
+        d.number("rolling_friction", p.rolling_friction);
+        d.number("gravity", p.gravity);
+        d.number("drag", p.drag);
+        d.number("batch", p.batch);
         if (int k = d.choice("method", kMethods); k >= 0) p.method = kMethods[k];
         d.finish();
     }
@@ -172,31 +169,29 @@ void read_sample(ObjectReader r, SampleParams& s, const Limits& limits) {
     }
     r.string("file", s.file);
     r.string("beams_file", s.beams_file);
-    if (s.file.empty() != s.beams_file.empty())
-        r.fail(s.file.empty() ? "file" : "beams_file", "sample.file and sample.beams_file go together");
     r.finish();
 }
 
 void read_beams(ObjectReader r, BeamParams& b) {
-    if (int k = r.choice("network", kNetworks); k >= 0) b.network = static_cast<BeamNetwork>(k);
-    r.number("gap_tolerance", b.gap_tolerance, 0, false, 10, false);
-    r.number("radius_factor", b.radius_factor, 0, true, 2, false);
-    r.number("youngs_modulus", b.youngs_modulus, 0, true, 1e6, false);
-    r.number("poisson", b.poisson, 0, false, 0.5, true);
-    if (int k = r.choice("theory", kTheories); k >= 0) b.theory = static_cast<BeamTheory>(k);
-    r.number("eps_th", b.eps_th, 0, true, 1, false);
-    r.number("theta_th_deg", b.theta_th_deg, 0, true, 180, false);
+    r.choice("network", b.network);
+    r.number("gap_tolerance", b.gap_tolerance);
+    r.number("radius_factor", b.radius_factor);
+    r.number("youngs_modulus", b.youngs_modulus);
+    r.number("poisson", b.poisson);
+    r.choice("theory", b.theory);
+    r.number("eps_th", b.eps_th);
+    r.number("theta_th_deg", b.theta_th_deg);
     r.boolean("tension_only", b.tension_only);
     r.boolean("theta_includes_twist", b.theta_includes_twist);
-    r.number("damping", b.damping, 0, false, 100, false);
+    r.number("damping", b.damping);
     r.finish();
 }
 
 void read_contacts(ObjectReader r, ContactParams& c) {
-    r.number("youngs_modulus", c.youngs_modulus, 0, true, 1e6, false);
-    r.number("poisson", c.poisson, 0, false, 0.5, true);
-    r.number("damping", c.damping, 0, false, 1e4, false);
-    r.number("friction", c.friction, 0, false, 10, false);
+    r.number("youngs_modulus", c.youngs_modulus);
+    r.number("poisson", c.poisson);
+    r.number("damping", c.damping);
+    r.number("friction", c.friction);
     r.finish();
 }
 
@@ -205,23 +200,23 @@ void read_loading(ObjectReader r, LoadingParams& l) {
     if (r.take_auto("dt"))
         l.dt_auto = true;
     else
-        r.number("dt", l.dt, 0, true, 10, false);
-    r.number("strain_rate_per_step", l.strain_rate_per_step, 0, true, 1e-2, false);
-    r.number("clamp_thickness", l.clamp_thickness, 0, true, 1000, false);
+        r.number("dt", l.dt);
+    r.number("strain_rate_per_step", l.strain_rate_per_step);
+    r.number("clamp_thickness", l.clamp_thickness);
     if (r.take_auto("ramp_steps"))
         l.ramp_steps = -1;
     else
-        r.integer("ramp_steps", l.ramp_steps, 0, 100000000);
-    r.number("stop_stress_fraction", l.stop_stress_fraction, 0, false, 1, true);  // 0: on to max_strain
-    r.number("max_strain", l.max_strain, 0, true, 1, false);
-    if (int k = r.choice("time_mode", kTimeModes); k >= 0) l.time_mode = static_cast<TimeMode>(k);
+        r.number("ramp_steps", l.ramp_steps);
+    r.number("stop_stress_fraction", l.stop_stress_fraction);  // 0: on to max_strain
+    r.number("max_strain", l.max_strain);
+    r.choice("time_mode", l.time_mode);
     // In physical time Δt is purely numerical (§6.5): unless given, the largest stable one.
     if (l.time_mode == TimeMode::physical && !dt_given) l.dt_auto = true;
-    r.number("strain_per_tc", l.strain_per_tc, 0, true, 1e-2, false);
-    if (int k = r.choice("wave_speed", kWaveSpeeds); k >= 0) l.wave_speed = static_cast<WaveSpeedSource>(k);
-    r.integer("curve_interval", l.curve_interval, 1, 1000000);
-    if (int k = r.choice("driving", kDrivings); k >= 0) l.driving = static_cast<Driving>(k);
-    r.number("quiet_tc", l.quiet_tc, 1, false, 100, false);
+    r.number("strain_per_tc", l.strain_per_tc);
+    r.choice("wave_speed", l.wave_speed);
+    r.number("curve_interval", l.curve_interval);
+    r.choice("driving", l.driving);
+    r.number("quiet_tc", l.quiet_tc);
     r.finish();
 }
 
@@ -229,9 +224,15 @@ void read_checkpoint(ObjectReader r, CheckpointParams& c) {
     // every_steps: null (or absent) = no step trigger.
     if (const json* v = r.peek("every_steps"); v && v->is_null())
         r.take_null("every_steps");
-    else
-        r.integer("every_steps", c.every_steps, 1, int64_t{1} << 40);
-    r.number("every_seconds", c.every_seconds, 0, false, 1e7, false);
+    else {
+        // 0 means "no step trigger" in RunConfig; in JSON that is null, so a 0 is a mistake.
+        if (const json* v = r.peek("every_steps"); v && v->is_number() && v->get<double>() == 0)
+            r.fail("every_steps", "must be in [1, " +
+                                      std::to_string(static_cast<int64_t>(find_field_range("checkpoint.every_steps")->hi)) +
+                                      "] or null (no step trigger), got 0");
+        r.number("every_steps", c.every_steps);
+    }
+    r.number("every_seconds", c.every_seconds);
     r.finish();
 }
 
@@ -261,8 +262,8 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits, Orig
         throw ValidationError(std::move(errors));
     }
     ObjectReader top(&expanded, "", errors);
-    top.integer("seed", c.seed, 0, (int64_t{1} << 53));
-    top.integer("threads", c.threads, 0, 256);
+    top.number("seed", c.seed);
+    top.number("threads", c.threads);
     read_sample(top.object("sample"), c.sample, limits);
     read_beams(top.object("beams"), c.beams);
     read_contacts(top.object("contacts"), c.contacts);
@@ -275,12 +276,18 @@ RunConfig parse_run_config(const nlohmann::json& doc, const Limits& limits, Orig
         if (a.take_auto("tc"))
             c.analysis.tc_auto = true;
         else
-            a.number("tc", c.analysis.tc, 0, true, 1e12, false);
+            a.number("tc", c.analysis.tc);
         if (!tc_given && c.loading.time_mode == TimeMode::physical) c.analysis.tc_auto = true;
         a.finish();
     }
     read_checkpoint(top.object("checkpoint"), c.checkpoint);
     top.finish();
+    // The rules between fields, and any range a reader above did not ask for, from the one table;
+    // a field already refused is not reported twice.
+    for (ConfigIssue& issue : check_run_config(c)) {
+        const bool known = std::any_of(errors.begin(), errors.end(), [&](const FieldError& e) { return e.field == issue.field; });
+        if (!known) errors.push_back({std::move(issue.field), std::move(issue.message)});
+    }
     if (!errors.empty()) throw ValidationError(std::move(errors));
     return c;
 }
@@ -318,9 +325,9 @@ nlohmann::json to_json(const RunConfig& c) {
         {"seed", c.seed},
         {"threads", c.threads},
         {"sample", sample},
-        {"beams", {{"network", kNetworks[static_cast<int>(b.network)]}, {"gap_tolerance", b.gap_tolerance},
+        {"beams", {{"network", name_of(b.network)}, {"gap_tolerance", b.gap_tolerance},
                    {"radius_factor", b.radius_factor}, {"youngs_modulus", b.youngs_modulus},
-                   {"poisson", b.poisson}, {"theory", kTheories[static_cast<int>(b.theory)]},
+                   {"poisson", b.poisson}, {"theory", name_of(b.theory)},
                    {"eps_th", b.eps_th}, {"theta_th_deg", b.theta_th_deg}, {"tension_only", b.tension_only},
                    {"theta_includes_twist", b.theta_includes_twist}, {"damping", b.damping}}},
         {"contacts", {{"youngs_modulus", k.youngs_modulus}, {"poisson", k.poisson},
@@ -330,11 +337,11 @@ nlohmann::json to_json(const RunConfig& c) {
                      {"clamp_thickness", l.clamp_thickness},
                      {"ramp_steps", l.ramp_steps < 0 ? json("auto") : json(l.ramp_steps)},
                      {"stop_stress_fraction", l.stop_stress_fraction}, {"max_strain", l.max_strain},
-                     {"time_mode", kTimeModes[static_cast<int>(l.time_mode)]},
+                     {"time_mode", name_of(l.time_mode)},
                      {"strain_per_tc", l.strain_per_tc},
-                     {"wave_speed", kWaveSpeeds[static_cast<int>(l.wave_speed)]},
+                     {"wave_speed", name_of(l.wave_speed)},
                      {"curve_interval", l.curve_interval},
-                     {"driving", kDrivings[static_cast<int>(l.driving)]},
+                     {"driving", name_of(l.driving)},
                      {"quiet_tc", l.quiet_tc}}},
         {"analysis", {{"tc", c.analysis.tc_auto ? json("auto") : json(c.analysis.tc)}}},
         {"checkpoint", {{"every_steps", c.checkpoint.every_steps > 0 ? json(c.checkpoint.every_steps) : json(nullptr)},
@@ -346,7 +353,7 @@ std::string sample_key(const RunConfig& c) {
     nlohmann::json key = {
         {"seed", c.seed},
         {"sample", to_json(c)["sample"]},
-        {"beams", {{"network", kNetworks[static_cast<int>(c.beams.network)]},
+        {"beams", {{"network", name_of(c.beams.network)},
                    {"gap_tolerance", c.beams.gap_tolerance},
                    {"radius_factor", c.beams.radius_factor}}}};
     return key.dump();

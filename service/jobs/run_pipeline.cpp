@@ -1,3 +1,4 @@
+#include "rockdem/enum_names.hpp"
 #include "jobs/run_pipeline.hpp"
 
 #include <chrono>
@@ -103,7 +104,7 @@ std::string stored_sample_key(const RunConfig& config) {
 
 static store::RunTimeScale time_scale_record(const TimeScale& t) {
     store::RunTimeScale r;
-    r.time_mode = t.mode == TimeMode::physical ? "physical" : "literal";
+    r.time_mode = name_of(t.mode);
     r.dt = t.dt;
     r.strain_per_step = t.strain_per_step;
     r.tc = static_cast<double>(t.tc_steps);
@@ -111,7 +112,7 @@ static store::RunTimeScale time_scale_record(const TimeScale& t) {
     r.wave_speed_affine = t.wave_speed_affine;
     r.crossing_steps = t.crossing_steps;
     r.q_h = t.q_h;
-    r.driving = t.hold_steps > 0 ? "adiabatic" : "constant";
+    r.driving = name_of(t.hold_steps > 0 ? Driving::adiabatic : Driving::constant);
     r.hold_steps = t.hold_steps;
     return r;
 }

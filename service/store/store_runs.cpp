@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "rockdem/enum_names.hpp"
 #include "rockdem/peak.hpp"
 #include "rockdem/version.hpp"
 #include "store/store_impl.hpp"
@@ -254,10 +255,10 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
 void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("record_time_scale");
-    if (t.time_mode != "literal" && t.time_mode != "physical")
+    if (!enum_from_name<TimeMode>(t.time_mode))
         throw StoreError(impl_->path, "record_time_scale: time_mode '" + t.time_mode + "' is not literal or physical");
     if (!(t.tc > 0)) throw StoreError(impl_->path, "record_time_scale: tc must be > 0");
-    if (t.driving != "constant" && t.driving != "adiabatic")
+    if (!enum_from_name<Driving>(t.driving))
         throw StoreError(impl_->path, "record_time_scale: driving '" + t.driving + "' is not constant or adiabatic");
     if (t.hold_steps < 0) throw StoreError(impl_->path, "record_time_scale: hold_steps must be >= 0");
     Db& db = *impl_->db;

@@ -121,9 +121,9 @@ TEST_CASE("rockdem ensemble --executor slurm refuses a wrong slurm value with ex
     CHECK(stderr_of(dir).find("slurm.cpus_per_task: must be an integer") != std::string::npos);
     CHECK(stderr_of(dir).find("slurm.time: must be a non-empty text") != std::string::npos);
     CHECK(run("ensemble ok.json --seeds 1-2 --executor slurm --db e.sqlite --work-dir ens --cpus-per-task 0", dir).code == 2);
-    CHECK(stderr_of(dir).find("--cpus-per-task") != std::string::npos);
+    CHECK(stderr_of(dir).find("slurm.cpus_per_task (--cpus-per-task): must be an integer from 1 to 1024") != std::string::npos);
     CHECK(run("ensemble ok.json --seeds 1-2 --executor slurm --db e.sqlite --work-dir ens --partition ''", dir).code == 2);
-    CHECK(stderr_of(dir).find("--partition: empty") != std::string::npos);
+    CHECK(stderr_of(dir).find("slurm.partition (--partition): must be a non-empty text") != std::string::npos);
 
     CHECK_FALSE(fs::exists(dir.path / "sbatch.args"));
     CHECK_FALSE(fs::exists(dir.path / "e.sqlite"));

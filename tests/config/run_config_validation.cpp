@@ -1,7 +1,10 @@
 // The run configuration through its real interface: JSON text in, RunConfig or field errors out.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "config/run_config.hpp"
+#include "rockdem/config_rules.hpp"
 
 using namespace rockdem;
 using namespace rockdem::config;
@@ -146,7 +149,7 @@ TEST_CASE("physical time mode keeps a dt and tc that are given, and reads strain
 
 TEST_CASE("bad strain_per_tc, wave_speed and tc are reported with their field", "[config]") {
     auto errs = errors_of(R"({"loading": {"strain_per_tc": 0, "wave_speed": "guessed"}, "analysis": {"tc": "soon"}})");
-    CHECK(has_error(errs, "loading.strain_per_tc", "must be in (0, 0.01]"));
+    CHECK(has_error(errs, "loading.strain_per_tc", "must be in (0, 0.01)"));
     CHECK(has_error(errs, "loading.wave_speed", "must be one of \"measured\", \"affine\""));
     CHECK(has_error(errs, "analysis.tc", "must be a number"));
     CHECK(errs.size() == 3);
@@ -202,4 +205,63 @@ TEST_CASE("stop_stress_fraction 0 loads on to max_strain, and below 0 or from 1 
     CHECK(parse_run_config_text(R"({"loading": {"stop_stress_fraction": 0}})").loading.stop_stress_fraction == 0);
     CHECK(has_error(errors_of(R"({"loading": {"stop_stress_fraction": -0.1}})"), "loading.stop_stress_fraction", "[0, 1)"));
     CHECK(has_error(errors_of(R"({"loading": {"stop_stress_fraction": 1}})"), "loading.stop_stress_fraction", "[0, 1)"));
+}
+
+namespace {
+/// The document {"a": {"b": value}} for the dotted path "a.b".
+nlohmann::json document_with(const std::string& path, const nlohmann::json& value) {
+    nlohmann::json doc = nlohmann::json::object();
+    nlohmann::json* at = &doc;
+    std::size_t start = 0;
+    for (std::size_t dot; (dot = path.find('.', start)) != std::string::npos; start = dot + 1)
+        at = &(*at)[path.substr(start, dot - start)];
+    (*at)[path.substr(start)] = value;
+    return doc;
+}
+
+nlohmann::json as_json(const FieldRange& r, double x) {
+    if (r.integer) return x < 0 ? nlohmann::json(static_cast<int64_t>(x)) : nlohmann::json(static_cast<uint64_t>(x));
+    return x;
+}
+}  // namespace
+
+TEST_CASE("the JSON reader accepts and refuses at exactly the table's boundaries", "[config]") {
+    Limits wide;
+    wide.max_particles = static_cast<int64_t>(find_field_range("sample.particles")->hi);
+    for (const FieldRange& r : field_ranges()) {
+        const std::string field = r.field;
+        const double inside_lo = r.lo_open ? r.lo + std::max(std::fabs(r.lo), 1.0) * 1e-9 : r.lo;
+        const double inside_hi = r.hi_open ? r.hi - std::max(std::fabs(r.hi), 1.0) * 1e-9 : r.hi;
+        const double outside_lo = r.lo_open ? r.lo : r.lo - (r.integer ? 1 : std::max(std::fabs(r.lo), 1.0) * 1e-9);
+        const double outside_hi = r.hi_open ? r.hi : r.hi + (r.integer ? 2 : std::max(std::fabs(r.hi), 1.0) * 1e-9);
+        for (auto [x, accepted] : {std::pair{inside_lo, true}, {inside_hi, true}, {outside_lo, false}, {outside_hi, false}}) {
+            // In JSON "no step trigger" is null, so a literal 0 is refused (tested above).
+            if (field == "checkpoint.every_steps" && x == 0) continue;
+            nlohmann::json doc = document_with(field, as_json(r, x));
+            if (field == "sample.radius_mode") doc["sample"]["radius_ratio"] = 100;
+            if (field == "sample.radius_ratio") doc["sample"]["radius_mode"] = 1;
+            INFO(doc.dump());
+            std::vector<FieldError> errs;
+            try {
+                parse_run_config(doc, wide);
+            } catch (const ValidationError& e) {
+                errs = e.errors;
+            }
+            if (accepted)
+                CHECK(errs.empty());
+            else
+                CHECK(has_error(errs, field, "must be in " + r.interval()));
+        }
+    }
+}
+
+TEST_CASE("configurations the engine would refuse later are refused when read", "[config]") {
+    CHECK(has_error(errors_of(R"({"sample": {"particles": 30}, "loading": {"strain_rate_per_step": 0.01}})"),
+                    "loading.strain_rate_per_step", "must be in (0, 0.01)"));
+    CHECK(has_error(errors_of(R"({"loading": {"max_strain": 1}})"), "loading.max_strain", "must be in (0, 1)"));
+    CHECK(has_error(errors_of(R"({"sample": {"deposition": {"method": "geometric"}}})"), "sample.deposition.method",
+                    "must be one of \"dynamic\""));
+    CHECK(errors_of(R"({"loading": {"stop_stress_fraction": 0}})").empty());
+    // What the reader passes, the engine's own check passes.
+    CHECK(check_run_config(parse_run_config_text(R"({"sample": {"particles": 20}, "loading": {"max_strain": 0.999}})")).empty());
 }

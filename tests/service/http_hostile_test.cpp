@@ -43,6 +43,8 @@ TEST_CASE("malformed and hostile requests get 4xx problem+json, store nothing, l
         {"wrong type", [](auto& c) { return post_json(c, "/jobs", R"({"seed":"one"})"); }, 422, "seed"},
         {"nested wrong type", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"particles":"many"}})"); }, 422, "sample.particles"},
         {"out of range", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"particles":-300}})"); }, 422, "sample.particles"},
+        {"a rate the engine could not run", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"particles":30},"loading":{"strain_rate_per_step":0.01}})"); }, 422, "loading.strain_rate_per_step"},
+        {"a strain cap that closes the platens", [](auto& c) { return post_json(c, "/jobs", R"({"loading":{"max_strain":1}})"); }, 422, "loading.max_strain"},
         {"over the particle limit", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"particles":1000000}})"); }, 422, "sample.particles"},
         {"unknown field", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"particles":300},"bogus":1})"); }, 422, "bogus"},
         {"sample file from a remote caller", [](auto& c) { return post_json(c, "/jobs", R"({"sample":{"file":"/etc/passwd","beams_file":"/etc/shadow"}})"); }, 422, "sample.file"},

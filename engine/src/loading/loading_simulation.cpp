@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "dynamics/integrator.hpp"
+#include "rockdem/config_rules.hpp"
 
 namespace rockdem {
 
@@ -51,20 +52,7 @@ ParticleState clamped_particles(const Sample& sample, const RunConfig& config, C
 
 TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, const CancelFlag* cancel) {
     const LoadingParams& l = config.loading;
-    require(l.strain_rate_per_step > 0 && l.strain_rate_per_step < 1e-2, "loading.strain_rate_per_step",
-            l.strain_rate_per_step, "0 < x < 1e-2");
-    require(l.max_strain > 0 && l.max_strain < 1, "loading.max_strain", l.max_strain, "0 < x < 1");
-    require(l.stop_stress_fraction >= 0 && l.stop_stress_fraction < 1, "loading.stop_stress_fraction",
-            l.stop_stress_fraction, "0 <= x < 1");
-    require(l.curve_interval >= 1, "loading.curve_interval", l.curve_interval, ">= 1");
-    require(l.ramp_steps >= -1, "loading.ramp_steps", static_cast<double>(l.ramp_steps), ">= -1");
-    require(config.threads >= 0 && config.threads <= 256, "threads", config.threads, "0..256");
-    require(config.beams.damping >= 0, "beams.damping", config.beams.damping, ">= 0");
-    require(config.beams.eps_th > 0, "beams.eps_th", config.beams.eps_th, "> 0");
-    require(config.beams.theta_th_deg > 0, "beams.theta_th_deg", config.beams.theta_th_deg, "> 0");
-    if (l.time_mode == TimeMode::physical)
-        require(l.strain_per_tc > 0 && l.strain_per_tc < 1e-2, "loading.strain_per_tc", l.strain_per_tc,
-                "0 < x < 1e-2");
+    require_valid(config);
     if (sample.size() == 0 || sample.bonds.empty()) throw std::invalid_argument("sample has no particles or no beams");
 
     TimeScale t;
@@ -98,7 +86,6 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, cons
     const double c_ramp = l.time_mode == TimeMode::physical ? c_l : c_affine;
     t.ramp_steps = l.ramp_steps >= 0 ? l.ramp_steps : static_cast<int64_t>(std::ceil(2 * height / c_ramp / t.dt));
     if (l.driving == Driving::adiabatic) {
-        require(l.quiet_tc >= 1 && l.quiet_tc <= 100, "loading.quiet_tc", l.quiet_tc, "1 <= x <= 100");
         // ⌈quiet_tc · t_c⌉, without letting a product like 2.2 · 25 = 55.000000000000007 round up.
         const double wait = l.quiet_tc * t.tc_steps;
         t.hold_steps = static_cast<int64_t>(std::ceil(wait - 1e-9 * wait));

@@ -1,6 +1,7 @@
 #include "sample/bonding.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -25,12 +26,8 @@ Bond make_bond(int32_t i, int32_t j, std::span<const Vec3> x, std::span<const do
 
 BondingResult bond_particles(std::span<const Vec3> x, std::span<const double> radius, const BeamParams& beams,
                              double radius_mode) {
-    if (!(beams.gap_tolerance >= 0) || !std::isfinite(beams.gap_tolerance))
-        throw std::invalid_argument("beams.gap_tolerance = " + std::to_string(beams.gap_tolerance) +
-                                    " is out of range (>= 0)");
-    if (!(beams.radius_factor > 0) || !std::isfinite(beams.radius_factor))
-        throw std::invalid_argument("beams.radius_factor = " + std::to_string(beams.radius_factor) +
-                                    " is out of range (> 0)");
+    // prepare_sample checked the configuration (config_rules.hpp).
+    assert(beams.gap_tolerance >= 0 && beams.radius_factor > 0);
     BondingResult out;
     std::vector<CandidatePair> chosen;
     if (beams.network == BeamNetwork::contact) {

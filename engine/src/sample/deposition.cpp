@@ -1,6 +1,7 @@
 #include "sample/deposition.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
@@ -43,18 +44,10 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
     // Sphere–sphere and wall contacts both use the deposition friction μ_dep (§2.2).
     contacts_.friction = sample.deposition.friction;
     const DepositionParams& d = sample.deposition;
-    require(sample.particles >= 10 && sample.particles <= 10000000, "sample.particles", sample.particles,
-            "10 .. 1e7");
-    require(sample.density > 0 && std::isfinite(sample.density), "sample.density", sample.density, "> 0");
-    require(d.friction >= 0 && std::isfinite(d.friction), "sample.deposition.friction", d.friction, ">= 0");
-    require(d.rolling_friction >= 0 && std::isfinite(d.rolling_friction), "sample.deposition.rolling_friction",
-            d.rolling_friction, ">= 0");
-    require(d.gravity > 0 && std::isfinite(d.gravity), "sample.deposition.gravity", d.gravity, "> 0");
-    require(d.drag >= 0 && std::isfinite(d.drag), "sample.deposition.drag", d.drag, ">= 0");
-    require(d.batch >= 1, "sample.deposition.batch", d.batch, ">= 1");
-    require(contacts.youngs_modulus > 0, "contacts.youngs_modulus", contacts.youngs_modulus, "> 0");
-    require(contacts.poisson > -1 && contacts.poisson < 0.5, "contacts.poisson", contacts.poisson, "(-1, 0.5)");
-    require(contacts.damping >= 0, "contacts.damping", contacts.damping, ">= 0");
+    // prepare_sample checked the configuration (config_rules.hpp); these hold by construction.
+    assert(sample.particles >= 20 && sample.density > 0 && d.gravity > 0 && d.batch >= 1);
+    assert(contacts.youngs_modulus > 0 && contacts.poisson > -1 && contacts.poisson < 0.5 && contacts.damping >= 0);
+    (void)d;
 
     wall_radius_ = 0.5 * sample.diameter();
     height_ = sample.height();

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "rockdem/config_rules.hpp"
 #include "rockdem/prepare.hpp"
 #include "sample/bonding.hpp"
 #include "sample/deposition.hpp"
@@ -16,9 +17,11 @@ Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint6
 Sample prepare_sample(const SampleParams& sample, const BeamParams& beams, uint64_t seed,
                       const DepositionControls& controls, const ProgressFn& progress, const CancelFlag* cancel) {
     const auto start = std::chrono::steady_clock::now();
-    if (sample.deposition.method != "dynamic")
-        throw std::invalid_argument("sample.deposition.method = \"" + sample.deposition.method +
-                                    "\" is not available (valid: \"dynamic\")");
+    RunConfig config;
+    config.seed = seed;
+    config.sample = sample;
+    config.beams = beams;
+    require_valid(config);
     Deposition deposition(sample, deposition_contact_params(sample), seed, controls);
     auto on_step = [&](int64_t step, double fraction) {
         if (progress) progress(Progress{Phase::preparing, step, 0.0, fraction});

@@ -1,11 +1,13 @@
 #include "sample/radius_distribution.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "rockdem/config_rules.hpp"
 #include "rockdem/prepare.hpp"
 
 namespace rockdem {
@@ -13,17 +15,11 @@ namespace rockdem {
 namespace {
 double std_normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
-void require(bool ok, const char* field, double value, const char* range) {
-    if (!ok)
-        throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) + " is out of range (" +
-                                    range + ")");
-}
 }  // namespace
 
 RadiusDistribution::RadiusDistribution(const SampleParams& p) {
-    require(p.radius_ratio > 1 && std::isfinite(p.radius_ratio), "sample.radius_ratio", p.radius_ratio, "> 1");
-    require(p.radius_mode > 0 && std::isfinite(p.radius_mode), "sample.radius_mode", p.radius_mode, "> 0");
-    require(p.radius_sigma > 0 && std::isfinite(p.radius_sigma), "sample.radius_sigma", p.radius_sigma, "> 0");
+    // The ranges were checked with the configuration (config_rules.hpp).
+    assert(p.radius_ratio > 1 && p.radius_mode > 0 && p.radius_sigma > 0);
     ratio_ = p.radius_ratio;
     sigma_ = p.radius_sigma;
     mu_shifted_ = std::log(p.radius_mode) + sigma_ * sigma_;
@@ -56,6 +52,9 @@ double RadiusDistribution::density(double r) const {
 }
 
 std::vector<double> sample_radii(const SampleParams& p, uint64_t seed, std::size_t n) {
+    RunConfig config;
+    config.sample = p;
+    require_valid(config);
     const RadiusDistribution dist(p);
     Random rng(seed);
     std::vector<double> r(n);

@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "rockdem/config_rules.hpp"
 #include "rockdem/prepare.hpp"
 #include "neighbor/pair_search.hpp"
 #include "sample/bonding.hpp"
@@ -52,9 +53,9 @@ void parse_header(const std::string& line, double& diameter, double& height) {
 }  // namespace
 
 Sample load_sample(const std::string& particles_file, const std::string& beams_file, const BeamParams& beams) {
-    if (!(beams.radius_factor > 0))
-        throw std::invalid_argument("beams.radius_factor = " + std::to_string(beams.radius_factor) +
-                                    " is out of range (> 0)");
+    RunConfig config;
+    config.beams = beams;
+    require_valid(config);
     std::ifstream pin(particles_file);
     if (!pin) throw std::runtime_error(particles_file + ": cannot open particle file (sample.file)");
     Sample s;

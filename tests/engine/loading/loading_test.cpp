@@ -192,11 +192,11 @@ TEST_CASE("an unstable time step ends the run with NonFiniteError naming step an
     RunConfig config;
     config.threads = 1;
     config.loading.clamp_thickness = 2.5;
-    config.loading.dt = 20;  // far above the §5.4 bound
+    config.loading.dt = 10;  // the largest the configuration allows, far above the §5.4 bound
     config.loading.strain_rate_per_step = 1e-6;
     config.loading.max_strain = 0.5;
-    config.beams.eps_th = 1e9;  // unbreakable: a breaking beam would stop the blow-up
-    config.beams.theta_th_deg = 1e9;
+    config.beams.eps_th = 1;  // as unbreakable as allowed: a breaking beam would stop the blow-up
+    config.beams.theta_th_deg = 180;
     config.loading.ramp_steps = 0;
     NullSink sink;
     try {
