@@ -1,4 +1,4 @@
-// Run to failure with the defaults (docs/model.md §6, §11.3): the calibration benchmark.
+// Run to failure with the defaults (docs/model.md §6, §11; docs/calibration.md): the calibration benchmark.
 //
 //   bench_failure [--config F] [--set PATH=VALUE]... [--particles N] [--seed S] [--threads T]
 //       prepares an N-particle sample (default 2000) with the configuration's sample and beam

@@ -46,6 +46,8 @@ rockdem_test_suite(test_analysis analysis rockdem_analysis)
 rockdem_test_suite(test_service  service  rockdem_http rockdem_jobs)
 rockdem_test_suite(test_cli      cli      rockdem_store rockdem_engine)
 rockdem_test_suite(test_export   export   rockdem_export rockdem_engine)
+# docs/model.md against the code: the configuration table, the commands' options, the routes.
+rockdem_test_suite(test_docs     docs     rockdem_jobs rockdem_config)
 
 get_property(rockdem_suites GLOBAL PROPERTY ROCKDEM_TEST_SUITES)
 list(JOIN rockdem_suites "|" rockdem_suites)

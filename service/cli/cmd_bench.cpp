@@ -51,7 +51,7 @@ Sample bench_sample(const Args& args, const RunConfig& config, bool& reused, dou
 }
 
 /// Forwards progress to the bar and drops the events (what the run's store writer costs is
-/// measured apart: docs/performance.md "store vs NullSink").
+/// measured apart: docs/performance.md, the store against a sink that drops the events).
 struct ProgressSink final : EventSink {
     ProgressBar* bar;
     explicit ProgressSink(ProgressBar* b) : bar(b) {}

@@ -1,5 +1,5 @@
 // `rockdem export --run ID [--db PATH] --vtk DIR [--frames K]`: a stored run as ParaView files
-// (README "ParaView export"), read through a read-only connection.
+// (docs/model.md §14), read through a read-only connection.
 #include <filesystem>
 #include <fstream>
 #include <iostream>

@@ -1,5 +1,5 @@
 #pragma once
-// The run configuration (docs/model.md "Run configuration", docs/model.md §13): JSON in,
+// The run configuration (docs/model.md §13): JSON in,
 // the engine's plain RunConfig out. Validation is written once here and shared by
 // `rockdem run` and `POST /jobs`: types, ranges and unknown fields, every error naming its
 // field, all errors of a document collected at once.

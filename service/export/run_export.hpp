@@ -1,5 +1,5 @@
 #pragma once
-// A stored run as ParaView files (README "ParaView export"): sample.vtu (particles as vertex
+// A stored run as ParaView files (docs/model.md §14, `rockdem export`): sample.vtu (particles as vertex
 // cells), beams.vtu (beams as line cells with when they broke), breaks_NNNN.vtu (the break
 // events cumulative up to evenly spaced strain levels) and breaks.pvd (those frames with
 // timestep = strain). Reads the store only; events stream through, page by page.

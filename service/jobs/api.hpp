@@ -1,5 +1,5 @@
 #pragma once
-// The HTTP API (docs/model.md "HTTP API") as a plain library: each route is one method
+// The HTTP API (docs/model.md §15) as a plain library: each route is one method
 // taking the request's decoded parts and returning a Reply, or throwing a Problem. It never
 // sees the transport; service/http maps httplib requests onto it.
 #include <cstdint>

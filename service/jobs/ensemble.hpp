@@ -1,5 +1,5 @@
 #pragma once
-// Ensembles: one run configuration run once per seed (docs/model.md "Ensembles"). This file
+// Ensembles: one run configuration run once per seed (docs/model.md §14, §15). This file
 // turns a request into members (seeds, their configurations, the executor's options) and
 // answers what the CLI and the HTTP API say about an ensemble: its members with their states,
 // and its statistics — pooled over the members by the same code as `rockdem stats --run a,b,c`,

@@ -1,5 +1,6 @@
 #include "jobs/openapi.hpp"
 
+#include "config/config_schema.hpp"
 #include "config/presets.hpp"
 
 #include "rockdem/version.hpp"
@@ -77,16 +78,7 @@ json schemas() {
                                 {"config", ref("RunConfig")}, {"created_at", {{"type", "string"}}},
                                 {"started_at", {{"type", {"string", "null"}}}}, {"finished_at", {{"type", {"string", "null"}}}},
                                 {"attempts", {{"type", "integer"}}}, {"cancel_requested", {{"type", "boolean"}}}}}};
-    json run_config = {{"type", "object"},
-                       {"description", "the run configuration (docs/model.md); every field optional, unknown fields rejected; "
-                                       "expanded from its preset (default kun2014, the paper's experiment as reproduced)"},
-                       {"properties", {{"preset", {{"type", "string"}, {"enum", config::preset_names()}, {"default", config::kDefaultPreset}}},
-                                       {"seed", {{"type", "integer"}}}, {"sample", {{"type", "object"}}}, {"beams", {{"type", "object"}}},
-                                       {"loading", {{"type", "object"}}}, {"analysis", {{"type", "object"}}},
-                                       {"checkpoint", {{"type", "object"},
-                                                       {"description", "when the loading writes a checkpoint: every_steps (integer >= 1 or null = never by steps, default null), every_seconds (wall seconds, 0 = never by time, default 300)"},
-                                                       {"properties", {{"every_steps", {{"type", {"integer", "null"}}, {"minimum", 1}}},
-                                                                       {"every_seconds", {{"type", "number"}, {"minimum", 0}}}}}}}}}};
+    json run_config = config::run_config_schema();
     json run = {{"type", "object"},
                 {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", {"simulated", "imported"}}}},
                                 {"status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled", "interrupted"}}}},

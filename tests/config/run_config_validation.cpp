@@ -30,7 +30,7 @@ TEST_CASE("an empty configuration gives the paper's model parameters", "[config]
     RunConfig c = parse_run_config_text("{}");
     CHECK(c.seed == 1);
     CHECK(c.sample.particles == 20000);
-    CHECK(c.sample.radius_sigma == Approx(0.68));  // docs/model.md §2.2 caveat (b), README prep
+    CHECK(c.sample.radius_sigma == Approx(0.68));  // docs/model.md §2.2, docs/preparation.md
     CHECK(c.beams.eps_th == Approx(0.003));
     CHECK(c.beams.theta_th_deg == Approx(2.0));
     CHECK(c.beams.network == BeamNetwork::contact);

@@ -15,7 +15,7 @@ struct DepositionParams {
     double drag = 1e-3;             ///< γ_g global viscous drag in 1/τ0
     /// Particles inserted per batch at the paper cross-section (N = 20000); a sample of scale s
     /// (§2.5) inserts s² of it, so a batch is always the same number of layers. §2.2 says
-    /// 300–500 (one layer); 1000 (≈ 2.5 layers) with surface insertion, README prep.
+    /// 300–500 (one layer); 1000 (≈ 2.5 layers) with surface insertion (docs/preparation.md).
     int batch = 1000;
     std::string method = "dynamic"; ///< "dynamic" (particles fall and collide) or "geometric"
 };
@@ -25,7 +25,7 @@ struct SampleParams {
     int particles = 20000;          ///< target N; container scales with (N/20000)^(1/3) (§2.5)
     double radius_ratio = 20;       ///< R_max/R_min
     double radius_mode = 5;         ///< R̄, mode of the paper's p(R)
-    double radius_sigma = 0.68;     ///< σ_R (docs/model.md §2.2 caveat (b): Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; README prep)
+    double radius_sigma = 0.68;     ///< σ_R (docs/model.md §2.2: Φ ≈ 0.40–0.42 measured ⇒ 0.68 for N ≈ 20000; docs/preparation.md)
     double density = 1;             ///< ρ
     DepositionParams deposition;
     std::string file;               ///< particles `id x y z r` to load instead of preparing
@@ -46,7 +46,7 @@ enum class BeamTheory { euler_bernoulli, timoshenko };
 struct BeamParams {
     BeamNetwork network = BeamNetwork::contact;
     /// g_tol / min(R_i, R_j). §2.3 allows tuning it for ⟨n_c⟩ ≈ 5.8: the N = 20000 default
-    /// packing gives ⟨n_c⟩ = 4.41 at 1e-3, 5.46 at 0.16, 5.75 at 0.22, 5.84 at 0.24 (README prep).
+    /// packing gives ⟨n_c⟩ = 4.41 at 1e-3, 5.46 at 0.16, 5.75 at 0.22, 5.84 at 0.24 (docs/preparation.md).
     double gap_tolerance = 0.23;
     double radius_factor = 1;       ///< λ: r_b = λ min(R_i, R_j)
     double youngs_modulus = 1;      ///< E_b
@@ -61,7 +61,7 @@ struct BeamParams {
 
 /// Hertz–Mindlin contacts between unbonded particles (docs/model.md §4).
 struct ContactParams {
-    /// E_p in E_b. Calibrated (README "Calibration (calib)", docs/model.md §11 item 5): grains
+    /// E_p in E_b. Calibrated (docs/calibration.md, docs/model.md §11 item 5): grains
     /// stiffer than the cement, so a pair whose beam broke in compression keeps carrying its
     /// load through the Hertz contact; with E_p = E_b the solid was ductile.
     double youngs_modulus = 20;

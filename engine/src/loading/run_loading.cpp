@@ -77,7 +77,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
         const auto m0 = Clock::now();
         reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
         // Progress needs the end strain before it is known. Under the calibrated defaults the
-        // stop rule ends runs near 2 ε_c ≈ 0.02 (README "Calibration"); the running peak
+        // stop rule ends runs near 2 ε_c ≈ 0.02 (docs/calibration.md); the running peak
         // follows the current strain until the peak is passed, so it may only raise the guess.
         // (3 × the running peak made the bar jump to 50 % during the ramp and then stall.)
         sim.set_expected_end_strain(

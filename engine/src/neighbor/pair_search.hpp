@@ -1,5 +1,5 @@
 #pragma once
-// Candidate-pair search for polydisperse spheres (docs/model.md §4.5, style.md "Neighbour search").
+// Candidate-pair search for polydisperse spheres (docs/model.md §4.5).
 //
 // API
 //   CandidatePair {i, j}                       i < j, dense particle ids

@@ -83,6 +83,8 @@ const FieldRange kRanges[] = {
 #undef ROCKDEM_FIELD_IF
 
 std::string short_number(double x) {
+    // Whole numbers in full (1000000, not 1e+06), as the reference writes them.
+    if (std::floor(x) == x && std::fabs(x) < 1e15) return std::to_string(static_cast<int64_t>(x));
     std::ostringstream os;
     os.precision(10);
     os << x;

@@ -27,7 +27,7 @@ ContactParams deposition_contact_params(const SampleParams& sample) {
     // collision of two R̄ = 5 spheres at 1e-3 R_min/τ0 (tests/engine/contact; A = 10 gives 0.73,
     // and the piles then take several times longer to come to rest).
     // The grain stiffness is pinned at E_p = E_b = 1 here, not taken from the loading's
-    // calibrated contacts.youngs_modulus (README "Calibration"): the deposition only needs a
+    // calibrated contacts.youngs_modulus (docs/calibration.md): the deposition only needs a
     // packing with small overlaps (§2.2: ≈ 0.6 % strain at the bottom), A = 25 was calibrated for
     // this stiffness, and a 20× stiffer contact would cut Δt_dep by 20^(2/5) ≈ 3.3 for the same
     // geometry. The packing is bonded stress-free (§2.3), so its overlaps do not enter the solid.

@@ -49,7 +49,7 @@ struct DepositionControls {
     /// falling straight down. slab: §2.2 item 3 literally, [z_top + R_max, z_top + 3 R_max].
     /// Why not the slab: a 20–60 R_min fall takes ~1e4 τ0 per batch at g_dep = 1e-6, ~2/3 of
     /// all sedimentation steps, and the spheres then hit the pile 3–10× faster than they
-    /// would after a short drop (denser packing, more overlap). README "Sample preparation (prep)".
+    /// would after a short drop (denser packing, more overlap). docs/preparation.md.
     enum class Insertion { surface, slab };
     Insertion insertion = Insertion::surface;
     double drop_min = 0.5;              ///< δ range in R_min (surface insertion)
@@ -78,7 +78,7 @@ struct DepositionControls {
     int64_t max_relax_steps = 20000;
     /// 0 = 3·sqrt(4 R_max / g)/Δt (§2.2 item 5) for slab insertion, 2·sqrt(2 δ_max / g)/Δt
     /// (twice the longest drop) for surface insertion: the next batch then lands on a pile
-    /// that is still settling, i.e. a continuous rain (README "Sample preparation (prep)").
+    /// that is still settling, i.e. a continuous rain (docs/preparation.md).
     int64_t max_batch_steps = 0;
     /// true: §2.2 item 7 literally, the final relaxation wakes the sleepers. false (default):
     /// sleepers stay frozen. Woken, they take up at once the overburden that accumulated on

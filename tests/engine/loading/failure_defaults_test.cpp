@@ -1,4 +1,4 @@
-// The calibrated defaults (docs/model.md §11.3, README "Calibration (calib)") on a real packing: a
+// The calibrated defaults (docs/model.md §11, docs/calibration.md) on a real packing: a
 // core cut from the N = 2000 peer sample, compressed with the default beams, breaking rule,
 // damping and Δt, must show the paper's brittle life cycle — linear start, breaks before the
 // peak, a peak, a drop of σ to about zero, and the stop rule (§6.4) ending the run on the drop
