@@ -337,7 +337,7 @@ int main(int argc, char** argv) try {
                 fig.tau_text.c_str(), fig.z_text.c_str());
     const double post_burst_share = bursts.bursts ? 100.0 * bursts.post_bursts / bursts.bursts : 0.0;
     const double post_break_share = sim.broken() ? 100.0 * bursts.post_breaks / sim.broken() : 0.0;
-    std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams (seed: 3 %%, 12 %%)\n", post_burst_share,
+    std::printf("after the peak: %.1f %% of bursts, %.1f %% of broken beams (the paper: 3 %%, 12 %%)\n", post_burst_share,
                 post_break_share);
     std::printf("break modes pre-peak:  stretch-compressive %lld, stretch-tensile %lld, bend %lld\n",
                 static_cast<long long>(modes[0][0]), static_cast<long long>(modes[0][1]),
