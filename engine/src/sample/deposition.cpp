@@ -1,6 +1,7 @@
 #include "sample/deposition.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
@@ -26,7 +27,7 @@ ContactParams deposition_contact_params(const SampleParams& sample) {
     // collision of two R̄ = 5 spheres at 1e-3 R_min/τ0 (tests/engine/contact; A = 10 gives 0.73,
     // and the piles then take several times longer to come to rest).
     // The grain stiffness is pinned at E_p = E_b = 1 here, not taken from the loading's
-    // calibrated contacts.youngs_modulus (README "Calibration"): the deposition only needs a
+    // calibrated contacts.youngs_modulus (docs/calibration.md): the deposition only needs a
     // packing with small overlaps (§2.2: ≈ 0.6 % strain at the bottom), A = 25 was calibrated for
     // this stiffness, and a 20× stiffer contact would cut Δt_dep by 20^(2/5) ≈ 3.3 for the same
     // geometry. The packing is bonded stress-free (§2.3), so its overlaps do not enter the solid.
@@ -43,18 +44,10 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
     // Sphere–sphere and wall contacts both use the deposition friction μ_dep (§2.2).
     contacts_.friction = sample.deposition.friction;
     const DepositionParams& d = sample.deposition;
-    require(sample.particles >= 10 && sample.particles <= 10000000, "sample.particles", sample.particles,
-            "10 .. 1e7");
-    require(sample.density > 0 && std::isfinite(sample.density), "sample.density", sample.density, "> 0");
-    require(d.friction >= 0 && std::isfinite(d.friction), "sample.deposition.friction", d.friction, ">= 0");
-    require(d.rolling_friction >= 0 && std::isfinite(d.rolling_friction), "sample.deposition.rolling_friction",
-            d.rolling_friction, ">= 0");
-    require(d.gravity > 0 && std::isfinite(d.gravity), "sample.deposition.gravity", d.gravity, "> 0");
-    require(d.drag >= 0 && std::isfinite(d.drag), "sample.deposition.drag", d.drag, ">= 0");
-    require(d.batch >= 1, "sample.deposition.batch", d.batch, ">= 1");
-    require(contacts.youngs_modulus > 0, "contacts.youngs_modulus", contacts.youngs_modulus, "> 0");
-    require(contacts.poisson > -1 && contacts.poisson < 0.5, "contacts.poisson", contacts.poisson, "(-1, 0.5)");
-    require(contacts.damping >= 0, "contacts.damping", contacts.damping, ">= 0");
+    // prepare_sample checked the configuration (config_rules.hpp); these hold by construction.
+    assert(sample.particles >= 20 && sample.density > 0 && d.gravity > 0 && d.batch >= 1);
+    assert(contacts.youngs_modulus > 0 && contacts.poisson > -1 && contacts.poisson < 0.5 && contacts.damping >= 0);
+    (void)d;
 
     wall_radius_ = 0.5 * sample.diameter();
     height_ = sample.height();
