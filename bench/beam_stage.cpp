@@ -1,11 +1,12 @@
 // The beam stage alone, on a fixed state: the intact peer sample with every particle moved,
 // turned and set moving by a small random amount (no beam breaks), the clamp layers in place,
 // particles in the loading's storage order. Repeats the stage and prints the time per beam, for
-// the batched kernel and the scalar reference; the loading step around it is bench_loading's.
+// the batched kernel (double or single precision, --kernel) and the scalar reference; the loading
+// step around it is bench_loading's.
 // --broken X first removes a random share X of the beams the way breaks remove them (the last
 // slot moves into the hole), so the slots are no longer in particle order, as late in a run.
 //
-//   bench_beam_stage [--particles 2000|5000|20000] [--reps R] [--peer-dir DIR] [--reference 1]
+//   bench_beam_stage [--particles 2000|5000|20000] [--reps R] [--peer-dir DIR] [--kernel batched|single|reference]
 //                    [--file PARTICLES --beams-file BEAMS] [--broken X]
 #include <algorithm>
 #include <chrono>
@@ -34,7 +35,7 @@ int main(int argc, char** argv) try {
     std::string file, beams_file;
     int reps = 0;
     double broken = 0;
-    bool reference = false;
+    std::string kernel = "batched";
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         if (k + 1 >= argc) throw std::invalid_argument("missing value for " + a);
@@ -42,7 +43,8 @@ int main(int argc, char** argv) try {
         if (a == "--particles") particles = v;
         else if (a == "--reps") reps = std::stoi(v);
         else if (a == "--peer-dir") peer_dir = v;
-        else if (a == "--reference") reference = v == "1";
+        else if (a == "--reference") kernel = v == "1" ? "reference" : kernel;
+        else if (a == "--kernel") kernel = v;
         else if (a == "--file") file = v;
         else if (a == "--beams-file") beams_file = v;
         else if (a == "--broken") broken = std::stod(v);
@@ -84,7 +86,10 @@ int main(int argc, char** argv) try {
     std::vector<BeamLaneOutput> out(1);
     BeamStageSettings settings;
     settings.beta = 0.1;
-    settings.path = reference ? BeamKernelPath::reference : BeamKernelPath::batched;
+    if (kernel == "reference") settings.path = BeamKernelPath::reference;
+    else if (kernel == "batched") settings.path = BeamKernelPath::batched;
+    else if (kernel == "single") settings.path = BeamKernelPath::single;
+    else throw std::invalid_argument("--kernel must be batched, single or reference");
     int64_t breaks = 0, fallback = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
@@ -98,7 +103,8 @@ int main(int argc, char** argv) try {
     // On a shared machine the wall time includes other processes' time slices.
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::printf("sample %s: %zu particles, %zu beams (%lld removed first); %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
-                p.size(), beams.size(), static_cast<long long>(beams.broken_count()), reference ? "reference" : "batched", beam_batch_arch(), beam_batch_width(),
+                p.size(), beams.size(), static_cast<long long>(beams.broken_count()), kernel.c_str(), beam_batch_arch(),
+                kernel == "single" ? beam_single_width() : beam_batch_width(),
                 reps);
     std::printf("%.2f ns per beam (%.2f ns CPU), %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
                 seconds / reps / static_cast<double>(beams.size()) * 1e9,

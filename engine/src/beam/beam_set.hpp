@@ -41,8 +41,8 @@ struct BeamRecord {
 
 enum class BondStatus : uint8_t { none, intact, broken };
 
-/// Entries past the last beam in every column: the widest vector batch (8 doubles) minus one.
-inline constexpr std::size_t kBeamPadding = 8;
+/// Entries past the last beam in every column: at least the widest vector batch (16 floats) minus one.
+inline constexpr std::size_t kBeamPadding = 16;
 
 /// Read-only pointers to the hot columns, for the beam kernels. Index s < size() + kBeamPadding.
 struct BeamColumns {

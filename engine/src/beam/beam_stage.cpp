@@ -1,6 +1,6 @@
 #include "beam/beam_stage.hpp"
 
-#include "beam/beam_batch.hpp"
+#include "beam/beam_batch_single.hpp"
 
 namespace rockdem {
 
@@ -28,6 +28,7 @@ BreakEvent make_break_event(const BeamRecord& r, const BeamDeformation& d, const
 }
 
 std::size_t beam_batch_width() { return simd::kWidth; }
+std::size_t beam_single_width() { return simd::kFloatWidth; }
 const char* beam_batch_arch() { return simd::arch_name(); }
 
 namespace {
@@ -202,6 +203,114 @@ void batched_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays
     }
     out.energy = energy;
 }
+
+/// Beams whose single-precision f_break exceeds this are decided by the double reference kernel:
+/// the float value's error is below 2e-6 on realistic deformations (tests/engine/beam), so every
+/// beam the double kernel would break is among them, and the break events carry double values.
+constexpr float kRecheckAbove = 1.0f - 1e-3f;
+
+/// One float batch's results, converted to double for the accumulation.
+struct alignas(64) SingleBatchResult {
+    double f[3][simd::kFloatWidth], ti[3][simd::kFloatWidth], tj[3][simd::kFloatWidth];
+    double energy[simd::kFloatWidth];
+    float value[simd::kFloatWidth];
+};
+
+/// The double data of W beams from slot s that the single-precision kernel reads as differences.
+struct DoubleHalf {
+    simd::V3 u, vr, w_i, dw;
+};
+
+inline DoubleHalf double_half(const BeamColumns& c, const LaneArrays& a, std::size_t s) {
+    const simd::V3 dx = simd::gather3(a.x, c.j + s) - simd::gather3(a.x, c.i + s);
+    const simd::Batch L0 = simd::Batch::load_unaligned(c.L0 + s);
+    DoubleHalf h;
+    h.u = dx - simd::load3(c.a, s) * L0;
+    h.vr = simd::gather3(a.v, c.j + s) - simd::gather3(a.v, c.i + s);
+    h.w_i = simd::gather3(a.w, c.i + s);
+    h.dw = simd::gather3(a.w, c.j + s) - h.w_i;
+    return h;
+}
+
+void single_lane(const BeamSet& beams, const ParticleState& p, const LaneArrays& a, LaneRange range,
+                 const BeamStageSettings& settings, BeamLaneOutput& out) {
+    using simd::FBatch;
+    constexpr std::size_t W = simd::kWidth, FW = simd::kFloatWidth;
+    const BeamColumns c = beams.columns();
+    const FBatch beta(static_cast<float>(settings.beta));
+    simd::BreakRuleT<FBatch> rule;
+    rule.inv_eps_th = FBatch(static_cast<float>(1.0 / settings.rule.eps_th));
+    rule.inv_theta_th = FBatch(static_cast<float>(1.0 / settings.rule.theta_th));
+    rule.tension_only = settings.rule.tension_only;
+    rule.theta_includes_twist = settings.rule.theta_includes_twist;
+    alignas(64) float lane_index[FW];
+    for (std::size_t l = 0; l < FW; ++l) lane_index[l] = static_cast<float>(l);
+    const FBatch lane_of = FBatch::load_aligned(lane_index);
+    SingleBatchResult res;
+    double energy = 0;
+    for (std::size_t s = range.begin; s < range.end; s += FW) {
+        const std::size_t count = std::min(FW, range.end - s);
+        // Partners j one batch ahead (the irregular access; the i side streams).
+        for (std::size_t l = 0; l < FW && s + FW + l < range.end; ++l) prefetch_particle(c.j[s + FW + l], a);
+        // Columns are padded: a full batch may be loaded at any slot, lanes ≥ count are ignored.
+        const DoubleHalf lo = double_half(c, a, s), hi = double_half(c, a, s + W);
+        simd::SingleInput in;
+        in.u = simd::to_float(lo.u, hi.u);
+        in.a = simd::load3_float(c.a, s);
+        in.b = simd::load3_float(c.b, s);
+        in.L0 = simd::load_float(c.L0, s);
+        in.d_i = simd::rotation_minus_identity(a.q, c.i + s);
+        in.d_j = simd::rotation_minus_identity(a.q, c.j + s);
+        const simd::SingleDeformation d = simd::deformation(in);
+        const simd::FMask valid = lane_of < FBatch(static_cast<float>(count));
+        if (!xsimd::all(d.series_ok | !valid)) {
+            // Some beam of the batch is outside the small-angle series: the reference kernel
+            // takes the whole batch (atan2 and the general rotation vector).
+            for (std::size_t l = 0; l < count; ++l) energy += reference_beam(beams, s + l, p, a, settings, out);
+            out.fallback_beams += static_cast<int64_t>(count);
+            continue;
+        }
+        FBatch stretch, bend;
+        simd::break_terms(rule, d, stretch, bend);
+        (stretch + bend).store_aligned(res.value);
+        const FBatch k_a = simd::load_float(c.k_a, s), kb4 = simd::load_float(c.kb4, s);
+        // Euler–Bernoulli beams carry no k_b2, k_s6 columns (beam_set.hpp).
+        const FBatch kb2 = c.kb2 ? simd::load_float(c.kb2, s) : euler_bernoulli_kb2(kb4);
+        const FBatch ks6 = c.ks6 ? simd::load_float(c.ks6, s) : euler_bernoulli_ks6(kb4);
+        const FBatch k_t = simd::load_float(c.k_t, s);
+        const simd::LoadsT<FBatch> l = simd::loads(d, k_a, kb4, kb2, ks6, k_t, simd::to_float(lo.vr, hi.vr),
+                                                   simd::to_float(lo.w_i, hi.w_i), simd::to_float(lo.dw, hi.dw), beta);
+        simd::to_double(l.f_j.x, res.f[0]);
+        simd::to_double(l.f_j.y, res.f[1]);
+        simd::to_double(l.f_j.z, res.f[2]);
+        simd::to_double(l.t_i.x, res.ti[0]);
+        simd::to_double(l.t_i.y, res.ti[1]);
+        simd::to_double(l.t_i.z, res.ti[2]);
+        simd::to_double(l.t_j.x, res.tj[0]);
+        simd::to_double(l.t_j.y, res.tj[1]);
+        simd::to_double(l.t_j.z, res.tj[2]);
+        if (settings.want_energy) simd::to_double(simd::energy_of(d, d.dl, k_a, kb4, kb2, k_t), res.energy);
+        // Accumulation in slot order, one beam after the other, as the reference does.
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::size_t slot = s + k;
+            if (settings.breaking && res.value[k] > kRecheckAbove) {
+                // Near or past the threshold: the double kernel decides, and loads the beam if it holds.
+                energy += reference_beam(beams, slot, p, a, settings, out);
+                ++out.rechecked_beams;
+                continue;
+            }
+            if (out.break_value) out.break_value[slot] = res.value[k];
+            const int32_t i = c.i[slot], j = c.j[slot];
+            const Vec3 fj{res.f[0][k], res.f[1][k], res.f[2][k]};
+            a.f[i] -= fj;
+            a.f[j] += fj;
+            a.t[i] += Vec3{res.ti[0][k], res.ti[1][k], res.ti[2][k]};
+            a.t[j] += Vec3{res.tj[0][k], res.tj[1][k], res.tj[2][k]};
+            if (settings.want_energy) energy += res.energy[k];
+        }
+    }
+    out.energy = energy;
+}
 }  // namespace
 
 void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers, int lane,
@@ -210,10 +319,12 @@ void beam_forces_lane(const BeamSet& beams, ParticleState& p, ForceBuffers& buff
     const LaneArrays a{p.x.data(), p.v.data(), p.w.data(), p.q.data(), buffers.force(p, lane), buffers.torque(p, lane)};
     out.breaks.clear();
     out.fallback_beams = 0;
-    if (settings.path == BeamKernelPath::reference)
-        reference_lane(beams, p, a, range, settings, out);
-    else
-        batched_lane(beams, p, a, range, settings, out);
+    out.rechecked_beams = 0;
+    switch (settings.path) {
+        case BeamKernelPath::reference: reference_lane(beams, p, a, range, settings, out); break;
+        case BeamKernelPath::batched: batched_lane(beams, p, a, range, settings, out); break;
+        case BeamKernelPath::single: single_lane(beams, p, a, range, settings, out); break;
+    }
 }
 
 void beam_forces(const BeamSet& beams, ParticleState& p, ForceBuffers& buffers,

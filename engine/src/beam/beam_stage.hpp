@@ -26,6 +26,9 @@ struct BeamLaneOutput {
     /// Beams of batches that the batched path handed to the scalar kernel because a beam left
     /// the small-angle series (angles above ≈ 5.7°: with breaking off, or a Θ_th above that).
     int64_t fallback_beams = 0;
+    /// Beams of the single-precision path whose f_break came within 1e-3 of the threshold (or
+    /// past it), evaluated again by the double reference kernel, which decides whether they break.
+    int64_t rechecked_beams = 0;
     /// When set: f_break = (ε_eff/ε_th)² + max Θ/Θ_th of every beam the lane evaluates, by slot
     /// (diagnostics and the comparison of the two kernels; size ≥ BeamSet::size()).
     double* break_value = nullptr;
@@ -34,7 +37,9 @@ struct BeamLaneOutput {
 /// Which implementation of the per-step beam kernel runs. Both compute §3.3–§3.8 with the same
 /// formulas; `batched` evaluates W consecutive beams per instruction (W from the compile target)
 /// and is the default, `reference` is the scalar kernel of beam_kernel.hpp, one beam at a time.
-enum class BeamKernelPath : uint8_t { batched, reference };
+/// `single` evaluates 2W beams per instruction in single precision (beam_batch_single.hpp), the
+/// beams near the breaking threshold in double.
+enum class BeamKernelPath : uint8_t { batched, reference, single };
 
 struct BeamStageSettings {
     BreakRule rule;
@@ -48,6 +53,8 @@ struct BeamStageSettings {
 std::size_t beam_batch_width();
 /// The instruction set the batched kernel was compiled for (e.g. "avx512bw").
 const char* beam_batch_arch();
+/// Floats per batch of the single-precision path (16 for AVX-512).
+std::size_t beam_single_width();
 
 /// Lane `lane` of the beam kernel: beams lane_range(active, lanes, lane). Writes only into
 /// buffers lane `lane` (which the caller cleared) and `out`.
