@@ -3,9 +3,9 @@
 // angles of 1e-5) to past the breaking rule (1e-2): forces and torques of every particle, f_break
 // of every beam, the energy, and the break decisions, which must be exactly the double kernel's.
 // The bounds are a few times the measured errors and far below what a wrong sign or a dropped
-// term (damping, torsion, the shear force) would give; at the smallest deformation they also
-// fail for a kernel that rounds the positions or the chord to float before differencing (its
-// stretch error is 6e-8 L0, 1e-2 of the stretch there).
+// term would give (without the twist rate in end j's bending rate: torque error 4.2); at the
+// smallest deformation they also fail for a kernel that takes the stretch as L − L0 in float
+// (force error 8.6e-2: L's rounding, 6e-8 L0, against a stretch of ≈ 1e-5 L0).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
