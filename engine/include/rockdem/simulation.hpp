@@ -150,7 +150,7 @@ struct BenchResult {
     uint64_t state_hash = 0;
     /// CPU seconds of each OpenMP thread inside the step's force + second-kick region.
     std::vector<double> thread_cpu_seconds;
-    std::string beam_kernel;  ///< "batched <arch> x<width>" or "reference"
+    std::string beam_kernel;  ///< "batched <arch> x<width>" (the default), "single <arch> x<width>" or "reference"
 };
 
 struct BenchOptions {

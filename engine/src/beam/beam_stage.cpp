@@ -29,6 +29,14 @@ BreakEvent make_break_event(const BeamRecord& r, const BeamDeformation& d, const
 
 std::size_t beam_batch_width() { return simd::kWidth; }
 std::size_t beam_single_width() { return simd::kFloatWidth; }
+std::string beam_kernel_name(BeamKernelPath path) {
+    switch (path) {
+        case BeamKernelPath::reference: return "reference";
+        case BeamKernelPath::batched: return "batched " + std::string(simd::arch_name()) + " x" + std::to_string(simd::kWidth);
+        case BeamKernelPath::single: return "single " + std::string(simd::arch_name()) + " x" + std::to_string(simd::kFloatWidth);
+    }
+    return "unknown";
+}
 const char* beam_batch_arch() { return simd::arch_name(); }
 
 namespace {

@@ -5,6 +5,7 @@
 // force buffer. Removal happens afterwards (BeamSet::remove), never inside the loop.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "beam/beam_kernel.hpp"
@@ -34,11 +35,11 @@ struct BeamLaneOutput {
     double* break_value = nullptr;
 };
 
-/// Which implementation of the per-step beam kernel runs. Both compute §3.3–§3.8 with the same
+/// Which implementation of the per-step beam kernel runs. All compute §3.3–§3.8 with the same
 /// formulas; `batched` evaluates W consecutive beams per instruction (W from the compile target)
-/// and is the default, `reference` is the scalar kernel of beam_kernel.hpp, one beam at a time.
-/// `single` evaluates 2W beams per instruction in single precision (beam_batch_single.hpp), the
-/// beams near the breaking threshold in double.
+/// and is the loading's default, `reference` is the scalar kernel of beam_kernel.hpp, one beam at
+/// a time, and `single` evaluates 2W beams per instruction in single precision
+/// (beam_batch_single.hpp), the beams near the breaking threshold in double.
 enum class BeamKernelPath : uint8_t { batched, reference, single };
 
 struct BeamStageSettings {
@@ -55,6 +56,8 @@ std::size_t beam_batch_width();
 const char* beam_batch_arch();
 /// Floats per batch of the single-precision path (16 for AVX-512).
 std::size_t beam_single_width();
+/// "reference", "batched avx512bw x8" or "single avx512bw x16": the path and its batch.
+std::string beam_kernel_name(BeamKernelPath path);
 
 /// Lane `lane` of the beam kernel: beams lane_range(active, lanes, lane). Writes only into
 /// buffers lane `lane` (which the caller cleared) and `out`.

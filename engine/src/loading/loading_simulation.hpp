@@ -47,7 +47,9 @@ struct LoadingSetup {
     double expected_end_strain = 0.05;  ///< for Progress::fraction
     bool breaking = true;
     bool contacts = true;
-    BeamKernelPath beam_kernel = BeamKernelPath::batched;  ///< the scalar reference, for comparisons
+    /// The double batch; single precision (its error budget: tests/engine/beam/beam_batch_single_test.cpp)
+    /// and the scalar reference for comparisons.
+    BeamKernelPath beam_kernel = BeamKernelPath::batched;
     // Time scales (§6.5), for the run's record; the loop itself needs only dt and the rate.
     double wave_speed = 0;         ///< c_L used: measured, or the affine bound if so configured
     double wave_speed_affine = 0;  ///< estimated_wave_speed (upper bound)

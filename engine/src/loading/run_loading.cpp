@@ -222,9 +222,7 @@ BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t
     b.stages = sim.stage_times();
     b.state_hash = sim.state_hash();
     b.thread_cpu_seconds = sim.thread_cpu_seconds();
-    b.beam_kernel = options.reference_beam_kernel ? std::string("reference")
-                                                  : "batched " + std::string(beam_batch_arch()) + " x" +
-                                                        std::to_string(beam_batch_width());
+    b.beam_kernel = beam_kernel_name(setup.beam_kernel);
     return b;
 }
 
