@@ -212,6 +212,32 @@ nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, 
     return out;
 }
 
+nlohmann::json run_precursors(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
+                              const PrecursorOptions& options) {
+    if (run_ids.empty()) throw std::invalid_argument("run: no run given");
+    std::vector<RunBursts> bursts;
+    bursts.reserve(run_ids.size());
+    std::optional<double> common_tc;
+    bool same_tc = true;
+    for (int64_t id : run_ids) {
+        const auto run = require_run(store, id);
+        const double t = tc.value_or(run.tc);
+        if (common_tc && *common_tc != t) same_tc = false;
+        common_tc = t;
+        bursts.push_back(run_bursts(store, id, t));
+    }
+    std::vector<PrecursorRun> runs;
+    for (const auto& b : bursts) {
+        PrecursorRun r;
+        r.bursts = &b;
+        for (const auto& c : store.load_curve(b.run_id)) r.curve.push_back({c.step, c.strain, c.stress});
+        runs.push_back(std::move(r));
+    }
+    auto out = compute_precursors(runs, options);
+    out["tc"] = same_tc ? nlohmann::json(*common_tc) : nlohmann::json(nullptr);
+    return out;
+}
+
 ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double> tc, std::optional<double> rc) {
     const auto run = require_run(store, run_id);
     const std::string name = "run " + std::to_string(run_id);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/finite_size_scaling.hpp"
+#include "analysis/precursors.hpp"
 #include "analysis/stats.hpp"
 #include "store/store.hpp"
 
@@ -56,6 +57,12 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
 /// and "rc".
 nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
                            std::optional<double> rc = std::nullopt, const CollapseOptions& options = {});
+
+/// The `precursors` answer (b-values, Omori sequences, failure forecast) of stored runs, their
+/// temporal bursts for tc (default each run's own; "tc" in the answer null unless they agree)
+/// and their curves. Throws UnknownRun, std::invalid_argument "option: reason" (precursors.hpp).
+nlohmann::json run_precursors(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc = std::nullopt,
+                              const PrecursorOptions& options = {});
 
 /// Conversions between the projection and the cache rows.
 store::BurstRow to_row(const Burst& b);
