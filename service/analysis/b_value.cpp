@@ -103,12 +103,15 @@ std::vector<BWindow> b_windows(std::span<const MagnitudeEvent> events, double mc
     std::vector<const MagnitudeEvent*> complete;
     for (const auto& e : events)
         if (e.m >= mc - bin / 1000) complete.push_back(&e);
+    // Windows are cut back from the last event, so the latest events (those nearest the peak or
+    // the failure) are always in a window and a short remainder is the earliest one, dropped.
     std::vector<BWindow> out;
     std::vector<double> m;
-    for (int64_t first = 0; first + n <= static_cast<int64_t>(complete.size()); first += step) {
+    const auto total = static_cast<int64_t>(complete.size());
+    for (int64_t last = total - 1; last - n + 1 >= 0; last -= step) {
         BWindow w;
-        w.first = first;
-        w.last = first + n - 1;
+        w.first = last - n + 1;
+        w.last = last;
         m.clear();
         double strain = 0, t = 0;
         for (int64_t k = w.first; k <= w.last; ++k) {
@@ -125,6 +128,7 @@ std::vector<BWindow> b_windows(std::span<const MagnitudeEvent> events, double mc
         w.b = aki_utsu_b(m, mc, bin);
         out.push_back(w);
     }
+    std::reverse(out.begin(), out.end());
     return out;
 }
 

@@ -68,8 +68,9 @@ struct MagnitudeEvent {
     double m = 0;
 };
 
-/// b over windows of `n` consecutive events with m ≥ mc (events in time order), advancing by
-/// `step` events (step = n: disjoint windows); a last window shorter than n is dropped.
+/// b over windows of `n` consecutive events with m ≥ mc (events in time order), `step` events
+/// apart (step = n: disjoint windows), cut back from the last event and returned in time order:
+/// the latest events are always in a window, and an earliest remainder shorter than n is dropped.
 struct BWindow {
     int64_t first = 0, last = 0;       ///< positions of the window's first and last event among those ≥ mc
     double t_first = 0, t_last = 0;

@@ -98,7 +98,11 @@ TEST_CASE("b in windows of consecutive events follows a b that falls with strain
     const auto tt = b_trend(w, true);
     REQUIRE(tt);
     CHECK(tt->slope == Approx(t->slope / (100.0 * n)).epsilon(0.01));
-    // Overlapping windows (step half the window) and the too-short tail.
+    // Overlapping windows (step half the window); a remainder is dropped at the start, not the end.
     CHECK(b_windows(ev, 0.0, 0.1, 1000, 500).size() == 79);
+    const auto shifted = b_windows(std::span(ev).subspan(300), 0.0, 0.1, 1000, 1000);
+    REQUIRE(shifted.size() == 39);
+    CHECK(shifted.back().last == 40000 - 300 - 1);
+    CHECK(shifted.front().first == 700);
     CHECK_THROWS_AS(b_windows(ev, 0.0, 0.1, 1, 1), std::invalid_argument);
 }
