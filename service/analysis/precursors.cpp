@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -183,7 +185,8 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
 
     // --- Omori–Utsu sequences, stacked over main events and runs ------------------------------
     const double main_m = o.main_magnitude.value_or(mc + o.main_above_mc);
-    std::vector<OmoriSequence> after, fore, before_peak;
+    std::vector<OmoriSequence> after, fore, before_peak, control;
+    std::mt19937_64 rng(1);  // the control's main events: fixed, so the answer is reproducible
     int64_t mains = 0;
     double tau_min = std::numeric_limits<double>::infinity(), longest = 0;
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -201,6 +204,16 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
             mains += main;
         }
         for (auto& q : aftershock_sequences(se, window)) after.push_back(std::move(q));
+        // Control: as many main events drawn at random among the run's bursts (the same
+        // windows): the decay a changing background rate alone gives the stack.
+        const auto run_mains = std::count_if(se.begin(), se.end(), [](const SequenceEvent& e) { return e.main; });
+        std::vector<std::size_t> order(se.size());
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        std::shuffle(order.begin(), order.end(), rng);
+        auto shuffled = se;
+        for (auto& e : shuffled) e.main = false;
+        for (std::ptrdiff_t k = 0; k < run_mains; ++k) shuffled[order[static_cast<std::size_t>(k)]].main = true;
+        for (auto& q : aftershock_sequences(shuffled, window)) control.push_back(std::move(q));
         for (auto& q : foreshock_sequences(se, window)) fore.push_back(std::move(q));
         if (run.peak) {
             OmoriSequence q;
@@ -221,6 +234,7 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
                     {"tau_min", tau_min},
                     {"aftershocks", sequences_json(after, tau_min, std::max(longest, tau_min))},
                     {"foreshocks", sequences_json(fore, tau_min, std::max(longest, tau_min))},
+                    {"aftershocks_control", sequences_json(control, tau_min, std::max(longest, tau_min))},
                     {"before_peak", before_peak.empty() ? json(nullptr)
                                                         : sequences_json(before_peak, tau_min, std::max(peak_window, tau_min))}};
 
@@ -358,7 +372,7 @@ std::string precursors_text(const json& a) {
     }
     const auto& om = a["omori"];
     s << "main events " << om["main_events"] << " (" << om["main"].dump() << ")\n";
-    for (const char* k : {"aftershocks", "foreshocks", "before_peak"}) {
+    for (const char* k : {"aftershocks", "aftershocks_control", "foreshocks", "before_peak"}) {
         if (om[k].is_null()) continue;
         const auto& f = om[k]["fit"];
         s << k << ": " << om[k]["sequences"] << " sequences";
@@ -392,7 +406,7 @@ std::string precursors_markdown(const json& a) {
           << pm(r["trend"], "slope", "slope_err") << " |\n";
     s << "\n| sequences | count | events | p | c | K |\n| --- | --- | --- | --- | --- | --- |\n";
     const auto& om = a["omori"];
-    for (const char* k : {"aftershocks", "foreshocks", "before_peak"}) {
+    for (const char* k : {"aftershocks", "aftershocks_control", "foreshocks", "before_peak"}) {
         if (om[k].is_null()) continue;
         const auto& f = om[k]["fit"];
         s << "| " << k << " | " << om[k]["sequences"] << " | " << (f.is_null() ? "-" : fmt(f["events"])) << " | "

@@ -93,6 +93,14 @@ TEST_CASE("the precursors answer recovers b before and after the peak and foreca
     CHECK(om["aftershocks"]["sequences"] == om["main_events"]);
     REQUIRE(!om["aftershocks"]["fit"].is_null());
     CHECK(om["aftershocks"]["fit"]["p"].get<double>() < 1.0);
+    // The control (as many main events at random) decays alike: the stack's p is no triggering.
+    const auto& ctl = om["aftershocks_control"];
+    CHECK(ctl["sequences"] == om["main_events"]);
+    REQUIRE(!ctl["fit"].is_null());
+    INFO("p " << om["aftershocks"]["fit"]["p"] << " ± " << om["aftershocks"]["fit"]["p_err"] << ", control " << ctl["fit"]["p"]
+              << " ± " << ctl["fit"]["p_err"]);
+    const double dp = om["aftershocks"]["fit"]["p"].get<double>() - ctl["fit"]["p"].get<double>();
+    CHECK(std::abs(dp) < 3 * std::hypot(om["aftershocks"]["fit"]["p_err"].get<double>(), ctl["fit"]["p_err"].get<double>()));
     REQUIRE(!om["before_peak"].is_null());
     CHECK(om["before_peak"]["rate"].size() > 3);
     // The summaries name what they show.
