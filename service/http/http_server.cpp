@@ -178,7 +178,8 @@ struct HttpServer::Impl {
                  {R"(/jobs/(\d+))", "GET, HEAD"}, {R"(/jobs/(\d+)/cancel)", "POST"}, {"/runs", "GET, HEAD"},
                  {"/runs/import", "POST"}, {R"(/runs/(\d+))", "GET, HEAD"}, {R"(/runs/(\d+)/curve)", "GET, HEAD"},
                  {R"(/runs/(\d+)/events)", "GET, HEAD"}, {R"(/runs/(\d+)/bursts)", "GET, HEAD"},
-                 {R"(/runs/(\d+)/stats)", "GET, HEAD"}, {R"(/runs/(\d+)/paraview)", "GET, HEAD"},
+                 {R"(/runs/(\d+)/stats)", "GET, HEAD"}, {R"(/runs/(\d+)/precursors)", "GET, HEAD"},
+                 {R"(/runs/(\d+)/paraview)", "GET, HEAD"},
                  {"/ensembles", "GET, HEAD, POST"}, {R"(/ensembles/(\d+))", "GET, HEAD"},
                  {R"(/ensembles/(\d+)/stats)", "GET, HEAD"}, {"/scaling", "GET, HEAD"}})
             known.push_back({std::regex(pattern), methods});
@@ -203,6 +204,7 @@ struct HttpServer::Impl {
         s.Get(R"(/runs/(\d+)/events)", wrap([&a](auto& r) { return a.run_events(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/bursts)", wrap([&a](auto& r) { return a.run_bursts(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/stats)", wrap([&a](auto& r) { return a.run_stats(r.matches[1], r.params); }, false));
+        s.Get(R"(/runs/(\d+)/precursors)", wrap([&a](auto& r) { return a.run_precursors(r.matches[1], r.params); }, false));
         s.Get(R"(/runs/(\d+)/paraview)", wrap([&a](auto& r) { return a.run_paraview(r.matches[1], r.params); }, false));
         s.Post("/ensembles", wrap([&a](const httplib::Request& r) {
                    require_media_type(r, {"application/json"});

@@ -62,6 +62,8 @@ public:
     Reply run_events(const std::string& id, const QueryParams& query);
     Reply run_bursts(const std::string& id, const QueryParams& query);
     Reply run_stats(const std::string& id, const QueryParams& query);
+    /// GET /runs/<id>/precursors: b-values, Omori sequences, failure forecast (api_stats.cpp).
+    Reply run_precursors(const std::string& id, const QueryParams& query);
     /// GET /scaling?runs=1,2,3: the finite-size-scaling collapse over runs of several N (api_stats.cpp).
     Reply scaling(const QueryParams& query);
     /// GET /runs/<id>/paraview?frames=K: the ParaView files of `rockdem export` as one tar.

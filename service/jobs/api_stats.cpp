@@ -82,3 +82,46 @@ Reply Api::scaling(const QueryParams& query) {
 }
 
 }  // namespace rockdem::jobs
+
+namespace rockdem::jobs {
+
+// GET /runs/<id>/precursors: b-values, Omori sequences and the failure forecast of one run
+// (the analysis library's precursors answer). Query names are the CLI's options with '_'.
+Reply Api::run_precursors(const std::string& id, const QueryParams& query) {
+    Query q(query, {"tc", "magnitude_offset", "magnitude_bin", "mc", "mc_correction", "b_window", "b_step", "main_size",
+                    "main_magnitude", "main_above_mc", "omori_window", "rate_window", "fit_points", "axis", "failure"});
+    constexpr double kBig = std::numeric_limits<double>::max();
+    auto tc_arg = q.number("tc", 0, kBig, true);
+    analysis::PrecursorOptions o;
+    o.magnitude_offset = q.number("magnitude_offset", -100, 100).value_or(o.magnitude_offset);
+    o.magnitude_bin = q.number("magnitude_bin", 0.001, 2).value_or(o.magnitude_bin);
+    o.mc = q.number("mc", -100, 100);
+    o.mc_correction = q.number("mc_correction", -5, 5).value_or(o.mc_correction);
+    o.b_window = q.integer("b_window", o.b_window, 10, 10'000'000);
+    if (query.count("b_step")) o.b_step = q.integer("b_step", 1, 1, 10'000'000);
+    if (query.count("main_size")) o.main_size = q.integer("main_size", 1, 1, std::numeric_limits<int64_t>::max());
+    o.main_magnitude = q.number("main_magnitude", -100, 100);
+    o.main_above_mc = q.number("main_above_mc", 0, 20).value_or(o.main_above_mc);
+    o.omori_window = q.number("omori_window", 0, kBig, true);
+    o.rate_window = q.integer("rate_window", o.rate_window, 1, 1'000'000);
+    o.fit_points = q.integer("fit_points", o.fit_points, 3, 1'000'000);
+    if (query.count("axis")) o.axis = q.choice("axis", "strain", {"strain", "time"});
+    o.failure = q.number("failure", -kBig, kBig);
+    q.finish();
+    auto reader = readers_.acquire();
+    auto run = find_run(*reader, id);
+    const int64_t ids[] = {run.id};
+    try {
+        Reply r;
+        r.body = analysis::run_precursors(*reader, ids, tc_arg.value_or(run.tc), o);  // read-only: computes, never stores
+        return r;
+    } catch (const std::invalid_argument& e) {
+        // "option: reason" from the analysis; the field is the query name of the option.
+        const std::string what = e.what();
+        std::string field = what.substr(0, what.find(':'));
+        std::replace(field.begin(), field.end(), '-', '_');
+        throw unprocessable(what, {{field, what.substr(std::min(what.size(), field.size() + 2))}});
+    }
+}
+
+}  // namespace rockdem::jobs

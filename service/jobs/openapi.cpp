@@ -162,6 +162,30 @@ json paths() {
                                                                 query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
                                                                             "keep or drop the breaks of beams with an end in a clamped layer")})},
                                     {"responses", common_errors({{"200", json_response("the stats answer", {{"type", "object"}})}}, true, false)}};
+    {
+        auto num = [&](const char* name, const char* what) { return query_param(name, {{"type", "number"}}, what); };
+        auto integer = [&](const char* name, int64_t min, const char* what) {
+            return query_param(name, {{"type", "integer"}, {"minimum", min}}, what);
+        };
+        p["/runs/{id}/precursors"]["get"] = {
+            {"summary", "b-values, Omori-Utsu sequences and the failure forecast of a run (service/analysis/README.md, `rockdem precursors`)"},
+            {"parameters", json::array({id_param("run id"), tc_param(),
+                                        num("magnitude_offset", "M0 in m = (2/3) log10 E + M0 (default 0)"),
+                                        num("magnitude_bin", "magnitude bin (default 0.1)"),
+                                        num("mc", "completeness magnitude (default: maximum curvature + mc_correction)"),
+                                        num("mc_correction", "added to the maximum-curvature Mc (default 0.2)"),
+                                        integer("b_window", 10, "bursts above Mc per b window (default 100)"),
+                                        integer("b_step", 1, "bursts between window starts (default: the window)"),
+                                        integer("main_size", 1, "main events: size >= this"),
+                                        num("main_magnitude", "main events: m >= this (default Mc + main_above_mc)"),
+                                        num("main_above_mc", "default 1.5"),
+                                        num("omori_window", "length of each sequence, time unit (default: the run's span / 20)"),
+                                        integer("rate_window", 1, "intervals per inverse-rate point (default 20)"),
+                                        integer("fit_points", 3, "inverse-rate points per forecast (default 10)"),
+                                        query_param("axis", {{"type", "string"}, {"enum", {"strain", "time"}}}, "forecast axis (default strain with strains and a peak)"),
+                                        num("failure", "the failure point on the axis (default the peak; imported: the largest burst)")})},
+            {"responses", common_errors({{"200", json_response("the precursors answer", {{"type", "object"}})}}, true, false)}};
+    }
     p["/runs/{id}/paraview"]["get"] = {{"summary", "the ParaView files of `rockdem export` (sample.vtu, beams.vtu, breaks_NNNN.vtu, breaks.pvd) as one tar"},
                                        {"parameters", json::array({id_param("run id"),
                                                                    query_param("frames", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}, {"default", 20}},
