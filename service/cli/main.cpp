@@ -30,7 +30,8 @@ void print_help(std::ostream& os) {
        << "usage: rockdem COMMAND [OPTIONS]\n       rockdem --help | --version\n\ncommands:\n";
     for (const auto& c : commands) {
         os << "  " << c.name;
-        for (std::size_t k = c.name.size(); k < 10; ++k) os << ' ';
+        // Names up to 8 characters line up; a longer one keeps two spaces before its summary.
+        for (std::size_t k = c.name.size(); k < std::max<std::size_t>(10, c.name.size() + 2); ++k) os << ' ';
         os << c.summary << "\n";
     }
     os << "\n`rockdem COMMAND --help` describes a command. Exit codes: 0 success, 1 runtime failure,\n"
