@@ -284,6 +284,22 @@ test('the run detail draws σ(ε) with the bursts, the densities with their fits
   assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
 });
 
+test('the run detail draws b along the loading, the stacked Omori rates and the failure forecast', async () => {
+  const { page } = ctx;
+  const plots = ['bvalue', 'omori', 'ffm'];
+  await page.waitForFunction((ids) => ids.every((id) => ['drawn', 'empty'].includes(document.getElementById(`plot-${id}`)?.dataset.state)),
+    plots, { timeout: 30_000 });
+  const a = (await api('GET', `/runs/${ctx.runId}/precursors`)).json;
+  const fr = a.forecast.runs[0];
+  const ffm = await page.evaluate(() => ({ ...document.getElementById('plot-ffm').dataset }));
+  const made = fr.forecasts.filter((f) => Number.isFinite(f.failure)).length;
+  if (fr.points.length) assert.equal(Number(ffm.points), fr.points.length + made, 'the inverse rates and forecasts of GET /precursors');
+  const mc = await page.locator('#precursor-summary tbody td').first().textContent();
+  assert.equal(mc, format.num(a.completeness.mc, 3), 'Mc as the service computed it');
+  await page.locator('#precursors').screenshot({ path: join(OUT, 'precursors.png') });
+  assert.deepEqual(ctx.pageErrors, [], 'no uncaught errors in the page');
+});
+
 // What a table cell shows for a fit (web/js/fit_display.js): the numbers, or "unreliable".
 function exponentText(fit) {
   if (!fit) return '—';

@@ -89,6 +89,8 @@ export const api = {
   burstsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/bursts${query(params)}`),
   eventsPage: (id, params) => getJson(`runs/${encodeURIComponent(id)}/events${query(params)}`),
   stats: (id, params) => getJson(`runs/${encodeURIComponent(id)}/stats${query(params)}`),
+  // b-values, Omori sequences and the failure forecast (docs/model.md §8.7).
+  precursors: (id, params) => getJson(`runs/${encodeURIComponent(id)}/precursors${query(params)}`),
   ensembles: async () => listOf(await getJson('ensembles'), 'ensembles', '/ensembles'),
   ensemble: (id) => getJson(`ensembles/${encodeURIComponent(id)}`),
   ensembleStats: (id, params) => getJson(`ensembles/${encodeURIComponent(id)}/stats${query(params)}`),

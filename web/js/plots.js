@@ -384,3 +384,114 @@ export function drawScaling(container, { series, tc, timeUnit = 'step' }) {
   };
   mount(container, opts, data, shown.reduce((n, s) => n + s.points.length, 0));
 }
+
+// b-values in windows of consecutive bursts against strain (or time) with the ±1σ band, and
+// σ(ε) on the right axis. windows: [{x, b, err}]; curve: {strain, stress} or null.
+export function drawBValues(container, { windows, curve, xLabel }) {
+  if (!uPlot) return plotUnavailable(container);
+  const rows = windows.filter((w) => Number.isFinite(w.x) && Number.isFinite(w.b));
+  if (!rows.length) {
+    emptyPlot(container, 'Too few bursts above the completeness magnitude for a b window.');
+    return;
+  }
+  const tables = [[rows.map((w) => w.x), rows.map((w) => w.b - w.err), rows.map((w) => w.b + w.err), rows.map((w) => w.b)]];
+  const band = '#1f77b433';
+  const uSeries = [{ label: xLabel },
+    { ...lineSeries('b − σ', band, { width: 1 }), scale: 'b' }, { ...lineSeries('b + σ', band, { width: 1 }), scale: 'b' },
+    { ...lineSeries('b (Aki–Utsu, ±1σ Shi–Bolt band)', COLORS.pre, { width: 2 }), scale: 'b', points: { show: true, size: 5 },
+      value: (u, v) => (v === null ? '—' : num(v, 3)) }];
+  if (curve?.strain?.length) {
+    tables.push([curve.strain, curve.stress]);
+    uSeries.push({ ...lineSeries('σ(ε)', '#999', { width: 1 }), scale: 'sigma', value: (u, v) => (v === null ? '—' : num(v, 4)) });
+  }
+  const opts = {
+    height: 260,
+    legend: { live: false },
+    cursor: { points: { size: 6 } },
+    bands: [{ series: [2, 1], fill: band }],
+    scales: { x: { time: false }, b: {}, sigma: {} },
+    axes: [axis({ label: xLabel, values: linValues(3) }), axis({ scale: 'b', label: 'b', size: 50, values: linValues(2) }),
+      axis({ scale: 'sigma', side: 1, label: 'σ [E_b]', size: 60, grid: { show: false }, values: linValues(4) })],
+    series: uSeries,
+  };
+  mount(container, opts, uPlot.join(tables), rows.length);
+}
+
+// The stacked Omori–Utsu rates per main event against the delay τ, log-log, with the fitted
+// K/(τ + c)^p. series: [{label, color, bins: [{tau, rate}], fit: {K, p, c} | null}]
+export function drawOmori(container, { series, timeUnit = 'step' }) {
+  if (!uPlot) return plotUnavailable(container);
+  const shown = series.filter((s) => s.bins.some((b) => b.rate > 0));
+  if (!shown.length) {
+    emptyPlot(container, 'No sequences around large bursts to stack.');
+    return;
+  }
+  const tables = [];
+  const uSeries = [{ label: 'τ' }];
+  for (const s of shown) {
+    const bins = s.bins.filter((b) => b.rate > 0);
+    tables.push([bins.map((b) => b.tau), bins.map((b) => b.rate)]);
+    uSeries.push({ ...pointsSeries(s.label, s.color), value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    if (s.fit && Number.isFinite(s.fit.p)) {
+      const xs = bins.map((b) => b.tau);
+      tables.push([xs, xs.map((t) => s.fit.K / (t + s.fit.c) ** s.fit.p)]);
+      uSeries.push({ ...lineSeries(`${s.label}: p = ${num(s.fit.p, 3)} ± ${num(s.fit.p_err, 2)}`, s.color, { dash: s.dash, width: 1.5 }),
+        value: (u, v) => (v === null ? '—' : num(v, 3)) });
+    }
+  }
+  const opts = {
+    height: 300,
+    legend: { live: false },
+    cursor: { points: { size: 6 } },
+    scales: { x: { time: false, distr: 3, log: 10 }, y: { distr: 3, log: 10 } },
+    axes: [axis({ label: `τ [${timeLabel(timeUnit)}]`, values: logValues, space: 40 }),
+      axis({ label: 'rate per main event', values: logValues, size: 60, space: 30 })],
+    series: uSeries,
+  };
+  mount(container, opts, uPlot.join(tables), shown.reduce((n, s) => n + s.bins.length, 0));
+}
+
+// The failure forecast method: the inverse burst rate against x (left axis), and the failure
+// point forecast at each moment x_now (right axis, same unit as x) beside the actual one.
+// points: [{x, inverse_rate}]; forecasts: [{x_now, failure, naive}]; actual: number.
+export function drawInverseRate(container, { points: all, forecasts, actual, xLabel }) {
+  if (!uPlot) return plotUnavailable(container);
+  const points = all.filter((p) => p.inverse_rate > 0);  // a log axis: events at one instant have none
+  if (!points.length) {
+    emptyPlot(container, 'Too few bursts for an inverse rate.');
+    return;
+  }
+  const tables = [[points.map((p) => p.x), points.map((p) => p.inverse_rate)]];
+  const uSeries = [{ label: xLabel }, { ...pointsSeries('inverse rate (per burst)', COLORS.pre, 5), scale: 'inv',
+    value: (u, v) => (v === null ? '—' : num(v, 3)) }];
+  const made = forecasts.filter((f) => Number.isFinite(f.failure));
+  if (made.length) {
+    tables.push([made.map((f) => f.x_now), made.map((f) => f.failure)]);
+    uSeries.push({ ...pointsSeries('forecast failure point (FFM, α = 2)', COLORS.post, 4), scale: 'fc',
+      value: (u, v) => (v === null ? '—' : num(v, 4)) });
+  }
+  const naive = forecasts.filter((f) => Number.isFinite(f.naive));
+  if (naive.length) {
+    tables.push([naive.map((f) => f.x_now), naive.map((f) => f.naive)]);
+    uSeries.push({ ...pointsSeries('naive: vertex of a parabola through σ(ε)', '#2ca02c', 3), scale: 'fc',
+      value: (u, v) => (v === null ? '—' : num(v, 4)) });
+  }
+  if (Number.isFinite(actual)) {
+    const xs = points.map((p) => p.x);
+    tables.push([[Math.min(...xs), Math.max(...xs)], [actual, actual]]);
+    uSeries.push({ ...lineSeries('actual failure point', '#333', { dash: [6, 4], width: 1 }), scale: 'fc' });
+  }
+  const fcValues = [...made.map((f) => f.failure), ...naive.map((f) => f.naive)];
+  const lo = Number.isFinite(actual) ? actual * 0.5 : Math.min(...fcValues);
+  const hi = Number.isFinite(actual) ? actual * 1.5 : Math.max(...fcValues);
+  const opts = {
+    height: 300,
+    legend: { live: false },
+    cursor: { points: { size: 6 } },
+    scales: { x: { time: false }, inv: { distr: 3, log: 10 }, fc: { range: [Math.min(lo, hi), Math.max(lo, hi)] } },
+    axes: [axis({ label: xLabel, values: linValues(4) }), axis({ scale: 'inv', label: 'inverse rate', values: logValues, size: 60, space: 30 }),
+      axis({ scale: 'fc', side: 1, label: 'forecast failure point', size: 70, grid: { show: false }, values: linValues(4) })],
+    series: uSeries,
+  };
+  mount(container, opts, uPlot.join(tables), points.length + made.length);
+}

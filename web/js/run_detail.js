@@ -11,7 +11,9 @@ import {
 } from './model.js';
 import { mountCascade } from './cascade3d.js';
 import { downloadsPanel } from './downloads.js';
-import { COLORS, disposePlot, drawCurveWithBursts, drawDensity, drawScaling, emptyPlot, setStrainCursor } from './plots.js';
+import {
+  COLORS, disposePlot, drawBValues, drawCurveWithBursts, drawDensity, drawInverseRate, drawOmori, drawScaling, emptyPlot, setStrainCursor,
+} from './plots.js';
 import { poll } from './poller.js';
 import { jobProgress, stateBadge } from './progress.js';
 
@@ -89,6 +91,14 @@ export function mountRunDetail(view, { id, params }) {
     ...[['run', `runs/${id}`], ['curve', `runs/${id}/curve`], ['bursts', `runs/${id}/bursts${tcParam ? `?tc=${tcParam}` : ''}`],
       ['stats', `runs/${id}/stats${tcParam ? `?tc=${tcParam}` : ''}`]].flatMap(([t, href], i) => [i ? ' · ' : '', el('a', { href }, t)]));
 
+  // Before the failure (docs/model.md §8.7): b(ε) under σ(ε), the stacked Omori rates, the inverse rate with the forecasts.
+  const figB = figure('bvalue', 'Gutenberg–Richter b along the loading', 'Aki–Utsu b in windows of consecutive bursts above the completeness magnitude, ±1σ (Shi–Bolt); grey: σ(ε)');
+  const figOmori = figure('omori', 'Stacked Omori–Utsu rates', 'bursts per unit delay and main event after (aftershocks) and before (foreshocks) the large bursts, after as many random bursts (the control: what a changing background rate alone gives), and before the stress peak; lines: maximum-likelihood K/(τ + c)^p');
+  const figFfm = figure('ffm', 'Failure forecast method', 'inverse burst rate (left) and the failure point forecast from it at each moment (right, Voight’s α = 2: a line through the last inverse rates, extrapolated to zero)');
+  const precursorSummary = el('div', { class: 'fit-slot', id: 'precursor-summary' });
+  const precursorSection = el('section', { class: 'panel', id: 'precursors' }, el('h2', {}, 'Before the failure'),
+    precursorSummary, figB.node, el('div', { class: 'grid2' }, figOmori.node, figFfm.node));
+
   const cascadeSlot = el('div', { class: 'cascade', id: 'cascade' });
   const downloadsSlot = el('section', { class: 'panel', id: 'downloads' });
   let cascade = null;
@@ -105,6 +115,7 @@ export function mountRunDetail(view, { id, params }) {
       statsErrors,
       el('div', { class: 'grid2' }, ...fig3.map((f) => f.node))),
     el('section', { class: 'panel' }, fig4.node),
+    precursorSection,
     downloadsSlot,
   );
 
@@ -255,6 +266,43 @@ export function mountRunDetail(view, { id, params }) {
     }
   }
 
+  async function loadPrecursors() {
+    const plots = [figB.plot, figOmori.plot, figFfm.plot];
+    let a;
+    try {
+      a = await api.precursors(id, { tc: tcParam ? tcValue() : undefined });
+    } catch (e) {
+      precursorSummary.replaceChildren(errorBox(e, 'Precursors'));
+      for (const p of plots) emptyPlot(p, 'The precursor analysis could not be read.');
+      return;
+    }
+    const axis = a.forecast?.axis ?? 'time';
+    const unit = runFields.timeUnit(state.run ?? {});
+    const xLabel = axis === 'strain' ? 'strain ε' : `time [${unit === 'step' ? 'steps Δt' : unit}]`;
+    const run = a.b_windows?.runs?.[0];
+    const windows = (run?.windows ?? []).map((w) => ({ x: run.trend_axis === 'strain' ? w.strain_mean : w.t_mean, b: w.b, err: w.b_err }));
+    drawBValues(figB.plot, { windows, curve: run?.trend_axis === 'strain' ? curve : null, xLabel: run?.trend_axis === 'strain' ? 'strain ε' : xLabel });
+    const om = a.omori ?? {};
+    const kinds = [['aftershocks', 'after', COLORS.pre], ['aftershocks_control', 'after random bursts (control)', '#999999'],
+      ['foreshocks', 'before', COLORS.post], ['before_peak', 'before the peak', '#2ca02c']];
+    drawOmori(figOmori.plot, { timeUnit: unit, series: kinds.filter(([k]) => om[k]).map(([k, label, color]) => ({
+      label, color, bins: om[k].rate ?? [], fit: om[k].fit })) });
+    const fr = a.forecast?.runs?.[0];
+    drawInverseRate(figFfm.plot, { points: fr?.points ?? [], forecasts: fr?.forecasts ?? [], actual: fr?.actual, xLabel });
+    const c = a.completeness ?? {};
+    const b = (ph) => (a.b?.[ph] ? withError(a.b[ph].b, a.b[ph].b_err) : '—');
+    const p = (k) => (om[k]?.fit ? withError(om[k].fit.p, om[k].fit.p_err) : '—');
+    const close = a.forecast?.by_lead?.find((x) => x.forecasts > 0);
+    precursorSummary.replaceChildren(el('table', { class: 'fit-table' },
+      el('thead', {}, el('tr', {}, ...['Mc', 'b all', 'b pre', 'b post', 'Omori p (after)', 'p (before)', 'main events',
+        'FFM |error| (closest lead)'].map((h) => el('th', { class: 'num' }, h)))),
+      el('tbody', {}, el('tr', {}, el('td', { class: 'num', title: `maximum curvature ${num(c.mc_maxc, 3)} + ${num(c.correction, 2)}; GFT R = ${num(c.gft_r, 3)} %` }, num(c.mc, 3)),
+        el('td', { class: 'num' }, b('all')), el('td', { class: 'num' }, b('pre')), el('td', { class: 'num' }, b('post')),
+        el('td', { class: 'num' }, p('aftershocks')), el('td', { class: 'num' }, p('foreshocks')), el('td', { class: 'num' }, int(om.main_events)),
+        el('td', { class: 'num', title: close ? `lead ${close.lead_lo}–${close.lead_hi} of the failure point; naive ${pct(close.naive_abs_rel_error)}` : null },
+          close ? pct(close.ffm_abs_rel_error) : '—')))));
+  }
+
   async function cancel(job) {
     const wasActive = isActive();
     try {
@@ -283,7 +331,7 @@ export function mountRunDetail(view, { id, params }) {
       headerErr.replaceChildren();
     } catch (e) {
       headerErr.replaceChildren(errorBox(e, `Run ${id}`));
-      for (const p of [fig2.plot, fig4.plot, ...fig3.map((f) => f.plot)]) emptyPlot(p, 'The run could not be read.');
+      for (const p of [fig2.plot, fig4.plot, figB.plot, figOmori.plot, figFfm.plot, ...fig3.map((f) => f.plot)]) emptyPlot(p, 'The run could not be read.');
       return;
     }
     await refreshJob();
@@ -293,7 +341,7 @@ export function mountRunDetail(view, { id, params }) {
     cascade?.dispose();
     cascade = mountCascade(cascadeSlot, { runId: id, run: state.run, pageSize: params.get('events_page'), onProgress: (v) => setStrainCursor(fig2.plot, v) });
     downloadsSlot.replaceChildren(...downloadsPanel(id, state.run, { tc: tcParam ? tcValue() : undefined }));
-    await Promise.all([loadCurveAndBursts(), loadStats()]);
+    await Promise.all([loadCurveAndBursts().then(loadPrecursors), loadStats()]);
   }
 
   // While the run's job is active: its progress every 1.5 s, the curve so far every 6 s, and
@@ -313,7 +361,7 @@ export function mountRunDetail(view, { id, params }) {
     state.stopped = true;
     poller.stop();
     cascade?.dispose();
-    for (const p of [fig2.plot, fig4.plot, ...fig3.map((f) => f.plot)]) disposePlot(p);
+    for (const p of [fig2.plot, fig4.plot, figB.plot, figOmori.plot, figFfm.plot, ...fig3.map((f) => f.plot)]) disposePlot(p);
   };
 }
 
