@@ -249,11 +249,11 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
     if (axis == "strain" && !strains) throw std::invalid_argument("axis: strain needs every run to have strains and a peak");
     json fruns = json::array();
     struct LeadSample {
-        int64_t run;
         double lead, ffm, naive;   // relative; NaN when no forecast
     };
-    std::vector<LeadSample> samples;
-    for (const auto& r : runs) {
+    std::vector<std::vector<LeadSample>> samples(runs.size());
+    for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+        const auto& r = runs[ri];
         const auto& run = *r.bursts;
         if (run.bursts.empty()) continue;
         auto x_of = [&](const Burst& b) { return axis == "strain" ? b.strain : b.first_t; };
@@ -285,11 +285,22 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
             pj.push_back({{"x", p.x}, {"x_first", p.x_first}, {"x_last", p.x_last}, {"inverse_rate", p.inverse_rate},
                           {"inverse_energy_rate", number(p.inverse_energy_rate)}});
         json fj = json::array();
+        // The curve's rows of each fitted span: by bisection when the strain never steps back
+        // (a loading curve), else the whole curve is scanned.
+        const std::span<const CurveRow> curve(r.curve);
+        const bool sorted = std::is_sorted(curve.begin(), curve.end(),
+                                           [](const CurveRow& a, const CurveRow& b) { return a.strain < b.strain; });
+        auto rows_between = [&](double from, double to) {
+            if (!sorted) return curve;
+            auto lo = std::lower_bound(curve.begin(), curve.end(), from, [](const CurveRow& c, double v) { return c.strain < v; });
+            auto hi = std::upper_bound(lo, curve.end(), to, [](double v, const CurveRow& c) { return v < c.strain; });
+            return curve.subspan(static_cast<std::size_t>(lo - curve.begin()), static_cast<std::size_t>(hi - lo));
+        };
         for (std::size_t k = 0; k < replay.size(); ++k) {
             auto& f = replay[k];
-            if (axis == "strain" && !r.curve.empty()) {
+            if (axis == "strain" && !curve.empty()) {
                 const double from = points[k].x_first;  // the first point of this fit
-                f.naive = naive_peak_forecast(r.curve, from, f.x_now);
+                f.naive = naive_peak_forecast(rows_between(from, f.x_now), from, f.x_now);
                 if (f.naive) f.naive_error = *f.naive - actual;
             }
             const auto& fe = replay_energy[k];
@@ -303,8 +314,8 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
                           {"naive", maybe(f.naive)},
                           {"naive_error", maybe(f.naive_error)}});
             if (scale > 0)
-                samples.push_back({run.run_id, f.lead / scale, f.error ? *f.error / scale : NAN,
-                                   f.naive_error ? *f.naive_error / scale : NAN});
+                samples[ri].push_back({f.lead / scale, f.error ? *f.error / scale : NAN,
+                                       f.naive_error ? *f.naive_error / scale : NAN});
         }
         fruns.push_back({{"run", run.run_id}, {"actual", actual}, {"actual_source", source}, {"origin", origin},
                          {"points", pj}, {"forecasts", fj}});
@@ -316,10 +327,10 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
         const double lo = kLeadEdges[b], hi = kLeadEdges[b + 1];
         std::vector<double> ffm_runs, naive_runs;
         int64_t count = 0, ffm_made = 0, naive_made = 0;
-        for (const auto& r : runs) {
+        for (const auto& run_samples : samples) {
             std::vector<double> ffm, naive;
-            for (const auto& s : samples) {
-                if (s.run != r.bursts->run_id || s.lead < lo || s.lead >= hi) continue;
+            for (const auto& s : run_samples) {
+                if (s.lead < lo || s.lead >= hi) continue;
                 ++count;
                 if (std::isfinite(s.ffm)) ffm.push_back(std::abs(s.ffm)), ++ffm_made;
                 if (std::isfinite(s.naive)) naive.push_back(std::abs(s.naive)), ++naive_made;
