@@ -80,6 +80,7 @@ std::optional<OmoriFit> fit_omori(std::span<const OmoriSequence> sequences, doub
     r = nelder_mead(objective, r.x, opt);  // restart: guard against a collapsed simplex
     OmoriFit out;
     out.p = to_range(r.x[0], kPMin, kPMax);
+    out.p_at_bound = out.p - kPMin < 0.01 * (kPMax - kPMin) || kPMax - out.p < 0.01 * (kPMax - kPMin);
     const double lc = to_range(r.x[1], lc_lo, lc_hi);
     out.c = std::exp(lc);
     out.c_at_bound = lc - lc_lo < 0.01 * (lc_hi - lc_lo) || lc_hi - lc < 0.01 * (lc_hi - lc_lo);

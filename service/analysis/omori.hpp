@@ -22,14 +22,16 @@ double omori_integral(double T, double c, double p);
 /// The maximum-likelihood Omori–Utsu law of stacked sequences: ln L = Σ_i ln λ(τ_i) −
 /// Σ_j ∫_0^{T_j} λ, λ = K/(τ + c)^p, K per main event. K is profiled out (K = n / Σ_j I_j),
 /// (p, ln c) by Nelder–Mead, p ∈ [0.05, 5], c ∈ [c_min, c_max]; errors from the inverse of the
-/// observed information matrix in (K, p, c) (numerical second derivatives). A c at its bound is
-/// flagged (its error then means little). None with fewer than 10 events.
+/// observed information matrix in (K, p, c) (numerical second derivatives). A p or c at its
+/// bound is flagged (the value is then no estimate and its error means little). None with
+/// fewer than 10 events.
 struct OmoriFit {
     double K = 0, K_err = 0, p = 0, p_err = 0, c = 0, c_err = 0;
     int64_t events = 0, sequences = 0;
     double log_likelihood = 0;
     bool converged = false;
     bool c_at_bound = false;
+    bool p_at_bound = false;
 };
 std::optional<OmoriFit> fit_omori(std::span<const OmoriSequence> sequences, double c_min, double c_max);
 

@@ -70,7 +70,7 @@ json trend_json(const std::optional<BTrend>& t) {
 json fit_json(const std::optional<OmoriFit>& f) {
     if (!f) return nullptr;
     return {{"K", number(f->K)}, {"K_err", number(f->K_err)}, {"p", number(f->p)}, {"p_err", number(f->p_err)},
-            {"c", number(f->c)}, {"c_err", number(f->c_err)}, {"c_at_bound", f->c_at_bound}, {"events", f->events},
+            {"c", number(f->c)}, {"c_err", number(f->c_err)}, {"c_at_bound", f->c_at_bound}, {"p_at_bound", f->p_at_bound}, {"events", f->events},
             {"sequences", f->sequences}, {"log_likelihood", f->log_likelihood}, {"converged", f->converged}};
 }
 
@@ -363,6 +363,12 @@ std::string pm(const json& block, const char* value, const char* err, int precis
     if (block.is_null()) return "-";
     return fmt(block[value], precision) + " ± " + fmt(block[err], 2);
 }
+// An Omori parameter: "(at bound)" instead of an error when the fit ended at its bound.
+std::string fit_pm(const json& f, const char* value, const char* err, const char* bound) {
+    if (f.is_null()) return "-";
+    if (f.value(bound, false)) return fmt(f[value]) + " (at bound)";
+    return pm(f, value, err);
+}
 }  // namespace
 
 std::string precursors_text(const json& a) {
@@ -388,7 +394,8 @@ std::string precursors_text(const json& a) {
         const auto& f = om[k]["fit"];
         s << k << ": " << om[k]["sequences"] << " sequences";
         if (!f.is_null())
-            s << ", p = " << pm(f, "p", "p_err") << ", c = " << pm(f, "c", "c_err") << ", K = " << pm(f, "K", "K_err")
+            s << ", p = " << fit_pm(f, "p", "p_err", "p_at_bound") << ", c = " << fit_pm(f, "c", "c_err", "c_at_bound")
+              << ", K = " << pm(f, "K", "K_err")
               << " (" << f["events"] << " events)";
         s << "\n";
     }
@@ -421,7 +428,8 @@ std::string precursors_markdown(const json& a) {
         if (om[k].is_null()) continue;
         const auto& f = om[k]["fit"];
         s << "| " << k << " | " << om[k]["sequences"] << " | " << (f.is_null() ? "-" : fmt(f["events"])) << " | "
-          << pm(f, "p", "p_err") << " | " << pm(f, "c", "c_err") << " | " << pm(f, "K", "K_err") << " |\n";
+          << fit_pm(f, "p", "p_err", "p_at_bound") << " | " << fit_pm(f, "c", "c_err", "c_at_bound") << " | " << pm(f, "K", "K_err")
+          << " |\n";
     }
     s << "\n| lead (fraction of the failure point) | forecasts | FFM abs. rel. error | naive abs. rel. error |\n"
          "| --- | --- | --- | --- |\n";

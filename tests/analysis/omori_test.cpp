@@ -35,6 +35,7 @@ TEST_CASE("stacked sequences of different lengths give back p, c and K within th
     INFO("p " << f->p << " ± " << f->p_err << ", c " << f->c << " ± " << f->c_err << ", K " << f->K << " ± " << f->K_err);
     CHECK(f->converged);
     CHECK_FALSE(f->c_at_bound);
+    CHECK_FALSE(f->p_at_bound);
     CHECK(f->sequences == 300);
     CHECK(std::abs(f->p - p) < 3 * f->p_err);
     CHECK(std::abs(f->c - c) < 3 * f->c_err);
@@ -54,6 +55,21 @@ TEST_CASE("stacked sequences of different lengths give back p, c and K within th
         INFO("tau " << bin.tau << " rate " << bin.rate << " expected " << mean_rate);
         CHECK(std::abs(bin.rate - mean_rate) < 4 * bin.rate_err);
     }
+}
+
+TEST_CASE("a constant rate has no Omori decay: p ends at its lower bound and says so", "[analysis][omori]") {
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(0, 1000);
+    std::vector<OmoriSequence> flat(50);
+    for (auto& q : flat) {
+        q.window = 1000;
+        for (int k = 0; k < 40; ++k) q.tau.push_back(u(rng));
+    }
+    const auto f = fit_omori(flat, 0.01, 1000);
+    REQUIRE(f);
+    INFO("p " << f->p << " c " << f->c);
+    CHECK(f->p_at_bound);
+    CHECK(f->p < 0.1);
 }
 
 TEST_CASE("the Omori p error covers p at its nominal rate", "[analysis][omori]") {
