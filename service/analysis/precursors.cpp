@@ -27,7 +27,7 @@ void check_options(const PrecursorOptions& o) {
     if (!(o.magnitude_bin > 0) || o.magnitude_bin > 2) bad("magnitude-bin", "must be in (0, 2]");
     if (!std::isfinite(o.magnitude_offset)) bad("magnitude-offset", "must be finite");
     if (!std::isfinite(o.mc_correction)) bad("mc-correction", "must be finite");
-    if (o.b_window < 10) bad("b-window", "must be at least 10 bursts");
+    if (o.b_window && *o.b_window < 10) bad("b-window", "must be at least 10 bursts");
     if (o.b_step && *o.b_step < 1) bad("b-step", "must be at least 1");
     if (o.main_size && o.main_magnitude) bad("main-size", "give main-size or main-magnitude, not both");
     if (o.main_size && *o.main_size < 1) bad("main-size", "must be at least 1");
@@ -151,13 +151,16 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
                 {"post", post_m.empty() ? json(nullptr) : b_json(aki_utsu_b(post_m, mc, bin))}};
 
     // --- b in windows, per run, cut within each phase ----------------------------------------
-    const int64_t step = o.b_step.value_or(o.b_window);
     json bw = json::array();
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& run = *runs[i].bursts;
         json windows = json::array();
         std::vector<BWindow> pre_windows;
         bool has_strain = true;
+        int64_t complete = 0;
+        for (const auto& e : events[i]) complete += e.m >= mc - bin / 1000;
+        const int64_t window = o.b_window.value_or(std::clamp<int64_t>(complete / 4, 20, 100));
+        const int64_t step = o.b_step.value_or(window);
         auto cut = [&](std::optional<BurstPhase> phase) {
             std::vector<MagnitudeEvent> me;
             for (const auto& e : events[i])
@@ -165,7 +168,7 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
                     me.push_back({e.burst->first_t, e.burst->strain, e.m});
                     if (!std::isfinite(e.burst->strain)) has_strain = false;
                 }
-            auto ws = b_windows(me, mc, bin, o.b_window, step);
+            auto ws = b_windows(me, mc, bin, window, step);
             for (const auto& w : ws) windows.push_back(window_json(w, phase ? phase_name(*phase) : nullptr));
             return ws;
         };
@@ -176,12 +179,15 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
             pre_windows = cut(std::nullopt);
         }
         bw.push_back({{"run", run.run_id},
+                      {"window", window},
+                      {"step", step},
                       {"windows", windows},
                       {"trend", trend_json(b_trend(pre_windows, !has_strain))},
                       {"trend_axis", has_strain ? "strain" : "time"},
                       {"trend_phase", run.peak ? json("pre") : json("all")}});
     }
-    out["b_windows"] = {{"window", o.b_window}, {"step", step}, {"runs", bw}};
+    out["b_windows"] = {{"window", o.b_window ? json(*o.b_window) : json(nullptr)},
+                        {"step", o.b_step ? json(*o.b_step) : json(nullptr)}, {"runs", bw}};
 
     // --- Omori–Utsu sequences, stacked over main events and runs ------------------------------
     const double main_m = o.main_magnitude.value_or(mc + o.main_above_mc);

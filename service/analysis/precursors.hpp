@@ -18,8 +18,10 @@ struct PrecursorOptions {
     double magnitude_bin = 0.1;
     double mc_correction = 0.2;          ///< added to the maximum-curvature Mc
     std::optional<double> mc;            ///< a given completeness magnitude instead
-    int64_t b_window = 100;              ///< bursts (m ≥ Mc) per b window
-    std::optional<int64_t> b_step;       ///< window advance (default: b_window, disjoint)
+    /// Bursts (m ≥ Mc) per b window; default per run: a quarter of its bursts above Mc, within
+    /// [20, 100], so a small run still shows a trend and a large one keeps b errors ≈ 0.1 b.
+    std::optional<int64_t> b_window;
+    std::optional<int64_t> b_step;       ///< window advance (default: the window, disjoint)
     /// Main events of the Omori sequences: Δ ≥ main_size, or m ≥ main_magnitude; neither:
     /// m ≥ Mc + main_above_mc.
     std::optional<int64_t> main_size;

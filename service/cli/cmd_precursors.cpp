@@ -23,7 +23,7 @@ analysis::PrecursorOptions parse_options(const Args& args) {
     o.magnitude_bin = args.get_double("magnitude-bin", o.magnitude_bin, 1e-3, 2);
     o.mc_correction = args.get_double("mc-correction", o.mc_correction, -5, 5);
     o.mc = optional_double("mc", -100, 100);
-    o.b_window = args.get_int("b-window", o.b_window, 10, 10'000'000);
+    if (args.has("b-window")) o.b_window = args.get_int("b-window", 100, 10, 10'000'000);
     if (args.has("b-step")) o.b_step = args.get_int("b-step", 1, 1, 10'000'000);
     if (args.has("main-size")) o.main_size = args.get_int("main-size", 1, 1, std::numeric_limits<int64_t>::max());
     o.main_magnitude = optional_double("main-magnitude", -100, 100);
@@ -87,7 +87,7 @@ ROCKDEM_COMMAND({"precursors",
                   {"magnitude-bin", true, "magnitude bin (default 0.1)"},
                   {"mc", true, "completeness magnitude (default: maximum curvature + the correction)"},
                   {"mc-correction", true, "added to the maximum-curvature Mc (default 0.2)"},
-                  {"b-window", true, "bursts above Mc per b window (default 100)"},
+                  {"b-window", true, "bursts above Mc per b window (default: a quarter of a run's, within 20-100)"},
                   {"b-step", true, "bursts between window starts (default: the window, disjoint)"},
                   {"main-size", true, "main events of the Omori sequences: size >= S"},
                   {"main-magnitude", true, "main events: m >= M (default Mc + main-above-mc)"},

@@ -97,7 +97,7 @@ Reply Api::run_precursors(const std::string& id, const QueryParams& query) {
     o.magnitude_bin = q.number("magnitude_bin", 0.001, 2).value_or(o.magnitude_bin);
     o.mc = q.number("mc", -100, 100);
     o.mc_correction = q.number("mc_correction", -5, 5).value_or(o.mc_correction);
-    o.b_window = q.integer("b_window", o.b_window, 10, 10'000'000);
+    if (query.count("b_window")) o.b_window = q.integer("b_window", 100, 10, 10'000'000);
     if (query.count("b_step")) o.b_step = q.integer("b_step", 1, 1, 10'000'000);
     if (query.count("main_size")) o.main_size = q.integer("main_size", 1, 1, std::numeric_limits<int64_t>::max());
     o.main_magnitude = q.number("main_magnitude", -100, 100);

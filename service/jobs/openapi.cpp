@@ -174,7 +174,7 @@ json paths() {
                                         num("magnitude_bin", "magnitude bin (default 0.1)"),
                                         num("mc", "completeness magnitude (default: maximum curvature + mc_correction)"),
                                         num("mc_correction", "added to the maximum-curvature Mc (default 0.2)"),
-                                        integer("b_window", 10, "bursts above Mc per b window (default 100)"),
+                                        integer("b_window", 10, "bursts above Mc per b window (default: a quarter of the run's, within 20-100)"),
                                         integer("b_step", 1, "bursts between window starts (default: the window)"),
                                         integer("main_size", 1, "main events: size >= this"),
                                         num("main_magnitude", "main events: m >= this (default Mc + main_above_mc)"),

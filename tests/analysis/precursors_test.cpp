@@ -63,8 +63,11 @@ TEST_CASE("the precursors answer recovers b before and after the peak and foreca
         const auto& x = a["b"][phase];
         CHECK(std::abs(x["b"].get<double>() - b) < 3 * x["b_err"].get<double>());
     }
-    // Windows of 100 bursts, cut within each phase; b is flat before the peak.
+    // Windows of 100 bursts (a quarter of the run's ≈ 14 000 above Mc, capped), cut within each
+    // phase; b is flat before the peak.
     const auto& w = a["b_windows"]["runs"][0];
+    CHECK(w["window"] == 100);
+    CHECK(a["b_windows"]["window"].is_null());
     CHECK(w["windows"].size() > 80);
     CHECK(w["trend_axis"] == "strain");
     CHECK(std::abs(w["trend"]["slope"].get<double>()) < 3 * w["trend"]["slope_err"].get<double>());

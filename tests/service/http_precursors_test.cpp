@@ -41,6 +41,7 @@ TEST_CASE("GET precursors answers b and the failure forecast of an imported run 
     const auto& b = a["b"]["all"];
     CHECK(std::abs(b["b"].get<double>() - 1.3) < 3 * b["b_err"].get<double>());
     CHECK(a["b_windows"]["window"] == 200);
+    CHECK(a["b_windows"]["runs"][0]["window"] == 200);
     CHECK(a["forecast"]["fit_points"] == 8);
     CHECK(a["forecast"]["axis"] == "time");
     CHECK(a["forecast"]["runs"][0]["actual"].get<double>() == Approx(500));
