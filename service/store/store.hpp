@@ -18,6 +18,14 @@
 
 namespace rockdem::store {
 
+/// The job queue holds as many queued jobs as it was allowed: nothing was enqueued.
+struct QueueFull : std::runtime_error {
+    QueueFull(int64_t queued_, int64_t max_queued_)
+        : std::runtime_error(std::to_string(queued_) + " jobs are queued, the limit is " + std::to_string(max_queued_)),
+          queued(queued_), max_queued(max_queued_) {}
+    int64_t queued, max_queued;
+};
+
 struct OpenOptions {
     int busy_timeout_ms = 5000;     ///< how long a statement waits for another writer's lock
 };
@@ -87,8 +95,10 @@ public:
     /// otherwise.
     void resume_run(int64_t run_id);
     std::optional<RunRecord> get_run(int64_t run_id) const;
-    std::vector<RunRecord> list_runs(Page page = {}) const;
-    int64_t count_runs() const;
+    /// Newest first. Without `include_unstarted`, runs that were cancelled before they had a
+    /// sample (their job was cancelled while queued or preparing: no data at all) are left out.
+    std::vector<RunRecord> list_runs(Page page = {}, bool include_unstarted = true) const;
+    int64_t count_runs(bool include_unstarted = true) const;
 
     // --- break events --------------------------------------------------------------------
     /// Events with seq > after_seq in seq order, at most `limit` (negative = all).
@@ -127,8 +137,11 @@ public:
     /// 'queued', no sample yet, the configuration, `tc` (the configuration's analysis.tc) and
     /// this process's provenance; jobs.run_id points at it. With an idempotency key already
     /// used, returns that job unchanged and creates nothing.
+    /// With `max_queued`, a new job that would make more than that many jobs queued throws
+    /// QueueFull and writes nothing (a known idempotency key still returns its job).
     Enqueued enqueue_job(const std::string& config_json, double tc,
-                         const std::optional<std::string>& idempotency_key = std::nullopt);
+                         const std::optional<std::string>& idempotency_key = std::nullopt,
+                         std::optional<int64_t> max_queued = std::nullopt);
     /// Atomically takes the oldest queued job: state 'running', started_at, worker = this
     /// process, attempts + 1. nullopt when the queue is empty.
     std::optional<JobRecord> claim_job();
@@ -157,7 +170,11 @@ public:
     // --- ensembles (store_ensembles.cpp, store_collect.cpp) ----------------------------------
     /// A local ensemble: the ensemble, and for each member a queued job and its queued run
     /// (as enqueue_job), in one transaction. A known idempotency key returns that ensemble.
-    EnsembleCreated create_local_ensemble(const NewEnsemble& ensemble);
+    /// With `max_queued`, members that would make more than that many jobs queued throw
+    /// QueueFull and nothing is written.
+    EnsembleCreated create_local_ensemble(const NewEnsemble& ensemble, std::optional<int64_t> max_queued = std::nullopt);
+    /// Jobs in state 'queued'.
+    int64_t count_queued_jobs() const;
     /// A Slurm ensemble: the ensemble and its members (seed, store path), no jobs or runs yet.
     int64_t create_slurm_ensemble(const NewEnsemble& ensemble);
     /// The array job id sbatch answered.

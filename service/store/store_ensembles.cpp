@@ -95,7 +95,7 @@ std::optional<EnsembleRecord> select_ensemble(Db& db, int64_t id) {
 
 }  // namespace
 
-EnsembleCreated Store::create_local_ensemble(const NewEnsemble& e) {
+EnsembleCreated Store::create_local_ensemble(const NewEnsemble& e, std::optional<int64_t> max_queued) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("create_local_ensemble");
     check_new_ensemble(impl_->path, e);
@@ -106,6 +106,7 @@ EnsembleCreated Store::create_local_ensemble(const NewEnsemble& e) {
         s.bind(1, *e.idempotency_key);
         if (s.step()) return {*select_ensemble(db, s.int64(0)), false};
     }
+    check_queue_room(db, static_cast<int64_t>(e.members.size()), max_queued);
     const int64_t id = insert_ensemble(db, e);
     int64_t index = 0;
     for (const auto& m : e.members) {

@@ -34,6 +34,8 @@ int64_t insert_queued_run(Db& db, const std::string& config_json, double tc);
 /// Moves job `job_id`'s run, if it is still 'queued', to `status` (failed or cancelled) with
 /// `reason`: a job that ends before its run started takes its run with it (store_jobs.cpp).
 void settle_queued_run(Db& db, int64_t job_id, RunStatus status, const std::string& reason);
+/// Throws QueueFull when `adding` more queued jobs would pass `max_queued` (when given).
+void check_queue_room(Db& db, int64_t adding, std::optional<int64_t> max_queued);
 
 /// Runs recovery on a writer connection (recovery.cpp).
 RecoveryReport recover_dead_writers(Db& db);

@@ -52,7 +52,14 @@ void settle_queued_run(Db& db, int64_t job_id, RunStatus status, const std::stri
     s.bind(1, job_id).bind(2, name(status)).bind(3, reason).run();
 }
 
-Store::Enqueued Store::enqueue_job(const std::string& config_json, double tc, const std::optional<std::string>& key) {
+void check_queue_room(Db& db, int64_t adding, std::optional<int64_t> max_queued) {
+    if (!max_queued) return;
+    const int64_t queued = db.query_int("SELECT count(*) FROM jobs WHERE state = 'queued'", "counting queued jobs");
+    if (queued + adding > *max_queued) throw QueueFull(queued, *max_queued);
+}
+
+Store::Enqueued Store::enqueue_job(const std::string& config_json, double tc, const std::optional<std::string>& key,
+                                   std::optional<int64_t> max_queued) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("enqueue_job");
     Db& db = *impl_->db;
@@ -62,6 +69,7 @@ Store::Enqueued Store::enqueue_job(const std::string& config_json, double tc, co
         s.bind(1, *key);
         if (s.step()) return {*select_job(db, s.int64(0)), false};
     }
+    check_queue_room(db, 1, max_queued);
     // The job's run exists from now on, so the client gets its id with the 202.
     const int64_t run_id = insert_queued_run(db, config_json, tc);
     Stmt ins(db, "INSERT INTO jobs (state, config, idempotency_key, run_id) VALUES ('queued', ?1, ?2, ?3)");
@@ -187,6 +195,11 @@ std::vector<JobRecord> Store::list_jobs(Page page) const {
     std::vector<JobRecord> out;
     while (s.step()) out.push_back(read_job(s));
     return out;
+}
+
+int64_t Store::count_queued_jobs() const {
+    std::lock_guard lock(impl_->mutex);
+    return impl_->db->query_int("SELECT count(*) FROM jobs WHERE state = 'queued'", "counting queued jobs");
 }
 
 int64_t Store::count_jobs() const {

@@ -379,9 +379,15 @@ std::optional<RunRecord> Store::get_run(int64_t run_id) const {
     return read_run(s);
 }
 
-std::vector<RunRecord> Store::list_runs(Page page) const {
+namespace {
+/// The runs listed when unstarted cancelled ones are left out (list_runs).
+constexpr const char* kStartedOrNotCancelled = " WHERE NOT (status = 'cancelled' AND sample_id IS NULL AND kind = 'simulated')";
+}  // namespace
+
+std::vector<RunRecord> Store::list_runs(Page page, bool include_unstarted) const {
     std::lock_guard lock(impl_->mutex);
-    std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs ORDER BY id DESC LIMIT ?1 OFFSET ?2";
+    std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs" +
+                      (include_unstarted ? "" : kStartedOrNotCancelled) + " ORDER BY id DESC LIMIT ?1 OFFSET ?2";
     Stmt s(*impl_->db, sql.c_str());
     s.bind(1, page.limit).bind(2, page.offset);
     std::vector<RunRecord> out;
@@ -389,9 +395,10 @@ std::vector<RunRecord> Store::list_runs(Page page) const {
     return out;
 }
 
-int64_t Store::count_runs() const {
+int64_t Store::count_runs(bool include_unstarted) const {
     std::lock_guard lock(impl_->mutex);
-    return impl_->db->query_int("SELECT count(*) FROM runs", "counting runs");
+    const std::string sql = std::string("SELECT count(*) FROM runs") + (include_unstarted ? "" : kStartedOrNotCancelled);
+    return impl_->db->query_int(sql.c_str(), "counting runs");
 }
 
 std::vector<StoredBreak> Store::load_events(int64_t run_id, int64_t after_seq, int64_t limit) const {
