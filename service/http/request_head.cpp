@@ -115,6 +115,19 @@ void check_framing(RequestHead& h) {
         throw HeadError{400, "a request must not carry both Content-Length and Transfer-Encoding", "Transfer-Encoding"};
 }
 
+/// RFC 9112 §3.2: an HTTP/1.1 request has exactly one Host; a repeated Authorization (which
+/// token counts?), Idempotency-Key or Content-Type would mean what the first or the last says,
+/// depending on who reads it.
+void check_single_fields(const RequestHead& h) {
+    for (const char* name : {"Host", "Authorization", "Idempotency-Key", "Content-Type"}) {
+        std::size_t n = 0;
+        for (const auto& [k, v] : h.headers) n += iequals(k, name) ? 1 : 0;
+        if (n > 1) throw HeadError{400, std::string("more than one ") + name + " header", name};
+        if (n == 0 && h.version == "HTTP/1.1" && std::string_view(name) == "Host")
+            throw HeadError{400, "an HTTP/1.1 request needs a Host header", "Host"};
+    }
+}
+
 }  // namespace
 
 bool iequals(std::string_view a, std::string_view b) {
@@ -185,6 +198,9 @@ RequestHead parse_request_head(std::string_view head, const HeadLimits& limits) 
     for (std::size_t k = 1; k < lines.size(); ++k) {
         std::string_view l = lines[k];
         if (l.empty()) break;  // the blank line that ends the head
+        if (l.size() > limits.max_header_line)
+            throw HeadError{431, "a header line is longer than " + std::to_string(limits.max_header_line) + " bytes",
+                            "headers"};
         if (l.front() == ' ' || l.front() == '\t')
             throw HeadError{400, "folded header lines are not accepted", "headers"};
         auto colon = l.find(':');
@@ -202,6 +218,7 @@ RequestHead parse_request_head(std::string_view head, const HeadLimits& limits) 
     }
     check_target(h);
     check_framing(h);
+    check_single_fields(h);
     return h;
 }
 

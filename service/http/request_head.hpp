@@ -1,8 +1,10 @@
 #pragma once
 // The request head (request line and header fields) as the transport reads it before any
 // handler runs: parsed strictly, with the checks that must hold whatever the route — sizes,
-// UTF-8 in the target and in header values, no NUL or encoded separator in the path, and one
-// unambiguous body framing (Content-Length or chunked, never both).
+// UTF-8 in the target and in header values, no NUL or encoded separator in the path, one
+// unambiguous body framing (Content-Length or chunked, never both), one Host (required in
+// HTTP/1.1) and at most one of each header whose repetition is ambiguous (Authorization,
+// Idempotency-Key, Content-Type).
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -16,6 +18,7 @@ struct HeadLimits {
     std::size_t max_request_line = 8 * 1024;
     std::size_t max_head_bytes = 16 * 1024;  ///< request line + every header line
     std::size_t max_headers = 100;
+    std::size_t max_header_line = 8 * 1024;  ///< one header field line (httplib's own limit)
 };
 
 /// A head the transport refuses: the status to answer and what was wrong.

@@ -44,6 +44,7 @@ const char* reason_of(int status) {
     case 408: return "Request Timeout";
     case 413: return "Content Too Large";
     case 414: return "URI Too Long";
+    case 415: return "Unsupported Media Type";
     case 431: return "Request Header Fields Too Large";
     case 501: return "Not Implemented";
     case 503: return "Service Unavailable";
@@ -238,19 +239,25 @@ struct Transport::Impl {
         return out;
     }
 
-    /// Answers and closes without reading what the client still sends: the write side is shut
-    /// first and the rest drained briefly, so the client sees the answer rather than a reset.
+    /// Answers and closes without using what the client still sends. A lingering close, as
+    /// nginx does: the write side is shut first and the rest read and discarded until the
+    /// client closes, for at most kLingerTime in all, kLingerIdle without a byte and
+    /// kLingerBytes. A client that sends its whole body before reading (Python's urllib and
+    /// requests do) then reads the answer, instead of a reset that would discard it.
     /// The poller passes linger = false: it never waits on one client.
+    static constexpr auto kLingerTime = std::chrono::milliseconds(5000);
+    static constexpr auto kLingerIdle = std::chrono::milliseconds(1000);
+    static constexpr std::size_t kLingerBytes = std::size_t{256} << 20;
     void refuse(Connection& c, const EarlyAnswer& a, bool linger) {
         auto text = early_response(a);
         write_all(c.fd, text.data(), text.size(), std::chrono::milliseconds(linger ? 1000 : 0));
         if (!linger) return;
         ::shutdown(c.fd, SHUT_WR);
-        char sink[16384];
-        auto until = Clock::now() + std::chrono::milliseconds(1000);
+        char sink[65536];
+        const auto end = Clock::now() + kLingerTime;
         std::size_t drained = 0;
-        while (drained < (4u << 20)) {
-            ssize_t n = read_some(c.fd, sink, sizeof sink, until);
+        while (drained < kLingerBytes) {
+            ssize_t n = read_some(c.fd, sink, sizeof sink, std::min(end, Clock::now() + kLingerIdle));
             if (n <= 0) break;
             drained += static_cast<std::size_t>(n);
         }
