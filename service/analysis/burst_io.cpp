@@ -52,7 +52,15 @@ std::ostream& operator<<(std::ostream& os, Num n) {
 }  // namespace
 
 void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts) {
+    write_bursts_csv_header(os);
+    write_bursts_csv_rows(os, bursts);
+}
+
+void write_bursts_csv_header(std::ostream& os) {
     os << "index,first_t,last_t,size,energy,duration,wait_before,wait_after,x,y,z,strain,phase,rg,clusters\n";
+}
+
+void write_bursts_csv_rows(std::ostream& os, std::span<const Burst> bursts) {
     for (const auto& b : bursts) {
         os << b.index << ',' << Num{b.first_t} << ',' << Num{b.last_t} << ',' << b.size << ',' << Num{b.energy} << ','
            << Num{b.duration} << ',';

@@ -16,5 +16,8 @@ nlohmann::json bursts_to_json(std::span<const Burst> bursts);
 
 /// Header line plus one row per burst; numbers in their shortest round-trip form.
 void write_bursts_csv(std::ostream& os, std::span<const Burst> bursts);
+/// The two parts of write_bursts_csv, for a catalogue written piece by piece.
+void write_bursts_csv_header(std::ostream& os);
+void write_bursts_csv_rows(std::ostream& os, std::span<const Burst> bursts);
 
 }  // namespace rockdem::analysis

@@ -97,6 +97,10 @@ int run_serve(const Args& args) {
     api_options.limits.max_particles = args.get_int("max-particles", 200000, 20, 100000000);
     api_options.limits.allow_sample_files = false;
     queue_options.limits = api_options.limits;
+    api_options.max_queued_jobs = args.get_int("max-queued", 1000, 1, 10000000);
+    api_options.max_exports = static_cast<std::size_t>(args.get_int("max-exports", 2, 1, 1024));
+    api_options.max_heavy_reads = static_cast<std::size_t>(args.get_int("max-heavy-reads", 8, 1, 1024));
+    api_options.max_export_bytes = static_cast<std::uint64_t>(args.get_int("max-export-mb", 1024, 1, 1 << 24)) << 20;
     server.threads = static_cast<int>(args.get_int("threads", 16, 1, 1024));
     server.max_connections = static_cast<std::size_t>(args.get_int("max-connections", 2048, 16, 1000000));
     server.head_timeout = std::chrono::milliseconds(1000 * args.get_int("head-timeout", 10, 1, 3600));
@@ -162,7 +166,8 @@ ROCKDEM_COMMAND(Command{
     "the HTTP service with its job queue and the static page",
     "usage: rockdem serve [--db PATH] [--host 127.0.0.1] [--port 8080] [--workers N] [--token-file FILE]\n"
     "                     [--max-particles N] [--max-body BYTES] [--web DIR] [--threads N]\n"
-    "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]\n\n"
+    "                     [--head-timeout S] [--request-timeout S] [--max-connections N] [--sweep-interval S]\n"
+    "                     [--max-queued N] [--max-exports N] [--max-heavy-reads N] [--max-export-mb MB]\n\n"
     "Serves the HTTP API (docs/model.md §15; GET /openapi.json describes it) and the page at /,\n"
     "found beside the executable (../share/rockdem/web) unless --web names it. Jobs are stored in\n"
     "the `jobs` table and run by N worker threads. SIGTERM or SIGINT stop it: a running job writes\n"
@@ -184,6 +189,10 @@ ROCKDEM_COMMAND(Command{
      {"sweep-interval", true, "seconds between sweeps for jobs of dead processes and unrecorded ends (default 10)"},
      {"max-particles", true, "largest sample.particles a job may ask for (default 200000)"},
      {"max-body", true, "largest request body in bytes (default 1048576)"},
+     {"max-queued", true, "jobs that may wait in the queue; past it POST /jobs and /ensembles get 503 (default 1000)"},
+     {"max-exports", true, "ParaView exports (GET /runs/<id>/paraview) at once; more get 503 (default 2)"},
+     {"max-heavy-reads", true, "reads of events, bursts and statistics at once; more get 503 (default 8)"},
+     {"max-export-mb", true, "largest ParaView export's frames in MiB, checked before they are written (default 1024)"},
      {"web", true, "directory of the page (default $ROCKDEM_WEB_DIR, else ../share/rockdem/web beside the executable)"}},
     0,
     run_serve});

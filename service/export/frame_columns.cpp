@@ -84,6 +84,17 @@ void FrameColumns::finish() {
     finished_ = true;
 }
 
+std::uint64_t FrameColumns::frame_bytes(std::size_t k) const {
+    const Cut& cut = cuts_.at(k);
+    std::uint64_t bytes = 4096;  // the XML header, array tags and footer
+    for (std::size_t b : cut.bytes) bytes += b;
+    // Vertex cells: connectivity and offsets (each a number below `events` + 1 and a
+    // separator) and a type code with its separator, per event.
+    const std::uint64_t digits = std::to_string(cut.events + 1).size();
+    bytes += static_cast<std::uint64_t>(cut.events) * (2 * (digits + 1) + 2);
+    return bytes;
+}
+
 void FrameColumns::write_frame(std::size_t k, std::ostream& os) const {
     if (!finished_) throw std::logic_error("FrameColumns::write_frame before finish");
     const Cut& cut = cuts_.at(k);

@@ -51,6 +51,9 @@ public:
     int64_t frame_events(std::size_t k) const { return cuts_.at(k).events; }
     /// Frame k as a complete .vtu (after finish()).
     void write_frame(std::size_t k, std::ostream& os) const;
+    /// An upper estimate of write_frame(k)'s size in bytes (after finish()): its columns'
+    /// formatted bytes, its cells' text and the XML around them.
+    std::uint64_t frame_bytes(std::size_t k) const;
 
 private:
     static constexpr std::size_t kColumns = 9;  ///< points + 8 point-data arrays

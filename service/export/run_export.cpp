@@ -221,6 +221,16 @@ ExportSummary export_run_vtk(store::Store& store, int64_t run_id, const fs::path
         after = page.back().seq;
     }
     columns.finish();
+    if (options.max_frame_bytes > 0) {
+        std::uint64_t bytes = 0;
+        for (std::size_t k = 0; k < columns.frames(); ++k) bytes += columns.frame_bytes(k);
+        if (bytes > options.max_frame_bytes)
+            throw ExportBudgetError(std::to_string(options.frames) + " frames of this run's " +
+                                        std::to_string(columns.events()) + " break events would write about " +
+                                        std::to_string(bytes >> 20) + " MiB of frames, more than the " +
+                                        std::to_string(options.max_frame_bytes >> 20) + " MiB allowed; ask for fewer frames",
+                                    bytes);
+    }
     out.events = columns.events();
     out.broken_beams = fates.broken;
 

@@ -18,9 +18,20 @@ struct ExportInputError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
+/// The frames asked for would write more than ExportOptions::max_frame_bytes: nothing was
+/// written but the scratch columns. `frame_bytes` is the estimate.
+struct ExportBudgetError : ExportInputError {
+    ExportBudgetError(const std::string& what, std::uint64_t bytes) : ExportInputError(what), frame_bytes(bytes) {}
+    std::uint64_t frame_bytes;
+};
+
 struct ExportOptions {
     int frames = 50;                    ///< K ≥ 1 strain levels (at most kMaxFrames)
     int64_t page_events = 8192;         ///< events read from the store at a time
+    /// Bound on the frame files' total size, checked (from the formatted columns) before any
+    /// frame is written: each frame repeats the events before it, so K frames of E events
+    /// grow as K·E. 0 = no bound.
+    std::uint64_t max_frame_bytes = 0;
 };
 inline constexpr int kMaxFrames = 10000;  ///< frame names carry four digits
 

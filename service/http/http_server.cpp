@@ -1,11 +1,16 @@
 #include "http/http_server.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <stdexcept>
 #include <algorithm>
 #include <cctype>
 #include <regex>
+#include <set>
 
 #include <httplib.h>
 
@@ -47,14 +52,55 @@ std::string dump_safely(const nlohmann::json& j) {
 
 void send_problem(httplib::Response& res, const jobs::Problem& p) {
     res.status = p.status;
+    for (const auto& [k, v] : p.headers) res.set_header(k, v);
     res.set_content(dump_safely(jobs::problem_json(p)), kProblemType);
+}
+
+/// A failure that is no client's fault (a bug, the store failing): logged with the request and
+/// its cause; the answer says neither, since the cause may name paths on this machine.
+void send_internal_error(const httplib::Request& req, httplib::Response& res, const std::string& cause) {
+    std::cerr << ("rockdem serve: " + req.method + " " + req.path + " failed: " + cause + "\n");
+    send_problem(res, jobs::Problem(500, title_of(500), "the server failed to answer this request; its log says why"));
+}
+
+/// One piece of a streamed answer into httplib's sink. A failure half-way can no longer
+/// become a problem answer (the status is sent): it is logged and the connection dropped, so
+/// the client sees a truncated answer, never a complete-looking wrong one.
+bool write_piece(const std::function<bool(std::string&)>& stream, httplib::DataSink& sink, bool& more) {
+    std::string piece;
+    try {
+        more = stream(piece);
+    } catch (const std::exception& e) {
+        std::cerr << ("rockdem serve: a streamed answer failed half-way: " + std::string(e.what()) + "\n");
+        return false;
+    }
+    return piece.empty() || sink.write(piece.data(), piece.size());
 }
 
 void send(httplib::Response& res, const jobs::Reply& r) {
     res.status = r.status;
     for (const auto& [k, v] : r.headers) res.set_header(k, v);
-    if (!r.content_type.empty()) res.set_content(r.raw_body, r.content_type);
-    else res.set_content(dump_safely(r.body), "application/json");
+    if (r.stream) {
+        auto stream = r.stream;
+        if (r.stream_length) {
+            res.set_content_provider(static_cast<std::size_t>(*r.stream_length), r.content_type.c_str(),
+                                     [stream](std::size_t, std::size_t, httplib::DataSink& sink) {
+                                         bool more = true;
+                                         return write_piece(stream, sink, more);
+                                     });
+        } else {
+            res.set_chunked_content_provider(r.content_type.c_str(), [stream](std::size_t, httplib::DataSink& sink) {
+                bool more = true;
+                if (!write_piece(stream, sink, more)) return false;
+                if (!more) sink.done();
+                return true;
+            });
+        }
+    } else if (!r.content_type.empty()) {
+        res.set_content(r.raw_body, r.content_type);
+    } else {
+        res.set_content(dump_safely(r.body), "application/json");
+    }
 }
 
 /// Compares without an early exit, so the token cannot be guessed from response times.
@@ -107,6 +153,17 @@ bool mutating_method(const std::string& method) { return method != "GET" && meth
 
 /// httplib's router and response writer, fed one request at a time by the transport.
 struct Router : httplib::Server {
+    // httplib writes a content provider's answer only while its server "runs", which it tells
+    // by a valid listening socket; this one never listens (the transport owns the sockets), so
+    // it holds a descriptor of /dev/null instead, never used for anything else.
+    Router() { svr_sock_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC); }
+    ~Router() override {
+        socket_t fd = svr_sock_.exchange(INVALID_SOCKET);
+        if (fd != INVALID_SOCKET) ::close(fd);
+    }
+    Router(const Router&) = delete;
+    Router& operator=(const Router&) = delete;
+
     bool serve_one(httplib::Stream& strm, bool close_connection, bool& connection_closed) {
         return process_request(strm, close_connection, connection_closed, nullptr);
     }
@@ -137,8 +194,20 @@ struct HttpServer::Impl {
             throw jobs::Problem(401, title_of(401), kTokenDetail);
     }
 
-    /// Before the body is read: a mutating request without the token is refused unread.
+    /// Before the body is read: what no route could serve is refused unread (and the
+    /// connection closed), and so is a mutating request without the token.
     std::optional<EarlyAnswer> admit(const RequestHead& head) const {
+        // httplib answers a method it does not know itself, without reading the body, and
+        // would keep the connection open with those bytes still to come.
+        static const std::set<std::string> methods = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS", "PATCH", "TRACE", "CONNECT"};
+        if (!methods.count(head.method))
+            return EarlyAnswer{400, "the method " + head.method + " is not known here", "method", {}};
+        if (auto key = head.header("Idempotency-Key"); key && key->empty())
+            return EarlyAnswer{400, "the Idempotency-Key header is empty: send a key or no header", "Idempotency-Key", {}};
+        // httplib would parse a multipart body before any route could refuse its type.
+        if (auto type = head.header("Content-Type"); type && type->size() >= 10 && iequals(type->substr(0, 10), "multipart/"))
+            return EarlyAnswer{415, "multipart bodies are not accepted; send the route's own type (application/json, text/csv)",
+                               "Content-Type", {}};
         if (!options.token || !mutating_method(head.method)) return std::nullopt;
         if (bearer_matches(head.header("Authorization").value_or(""), *options.token)) return std::nullopt;
         return EarlyAnswer{401, kTokenDetail, "Authorization", {{"WWW-Authenticate", "Bearer realm=\"rockdem\""}}};
@@ -165,7 +234,7 @@ struct HttpServer::Impl {
                 if (p.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"rockdem\"");
                 send_problem(res, p);
             } catch (const std::exception& e) {
-                send_problem(res, jobs::Problem(500, title_of(500), e.what()));
+                send_internal_error(req, res, e.what());
             }
         };
     }
@@ -285,7 +354,7 @@ struct HttpServer::Impl {
             send_problem(res, jobs::Problem(res.status, title_of(res.status), detail));
             return httplib::Server::HandlerResponse::Handled;
         }));
-        server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        server.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
             std::string what = "unknown failure";
             try {
                 if (ep) std::rethrow_exception(ep);
@@ -293,7 +362,7 @@ struct HttpServer::Impl {
                 what = e.what();
             } catch (...) {
             }
-            send_problem(res, jobs::Problem(500, title_of(500), what));
+            send_internal_error(req, res, what);
         });
         server.set_logger([](const httplib::Request& req, const httplib::Response& res) {
             if (req.method == "GET" && res.status < 400) return;  // polling would flood the log

@@ -47,15 +47,6 @@ void check_idempotency_key(const std::string& key, std::size_t max_length) {
                                                      " printable ASCII characters without spaces"}});
 }
 
-/// A body to save, named for the browser's download.
-Reply download(std::string bytes, const std::string& content_type, const std::string& filename) {
-    Reply r;
-    r.content_type = content_type;
-    r.raw_body = std::move(bytes);
-    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + filename + "\"");
-    return r;
-}
-
 /// A fresh private directory under the system's temporary one, removed with its files when
 /// this goes out of scope (also when the export throws half-way).
 class ScratchDir {
@@ -77,6 +68,9 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+/// Events a streamed answer reads from the store at a time.
+constexpr int64_t kStreamPage = 1000;
 
 store::Page page_of(Query& q) {
     store::Page page;
@@ -114,6 +108,8 @@ Api::Api(std::filesystem::path db_path, JobQueue* queue, ApiOptions options)
       options_(options),
       readers_(db_path),
       bursts_(options.burst_cache_entries, options.burst_cache_bursts),
+      exports_("ParaView exports", options.max_exports),
+      heavy_reads_("reads of events, bursts and statistics", options.max_heavy_reads),
       writer_(store::Store::open(db_path)) {}
 
 Reply Api::health() {
@@ -165,7 +161,12 @@ Reply Api::submit_job(const std::string& body, const std::optional<std::string>&
     } catch (const config::ValidationError& e) {
         throw unprocessable("the run configuration has invalid fields", e.errors);
     }
-    auto enqueued = writer_.enqueue_job(canonical, tc, key);
+    store::Store::Enqueued enqueued;
+    try {
+        enqueued = writer_.enqueue_job(canonical, tc, key, options_.max_queued_jobs);
+    } catch (const store::QueueFull& e) {
+        throw queue_full(std::string("the job queue is full (") + e.what() + ")");
+    }
     if (!enqueued.created && enqueued.job.config_json != canonical)
         throw unprocessable("the Idempotency-Key was already used with another configuration",
                             {{"Idempotency-Key", "already used for job " + std::to_string(enqueued.job.id) +
@@ -258,8 +259,10 @@ Reply Api::list_runs(const QueryParams& query) {
     q.finish();
     auto reader = readers_.acquire();
     nlohmann::json runs = nlohmann::json::array();
-    for (const auto& r : reader->list_runs(page)) runs.push_back(run_summary(*reader, r));
-    return json_reply(200, {{"runs", runs}, {"total", reader->count_runs()}, {"limit", page.limit}, {"offset", page.offset}});
+    // Runs cancelled before they started (a job cancelled while queued) hold nothing to show;
+    // GET /runs/<id> still answers them, so the id a 202 gave stays valid.
+    for (const auto& r : reader->list_runs(page, false)) runs.push_back(run_summary(*reader, r));
+    return json_reply(200, {{"runs", runs}, {"total", reader->count_runs(false)}, {"limit", page.limit}, {"offset", page.offset}});
 }
 
 Reply Api::get_run(const std::string& id, const QueryParams& query) {
@@ -282,15 +285,47 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
     int64_t after = q.integer("after", 0, 0, std::numeric_limits<int64_t>::max());
     int64_t limit = q.integer("limit", 1000, 1, kMaxEventsPage);
     q.finish();
-    auto reader = readers_.acquire();
-    auto run = find_run(*reader, id);
-    auto events = reader->load_events(run.id, after, limit);
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& e : events) list.push_back(event_json(e));
-    nlohmann::json next = events.size() == static_cast<std::size_t>(limit) ? nlohmann::json(events.back().seq)
-                                                                             : nlohmann::json(nullptr);
-    return json_reply(200, {{"run_id", run.id}, {"after", after}, {"limit", limit}, {"events", list}, {"next_after", next},
-                            {"total", reader->count_events(run.id)}});
+    auto permit = heavy_reads_.acquire();
+    auto reader = std::make_shared<ReaderPool::Lease>(readers_.acquire());
+    auto run = find_run(**reader, id);
+    const int64_t total = (*reader)->count_events(run.id);
+    // Written page by page as read from the store, in the key order of the JSON object
+    // {"after", "events", "limit", "next_after", "run_id", "total"}: memory is one page,
+    // whatever the limit.
+    struct Cursor {
+        int64_t after, left, given = 0, last_seq = 0;
+        bool begun = false;
+        WorkSlots::Permit permit;  ///< released with the reader once the last piece is made
+        std::shared_ptr<ReaderPool::Lease> reader;
+    };
+    auto cursor = std::make_shared<Cursor>(Cursor{after, limit, 0, 0, false, std::move(permit), reader});
+    Reply r;
+    r.content_type = "application/json";
+    r.stream = [cursor, run_id = run.id, limit, total](std::string& out) {
+        Cursor& c = *cursor;
+        auto& reader = c.reader;
+        if (!c.begun) {
+            out += "{\"after\":" + std::to_string(c.after) + ",\"events\":[";
+            c.begun = true;
+        }
+        if (c.left > 0) {
+            auto page = (*reader)->load_events(run_id, c.last_seq > 0 ? c.last_seq : c.after, std::min(c.left, kStreamPage));
+            for (const auto& e : page) {
+                if (c.given++ > 0) out += ',';
+                out += event_json(e).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+                c.last_seq = e.seq;
+            }
+            c.left = page.size() < static_cast<std::size_t>(std::min(c.left, kStreamPage)) ? 0 : c.left - static_cast<int64_t>(page.size());
+            if (c.left > 0) return true;
+        }
+        const std::string next = c.given == limit ? std::to_string(c.last_seq) : "null";
+        out += "],\"limit\":" + std::to_string(limit) + ",\"next_after\":" + next + ",\"run_id\":" +
+               std::to_string(run_id) + ",\"total\":" + std::to_string(total) + "}";
+        c.reader.reset();
+        c.permit.reset();
+        return false;
+    };
+    return r;
 }
 
 Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
@@ -307,47 +342,117 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
     auto limit = q.integer("limit", std::numeric_limits<int64_t>::max(), 1, std::numeric_limits<int64_t>::max());
     auto offset = q.integer("offset", 0, 0, std::numeric_limits<int64_t>::max());
     q.finish();
+    auto permit = heavy_reads_.acquire();
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
     double tc = tc_arg.value_or(run.tc);
-    auto all = bursts_for(*reader, run, tc, options);
-    std::vector<analysis::Burst> selected;
-    for (const auto& b : all->bursts) {
-        if (b.size < min_size) continue;
-        if (phase != "all" && (!b.phase || analysis::phase_name(*b.phase) != phase)) continue;
-        selected.push_back(b);
-    }
-    int64_t total = static_cast<int64_t>(selected.size());
-    auto first = std::min<int64_t>(offset, total);
-    auto last = first + std::min<int64_t>(limit, total - first);
-    std::span<const analysis::Burst> page(selected.data() + first, static_cast<std::size_t>(last - first));
+    std::shared_ptr<const analysis::RunBursts> all = bursts_for(*reader, run, tc, options);
+    auto selected = [min_size, phase](const analysis::Burst& b) {
+        return b.size >= min_size && (phase == "all" || (b.phase && analysis::phase_name(*b.phase) == phase));
+    };
+    int64_t total = 0;
+    for (const auto& b : all->bursts) total += selected(b) ? 1 : 0;
+    const int64_t first = std::min<int64_t>(offset, total);
+    const int64_t count = std::min<int64_t>(limit, total - first);
+    // The page is written as it is formatted, a block of bursts at a time (the catalogue itself
+    // is shared with the cache): memory is one block, whatever the page's size.
+    struct Cursor {
+        std::size_t at = 0;     ///< next burst of the catalogue to look at
+        int64_t skipped = 0;    ///< selected bursts passed over (the offset)
+        int64_t given = 0;      ///< selected bursts written
+        bool begun = false;
+        WorkSlots::Permit permit;  ///< released once the last piece is made
+    };
+    auto cursor = std::make_shared<Cursor>();
+    cursor->permit = std::move(permit);
+    // The next block of the page (empty when it is complete).
+    auto next_block = [all, selected, cursor, first, count] {
+        std::vector<analysis::Burst> block;
+        Cursor& c = *cursor;
+        while (c.at < all->bursts.size() && c.given < count && block.size() < 2000) {
+            const auto& b = all->bursts[c.at++];
+            if (!selected(b)) continue;
+            if (c.skipped < first) {
+                ++c.skipped;
+                continue;
+            }
+            block.push_back(b);
+            ++c.given;
+        }
+        return block;
+    };
+    Reply r;
     if (format == "csv") {
         // The same columns as `rockdem bursts --format csv`; the JSON answer's envelope fields
         // (tc, total) travel as headers.
-        std::ostringstream csv;
-        analysis::write_bursts_csv(csv, page);
-        Reply r = download(csv.str(), "text/csv; charset=utf-8", "run-" + std::to_string(run.id) + "-bursts.csv");
+        r.content_type = "text/csv; charset=utf-8";
+        r.headers.emplace_back("Content-Disposition", "attachment; filename=\"run-" + std::to_string(run.id) + "-bursts.csv\"");
         r.headers.emplace_back("X-Total-Count", std::to_string(total));
+        r.stream = [cursor, next_block](std::string& out) {
+            std::ostringstream csv;
+            if (!cursor->begun) {
+                analysis::write_bursts_csv_header(csv);
+                cursor->begun = true;
+            }
+            auto block = next_block();
+            analysis::write_bursts_csv_rows(csv, block);
+            out += csv.str();
+            if (block.empty()) cursor->permit.reset();
+            return !block.empty();
+        };
         return r;
     }
+    // The key order of the JSON object nlohmann would write: bursts first, the envelope after.
     auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-    return json_reply(200, {{"run_id", run.id}, {"tc", tc}, {"rc", or_null(options.rc)}, {"link", or_null(options.link)},
-                            {"phase", phase}, {"min_size", min_size},
-                            {"offset", offset}, {"total", total}, {"bursts", analysis::bursts_to_json(page)}});
+    nlohmann::json tail = {{"link", or_null(options.link)}, {"min_size", min_size}, {"offset", offset}, {"phase", phase},
+                           {"rc", or_null(options.rc)}, {"run_id", run.id}, {"tc", tc}, {"total", total}};
+    std::string envelope = tail.dump();  // {"link":…,"total":N}
+    r.content_type = "application/json";
+    r.stream = [cursor, next_block, envelope](std::string& out) {
+        if (!cursor->begun) {
+            out += "{\"bursts\":[";
+            cursor->begun = true;
+        }
+        const bool first_block = cursor->given == 0;
+        auto block = next_block();
+        for (std::size_t k = 0; k < block.size(); ++k) {
+            if (!(first_block && k == 0)) out += ',';
+            out += analysis::burst_to_json(block[k]).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        }
+        if (!block.empty()) return true;
+        out += "],";
+        out.append(envelope, 1, std::string::npos);  // the envelope's fields after its '{'
+        cursor->permit.reset();
+        return false;
+    };
+    return r;
 }
 
 Reply Api::run_paraview(const std::string& id, const QueryParams& query) {
     Query q(query, {"frames"});
-    // Fewer frames than the CLI's default: each frame repeats the events before it, and the
-    // archive is built in memory.
-    const int frames = static_cast<int>(q.integer("frames", 20, 1, exporter::kMaxFrames));
+    // Fewer frames than the CLI's default: each frame repeats the events before it.
+    constexpr int64_t kDefaultFrames = 20;
+    const int64_t asked = q.integer("frames", kDefaultFrames, 1, exporter::kMaxFrames);
     q.finish();
+    auto permit = exports_.acquire();
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
-    ScratchDir dir;
+    // A frame is a strain level with the events up to it: more frames than events only repeat
+    // frames, so the count is bounded by the events (the default shrinks to fit).
+    const int64_t fill = std::max<int64_t>(1, reader->count_events(run.id));
+    if (query.count("frames") && asked > fill)
+        throw unprocessable("frames: run " + id + " has " + std::to_string(fill) + " break events, so at most " +
+                                std::to_string(fill) + " frames",
+                            {{"frames", "at most " + std::to_string(fill) + " for this run (its break events), got " +
+                                            std::to_string(asked)}});
+    const int frames = static_cast<int>(std::min(asked, fill));
+    auto dir = std::make_shared<ScratchDir>();
     exporter::ExportSummary summary;
     try {
-        summary = exporter::export_run_vtk(*reader, run.id, dir.path(), {.frames = frames});
+        summary = exporter::export_run_vtk(*reader, run.id, dir->path(),
+                                           {.frames = frames, .max_frame_bytes = options_.max_export_bytes});
+    } catch (const exporter::ExportBudgetError& e) {
+        throw unprocessable(std::string("run ") + id + ": " + e.what(), {{"frames", e.what()}});
     } catch (const exporter::ExportInputError& e) {
         throw unprocessable(std::string("run ") + id + " has no ParaView export: " + e.what(), {{"run", e.what()}});
     }
@@ -355,7 +460,29 @@ Reply Api::run_paraview(const std::string& id, const QueryParams& query) {
     std::vector<TarMember> members;
     for (const auto& f : summary.files) members.push_back({folder + "/" + f.filename().string(), f});
     const auto now = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    return download(tar_archive(members, static_cast<long long>(now)), "application/x-tar", folder + ".tar");
+    // The archive is read from the scratch files as it is sent; they (and the export's slot)
+    // go when the answer is done.
+    struct Archive {
+        TarStream tar;
+        std::shared_ptr<ScratchDir> dir;
+        WorkSlots::Permit permit;
+    };
+    auto archive = std::make_shared<Archive>(
+        Archive{TarStream(std::move(members), static_cast<long long>(now)), std::move(dir), std::move(permit)});
+    Reply r;
+    r.content_type = "application/x-tar";
+    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + folder + ".tar\"");
+    r.stream_length = archive->tar.size();
+    r.stream = [archive](std::string& out) {
+        const bool more = archive->tar.next(out);
+        if (!more) {
+            // Every file's bytes are in `out`: the scratch files and the slot can go now.
+            archive->dir.reset();
+            archive->permit.reset();
+        }
+        return more;
+    };
+    return r;
 }
 
 Reply Api::import_run(const std::string& body, const QueryParams& query) {

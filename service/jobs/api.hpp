@@ -4,6 +4,7 @@
 // sees the transport; service/http maps httplib requests onto it.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 #include "jobs/job_queue.hpp"
 #include "jobs/query.hpp"
 #include "jobs/reader_pool.hpp"
+#include "jobs/work_slots.hpp"
 #include "store/store.hpp"
 
 namespace rockdem::jobs {
@@ -29,6 +31,13 @@ struct Reply {
     /// type when set, and `body` is ignored.
     std::string content_type;
     std::string raw_body;
+    /// A large answer written as it is produced, never held whole (with `content_type`): each
+    /// call appends the next piece to `out` and returns false after the last one. What it
+    /// needs (a store connection, a work slot, scratch files) lives in its captures and is
+    /// released when the answer is done. Sent with `stream_length` as Content-Length when the
+    /// size is known in advance, else chunked.
+    std::function<bool(std::string& out)> stream;
+    std::optional<std::uint64_t> stream_length;
 };
 
 struct ApiOptions {
@@ -41,6 +50,16 @@ struct ApiOptions {
     /// In-memory burst catalogues computed for reads (burst_cache.hpp): catalogues and bursts.
     std::size_t burst_cache_entries = 32;
     std::size_t burst_cache_bursts = 2'000'000;
+    /// Jobs that may wait in the queue; past it POST /jobs and /ensembles get 503 + Retry-After.
+    int64_t max_queued_jobs = 1000;
+    /// ParaView exports that may run at once (each writes its frames to scratch files and
+    /// streams them); more get 503 + Retry-After.
+    std::size_t max_exports = 2;
+    /// Reads that compute or stream much (events, bursts, stats, scaling, ensemble stats) at
+    /// once; more get 503 + Retry-After.
+    std::size_t max_heavy_reads = 8;
+    /// Largest ParaView export, in bytes of frames (checked before they are written).
+    std::uint64_t max_export_bytes = std::uint64_t{1} << 30;
 };
 
 class Api {
@@ -90,6 +109,8 @@ private:
     ApiOptions options_;
     ReaderPool readers_;
     BurstCache bursts_;
+    WorkSlots exports_;
+    WorkSlots heavy_reads_;
     /// The one writable connection of the request side (enqueue, cancel, import). Reads never use it.
     store::Store writer_;
 };

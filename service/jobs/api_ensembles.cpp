@@ -98,7 +98,13 @@ Reply Api::submit_ensemble(const std::string& body, const std::optional<std::str
     e.tc = plan.tc;
     e.idempotency_key = key;
     for (std::size_t k = 0; k < seeds.size(); ++k) e.members.push_back({seeds[k], plan.member_configs[k], {}});
-    auto created = writer_.create_local_ensemble(e);
+    store::EnsembleCreated created;
+    try {
+        created = writer_.create_local_ensemble(e, options_.max_queued_jobs);
+    } catch (const store::QueueFull& full) {
+        throw queue_full("the job queue has no room for " + std::to_string(e.members.size()) + " members (" +
+                         full.what() + ")");
+    }
     if (!created.created) {
         // Idempotent only for the same request.
         nlohmann::json seeds_json = seeds;
@@ -140,6 +146,7 @@ Reply Api::ensemble_stats(const std::string& id, const QueryParams& query) {
     auto tc = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     q.finish();
+    auto permit = heavy_reads_.acquire();
     auto reader = readers_.acquire();
     auto e = reader->get_ensemble(ensemble_id(id));
     if (!e) throw not_found("ensemble", id);

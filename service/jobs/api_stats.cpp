@@ -19,6 +19,7 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
     auto clamped = q.choice("clamped", "include", {"include", "exclude"});
     q.finish();
+    auto permit = heavy_reads_.acquire();
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
     double tc = tc_arg.value_or(run.tc);
@@ -69,6 +70,7 @@ Reply Api::scaling(const QueryParams& query) {
     analysis::CollapseOptions options;
     options.bootstrap = bootstrap;
     if (xmin) options.xmin = *xmin;
+    auto permit = heavy_reads_.acquire();
     auto reader = readers_.acquire();
     try {
         Reply r;

@@ -71,10 +71,16 @@ std::vector<store::ImportedEvent> parse_catalogue_csv(const std::string& text) {
         for (std::size_t k = 0; k < 5; ++k) {
             if (!parse_number(cells[k], v[k])) {
                 errors.push_back({field, std::string("column ") + kColumns[k] + " is not a finite number: '" +
-                                             std::string(cells[k]) + "'"});
+                                             excerpt(std::string(cells[k])) + "'"});
                 ok = false;
                 break;
             }
+        }
+        // The store's own rule (a break's energy is never negative), checked here where the
+        // line is known, so the caller gets a 422 naming it instead of a store failure.
+        if (ok && v[4] < 0) {
+            errors.push_back({field, "column energy must be >= 0, got '" + excerpt(std::string(cells[4])) + "'"});
+            ok = false;
         }
         if (ok) rows.push_back({v[0], v[1], v[2], v[3], v[4]});
     }

@@ -1,10 +1,12 @@
 #include "jobs/ensemble.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
 
 #include "analysis/run_projection.hpp"
+#include "jobs/problem.hpp"
 
 namespace rockdem::jobs {
 
@@ -12,29 +14,38 @@ namespace {
 
 constexpr int64_t kMaxSeed = int64_t{1} << 53;  // the configuration's bound on `seed`
 
+/// How a seed list is quoted in a message: its start only (a list may be a megabyte long).
+std::string quoted(const std::string& whole) { return "'" + excerpt(whole) + "'"; }
+
 int64_t parse_seed_number(const std::string& text, const std::string& whole) {
     if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 16)
-        throw std::invalid_argument("'" + whole + "': '" + text + "' is not a seed (an integer >= 0)");
+        throw std::invalid_argument(quoted(whole) + ": '" + excerpt(text) + "' is not a seed (an integer >= 0)");
     int64_t v = std::stoll(text);
-    if (v > kMaxSeed) throw std::invalid_argument("'" + whole + "': seed " + text + " is above 2^53");
+    if (v > kMaxSeed) throw std::invalid_argument(quoted(whole) + ": seed " + text + " is above 2^53");
     return v;
+}
+
+std::invalid_argument too_many(std::size_t at_least, const std::string& whole) {
+    return std::invalid_argument(quoted(whole) + " gives " + (at_least > kMaxEnsembleMembers ? "more than " : "") +
+                                 std::to_string(std::min(at_least, kMaxEnsembleMembers)) + " seeds; at most " +
+                                 std::to_string(kMaxEnsembleMembers) + " members per ensemble");
 }
 
 std::vector<int64_t> checked_seeds(std::vector<int64_t> seeds, const std::string& whole) {
     if (seeds.empty()) throw std::invalid_argument("no seeds given (e.g. 1-10 or 1,2,5)");
-    if (seeds.size() > kMaxEnsembleMembers)
-        throw std::invalid_argument("'" + whole + "' gives " + std::to_string(seeds.size()) + " seeds; at most " +
-                                    std::to_string(kMaxEnsembleMembers) + " members per ensemble");
+    if (seeds.size() > kMaxEnsembleMembers) throw too_many(seeds.size(), whole);
     std::set<int64_t> seen;
     for (int64_t s : seeds)
         if (!seen.insert(s).second)
-            throw std::invalid_argument("'" + whole + "': seed " + std::to_string(s) + " appears twice");
+            throw std::invalid_argument(quoted(whole) + ": seed " + std::to_string(s) + " appears twice");
     return seeds;
 }
 
 }  // namespace
 
 std::vector<int64_t> parse_seeds(const std::string& text) {
+    // Each part is counted before it is expanded, so a list of many ranges stops at the bound
+    // instead of expanding them all first.
     std::vector<int64_t> out;
     std::size_t start = 0;
     while (start <= text.size()) {
@@ -42,14 +53,14 @@ std::vector<int64_t> parse_seeds(const std::string& text) {
         std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
         std::size_t dash = part.find('-');
         if (dash == std::string::npos) {
+            if (out.size() + 1 > kMaxEnsembleMembers) throw too_many(out.size() + 1, text);
             out.push_back(parse_seed_number(part, text));
         } else {
             int64_t lo = parse_seed_number(part.substr(0, dash), text);
             int64_t hi = parse_seed_number(part.substr(dash + 1), text);
-            if (hi < lo) throw std::invalid_argument("'" + text + "': the range " + part + " runs backwards");
-            if (hi - lo >= static_cast<int64_t>(kMaxEnsembleMembers))
-                throw std::invalid_argument("'" + text + "': the range " + part + " has more than " +
-                                            std::to_string(kMaxEnsembleMembers) + " seeds");
+            if (hi < lo) throw std::invalid_argument(quoted(text) + ": the range " + excerpt(part) + " runs backwards");
+            const auto count = static_cast<uint64_t>(hi - lo) + 1;
+            if (count > kMaxEnsembleMembers - out.size()) throw too_many(out.size() + count, text);
             for (int64_t s = lo; s <= hi; ++s) out.push_back(s);
         }
         if (comma == std::string::npos) break;
@@ -61,10 +72,11 @@ std::vector<int64_t> parse_seeds(const std::string& text) {
 std::vector<int64_t> parse_seeds(const nlohmann::json& value) {
     if (value.is_string()) return parse_seeds(value.get<std::string>());
     if (!value.is_array()) throw std::invalid_argument("must be a list of integers or a text like \"1-10\"");
+    if (value.size() > kMaxEnsembleMembers) throw too_many(value.size(), "[" + std::to_string(value.size()) + " seeds]");
     std::vector<int64_t> out;
     for (const auto& v : value) {
         if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > kMaxSeed)
-            throw std::invalid_argument("every seed must be an integer from 0 to 2^53, got " + v.dump());
+            throw std::invalid_argument("every seed must be an integer from 0 to 2^53, got " + excerpt(v.dump()));
         out.push_back(v.get<int64_t>());
     }
     return checked_seeds(std::move(out), value.dump());

@@ -18,10 +18,29 @@ struct Problem : std::runtime_error {
     int status;
     std::string title;
     std::vector<config::FieldError> errors;
+    /// Headers the answer carries besides the problem (Retry-After with a 429 or 503).
+    std::vector<std::pair<std::string, std::string>> headers;
 };
 
-/// {"type", "title", "status", "detail", "errors": [{"field", "message"}]}.
+/// Most field errors an answer lists; the rest are counted in one last entry, so a body of
+/// 90 000 unknown keys answers a few kilobytes, not megabytes.
+inline constexpr std::size_t kMaxListedErrors = 50;
+/// Longest detail or error message an answer carries; longer ones (a value echoed from the
+/// request) are cut, marked with "…".
+inline constexpr std::size_t kMaxMessageBytes = 512;
+
+/// {"type", "title", "status", "detail", "errors": [{"field", "message"}]}, bounded as above.
 nlohmann::json problem_json(const Problem& p);
+
+/// `text` cut to at most `max_bytes` (on a UTF-8 character boundary), "…" marking a cut: how a
+/// value from the request is quoted in a message.
+std::string excerpt(const std::string& text, std::size_t max_bytes = 40);
+
+/// 503 for a job queue without room (`detail` says how full); Retry-After: 60, since jobs
+/// take minutes.
+Problem queue_full(const std::string& detail);
+/// 503 saying that `what` is at its limit of `limit` at once; Retry-After: `retry_seconds`.
+Problem busy(const std::string& what, std::size_t limit, int retry_seconds = 1);
 
 /// 404 naming the kind of thing and the id asked for.
 Problem not_found(const std::string& what, const std::string& id);

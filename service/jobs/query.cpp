@@ -2,10 +2,22 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "jobs/problem.hpp"
 
 namespace rockdem::jobs {
+
+namespace {
+
+/// Shortest text that reads back as `v` ("0", "1e-06", "2.5").
+std::string short_number(double v) {
+    char buf[32];
+    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
+}
+
+}  // namespace
 
 Query::Query(const QueryParams& params, const std::set<std::string>& allowed) : params_(params) {
     for (auto it = params.begin(); it != params.end(); it = params.upper_bound(it->first)) {
@@ -36,11 +48,11 @@ int64_t Query::integer(const std::string& name, int64_t fallback, int64_t lo, in
     const char* end = text->data() + text->size();
     auto [ptr, ec] = std::from_chars(text->data(), end, value);
     if (ec != std::errc() || ptr != end || text->empty()) {
-        fail(name, "must be an integer, got '" + *text + "'");
+        fail(name, "must be an integer, got '" + excerpt(*text) + "'");
         return fallback;
     }
     if (value < lo || value > hi) {
-        fail(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + *text);
+        fail(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + excerpt(*text));
         return fallback;
     }
     return value;
@@ -53,13 +65,16 @@ std::optional<double> Query::number(const std::string& name, double lo, double h
     const char* end = text->data() + text->size();
     auto [ptr, ec] = std::from_chars(text->data(), end, value);
     if (ec != std::errc() || ptr != end || text->empty() || !std::isfinite(value)) {
-        fail(name, "must be a finite number, got '" + *text + "'");
+        fail(name, "must be a finite number, got '" + excerpt(*text) + "'");
         return std::nullopt;
     }
     bool below = lo_open ? value <= lo : value < lo;
     if (below || value > hi) {
-        fail(name, "must be in " + std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) +
-                       "], got " + *text);
+        // The largest double as an upper bound means "no bound": it is not printed (309 digits).
+        std::string range = hi == std::numeric_limits<double>::max()
+                                ? std::string(lo_open ? "> " : ">= ") + short_number(lo)
+                                : "in " + std::string(lo_open ? "(" : "[") + short_number(lo) + ", " + short_number(hi) + "]";
+        fail(name, "must be " + range + ", got " + excerpt(*text));
         return std::nullopt;
     }
     return value;
@@ -72,7 +87,7 @@ std::string Query::choice(const std::string& name, const std::string& fallback, 
         if (c == *text) return c;
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-    fail(name, "must be one of " + list + ", got '" + *text + "'");
+    fail(name, "must be one of " + list + ", got '" + excerpt(*text) + "'");
     return fallback;
 }
 

@@ -1,5 +1,6 @@
 #include "jobs/tar_archive.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -39,20 +40,64 @@ std::string header(const std::string& name, unsigned long long size, long long m
 
 }  // namespace
 
-std::string tar_archive(const std::vector<TarMember>& members, long long mtime_seconds) {
-    std::string out;
-    for (const auto& m : members) {
+TarStream::TarStream(std::vector<TarMember> members, long long mtime_seconds)
+    : members_(std::move(members)), mtime_(mtime_seconds) {
+    for (const auto& m : members_) {
         if (m.name.empty() || m.name.size() > 100 || m.name.front() == '/')
             throw std::invalid_argument("tar member name '" + m.name + "' must be 1 to 100 bytes, relative");
-        std::ifstream in(m.path, std::ios::binary);
-        if (!in) throw std::runtime_error("cannot read " + m.path.string() + " for the archive");
-        std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-        if (in.bad()) throw std::runtime_error("reading " + m.path.string() + " failed");
-        out += header(m.name, content.size(), mtime_seconds);
-        out += content;
-        out.append((kBlock - content.size() % kBlock) % kBlock, '\0');
+        std::error_code ec;
+        auto bytes = std::filesystem::file_size(m.path, ec);
+        if (ec) throw std::runtime_error("cannot read " + m.path.string() + " for the archive: " + ec.message());
+        sizes_.push_back(bytes);
+        size_ += kBlock + bytes + (kBlock - bytes % kBlock) % kBlock;
     }
-    out.append(2 * kBlock, '\0');
+    size_ += 2 * kBlock;
+}
+
+bool TarStream::next(std::string& out, std::size_t max_bytes) {
+    if (finished_) return false;
+    const std::size_t start = out.size();
+    while (out.size() - start < max_bytes) {
+        if (member_ == members_.size()) {
+            out.append(2 * kBlock, '\0');
+            finished_ = true;
+            return false;
+        }
+        const auto& m = members_[member_];
+        const std::uint64_t bytes = sizes_[member_];
+        if (!header_given_) {
+            in_ = std::ifstream(m.path, std::ios::binary);
+            if (!in_) throw std::runtime_error("cannot read " + m.path.string() + " for the archive");
+            out += header(m.name, bytes, mtime_);
+            header_given_ = true;
+            done_ = 0;
+            continue;
+        }
+        const std::size_t room = max_bytes - (out.size() - start);
+        const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(room, bytes - done_));
+        if (want > 0) {
+            const std::size_t at = out.size();
+            out.resize(at + want);
+            in_.read(out.data() + at, static_cast<std::streamsize>(want));
+            if (static_cast<std::size_t>(in_.gcount()) != want)
+                throw std::runtime_error("reading " + m.path.string() + " for the archive failed (did it change?)");
+            done_ += want;
+        }
+        if (done_ == bytes) {
+            out.append((kBlock - bytes % kBlock) % kBlock, '\0');
+            in_.close();
+            header_given_ = false;
+            ++member_;
+        }
+    }
+    return true;
+}
+
+std::string tar_archive(const std::vector<TarMember>& members, long long mtime_seconds) {
+    TarStream tar(members, mtime_seconds);
+    std::string out;
+    while (tar.next(out)) {
+    }
     return out;
 }
 
