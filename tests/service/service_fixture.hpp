@@ -85,6 +85,8 @@ struct ServerSetup {
     std::size_t max_body_bytes = 64 * 1024;
     jobs::RunFunction run = jobs::execute_run;
     int64_t max_particles = 5000;
+    /// Adjusts the API's budgets (queue length, work slots, export size) before it starts.
+    std::function<void(jobs::ApiOptions&)> api_options;
 };
 
 /// The real service in this process: store file, worker pool, API and HTTP listener.
@@ -101,6 +103,7 @@ public:
         queue_ = std::make_unique<jobs::JobQueue>(db_, q, setup.run);
         jobs::ApiOptions a;
         a.limits = {setup.max_particles, false};
+        if (setup.api_options) setup.api_options(a);
         api_ = std::make_unique<jobs::Api>(db_, queue_.get(), a);
         http::ServerOptions h;
         h.port = 0;
