@@ -214,7 +214,7 @@ TEST_CASE("the job queue is bounded: past its length POST /jobs and /ensembles g
     CHECK(post(config(5))->status == 202);
 }
 
-TEST_CASE("a job cancelled while queued leaves no empty run in GET /runs; its run id is still served", "[service][http][budget]") {
+TEST_CASE("a job cancelled while queued leaves no empty run in GET /runs, and its run id is still served", "[service][http][budget]") {
     test::ServerSetup setup;
     setup.run = hold_until_stopped;
     test::TestServer server(setup);
@@ -268,7 +268,7 @@ TEST_CASE("GET /runs/<id>/paraview: frames bounded by the run's events and by th
     CHECK(scratch_dirs() == before);
 }
 
-TEST_CASE("exports and heavy reads past their slots get 503 with Retry-After while light reads go on; a slot frees with its answer",
+TEST_CASE("exports and heavy reads past their slots get 503 with Retry-After while light reads go on, and a slot frees with its answer",
           "[service][http][budget]") {
     test::ServerSetup setup;
     setup.api_options = [](jobs::ApiOptions& a) {
