@@ -4,8 +4,14 @@
 // read routes for D seconds, once with keep-alive connections and once with a new connection
 // per request. Prints per mode: requests served, errors (transport failures and non-200
 // answers), p50/p99/max latency, and the job's wall time against the baseline (its slowdown).
+// Then the heavy mode: H clients ask at once for the heaviest answers (the ParaView tar with a
+// frame per break, every event, the burst catalogue in CSV, the statistics) of an imported
+// catalogue of E events and of the finished run, while light readers fetch /healthz and small
+// answers; prints the server's resident memory idle and at its peak (VmHWM), the p99 of
+// /healthz and of the light reads, and every answer that is neither 200 nor the budget's 503/429.
 // usage: bench_service_load [--readers 200] [--seconds 20] [--particles 300]
-//                           [--strain-rate 1e-6] [--binary build/service/rockdem]
+//                           [--strain-rate 1e-6] [--heavy 16] [--events 200000]
+//                           [--binary build/service/rockdem]
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -17,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -36,6 +43,8 @@ struct Options {
     int readers = 200;
     int seconds = 20;
     int particles = 300;
+    int heavy = 16;
+    int events = 200000;
     std::string strain_rate = "1e-6";
     fs::path binary;
 };
@@ -50,6 +59,8 @@ Options parse(int argc, char** argv) {
         else if (a == "--particles") o.particles = std::atoi(argv[k + 1]);
         else if (a == "--strain-rate") o.strain_rate = argv[k + 1];
         else if (a == "--binary") o.binary = argv[k + 1];
+        else if (a == "--heavy") o.heavy = std::atoi(argv[k + 1]);
+        else if (a == "--events") o.events = std::atoi(argv[k + 1]);
         else {
             std::fprintf(stderr, "bench_service_load: unknown option %s\n", a.c_str());
             std::exit(2);
@@ -159,6 +170,67 @@ Load readers(int port, int count, int seconds, bool keep_alive, const std::vecto
     return all;
 }
 
+/// A field of /proc/<pid>/status in kB (VmRSS, VmHWM), or -1.
+long status_kb(pid_t pid, const char* field) {
+    FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
+    if (!f) return -1;
+    char line[256];
+    long kb = -1;
+    const std::string key = std::string(field) + ":";
+    while (std::fgets(line, sizeof line, f))
+        if (std::strncmp(line, key.c_str(), key.size()) == 0) kb = std::atol(line + key.size());
+    std::fclose(f);
+    return kb;
+}
+
+/// A catalogue of n events (t, x, y, z, energy) with bursts of all sizes, as CSV.
+std::string synthetic_catalogue(int n) {
+    std::mt19937_64 rng(7);
+    std::exponential_distribution<double> gap(1.0);
+    std::uniform_real_distribution<double> u(0, 100);
+    std::string csv = "t,x,y,z,energy\n";
+    double t = 0;
+    for (int k = 0; k < n; ++k) {
+        t += gap(rng) < 0.7 ? 0.5 : 5.0 + gap(rng);  // most breaks close together: bursts
+        csv += std::to_string(t) + "," + std::to_string(u(rng)) + "," + std::to_string(u(rng)) + "," +
+               std::to_string(u(rng)) + "," + std::to_string(1e-6 * (1 + gap(rng))) + "\n";
+    }
+    return csv;
+}
+
+struct Heavy {
+    Load healthz, light;
+    int64_t served = 0, refused = 0, other = 0;  ///< heavy answers: 200, 503/429, anything else
+};
+
+Heavy heavy_mode(int port, int heavy, int light, int seconds, const std::vector<std::string>& heavy_paths,
+                 const std::vector<std::string>& light_paths) {
+    Heavy out;
+    std::atomic<int64_t> served{0}, refused{0}, other{0};
+    auto end = Clock::now() + std::chrono::seconds(seconds);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < heavy; ++t)
+        threads.emplace_back([&, t] {
+            std::size_t k = static_cast<std::size_t>(t);
+            while (Clock::now() < end) {
+                httplib::Client c("127.0.0.1", port);
+                c.set_read_timeout(120s);
+                auto r = c.Get(heavy_paths[k++ % heavy_paths.size()].c_str());
+                if (r && r->status == 200) ++served;
+                else if (r && (r->status == 503 || r->status == 429)) ++refused;
+                else ++other;
+            }
+        });
+    std::thread health([&] { out.healthz = readers(port, 1, seconds, true, {"/healthz"}); });
+    out.light = readers(port, light, seconds, true, light_paths);
+    health.join();
+    for (auto& th : threads) th.join();
+    out.served = served;
+    out.refused = refused;
+    out.other = other;
+    return out;
+}
+
 double quantile(const std::vector<double>& sorted, double q) {
     if (sorted.empty()) return 0;
     return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
@@ -178,8 +250,9 @@ int main(int argc, char** argv) {
     if (serve.pid == 0) {
         std::string p = std::to_string(port), db = (dir / "rockdem.sqlite").string(), log = (dir / "serve.log").string();
         std::freopen(log.c_str(), "w", stderr);
+        // A body large enough for the heavy mode's imported catalogue.
         execl(o.binary.c_str(), o.binary.c_str(), "serve", "--db", db.c_str(), "--port", p.c_str(), "--workers", "1",
-              static_cast<char*>(nullptr));
+              "--max-body", "67108864", static_cast<char*>(nullptr));
         _exit(127);
     }
     for (int k = 0;; ++k) {
@@ -226,6 +299,35 @@ int main(int argc, char** argv) {
                     quantile(load.latencies_ms, 0.99), load.latencies_ms.empty() ? 0.0 : load.latencies_ms.back(),
                     loaded.seconds, loaded.seconds / alone.seconds);
         std::fflush(stdout);
+    }
+    if (o.heavy > 0) {
+        httplib::Client c("127.0.0.1", port);
+        c.set_read_timeout(300s);
+        auto imported = c.Post("/runs/import?tc=1", synthetic_catalogue(o.events), "text/csv");
+        if (!imported || imported->status != 201)
+            throw std::runtime_error("POST /runs/import failed" +
+                                     (imported ? ": " + std::to_string(imported->status) + " " + imported->body : std::string()));
+        const std::string cat = std::to_string(nlohmann::json::parse(imported->body)["id"].get<int64_t>());
+        const std::string done = std::to_string(alone.run);
+        const int64_t breaks = get(port, "/runs/" + done)["break_events"].get<int64_t>();
+        const long idle = status_kb(serve.pid, "VmRSS");
+        const std::vector<std::string> heavy_paths = {
+            "/runs/" + done + "/paraview?frames=" + std::to_string(std::max<int64_t>(1, breaks)),
+            "/runs/" + cat + "/events?limit=100000", "/runs/" + cat + "/bursts?format=csv",
+            "/runs/" + cat + "/stats", "/runs/" + cat + "/bursts"};
+        const std::vector<std::string> light_paths = {"/runs/" + done, "/runs?limit=20", "/jobs?limit=20",
+                                                      "/runs/" + done + "/curve"};
+        auto h = heavy_mode(port, o.heavy, 4, o.seconds, heavy_paths, light_paths);
+        const long peak = status_kb(serve.pid, "VmHWM");
+        std::printf("\nheavy mode: %d clients asking for the heaviest answers (%d imported events; the run's %lld breaks "
+                    "as ParaView frames), 4 light readers and one /healthz reader, %d s\n",
+                    o.heavy, o.events, static_cast<long long>(breaks), o.seconds);
+        std::printf("| heavy answers 200 | 503/429 | other | RSS idle MB | RSS peak MB | /healthz p99 ms | light p99 ms | light errors |\n");
+        std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+        std::printf("| %lld | %lld | %lld | %.1f | %.1f | %.1f | %.1f | %lld |\n", static_cast<long long>(h.served),
+                    static_cast<long long>(h.refused), static_cast<long long>(h.other), idle / 1024.0, peak / 1024.0,
+                    quantile(h.healthz.latencies_ms, 0.99), quantile(h.light.latencies_ms, 0.99),
+                    static_cast<long long>(h.light.errors + h.healthz.errors));
     }
     std::error_code ec;
     fs::remove_all(dir, ec);
