@@ -15,20 +15,11 @@
 #include "service_fixture.hpp"
 
 using namespace rockdem;
+using rockdem::test::hold_until_stopped;
 using namespace std::chrono_literals;
 
 namespace {
 
-/// A worker's run that holds its job 'running' until the pool stops it, so jobs behind it stay queued.
-jobs::RunOutcome hold_until_stopped(const std::filesystem::path&, const RunConfig&, const std::string&,
-                                    const jobs::RunHooks& hooks) {
-    while (!(hooks.cancel && *hooks.cancel)) std::this_thread::sleep_for(5ms);
-    jobs::RunOutcome out;
-    out.run_id = hooks.run_id.value_or(0);
-    out.status = store::RunStatus::cancelled;
-    out.reason = "cancelled";
-    return out;
-}
 
 bool names_field(const nlohmann::json& problem, const std::string& field) {
     for (const auto& e : problem["errors"])

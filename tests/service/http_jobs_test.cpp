@@ -9,6 +9,7 @@
 #include "service_fixture.hpp"
 
 using namespace rockdem;
+using rockdem::test::hold_until_stopped;
 using namespace std::chrono_literals;
 
 namespace {
@@ -38,16 +39,6 @@ Submitted submit_job(const test::TestServer& server, const std::string& config) 
 
 int64_t submit(const test::TestServer& server, const std::string& config) { return submit_job(server, config).job_id; }
 
-/// A worker's run that holds its job 'running' until the pool stops it, so jobs behind it stay queued.
-jobs::RunOutcome hold_until_stopped(const std::filesystem::path&, const RunConfig&, const std::string&,
-                                    const jobs::RunHooks& hooks) {
-    while (!(hooks.cancel && *hooks.cancel)) std::this_thread::sleep_for(5ms);
-    jobs::RunOutcome out;
-    out.run_id = hooks.run_id.value_or(0);
-    out.status = store::RunStatus::cancelled;
-    out.reason = "cancelled";
-    return out;
-}
 
 /// Polls the API from `readers` threads (job, lists, the run and its projections once the
 /// job has one) until the job is final; every answer must be a 200.

@@ -29,6 +29,17 @@ inline const char* kSmallJob =
 /// The same sample loaded so slowly that the job is still running whenever a test acts on it.
 inline const char* kSlowJob = R"({"preset":"literal","seed":1,"sample":{"particles":300},"loading":{"strain_rate_per_step":1e-9}})";
 
+/// A worker's run that holds its job 'running' until the pool stops it, so jobs behind it stay queued.
+inline jobs::RunOutcome hold_until_stopped(const std::filesystem::path&, const RunConfig&, const std::string&,
+                                    const jobs::RunHooks& hooks) {
+    while (!(hooks.cancel && *hooks.cancel)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    jobs::RunOutcome out;
+    out.run_id = hooks.run_id.value_or(0);
+    out.status = store::RunStatus::cancelled;
+    out.reason = "cancelled";
+    return out;
+}
+
 class TempDir {
 public:
     TempDir() {
