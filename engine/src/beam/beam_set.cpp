@@ -181,22 +181,37 @@ BeamColumns BeamSet::columns() const {
 }
 
 void BeamSet::remove(std::span<int32_t> slots) {
-    // Highest slot first, so a swapped-in beam is never one that is still to be removed.
-    std::sort(slots.begin(), slots.end(), std::greater<>());
-    for (const int32_t s : slots) {
-        slot_of_bond_[bond_[s]] = kBroken;
-        const std::size_t last = size_ - 1;
-        if (static_cast<std::size_t>(s) != last) {
-            move_slot(static_cast<std::size_t>(s), last);
-            slot_of_bond_[bond_[s]] = s;
+    if (slots.empty()) return;
+    // The survivors close ranks in their order: the slots stay sorted by particle i, so the beam
+    // loop keeps streaming the i side (moving the last beam into each hole scattered a third of
+    // the slots late in a run and cost ~35 % per beam at N = 20000).
+    std::sort(slots.begin(), slots.end());
+    for (const int32_t s : slots) slot_of_bond_[bond_[s]] = kBroken;
+    const auto first = static_cast<std::size_t>(slots.front());
+    auto compact = [&](auto* column) {
+        std::size_t to = first;
+        for (std::size_t k = 0; k < slots.size(); ++k) {
+            const std::size_t begin = static_cast<std::size_t>(slots[k]) + 1;
+            const std::size_t end = k + 1 < slots.size() ? static_cast<std::size_t>(slots[k + 1]) : size_;
+            std::copy(column + begin, column + end, column + to);
+            to += end - begin;
         }
-        // The vacated slot becomes padding again (a zero beam 0–0), so full-width loads past
-        // the end stay harmless.
-        i_[last] = j_[last] = 0;
-        for (int c = 0; c < columns_; ++c) col(c)[last] = 0.0;
-        --size_;
-        ++broken_;
+        return to;
+    };
+    const std::size_t kept = compact(i_.data());
+    compact(j_.data());
+    compact(bond_.data());
+    compact(clamped_.data());
+    for (int c = 0; c < columns_; ++c) compact(col(c));
+    for (std::size_t s = first; s < kept; ++s) slot_of_bond_[bond_[s]] = static_cast<int32_t>(s);
+    // The vacated slots become padding again (zero beams 0–0), so full-width loads past the end
+    // stay harmless.
+    for (std::size_t s = kept; s < size_; ++s) {
+        i_[s] = j_[s] = 0;
+        for (int c = 0; c < columns_; ++c) col(c)[s] = 0.0;
     }
+    broken_ += static_cast<int64_t>(size_ - kept);
+    size_ = kept;
 }
 
 std::vector<int32_t> BeamSet::active_bonds() const { return {bond_.begin(), bond_.begin() + static_cast<std::ptrdiff_t>(size_)}; }

@@ -7,8 +7,9 @@
 // column each, so a batch of consecutive beams is one contiguous load per field; the cold fields
 // (bond id, clamp flag) are read only on a break and sit in their own columns. Every column is
 // padded past the last beam (`kBeamPadding` entries, i = j = 0), so a batch starting at any slot
-// may load a full vector. Broken beams are swap-removed after the force loop; `slot_of_bond` is
-// the back-reference that the swap fixes up.
+// may load a full vector. Broken beams are removed after the force loop, the survivors closing
+// ranks in their order (sorted by particle i); `slot_of_bond` is the back-reference that the
+// removal fixes up.
 //
 // The hot fields are as few bytes as the kernel can do with, since at paper size they stream
 // from beyond L2 every step (88 bytes per Euler–Bernoulli beam instead of 152):
@@ -127,7 +128,7 @@ public:
     /// (i, j), i < j, of every intact bond, in bond order.
     std::vector<std::pair<int32_t, int32_t>> intact_pairs() const;
 
-    /// Removes the beams in `slots` (any order, no duplicates) by swap-with-last.
+    /// Removes the beams in `slots` (any order, no duplicates); the others keep their order.
     void remove(std::span<int32_t> slots);
 
     /// The bond ids of the evaluated beams in slot order (checkpoints): the order decides

@@ -1,4 +1,5 @@
-// The dense beam array: swap-remove keeps every surviving beam reachable through its bond id,
+// The dense beam array: removal keeps every surviving beam reachable through its bond id and
+// the survivors in their order (sorted by particle, as the beam loop streams them),
 // and bond status answers intact / broken / none for the contact stage.
 #include <catch2/catch.hpp>
 
@@ -13,7 +14,7 @@
 
 using namespace rockdem;
 
-TEST_CASE("swap-remove of broken beams fixes up the back-references", "[beam]") {
+TEST_CASE("removing broken beams keeps the others in order and fixes up the back-references", "[beam]") {
     Sample s;
     const int n = 8;
     for (int k = 0; k < n; ++k) {
@@ -36,6 +37,9 @@ TEST_CASE("swap-remove of broken beams fixes up the back-references", "[beam]") 
     std::set<int32_t> left;
     for (const BeamRecord& r : beams.active()) left.insert(r.bond);
     CHECK(left == std::set<int32_t>{0, 2, 3, 4, 6});
+    std::vector<std::pair<int32_t, int32_t>> order;
+    for (const BeamRecord& r : beams.active()) order.emplace_back(r.i, r.j);
+    CHECK(std::is_sorted(order.begin(), order.end()));
     CHECK(beams.status(1, 2) == BondStatus::broken);
     CHECK(beams.status(2, 1) == BondStatus::broken);
     CHECK(beams.status(0, 1) == BondStatus::intact);
