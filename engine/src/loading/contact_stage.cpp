@@ -30,8 +30,9 @@ ContactStage::ContactStage(const ContactParams& params, double dt, double skin)
     : beams_(nullptr), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {}
 
 void ContactStage::update_neighbors(const ParticleState& p) {
-    if (!list_.update(p.x, p.radius)) return;
-    refresh_pair_data(p);
+    if (list_.update(p.x, p.radius)) refresh_pair_data(p);
+    // Here, outside the force region, so that the lanes find the distance test current.
+    if (distance_test_stale_) refresh_distance_test();
 }
 
 void ContactStage::rebuild(const ParticleState& p, std::span<const int32_t> window, std::span<const uint8_t> awake) {
@@ -113,36 +114,54 @@ void ContactStage::restore(checkpoint::ByteReader& in, const ParticleState& p) {
     }
     list_.restore(std::move(pairs), std::move(pending), std::move(reference), ExcludedPairs(excluded), valid, builds);
     data_.swap(data);
-}
-
-template <class Skip, class OnContact>
-void ContactStage::visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
-                                  OnContact&& on_contact) {
-    const auto pairs = list_.pairs();
-    contact::ContactForce out;
-    for (std::size_t k = begin; k < end; ++k) {
-        const int32_t i = pairs[k].i, j = pairs[k].j;
-        if (skip(i, j)) continue;
-        PairData& d = data_[k];
-        if (!contact::sphere_sphere_contact(d.c, p.x[i], p.x[j], p.v[i], p.v[j], p.w[i], p.w[j], dt_, d.spring,
-                                            out, d.xi0))
-            continue;
-        on_contact(i, j, out);
-    }
+    distance_test_stale_ = true;
 }
 
 void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane) {
+    // As the deposition: the distance test on the compact reach² sorts out the pairs that do not
+    // touch, the touching ones go through the batched kernel W at a time, their forces added to
+    // the lane's buffer in pair order.
+    using simd::kWidth;
+    constexpr std::size_t kChunk = 256;
     const LaneRange range = lane_range(list_.pairs().size(), buffers.lanes(), lane);
     Vec3* f = buffers.force(p, lane);
     Vec3* t = buffers.torque(p, lane);
-    visit_contacts(
-        p, range.begin, range.end, [](int32_t, int32_t) { return false; },
-        [&](int32_t i, int32_t j, const contact::ContactForce& out) {
-            f[i] -= out.force_on_j;
-            f[j] += out.force_on_j;
-            t[i] += out.torque_i;
-            t[j] += out.torque_j;
-        });
+    const auto pairs = list_.pairs();
+    thread_local std::vector<int32_t> hits;
+    hits.clear();
+    alignas(64) double o[13][kWidth];
+    auto add = [&](const int32_t* batch, std::size_t count) {
+        batch_kernel(p, batch, count, o);
+        for (std::size_t l = 0; l < count; ++l) {
+            const int32_t k = batch[l];
+            const int32_t i = pairs[k].i, j = pairs[k].j;
+            data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
+            spring_set_[k] = 1;
+            const Vec3 fl{o[0][l], o[1][l], o[2][l]};
+            f[i] -= fl;
+            f[j] += fl;
+            t[i] += Vec3{o[3][l], o[4][l], o[5][l]};
+            t[j] += Vec3{o[6][l], o[7][l], o[8][l]};
+        }
+    };
+    std::size_t done = 0;
+    for (std::size_t begin = range.begin; begin < range.end; begin += kChunk) {
+        const std::size_t end = std::min(range.end, begin + kChunk);
+        for (std::size_t k = begin; k < end; ++k) {
+            const int32_t i = pairs[k].i, j = pairs[k].j;
+            const double dist2 = norm2(p.x[j] - p.x[i]);
+            if (dist2 >= reach2_[k] || dist2 == 0.0) {
+                if (spring_set_[k]) {  // the contact opened: erase its history
+                    data_[k].spring = Vec3{};
+                    spring_set_[k] = 0;
+                }
+                continue;
+            }
+            hits.push_back(static_cast<int32_t>(k));
+        }
+        for (; hits.size() - done >= kWidth; done += kWidth) add(hits.data() + done, kWidth);
+    }
+    if (done < hits.size()) add(hits.data() + done, hits.size() - done);
 }
 
 void ContactStage::forces(ParticleState& p, ForceBuffers& buffers) {
@@ -171,8 +190,8 @@ void ContactStage::collect_touching(const ParticleState& p, std::span<const uint
     }
 }
 
-void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching, const int32_t* hits,
-                                  std::size_t lanes, double rolling_friction) {
+void ContactStage::batch_kernel(const ParticleState& p, const int32_t* hits, std::size_t lanes,
+                                double (&o)[13][simd::kWidth]) const {
     using simd::kWidth;
     static_assert(sizeof(PairData) == 10 * sizeof(double), "pair data are gathered as 10 doubles");
     static_assert(offsetof(PairData, spring) == 7 * sizeof(double));
@@ -215,7 +234,6 @@ void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching,
         in.dv[k] = v_j[k] - v_i[k];
     }
     const contact::ContactLanes out = contact::sphere_sphere_contact_batch(in, dt_);
-    alignas(64) double o[13][kWidth];
     for (int c = 0; c < 3; ++c) {
         out.force_on_j[c].store_aligned(o[c]);
         out.torque_i[c].store_aligned(o[3 + c]);
@@ -223,6 +241,14 @@ void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching,
         out.spring[c].store_aligned(o[9 + c]);
     }
     out.normal_force.store_aligned(o[12]);
+}
+
+void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching, const int32_t* hits,
+                                  std::size_t lanes, double rolling_friction) {
+    using simd::kWidth;
+    const auto pairs = list_.pairs();
+    alignas(64) double o[13][kWidth];
+    batch_kernel(p, hits, lanes, o);
     for (std::size_t l = 0; l < lanes; ++l) {
         const int32_t k = hits[l];
         const int32_t i = pairs[k].i, j = pairs[k].j;

@@ -22,6 +22,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
+#include "dynamics/simd.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "rockdem/params.hpp"
 
@@ -77,13 +78,11 @@ private:
     };
     /// After the list changed: carries the pair data and computes it for new pairs.
     void refresh_pair_data(const ParticleState& particles);
-    /// Runs the §4.2–§4.3 kernel over pairs [begin, end), skipping those with skip(i, j), and
-    /// hands each touching pair to on_contact(i, j, force).
-    template <class Skip, class OnContact>
-    void visit_contacts(const ParticleState& p, std::size_t begin, std::size_t end, Skip&& skip,
-                        OnContact&& on_contact);
-
-    /// Deposition, after the pair data changed: reach2_ and spring_set_ from them.
+    /// The batched kernel on the `lanes` ≤ W touching pairs `hits`: o[0..2] force on j, o[3..5]
+    /// torque on i, o[6..8] torque on j, o[9..11] the new spring, o[12] the normal force.
+    void batch_kernel(const ParticleState& particles, const int32_t* hits, std::size_t lanes,
+                      double (&o)[13][simd::kWidth]) const;
+    /// After the pair data changed: reach2_ and spring_set_ from them.
     void refresh_distance_test();
     /// Deposition: appends to hits_ the pairs of [begin, end) that touch (a member awake) and
     /// erases the springs of those that do not.
@@ -100,7 +99,7 @@ private:
     VerletList list_;
     std::vector<PairData> data_;
     std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)
-    /// Deposition, parallel to the pairs: (R_i + R_j − ξ0)², the distance test's bound, and
+    /// Parallel to the pairs (both phases): (R_i + R_j − ξ0)², the distance test's bound, and
     /// whether the spring may be non-zero (clear: it is +0, nothing to erase).
     std::vector<double> reach2_;
     std::vector<uint8_t> spring_set_;
