@@ -157,4 +157,26 @@ std::optional<BTrend> b_trend(std::span<const BWindow> windows, bool use_time) {
     return t;
 }
 
+std::vector<BBin> b_in_bins(std::span<const double> x, std::span<const double> m, std::span<const double> edges, double mc,
+                            double bin, int64_t min_events) {
+    if (edges.size() < 2) throw std::invalid_argument("b_in_bins: fewer than 2 edges");
+    if (!std::is_sorted(edges.begin(), edges.end()) || std::adjacent_find(edges.begin(), edges.end()) != edges.end())
+        throw std::invalid_argument("b_in_bins: edges not increasing");
+    if (x.size() != m.size()) throw std::invalid_argument("b_in_bins: x and m differ in size");
+    if (min_events < 2) throw std::invalid_argument("b_in_bins: min_events < 2");
+    std::vector<std::vector<double>> in(edges.size() - 1);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        if (!std::isfinite(x[i]) || x[i] < edges.front() || !(x[i] < edges.back())) continue;
+        const auto k = static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), x[i]) - edges.begin()) - 1;
+        in[k].push_back(m[i]);
+    }
+    std::vector<BBin> out;
+    for (std::size_t k = 0; k < in.size(); ++k) {
+        BBin b{edges[k], edges[k + 1], aki_utsu_b(in[k], mc, bin)};
+        if (b.b.n < min_events) b.b.b = b.b.b_err = kNaN;
+        out.push_back(b);
+    }
+    return out;
+}
+
 }  // namespace rockdem::analysis

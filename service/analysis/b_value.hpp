@@ -90,4 +90,16 @@ struct BTrend {
 };
 std::optional<BTrend> b_trend(std::span<const BWindow> windows, bool use_time);
 
+/// b of the events whose x lies in each bin [edges_k, edges_{k+1}) (x e.g. the strain relative
+/// to the failure point; the last edge may be +∞ for an open bin): `n` counts the magnitudes ≥
+/// mc in the bin, and b is NaN when fewer than `min_events` (an Aki–Utsu b of n magnitudes has
+/// a relative error ≈ 1/√n). Throws std::invalid_argument for fewer than 2 edges, edges not
+/// increasing, sizes of x and m that differ, or min_events < 2.
+struct BBin {
+    double lo = 0, hi = 0;
+    BValue b;
+};
+std::vector<BBin> b_in_bins(std::span<const double> x, std::span<const double> m, std::span<const double> edges, double mc,
+                            double bin, int64_t min_events);
+
 }  // namespace rockdem::analysis

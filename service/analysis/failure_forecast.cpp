@@ -1,5 +1,6 @@
 #include "analysis/failure_forecast.hpp"
 
+#include <algorithm>
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -78,6 +79,20 @@ std::vector<ReplayedForecast> replay_forecasts(std::span<const InverseRatePoint>
         out.push_back(r);
     }
     return out;
+}
+
+std::optional<double> reliable_lead(std::span<const LeadError> forecasts, double tolerance) {
+    std::vector<LeadError> made;
+    for (const auto& f : forecasts)
+        if (std::isfinite(f.error)) made.push_back(f);
+    if (made.empty()) return std::nullopt;
+    std::sort(made.begin(), made.end(), [](const LeadError& a, const LeadError& b) { return a.lead < b.lead; });
+    double reached = 0;
+    for (const auto& f : made) {   // from the failure backwards: the first miss ends the reliable span
+        if (!(std::abs(f.error) <= tolerance)) break;
+        reached = f.lead;
+    }
+    return reached;
 }
 
 std::optional<double> naive_peak_forecast(std::span<const CurveRow> curve, double from, double to) {

@@ -49,6 +49,15 @@ struct ReplayedForecast {
 std::vector<ReplayedForecast> replay_forecasts(std::span<const InverseRatePoint> points, double actual, int64_t fit_points,
                                                bool energy = false);
 
+/// How early a forecaster is reliable: over forecasts (lead ≥ 0, error; a NaN error is a
+/// moment without a forecast and is skipped), the largest lead ℓ such that every forecast made
+/// at a lead ≤ ℓ has |error| ≤ tolerance — from ℓ on, the forecast stays within tolerance up
+/// to the failure. 0 when the latest forecast is already outside; none without a forecast.
+struct LeadError {
+    double lead = 0, error = 0;
+};
+std::optional<double> reliable_lead(std::span<const LeadError> forecasts, double tolerance);
+
 /// Naive forecast of the stress peak: σ ≈ a + b ε + c ε² by least squares over the curve rows
 /// with strain in [from, to]; the peak strain −b/(2c) when c < 0 and it lies no more than
 /// (to − from) before `from`, else none (a maximum far behind the data is no forecast). Fewer

@@ -150,6 +150,7 @@ std::vector<OmoriSequence> aftershock_sequences(std::span<const SequenceEvent> e
                 break;
             }
         OmoriSequence q;
+        q.main = i;
         q.window = end - t0;
         if (!(q.window > 0)) continue;
         for (std::size_t j = i + 1; j < events.size() && events[j].t_first <= end; ++j)
@@ -171,6 +172,7 @@ std::vector<OmoriSequence> foreshock_sequences(std::span<const SequenceEvent> ev
                 break;
             }
         OmoriSequence q;
+        q.main = i;
         q.window = t0 - start;
         if (!(q.window > 0)) continue;
         for (std::size_t j = i; j-- > 0 && events[j].t_last >= start;)

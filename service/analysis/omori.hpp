@@ -2,6 +2,7 @@
 // Omori–Utsu sequences (docs/model.md §8.7): the rate K/(τ + c)^p of events a time τ after
 // (aftershocks) or before (foreshocks, the inverse Omori law) a main event, stacked over main
 // events and runs, fitted by maximum likelihood. Pure functions of plain values.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -14,6 +15,7 @@ namespace rockdem::analysis {
 struct OmoriSequence {
     std::vector<double> tau;
     double window = 0;
+    std::size_t main = 0;   ///< the main event's position among the events cut (to split by phase)
 };
 
 /// ∫_0^T (τ + c)^−p dτ, stable through p = 1.

@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "analysis/failure_forecast.hpp"
 #include "precursor_catalogues.hpp"
@@ -97,4 +99,16 @@ TEST_CASE("the naive forecast is the vertex of a parabola through the stress cur
     for (int k = 100; k <= 150; ++k) falling.push_back({k, k / 100.0, 1 - (k / 100.0) * (k / 100.0)});
     CHECK_FALSE(naive_peak_forecast(falling, 1.0, 1.5));   // vertex at 0, a whole span behind
     CHECK(naive_peak_forecast(falling, 0.4, 1.5));         // vertex at 0, within a span of the data
+}
+
+TEST_CASE("the reliable lead is where the forecast enters its tolerance for good", "[analysis][ffm]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Leads in any order; errors within 0.1 from lead 0.3 on towards failure, one miss at 0.4,
+    // a moment without a forecast (NaN) at 0.2 that does not break the span.
+    const std::vector<LeadError> f{{0.5, 0.02}, {0.05, 0.01}, {0.3, -0.09}, {0.4, 0.15}, {0.2, nan}, {0.1, 0.05}};
+    CHECK(reliable_lead(f, 0.1) == Approx(0.3));
+    CHECK(reliable_lead(f, 0.2) == Approx(0.5));     // every forecast within 0.2
+    CHECK(reliable_lead(f, 0.06) == Approx(0.1));    // −0.09 at 0.3 misses
+    CHECK(reliable_lead(f, 0.001) == Approx(0.0));   // the latest forecast already misses
+    CHECK_FALSE(reliable_lead(std::vector<LeadError>{{0.1, nan}}, 0.1).has_value());
 }

@@ -97,6 +97,8 @@ TEST_CASE("aftershock and foreshock sequences end at the neighbouring main event
     CHECK(after[0].tau == std::vector<double>{5, 20});
     CHECK(after[1].window == Approx(80));
     CHECK(after[1].tau == std::vector<double>{55});
+    CHECK(after[0].main == 1);                // each sequence names its main event (to split by phase)
+    CHECK(after[1].main == 5);
     const auto after_short = aftershock_sequences(ev, 1000);
     CHECK(after_short[0].window == Approx(90));  // ends at the next main event's start
     const auto fore = foreshock_sequences(ev, 1000);
@@ -105,4 +107,5 @@ TEST_CASE("aftershock and foreshock sequences end at the neighbouring main event
     CHECK(fore[0].tau == std::vector<double>{48});
     CHECK(fore[1].window == Approx(90));      // back to the previous main event's end
     CHECK(fore[1].tau == std::vector<double>{69, 84});
+    CHECK(fore[1].main == 5);
 }

@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <random>
 
 #include "analysis/precursors.hpp"
@@ -16,15 +18,22 @@ using nlohmann::json;
 namespace {
 constexpr double kFailureStep = 1e6, kStrainPerStep = 1e-8;
 
-RunBursts planted_run(std::mt19937_64& rng) {
+// b before the peak as a function of t / t_f (default flat at 1), b after it, and the run's id.
+RunBursts planted_run(std::mt19937_64& rng, const std::function<double(double)>& b_pre = {}, double b_post = 1.5,
+                      int64_t run_id = 7) {
     RunBursts run;
-    run.run_id = 7;
+    run.run_id = run_id;
     run.tc = 1;
     run.peak = Peak{static_cast<int64_t>(kFailureStep), kFailureStep * kStrainPerStep, 1.0};
     const auto times = test::draw_failure_times(kFailureStep, 1.0 / 3000, 0.9995 * kFailureStep, rng);
     // Continuous magnitudes from −0.05: the bins of 0.1 are complete from the one at 0.
-    const auto pre_m = test::draw_magnitudes(times.size(), 1.0, -0.05, 0.0, rng);
-    const auto post_m = test::draw_magnitudes(3000, 1.5, -0.05, 0.0, rng);
+    std::vector<double> pre_m;
+    if (b_pre) {
+        for (double t : times) pre_m.push_back(test::draw_magnitudes(1, b_pre(t / kFailureStep), -0.05, 0.0, rng)[0]);
+    } else {
+        pre_m = test::draw_magnitudes(times.size(), 1.0, -0.05, 0.0, rng);
+    }
+    const auto post_m = test::draw_magnitudes(3000, b_post, -0.05, 0.0, rng);
     auto add = [&](double t, double m, BurstPhase phase) {
         Burst b;
         b.index = static_cast<int64_t>(run.bursts.size());
@@ -142,4 +151,122 @@ TEST_CASE("the precursors answer names the option it refuses", "[analysis][precu
     o.axis = "time";
     const auto a = compute_precursors(runs, o);
     CHECK(a["forecast"]["runs"][0]["actual"].get<double>() == Approx(kFailureStep));
+}
+
+TEST_CASE("over several runs the precursors answer reports each run's b and its spread across the runs", "[analysis][precursors]") {
+    // Three runs with b = 0.8, 1.0, 1.2 before the peak and b + 0.5 after it: across the runs
+    // b_pre has mean 1.0 and sd 0.2, b_post − b_pre is 0.5 in every run.
+    std::mt19937_64 rng(43);
+    const double planted[] = {0.8, 1.0, 1.2};
+    std::vector<RunBursts> bursts;
+    for (int k = 0; k < 3; ++k)
+        bursts.push_back(planted_run(rng, [b = planted[k]](double) { return b; }, planted[k] + 0.5, 10 + k));
+    std::vector<PrecursorRun> runs;
+    for (const auto& b : bursts) runs.push_back({&b, parabola_curve()});
+    const auto a = compute_precursors(runs);
+    const auto& sm = a["samples"];
+    REQUIRE(sm["runs"].size() == 3);
+    const auto& ac = sm["across"];
+    INFO(ac["b_pre"].dump() << "\n" << ac["b_change"].dump());
+    double var_sum = 0;
+    for (int k = 0; k < 3; ++k) {
+        const auto& r = sm["runs"][k];
+        CHECK(r["run"] == 10 + k);
+        CHECK(std::abs(r["b_pre"]["b"].get<double>() - planted[k]) < 3 * r["b_pre"]["b_err"].get<double>());
+        CHECK(std::abs(r["b_post"]["b"].get<double>() - planted[k] - 0.5) < 3 * r["b_post"]["b_err"].get<double>());
+        CHECK(std::abs(r["b_change"].get<double>() - 0.5) < 3 * r["b_change_err"].get<double>());
+        var_sum += std::pow(r["b_pre"]["b_err"].get<double>(), 2);
+        // b is flat before the peak: the relative slope is within 3σ of 0, and every b bin with
+        // an estimate is within 3σ of the run's b.
+        CHECK(std::abs(r["b_slope"]["slope"].get<double>()) < 3 * r["b_slope"]["slope_err"].get<double>());
+        for (const auto& bin : r["b_bins"])
+            if (!bin["b"].is_null() && bin["lo"].get<double>() < 1)
+                CHECK(std::abs(bin["b"].get<double>() - planted[k]) < 3 * bin["b_err"].get<double>());
+    }
+    const double mean_err = std::sqrt(var_sum) / 3;   // the error of a mean of three estimates
+    CHECK(ac["b_pre"]["runs"] == 3);
+    CHECK(std::abs(ac["b_pre"]["mean"].get<double>() - 1.0) < 3 * mean_err);
+    CHECK(std::abs(ac["b_pre"]["sd"].get<double>() - 0.2) < 0.03);   // the planted sd; the estimates' own scatter is ≈ 0.01
+    CHECK(std::abs(ac["b_pre"]["min"].get<double>() - 0.8) < 0.03);
+    CHECK(std::abs(ac["b_pre"]["max"].get<double>() - 1.2) < 0.04);
+    CHECK(std::abs(ac["b_pre"]["median"].get<double>() - 1.0) < 0.03);
+    CHECK(std::abs(ac["b_post"]["mean"].get<double>() - 1.5) < 0.05);
+    CHECK(std::abs(ac["b_change"]["mean"].get<double>() - 0.5) < 0.05);
+    CHECK(ac["b_change"]["sd"].get<double>() < 0.06);   // paired: the planted change is the same in every run
+    CHECK(ac["b_slope"]["significant"] == 0);
+    // The pooled bin holds every run's bursts; its b is that of the mixture (between 0.8 and 1.2).
+    const auto& bin = ac["b_bins"][1];   // 0.5 ≤ ε/ε_c < 0.7
+    CHECK(bin["lo"].get<double>() == Approx(0.5));
+    CHECK(bin["n"].get<int64_t>() == sm["runs"][0]["b_bins"][1]["n"].get<int64_t>() + sm["runs"][1]["b_bins"][1]["n"].get<int64_t>() +
+                                       sm["runs"][2]["b_bins"][1]["n"].get<int64_t>());
+    CHECK(bin["b"]["runs"] == 3);
+    CHECK(std::abs(bin["b"]["sd"].get<double>() - 0.2) < 0.06);
+    // Omori p across the runs is the spread of the runs' own fits.
+    for (const char* kind : {"aftershocks_pre", "foreshocks", "before_peak"}) {
+        std::vector<double> p;
+        for (const auto& r : sm["runs"])
+            if (!r["omori"][kind].is_null() && !r["omori"][kind]["p_at_bound"].get<bool>()) p.push_back(r["omori"][kind]["p"]);
+        INFO(kind);
+        REQUIRE(ac["omori"][kind]["p"]["runs"].get<std::size_t>() == p.size());
+        REQUIRE(!p.empty());
+        CHECK(ac["omori"][kind]["p"]["mean"].get<double>() == Approx(std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size())));
+    }
+    // The aftershocks of the post-peak main events are cut apart from the pre-peak ones: the
+    // two pooled stacks hold every aftershock sequence between them.
+    const auto& om = a["omori"];
+    CHECK(om["aftershocks_pre"]["sequences"].get<int64_t>() + om["aftershocks_post"]["sequences"].get<int64_t>() ==
+          om["aftershocks"]["sequences"].get<int64_t>());
+    CHECK(om["aftershocks_post"]["sequences"].get<int64_t>() > 0);
+    // The forecast: every run's FFM within 1 % of ε_c at leads under 2 %; on the exact
+    // parabola the naive forecast is better wherever both are made; the across-run mean of the
+    // per-run medians is the by_lead figure.
+    const auto& close = ac["forecast"]["by_lead"][0];
+    CHECK(close["ffm"]["runs"] == 3);
+    CHECK(close["ffm"]["max"].get<double>() < 0.01);
+    CHECK(close["ffm"]["mean"].get<double>() == Approx(a["forecast"]["by_lead"][0]["ffm_abs_rel_error"].get<double>()));
+    const auto& mid = ac["forecast"]["by_lead"][2];
+    CHECK(mid["compared"] == 3);
+    CHECK(mid["ffm_better"] == 0);
+    // The FFM stays within 2 % of ε_c for the last 2 % of the loading at least, in every run.
+    const auto& within = ac["forecast"]["reliable_lead"][0];
+    CHECK(within["tolerance"].get<double>() == Approx(0.02));
+    CHECK(within["ffm"]["runs"] == 3);
+    CHECK(within["ffm"]["min"].get<double>() >= 0.02);
+    // The summaries carry the spread.
+    CHECK(precursors_text(a).find("b pre 1") != std::string::npos);
+    CHECK(precursors_markdown(a).find("| b post − b pre |") != std::string::npos);
+}
+
+TEST_CASE("b against the strain relative to the peak follows a planted fall towards failure", "[analysis][precursors]") {
+    // b = 1.6 − 0.6 ε/ε_c before the peak in two runs: the windows' slope on the relative axis
+    // is −0.6, and the b of each ε/ε_c bin is the planted b there.
+    std::mt19937_64 rng(44);
+    const auto planted = [](double x) { return 1.6 - 0.6 * x; };
+    std::vector<RunBursts> bursts;
+    for (int k = 0; k < 2; ++k) bursts.push_back(planted_run(rng, planted, 1.5, 20 + k));
+    std::vector<PrecursorRun> runs;
+    for (const auto& b : bursts) runs.push_back({&b, {}});
+    const auto a = compute_precursors(runs);
+    const auto& sm = a["samples"];
+    for (const auto& r : sm["runs"]) {
+        INFO(r["b_slope"].dump());
+        CHECK(std::abs(r["b_slope"]["slope"].get<double>() + 0.6) < 3 * r["b_slope"]["slope_err"].get<double>());
+        CHECK(r["b_slope"]["slope"].get<double>() + 2 * r["b_slope"]["slope_err"].get<double>() < 0);
+        // 0.98 ≤ ε/ε_c < 1: b within 1.0–1.012.
+        const auto& last = r["b_bins"][6];
+        REQUIRE(last["lo"].get<double>() == Approx(0.98));
+        CHECK(std::abs(last["b"].get<double>() - 1.006) < 3 * last["b_err"].get<double>() + 0.006);
+        // 0.8 ≤ ε/ε_c < 0.9: b within 1.06–1.12.
+        const auto& mid = r["b_bins"][3];
+        CHECK(std::abs(mid["b"].get<double>() - 1.09) < 3 * mid["b_err"].get<double>() + 0.03);
+        CHECK(last["b"].get<double>() < mid["b"].get<double>());
+    }
+    CHECK(sm["across"]["b_slope"]["negative"] == 2);
+    CHECK(sm["across"]["b_slope"]["significant"] == 2);
+    const auto& pooled = sm["across"]["b_bins"][6]["pooled"];
+    CHECK(std::abs(pooled["b"].get<double>() - 1.006) < 3 * pooled["b_err"].get<double>() + 0.006);
+    // The open bin past the peak holds the post-peak bursts (b = 1.5).
+    const auto& post = sm["across"]["b_bins"][7];
+    CHECK(post["hi"].is_null());
+    CHECK(std::abs(post["pooled"]["b"].get<double>() - 1.5) < 3 * post["pooled"]["b_err"].get<double>());
 }
