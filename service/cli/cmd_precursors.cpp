@@ -77,8 +77,10 @@ ROCKDEM_COMMAND({"precursors",
                  "stacked, with p, c and K by maximum likelihood; the failure forecast method (inverse\n"
                  "burst rate linear in strain or time, Voight's alpha = 2) replayed along each run, its\n"
                  "error against the lead time beside a naive parabola through the stress curve. Several\n"
-                 "runs are pooled (b, Omori) and forecast one by one. Works on imported catalogues (time\n"
-                 "axis; failure at the largest burst unless --failure X).",
+                 "runs are pooled (b, Omori) and forecast one by one; each run's own b before and after the\n"
+                 "peak, b against strain/peak strain, Omori p and forecast errors are given with their mean,\n"
+                 "sd, median and range over the runs. Works on imported catalogues (time axis; failure at\n"
+                 "the largest burst unless --failure X).",
                  {{"run", true, "run id, or a comma-separated list of run ids"},
                   {"db", true, "store file (default rockdem.sqlite)"},
                   {"tc", true, "correlation time of the bursts (default: each run's tc)"},
