@@ -109,11 +109,12 @@ TEST_CASE("b in windows of consecutive events follows a b that falls with strain
 }
 
 TEST_CASE("b in bins of strain gives each bin's planted b and refuses bins without enough bursts", "[analysis][bvalue]") {
-    // Three bins of x with b = 1.5, 1.0 and 0.7; the last bin is open and holds 15 bursts only.
+    // Three bins of x with b = 1.5, 1.0 and 0.7 (continuous magnitudes from 0: no binning
+    // correction to approximate); the last bin is open and holds 15 bursts only.
     std::mt19937_64 rng(13);
     std::vector<double> x, m;
     auto add = [&](double x0, double x1, std::size_t n, double b) {
-        const auto mm = test::draw_magnitudes(n, b, 0.0, 0.1, rng);
+        const auto mm = test::draw_magnitudes(n, b, 0.0, 0.0, rng);
         for (std::size_t i = 0; i < n; ++i) {
             x.push_back(x0 + (x1 - x0) * (static_cast<double>(i) + 0.5) / static_cast<double>(n));
             m.push_back(mm[i]);
@@ -124,7 +125,7 @@ TEST_CASE("b in bins of strain gives each bin's planted b and refuses bins witho
     add(1.0, 2.0, 15, 0.7);
     x.push_back(-0.1), m.push_back(3.0);   // below the first edge: in no bin
     const double edges[] = {0.0, 0.5, 1.0, std::numeric_limits<double>::infinity()};
-    const auto bins = b_in_bins(x, m, edges, 0.0, 0.1, 20);
+    const auto bins = b_in_bins(x, m, edges, 0.0, 0.0, 20);
     REQUIRE(bins.size() == 3);
     CHECK(bins[0].b.n == 8000);
     CHECK(std::abs(bins[0].b.b - 1.5) < 3 * bins[0].b.b_err);
@@ -134,7 +135,7 @@ TEST_CASE("b in bins of strain gives each bin's planted b and refuses bins witho
     CHECK(std::isnan(bins[2].b.b));
     CHECK(std::isinf(bins[2].hi));
     // With a lower minimum the 15 bursts give an estimate.
-    CHECK(std::isfinite(b_in_bins(x, m, edges, 0.0, 0.1, 10)[2].b.b));
+    CHECK(std::isfinite(b_in_bins(x, m, edges, 0.0, 0.0, 10)[2].b.b));
     const double bad[] = {0.0, 0.0, 1.0};
-    CHECK_THROWS_AS(b_in_bins(x, m, bad, 0.0, 0.1, 20), std::invalid_argument);
+    CHECK_THROWS_AS(b_in_bins(x, m, bad, 0.0, 0.0, 20), std::invalid_argument);
 }

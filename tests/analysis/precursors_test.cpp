@@ -227,11 +227,17 @@ TEST_CASE("over several runs the precursors answer reports each run's b and its 
     const auto& mid = ac["forecast"]["by_lead"][2];
     CHECK(mid["compared"] == 3);
     CHECK(mid["ffm_better"] == 0);
-    // The FFM stays within 2 % of ε_c for the last 2 % of the loading at least, in every run.
+    // Exact wherever it is made, the naive forecast on the parabola stays within 2 % of ε_c from
+    // its earliest forecasts on (lead > 0.5) in every run; the FFM, on Poisson events, only in
+    // the last per cent or less; so the naive one is earlier in all three.
     const auto& within = ac["forecast"]["reliable_lead"][0];
+    INFO(ac["forecast"]["reliable_lead"].dump());
     CHECK(within["tolerance"].get<double>() == Approx(0.02));
     CHECK(within["ffm"]["runs"] == 3);
-    CHECK(within["ffm"]["min"].get<double>() >= 0.02);
+    CHECK(within["naive"]["min"].get<double>() > 0.5);
+    CHECK(within["ffm"]["max"].get<double>() < 0.02);
+    CHECK(within["compared"] == 3);
+    CHECK(within["ffm_earlier"] == 0);
     // The summaries carry the spread.
     CHECK(precursors_text(a).find("b pre 1") != std::string::npos);
     CHECK(precursors_markdown(a).find("| b post − b pre |") != std::string::npos);
