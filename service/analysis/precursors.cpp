@@ -681,7 +681,7 @@ std::string precursors_text(const json& a) {
     }
     const auto& om = a["omori"];
     s << "main events " << om["main_events"] << " (" << om["main"].dump() << ")\n";
-    for (const char* k : {"aftershocks", "aftershocks_control", "foreshocks", "before_peak"}) {
+    for (const char* k : {"aftershocks", "aftershocks_pre", "aftershocks_post", "aftershocks_control", "foreshocks", "before_peak"}) {
         if (om[k].is_null()) continue;
         const auto& f = om[k]["fit"];
         s << k << ": " << om[k]["sequences"] << " sequences";
@@ -717,7 +717,7 @@ std::string precursors_markdown(const json& a) {
           << pm(r["trend"], "slope", "slope_err") << " |\n";
     s << "\n| sequences | count | events | p | c | K |\n| --- | --- | --- | --- | --- | --- |\n";
     const auto& om = a["omori"];
-    for (const char* k : {"aftershocks", "aftershocks_control", "foreshocks", "before_peak"}) {
+    for (const char* k : {"aftershocks", "aftershocks_pre", "aftershocks_post", "aftershocks_control", "foreshocks", "before_peak"}) {
         if (om[k].is_null()) continue;
         const auto& f = om[k]["fit"];
         s << "| " << k << " | " << om[k]["sequences"] << " | " << (f.is_null() ? "-" : fmt(f["events"])) << " | "
