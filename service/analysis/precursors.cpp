@@ -186,8 +186,13 @@ json samples_json(std::span<const PrecursorRun> runs, const std::vector<std::vec
                 m.push_back(e.m);
             }
         }
-        const auto bp = pre.empty() ? std::nullopt : std::optional(aki_utsu_b(pre, mc, bin));
-        const auto bq = post.empty() ? std::nullopt : std::optional(aki_utsu_b(post, mc, bin));
+        // As in the bins, a run's b needs kBBinMinBursts above Mc: b of a handful is no estimate.
+        auto phase_b = [&](const std::vector<double>& mags) -> std::optional<BValue> {
+            auto v = aki_utsu_b(mags, mc, bin);
+            if (v.n < kBBinMinBursts) return std::nullopt;
+            return v;
+        };
+        const auto bp = phase_b(pre), bq = phase_b(post);
         r["b_pre"] = bp ? b_json(*bp) : json(nullptr);
         r["b_post"] = bq ? b_json(*bq) : json(nullptr);
         const double change = bp && bq ? bq->b - bp->b : nan;
@@ -274,7 +279,7 @@ json samples_json(std::span<const PrecursorRun> runs, const std::vector<std::vec
     across["forecast"] = {{"by_lead", lead}, {"reliable_lead", reliable}};
     json edge_list = json::array();
     for (double e : edges) edge_list.push_back(number(e));
-    return {{"axis", axis}, {"b_bin_edges", edge_list}, {"b_bin_min_bursts", kBBinMinBursts}, {"runs", per_run}, {"across", across}};
+    return {{"axis", axis}, {"b_bin_edges", edge_list}, {"b_min_bursts", kBBinMinBursts}, {"runs", per_run}, {"across", across}};
 }
 }  // namespace
 
@@ -562,7 +567,7 @@ std::string fmt(const json& v, int precision = 3) {
     return s.str();
 }
 std::string pm(const json& block, const char* value, const char* err, int precision = 3) {
-    if (block.is_null()) return "-";
+    if (block.is_null() || block[value].is_null()) return "-";
     return fmt(block[value], precision) + " ± " + fmt(block[err], 2);
 }
 // An Omori parameter: "(at bound)" instead of an error when the fit ended at its bound.
