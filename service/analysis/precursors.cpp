@@ -84,9 +84,12 @@ json rate_json(std::span<const RateBin> bins) {
     return a;
 }
 
-json sequences_json(std::span<const OmoriSequence> seqs, double tau_min, double c_max) {
-    return {{"fit", fit_json(fit_omori(seqs, tau_min / 100, c_max))}, {"rate", rate_json(stacked_rate(seqs, tau_min))},
-            {"sequences", seqs.size()}};
+// `fitted`: the fit of these very sequences when already made (a single run's pooled stack is
+// its own), else it is made here.
+json sequences_json(std::span<const OmoriSequence> seqs, double tau_min, double c_max,
+                    const std::optional<OmoriFit>* fitted = nullptr) {
+    const auto fit = fitted ? *fitted : fit_omori(seqs, tau_min / 100, c_max);
+    return {{"fit", fit_json(fit)}, {"rate", rate_json(stacked_rate(seqs, tau_min))}, {"sequences", seqs.size()}};
 }
 
 double median(const std::vector<double>& v) { return finite_median(v); }
@@ -423,22 +426,6 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
     if (!std::isfinite(tau_min) || !(tau_min > 0)) tau_min = 1;
     double peak_window = 0;
     for (const auto& q : before_peak) peak_window = std::max(peak_window, q.window);
-    out["omori"] = {{"main", o.main_size ? json{{"size", *o.main_size}} : json{{"magnitude", main_m}}},
-                    {"main_events", mains},
-                    {"window", o.omori_window ? json(*o.omori_window) : json(nullptr)},
-                    {"tau_min", tau_min},
-                    {"aftershocks", sequences_json(after, tau_min, std::max(longest, tau_min))},
-                    {"foreshocks", sequences_json(fore, tau_min, std::max(longest, tau_min))},
-                    {"aftershocks_control", sequences_json(control, tau_min, std::max(longest, tau_min))},
-                    {"before_peak", before_peak.empty() ? json(nullptr)
-                                                        : sequences_json(before_peak, tau_min, std::max(peak_window, tau_min))}};
-    // Aftershocks of the main events before and after the peak apart (pooled).
-    for (const char* phase : {"aftershocks_pre", "aftershocks_post"}) {
-        std::vector<OmoriSequence> pooled;
-        for (const auto& mine : run_sequences)
-            if (auto it = mine.find(phase); it != mine.end()) pooled.insert(pooled.end(), it->second.begin(), it->second.end());
-        out["omori"][phase] = sequences_json(pooled, tau_min, std::max(longest, tau_min));
-    }
     // Each run's own fits, with the pooled fits' bounds on c.
     std::vector<std::map<std::string, std::optional<OmoriFit>>> run_fits(runs.size());
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -449,6 +436,23 @@ json compute_precursors(std::span<const PrecursorRun> runs, const PrecursorOptio
                                     ? std::nullopt
                                     : fit_omori(it->second, tau_min / 100, std::max(peak ? peak_window : longest, tau_min));
         }
+    auto known = [&](const char* kind) { return runs.size() == 1 ? &run_fits[0][kind] : nullptr; };
+    out["omori"] = {{"main", o.main_size ? json{{"size", *o.main_size}} : json{{"magnitude", main_m}}},
+                    {"main_events", mains},
+                    {"window", o.omori_window ? json(*o.omori_window) : json(nullptr)},
+                    {"tau_min", tau_min},
+                    {"aftershocks", sequences_json(after, tau_min, std::max(longest, tau_min), known("aftershocks"))},
+                    {"foreshocks", sequences_json(fore, tau_min, std::max(longest, tau_min), known("foreshocks"))},
+                    {"aftershocks_control", sequences_json(control, tau_min, std::max(longest, tau_min), known("aftershocks_control"))},
+                    {"before_peak", before_peak.empty() ? json(nullptr)
+                                                        : sequences_json(before_peak, tau_min, std::max(peak_window, tau_min), known("before_peak"))}};
+    // Aftershocks of the main events before and after the peak apart (pooled).
+    for (const char* phase : {"aftershocks_pre", "aftershocks_post"}) {
+        std::vector<OmoriSequence> pooled;
+        for (const auto& mine : run_sequences)
+            if (auto it = mine.find(phase); it != mine.end()) pooled.insert(pooled.end(), it->second.begin(), it->second.end());
+        out["omori"][phase] = sequences_json(pooled, tau_min, std::max(longest, tau_min), known(phase));
+    }
 
     // --- failure forecast --------------------------------------------------------------------
     bool strains = true;

@@ -1,7 +1,8 @@
 #pragma once
 // The `precursors` answer (service/analysis/README.md, docs/model.md §8.7): b-values, Omori–Utsu
 // sequences and the failure forecast of one run or an ensemble, from the runs' bursts (and
-// curves, for the naive forecast). Pure: plain values in, JSON out.
+// curves, for the naive forecast), with each run's own figures and their spread over the runs.
+// Pure: plain values in, JSON out.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
