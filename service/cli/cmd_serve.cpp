@@ -4,6 +4,7 @@
 #include <arpa/inet.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <csignal>
@@ -85,6 +86,22 @@ sigset_t stop_signals() {
     return set;
 }
 
+/// The exports and heavy reads that may run at once. A heavy request holds a request thread
+/// for as long as its answer is written, so their slots together must be fewer than the
+/// threads: the rest are always free for /healthz and light reads, however many heavy requests
+/// arrive (those past their slots are refused at once). By default an eighth and a half of the
+/// threads (2 and 8 of 16).
+void set_work_slots(const Args& args, int threads, jobs::ApiOptions& api) {
+    api.max_exports = static_cast<std::size_t>(args.get_int("max-exports", std::max(1, threads / 8), 1, 1024));
+    api.max_heavy_reads = static_cast<std::size_t>(args.get_int("max-heavy-reads", std::max(1, threads / 2), 1, 1024));
+    const std::size_t heavy = api.max_exports + api.max_heavy_reads;
+    if (heavy >= static_cast<std::size_t>(threads))
+        throw UsageError("--threads " + std::to_string(threads) + ": the slots of --max-exports (" +
+                         std::to_string(api.max_exports) + ") and --max-heavy-reads (" + std::to_string(api.max_heavy_reads) +
+                         ") would take every request thread; give more threads than their sum (" + std::to_string(heavy) +
+                         "), so that /healthz and light reads always have one");
+}
+
 int run_serve(const Args& args) {
     std::filesystem::path db = db_path(args);
     http::ServerOptions server;
@@ -98,10 +115,9 @@ int run_serve(const Args& args) {
     api_options.limits.allow_sample_files = false;
     queue_options.limits = api_options.limits;
     api_options.max_queued_jobs = args.get_int("max-queued", 1000, 1, 10000000);
-    api_options.max_exports = static_cast<std::size_t>(args.get_int("max-exports", 2, 1, 1024));
-    api_options.max_heavy_reads = static_cast<std::size_t>(args.get_int("max-heavy-reads", 8, 1, 1024));
-    api_options.max_export_bytes = static_cast<std::uint64_t>(args.get_int("max-export-mb", 1024, 1, 1 << 24)) << 20;
     server.threads = static_cast<int>(args.get_int("threads", 16, 1, 1024));
+    set_work_slots(args, server.threads, api_options);
+    api_options.max_export_bytes = static_cast<std::uint64_t>(args.get_int("max-export-mb", 1024, 1, 1 << 24)) << 20;
     server.max_connections = static_cast<std::size_t>(args.get_int("max-connections", 2048, 16, 1000000));
     server.head_timeout = std::chrono::milliseconds(1000 * args.get_int("head-timeout", 10, 1, 3600));
     server.request_timeout = std::chrono::milliseconds(1000 * args.get_int("request-timeout", 30, 1, 3600));
@@ -190,8 +206,9 @@ ROCKDEM_COMMAND(Command{
      {"max-particles", true, "largest sample.particles a job may ask for (default 200000)"},
      {"max-body", true, "largest request body in bytes (default 1048576)"},
      {"max-queued", true, "jobs that may wait in the queue; past it POST /jobs and /ensembles get 503 (default 1000)"},
-     {"max-exports", true, "ParaView exports (GET /runs/<id>/paraview) at once; more get 503 (default 2)"},
-     {"max-heavy-reads", true, "reads of events, bursts and statistics at once; more get 503 (default 8)"},
+     {"max-exports", true, "ParaView exports (GET /runs/<id>/paraview) at once; more get 503 at once (default threads/8, 2)"},
+     {"max-heavy-reads", true, "reads of events, bursts and statistics at once; more get 503 at once (default threads/2, 8); "
+                               "with --max-exports fewer than --threads"},
      {"max-export-mb", true, "largest ParaView export's frames in MiB, checked before they are written (default 1024)"},
      {"web", true, "directory of the page (default $ROCKDEM_WEB_DIR, else ../share/rockdem/web beside the executable)"}},
     0,

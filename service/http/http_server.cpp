@@ -96,10 +96,20 @@ void send(httplib::Response& res, const jobs::Reply& r) {
                 return true;
             });
         }
-    } else if (!r.content_type.empty()) {
-        res.set_content(r.raw_body, r.content_type);
     } else {
-        res.set_content(dump_safely(r.body), "application/json");
+        std::string type = r.content_type.empty() ? "application/json" : r.content_type;
+        std::string body = r.content_type.empty() ? dump_safely(r.body) : r.raw_body;
+        if (!r.hold) {
+            res.set_content(std::move(body), type);
+            return;
+        }
+        // httplib drops its content provider, and with it what the reply holds (a work slot),
+        // once the answer is written.
+        auto text = std::make_shared<const std::string>(std::move(body));
+        res.set_content_provider(text->size(), type.c_str(),
+                                 [text, hold = r.hold](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                                     return sink.write(text->data() + offset, length);
+                                 });
     }
 }
 

@@ -295,7 +295,7 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
     struct Cursor {
         int64_t after, left, given = 0, last_seq = 0;
         bool begun = false;
-        WorkSlots::Permit permit;  ///< released with the reader once the last piece is made
+        WorkSlots::Permit permit;  ///< held, with the reader, until the answer is written
         std::shared_ptr<ReaderPool::Lease> reader;
     };
     auto cursor = std::make_shared<Cursor>(Cursor{after, limit, 0, 0, false, std::move(permit), reader});
@@ -321,8 +321,6 @@ Reply Api::run_events(const std::string& id, const QueryParams& query) {
         const std::string next = c.given == limit ? std::to_string(c.last_seq) : "null";
         out += "],\"limit\":" + std::to_string(limit) + ",\"next_after\":" + next + ",\"run_id\":" +
                std::to_string(run_id) + ",\"total\":" + std::to_string(total) + "}";
-        c.reader.reset();
-        c.permit.reset();
         return false;
     };
     return r;
@@ -361,7 +359,7 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
         int64_t skipped = 0;    ///< selected bursts passed over (the offset)
         int64_t given = 0;      ///< selected bursts written
         bool begun = false;
-        WorkSlots::Permit permit;  ///< released once the last piece is made
+        WorkSlots::Permit permit;  ///< held until the answer is written
     };
     auto cursor = std::make_shared<Cursor>();
     cursor->permit = std::move(permit);
@@ -397,7 +395,6 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
             auto block = next_block();
             analysis::write_bursts_csv_rows(csv, block);
             out += csv.str();
-            if (block.empty()) cursor->permit.reset();
             return !block.empty();
         };
         return r;
@@ -422,7 +419,6 @@ Reply Api::run_bursts(const std::string& id, const QueryParams& query) {
         if (!block.empty()) return true;
         out += "],";
         out.append(envelope, 1, std::string::npos);  // the envelope's fields after its '{'
-        cursor->permit.reset();
         return false;
     };
     return r;
@@ -460,8 +456,8 @@ Reply Api::run_paraview(const std::string& id, const QueryParams& query) {
     std::vector<TarMember> members;
     for (const auto& f : summary.files) members.push_back({folder + "/" + f.filename().string(), f});
     const auto now = std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    // The archive is read from the scratch files as it is sent; they (and the export's slot)
-    // go when the answer is done.
+    // The archive is read from the scratch files as it is sent; they go once their last bytes
+    // are read, the export's slot when the answer is written.
     struct Archive {
         TarStream tar;
         std::shared_ptr<ScratchDir> dir;
@@ -476,9 +472,8 @@ Reply Api::run_paraview(const std::string& id, const QueryParams& query) {
     r.stream = [archive](std::string& out) {
         const bool more = archive->tar.next(out);
         if (!more) {
-            // Every file's bytes are in `out`: the scratch files and the slot can go now.
+            // Every file's bytes are in `out`: the scratch files can go now.
             archive->dir.reset();
-            archive->permit.reset();
         }
         return more;
     };

@@ -38,6 +38,10 @@ struct Reply {
     /// size is known in advance, else chunked.
     std::function<bool(std::string& out)> stream;
     std::optional<std::uint64_t> stream_length;
+    /// Kept until the answer is written, then dropped: the work slot of an answer computed
+    /// whole (statistics), so that a client that reads slowly holds the slot and never a
+    /// request thread beyond the budget.
+    std::shared_ptr<void> hold;
 };
 
 struct ApiOptions {

@@ -153,7 +153,9 @@ Reply Api::ensemble_stats(const std::string& id, const QueryParams& query) {
     analysis::StatsOptions options;
     options.phases = {phase};
     try {
-        return json_reply(200, jobs::ensemble_stats(*reader, *e, tc, options));  // read-only: computes, never stores
+        Reply r = json_reply(200, jobs::ensemble_stats(*reader, *e, tc, options));  // read-only: computes, never stores
+        r.hold = std::move(permit);
+        return r;
     } catch (const std::invalid_argument& ex) {
         throw Problem(409, "Conflict", ex.what());
     }

@@ -30,6 +30,7 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     const int64_t ids[] = {run.id};
     Reply r;
     r.body = analysis::run_stats(*reader, ids, tc, options);  // read-only: computes, never stores
+    r.hold = std::move(permit);
     return r;
 }
 
@@ -75,6 +76,7 @@ Reply Api::scaling(const QueryParams& query) {
     try {
         Reply r;
         r.body = analysis::run_scaling(*reader, ids, tc, rc, options);  // read-only: computes, never stores
+        r.hold = std::move(permit);
         return r;
     } catch (const analysis::UnknownRun& e) {
         throw unprocessable(e.what(), {{"runs", e.what()}});

@@ -7,23 +7,14 @@ namespace rockdem::jobs {
 WorkSlots::Permit WorkSlots::acquire() const {
     auto state = state_;
     {
-        std::unique_lock lock(state->mutex);
-        if (state->used >= state->slots) {
-            if (state->waiting >= state->slots) throw busy(state->what, state->slots);
-            ++state->waiting;
-            const bool got = state->freed.wait_for(lock, state->wait, [&] { return state->used < state->slots; });
-            --state->waiting;
-            if (!got) throw busy(state->what, state->slots);
-        }
+        std::lock_guard lock(state->mutex);
+        if (state->used >= state->slots) throw busy(state->what, state->slots);
         ++state->used;
     }
     // The permit keeps the state alive, so it may outlive the WorkSlots (a streamed answer).
     return Permit(static_cast<void*>(state.get()), [state](void*) {
-        {
-            std::lock_guard lock(state->mutex);
-            --state->used;
-        }
-        state->freed.notify_one();
+        std::lock_guard lock(state->mutex);
+        --state->used;
     });
 }
 
