@@ -231,6 +231,20 @@ Heavy heavy_mode(int port, int heavy, int light, int seconds, const std::vector<
     return out;
 }
 
+/// The first three fields of /proc/loadavg ("3.10 2.95 2.80"): the machine's load, printed
+/// beside the figures, which depend on it.
+std::string load_average() {
+    FILE* f = std::fopen("/proc/loadavg", "r");
+    if (!f) return "?";
+    char text[64] = {};
+    double a = 0, b = 0, c = 0;
+    const bool ok = std::fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3;
+    std::fclose(f);
+    if (!ok) return "?";
+    std::snprintf(text, sizeof text, "%.2f %.2f %.2f", a, b, c);
+    return text;
+}
+
 double quantile(const std::vector<double>& sorted, double q) {
     if (sorted.empty()) return 0;
     return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))];
@@ -317,11 +331,14 @@ int main(int argc, char** argv) {
             "/runs/" + cat + "/stats", "/runs/" + cat + "/bursts"};
         const std::vector<std::string> light_paths = {"/runs/" + done, "/runs?limit=20", "/jobs?limit=20",
                                                       "/runs/" + done + "/curve"};
+        const std::string load_before = load_average();
         auto h = heavy_mode(port, o.heavy, 4, o.seconds, heavy_paths, light_paths);
         const long peak = status_kb(serve.pid, "VmHWM");
+        const std::string load_after = load_average();
         std::printf("\nheavy mode: %d clients asking for the heaviest answers (%d imported events; the run's %lld breaks "
                     "as ParaView frames), 4 light readers and one /healthz reader, %d s\n",
                     o.heavy, o.events, static_cast<long long>(breaks), o.seconds);
+        std::printf("load average (1, 5, 15 min) before: %s, after: %s\n", load_before.c_str(), load_after.c_str());
         std::printf("| heavy answers 200 | 503/429 | other | RSS idle MB | RSS peak MB | /healthz p99 ms | light p99 ms | light errors |\n");
         std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
         std::printf("| %lld | %lld | %lld | %.1f | %.1f | %.1f | %.1f | %lld |\n", static_cast<long long>(h.served),
