@@ -271,7 +271,11 @@ TEST_CASE("exports and heavy reads past their slots get 503 with Retry-After whi
     const int64_t long_run = make_long_run(server.db(), 20000);
     const std::string events = "/runs/" + std::to_string(catalogue) + "/events?limit=100000";
     const std::string paraview = "/runs/" + std::to_string(long_run) + "/paraview?frames=20";
+    // One connection for the requests that follow each other: a slot is free once its answer
+    // is written, and the next request on the same connection is read only after that (a
+    // client on a new connection may come a moment sooner and be told to retry).
     auto c = server.client();
+    c.set_keep_alive(true);
 
     {
         auto stalled = stalled_get(server.port(), events);
@@ -308,7 +312,7 @@ TEST_CASE("exports and heavy reads past their slots get 503 with Retry-After whi
     CHECK(body["total"] == 200000);
     CHECK(body["limit"] == 100000);
     CHECK(body["run_id"] == catalogue);
-    auto last = server.get_json("/runs/" + std::to_string(catalogue) + "/events?after=199990&limit=50");
+    auto last = nlohmann::json::parse(c.Get(("/runs/" + std::to_string(catalogue) + "/events?after=199990&limit=50").c_str())->body);
     CHECK(last["events"].size() == 10);
     CHECK(last["next_after"].is_null());
     auto csv = c.Get(("/runs/" + std::to_string(catalogue) + "/bursts?format=csv&offset=10&limit=3").c_str());
@@ -366,4 +370,69 @@ TEST_CASE("a body over the limit sent whole before reading gets its 413, not a r
     CHECK(sent);
     auto response = c.read_response(5s);
     CHECK(test::status_of(response) == 413);
+}
+
+TEST_CASE("rockdem serve: heavy requests past their slots are refused at once and never hold the request threads cheap routes need",
+          "[service][http][budget]") {
+    test::TempDir dir;
+    const auto db = dir / "rockdem.sqlite";
+    store::Store::open(db);  // migrated, as serve does first
+    const int64_t catalogue = make_catalogue(db, 200000);
+    const int64_t long_run = make_long_run(db, 20000);
+    const std::string cat = "/runs/" + std::to_string(catalogue);
+    // Three slots and four threads: the fourth is the one cheap routes are left.
+    test::ServeChild serve(db, dir / "serve.log", {"--threads", "4", "--max-exports", "1", "--max-heavy-reads", "2"});
+    const int port = serve.port();
+    // Every slot held by a client that reads nothing: two pages of events (19 MB each, far more
+    // than the socket buffers take) and an export.
+    std::vector<test::RawConnection> holders;
+    holders.push_back(stalled_get(port, cat + "/events?limit=100000"));
+    holders.push_back(stalled_get(port, cat + "/events?after=100000&limit=100000"));
+    holders.push_back(stalled_get(port, "/runs/" + std::to_string(long_run) + "/paraview?frames=20"));
+    // Twenty more heavy requests, all sent before the cheap ones: each would hold the last
+    // thread while it waited for a slot, and /healthz would come after all of them.
+    std::vector<test::RawConnection> heavy;
+    for (int k = 0; k < 20; ++k) {
+        heavy.emplace_back(port);
+        const std::string target = k % 2 ? cat + "/bursts?limit=5" : "/runs/" + std::to_string(long_run) + "/paraview";
+        REQUIRE(heavy.back().send_all("GET " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+    }
+    // Answered while the twenty are still in line or refused, not after them (each would wait
+    // a second for a slot that never frees); the bound only keeps a failing run short.
+    const auto health = test::exchange(port, "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 8s);
+    CHECK(test::status_of(health) == 200);
+    const auto light = test::exchange(port, "GET " + cat + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 8s);
+    CHECK(test::status_of(light) == 200);
+    for (auto& h : heavy) {
+        const auto answer = h.read_response(30s);
+        CHECK(test::status_of(answer) == 503);
+        CHECK(test::header_of(answer, "Retry-After") == "1");
+    }
+    // The holders were never cut off: each still has its answer to give.
+    for (auto& h : holders) {
+        REQUIRE(h.readable(10s));
+        char chunk[4096];
+        CHECK(::recv(h.fd(), chunk, sizeof chunk, 0) > 0);
+    }
+}
+
+TEST_CASE("rockdem serve: exports and heavy reads that would take every request thread are refused at start, naming --threads",
+          "[service][http][budget]") {
+    test::TempDir dir;
+    const auto db = dir / "rockdem.sqlite";
+    for (const std::vector<std::string>& args : {std::vector<std::string>{"--threads", "4", "--max-exports", "1", "--max-heavy-reads", "3"},
+                                                 std::vector<std::string>{"--threads", "2"}}) {
+        test::ServeChild serve(db, dir / "serve.log", args, {}, false);
+        const int status = serve.wait_exit(20s);
+        REQUIRE(status != -1);
+        CHECK(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 2);
+    }
+    const std::string log = test::read_text(dir / "serve.log");
+    CHECK(log.find("--threads 4: the slots of --max-exports (1) and --max-heavy-reads (3) would take every request thread") !=
+          std::string::npos);
+    CHECK(log.find("--threads 2: the slots of --max-exports (1) and --max-heavy-reads (1)") != std::string::npos);
+    // Defaults scale with the threads: four threads leave one beside one export and two reads.
+    test::ServeChild fits(db, dir / "fits.log", {"--threads", "4"});
+    CHECK(fits.get("/healthz")["status"] == "ok");
 }
