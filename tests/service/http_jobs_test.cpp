@@ -46,7 +46,7 @@ nlohmann::json read_concurrently_until_final(const test::TestServer& server, int
                                              std::chrono::milliseconds timeout) {
     const std::string job_path = "/jobs/" + std::to_string(job_id);
     std::atomic<bool> done{false};
-    std::atomic<int64_t> requests{0}, failures{0};
+    std::atomic<int64_t> requests{0}, failures{0}, heavy_served{0}, heavy_refused{0};
     std::mutex log_mutex;
     std::string first_failure;
     std::vector<std::thread> readers;
@@ -69,7 +69,13 @@ nlohmann::json read_concurrently_until_final(const test::TestServer& server, int
                 const auto& path = paths[static_cast<std::size_t>(r + requests.load()) % paths.size()];
                 auto res = c.Get(path.c_str());
                 ++requests;
-                if (!res || res->status != 200) {
+                // Events and bursts take a heavy-read slot: past the slots the budget's 503 with
+                // Retry-After is the answer, at once, and no failure.
+                const bool heavy = path.find("/events") != std::string::npos || path.find("/bursts") != std::string::npos;
+                if (heavy && res && res->status == 200) ++heavy_served;
+                if (heavy && res && res->status == 503 && res->get_header_value("Retry-After") == "1") {
+                    ++heavy_refused;
+                } else if (!res || res->status != 200) {
                     ++failures;
                     std::lock_guard lock(log_mutex);
                     if (first_failure.empty())
@@ -84,6 +90,8 @@ nlohmann::json read_concurrently_until_final(const test::TestServer& server, int
     INFO(first_failure);
     CHECK(requests > 100);
     CHECK(failures == 0);
+    CHECK(heavy_served > 0);
+    INFO("heavy reads refused by the budget: " << heavy_refused.load());
     return job;
 }
 
