@@ -128,6 +128,10 @@ Reply Api::health() {
                                {"running_jobs", queue_ ? nlohmann::json(queue_->running_jobs()) : nlohmann::json::array()},
                                {"unrecorded_job_ends", unrecorded}};
         return json_reply(200, std::move(body));
+    } catch (const store::StoreError& e) {
+        // SQLite's words only: the error's own text names the store's path.
+        throw Problem(503, "Service Unavailable",
+                      "the store is not reachable: " + (e.sqlite_message().empty() ? std::string("it cannot be opened") : e.sqlite_message()));
     } catch (const std::exception& e) {
         throw Problem(503, "Service Unavailable", std::string("the store is not reachable: ") + e.what());
     }

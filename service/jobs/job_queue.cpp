@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "analysis/run_projection.hpp"
-#include "store/store_error.hpp"
+#include "store/store_error_public.hpp"
 
 namespace rockdem::jobs {
 
@@ -146,7 +146,7 @@ bool JobQueue::record_end(store::Store& store, UnrecordedEnd end) {
         log_line("job " + std::to_string(end.job_id) + " " + store::name(end.state) + (end.error ? ": " + *end.error : ""));
         return true;
     } catch (const std::exception& e) {
-        end.store_error = e.what();
+        end.store_error = store::public_reason(e);  // shown by /healthz; the log has the path
         log_line("job " + std::to_string(end.job_id) + ": cannot record its end (" + store::name(end.state) +
                  "): " + e.what() + "; retried every " + std::to_string(options_.sweep_interval.count()) + " ms");
         std::lock_guard lock(mutex_);
@@ -322,7 +322,7 @@ void JobQueue::run_job(store::Store& store, const store::JobRecord& job) {
         else
             settle(store::JobState::failed, interrupted_text(" (before its run began)"));
     } catch (const std::exception& e) {
-        settle(store::JobState::failed, e.what());
+        settle(store::JobState::failed, store::public_reason(e));
     }
     leave(job.id);
 }

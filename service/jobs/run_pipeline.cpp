@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "config/run_config.hpp"
+#include "store/store_error_public.hpp"
 #include "rockdem/checkpoint.hpp"
 #include "rockdem/prepare.hpp"
 #include "store/store.hpp"
@@ -201,7 +202,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
         }
     } catch (const std::exception& e) {
         finish.status = store::RunStatus::failed;
-        finish.reason = e.what();
+        finish.reason = store::public_reason(e);
         failure = std::current_exception();
     }
     if (finish.status != store::RunStatus::succeeded) {
@@ -212,7 +213,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
                 finish.status = store::RunStatus::failed;
                 failure = std::current_exception();
             }
-            finish.reason += std::string("; store writer: ") + e.what();
+            finish.reason += "; store writer: " + store::public_reason(e);
         }
     }
     finish.prepare_seconds = prepare_seconds;

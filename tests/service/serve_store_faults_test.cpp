@@ -147,6 +147,7 @@ TEST_CASE("on a full disk reads still answer, a job that cannot record its end s
     CHECK(health["unrecorded_job_ends"][0]["id"] == job);
     CHECK(health["unrecorded_job_ends"][0]["state"] == "failed");
     CHECK_FALSE(health["unrecorded_job_ends"][0]["store_error"].get<std::string>().empty());
+    CHECK(health.dump().find(disk_dir.string()) == std::string::npos);  // no path on disk in an answer
 
     // Reads need no space, including a run whose catalogue was never stored.
     auto c = serve.client();
@@ -158,6 +159,16 @@ TEST_CASE("on a full disk reads still answer, a job that cannot record its end s
         CHECK(res->status == 200);
     }
     CHECK(serve.get("/runs/" + std::to_string(bare))["bursts"] == 12);
+
+    // A write the full disk refuses is the machine's trouble, not the client's nor a bug: 503
+    // with Retry-After, no path on disk in the answer, the request and its cause in the log.
+    auto import = c.Post("/runs/import?tc=1", csv_of(grouped_catalogue(100)), "text/csv");
+    REQUIRE(import);
+    CHECK(import->status == 503);
+    CHECK(import->get_header_value("Retry-After") == "10");
+    CHECK(import->body.find(disk_dir.string()) == std::string::npos);
+    CHECK(import->body.find("rockdem.sqlite") == std::string::npos);
+    CHECK_THAT(serve.log(), Catch::Contains("POST /runs/import failed: " + db.string()));
 
     // A cancel cannot undo an end: it says what happened instead of a 202 that does nothing.
     auto cancel = c.Post(("/jobs/" + std::to_string(job) + "/cancel").c_str(), "", "application/json");
