@@ -414,6 +414,9 @@ TEST_CASE("rockdem serve: heavy requests past their slots are refused at once an
         char chunk[4096];
         CHECK(::recv(h.fd(), chunk, sizeof chunk, 0) > 0);
     }
+    // Hung up, their answers end; a graceful stop then leaves no export's scratch files behind.
+    holders.clear();
+    CHECK(serve.kill_and_wait(SIGTERM) == 0);
 }
 
 TEST_CASE("rockdem serve: exports and heavy reads that would take every request thread are refused at start, naming --threads",
