@@ -18,6 +18,7 @@
 #include "http/transport.hpp"
 #include "jobs/openapi.hpp"
 #include "jobs/problem.hpp"
+#include "store/store_error_public.hpp"
 
 namespace rockdem::http {
 
@@ -96,10 +97,20 @@ void send(httplib::Response& res, const jobs::Reply& r) {
                 return true;
             });
         }
-    } else if (!r.content_type.empty()) {
-        res.set_content(r.raw_body, r.content_type);
     } else {
-        res.set_content(dump_safely(r.body), "application/json");
+        std::string type = r.content_type.empty() ? "application/json" : r.content_type;
+        std::string body = r.content_type.empty() ? dump_safely(r.body) : r.raw_body;
+        if (!r.hold) {
+            res.set_content(std::move(body), type);
+            return;
+        }
+        // httplib drops its content provider, and with it what the reply holds (a work slot),
+        // once the answer is written.
+        auto text = std::make_shared<const std::string>(std::move(body));
+        res.set_content_provider(text->size(), type.c_str(),
+                                 [text, hold = r.hold](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                                     return sink.write(text->data() + offset, length);
+                                 });
     }
 }
 
@@ -232,6 +243,17 @@ struct HttpServer::Impl {
                 send(res, route(req));
             } catch (const jobs::Problem& p) {
                 if (p.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"rockdem\"");
+                send_problem(res, p);
+            } catch (const store::StoreError& e) {
+                if (!store::store_unavailable(e)) {
+                    send_internal_error(req, res, e.what());
+                    return;
+                }
+                // The machine's trouble (a full disk, a lock), not a bug: logged with the path,
+                // answered with SQLite's words only.
+                std::cerr << ("rockdem serve: " + req.method + " " + req.path + " failed: " + e.what() + "\n");
+                jobs::Problem p(503, title_of(503), "the store cannot be used just now (" + e.sqlite_message() + "); retry later");
+                p.headers.emplace_back("Retry-After", "10");
                 send_problem(res, p);
             } catch (const std::exception& e) {
                 send_internal_error(req, res, e.what());
