@@ -65,7 +65,7 @@ foreach(src ${BENCH_SOURCES})
   add_executable(bench_${stem} ${src})
   target_include_directories(bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
   target_link_libraries(bench_${stem} PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
-                                              rockdem_analysis rockdem_engine)
+                                              rockdem_projection rockdem_analysis rockdem_engine)
   target_compile_definitions(bench_${stem} PRIVATE ROCKDEM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "analysis/bursts.hpp"
-#include "analysis/peak.hpp"
+#include "analysis/curve_peak.hpp"
 #include "analysis/stats.hpp"
 
 using namespace rockdem::analysis;

@@ -28,12 +28,15 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp
   DEPENDS ${ROCKDEM_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schema/embed_migrations.cmake
   COMMENT "Embedding schema/*.sql migrations" VERBATIM)
 target_sources(rockdem_store PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/store_migrations.cpp)
-rockdem_service_library(rockdem_analysis analysis rockdem_store Eigen3::Eigen nlohmann_json::nlohmann_json)
-rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_analysis rockdem_export)
+# The statistics know nothing of storage; the projections of stored runs (bursts cache, the
+# stats of stored runs) are the layer above both.
+rockdem_service_library(rockdem_analysis analysis rockdem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
+rockdem_service_library(rockdem_projection projection rockdem_analysis rockdem_store)
+rockdem_service_library(rockdem_jobs     jobs     rockdem_config rockdem_store rockdem_projection rockdem_export)
 rockdem_service_library(rockdem_http     http     rockdem_jobs PkgConfig::HTTPLIB)
-rockdem_service_library(rockdem_export   export   rockdem_analysis rockdem_config rockdem_store)
+rockdem_service_library(rockdem_export   export   rockdem_projection rockdem_config rockdem_store)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rockdem ${CLI_SOURCES})
 target_link_libraries(rockdem PRIVATE rockdem_http rockdem_jobs rockdem_config rockdem_store
-                                      rockdem_analysis rockdem_export rockdem_engine)
+                                      rockdem_projection rockdem_analysis rockdem_export rockdem_engine)

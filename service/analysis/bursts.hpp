@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "analysis/event_point.hpp"
-#include "analysis/peak.hpp"
+#include "analysis/curve_peak.hpp"
 
 namespace rockdem::analysis {
 

@@ -18,7 +18,7 @@
 
 #include "analysis/bursts.hpp"
 #include "analysis/onset.hpp"
-#include "analysis/peak.hpp"
+#include "analysis/curve_peak.hpp"
 #include "analysis/spatial.hpp"
 
 namespace rockdem::analysis {

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "analysis/burst_io.hpp"
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "cli_store.hpp"
 #include "command.hpp"
 
@@ -25,8 +25,8 @@ int run_bursts(const Args& args) {
     auto store = open_existing_store(args);
     analysis::RunBursts rb;
     try {
-        rb = analysis::run_bursts(store, run_id, tc, analysis::ClampedBreaks::include, options);
-    } catch (const analysis::UnknownRun& e) {
+        rb = projection::run_bursts(store, run_id, tc, analysis::ClampedBreaks::include, options);
+    } catch (const projection::UnknownRun& e) {
         throw UsageError(std::string(e.what()) + " in " + store.path().string());
     }
     if (format == "csv") analysis::write_bursts_csv(std::cout, rb.bursts);

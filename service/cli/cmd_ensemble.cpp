@@ -15,7 +15,7 @@
 #include <string_view>
 #include <thread>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "cli_store.hpp"
 #include "command.hpp"
 #include "config/run_config.hpp"

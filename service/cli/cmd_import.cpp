@@ -10,7 +10,7 @@
 #include <iostream>
 #include <map>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "cli_store.hpp"
 #include "command.hpp"
 
@@ -112,7 +112,7 @@ int run_import(const Args& args) {
     run.config_json = config.dump();
     const int64_t id = store.create_imported_run(run, rows);
     // Cache the bursts for the run's own tc, so the run's summary can count them at once.
-    auto bursts = analysis::run_bursts(store, id, *tc);
+    auto bursts = projection::run_bursts(store, id, *tc);
     std::cerr << "imported " << rows.size() << " events as run " << id << " (" << bursts.bursts.size()
               << " bursts for tc = " << *tc << ")\n";
     std::cout << id << "\n";

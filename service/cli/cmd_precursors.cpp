@@ -4,7 +4,7 @@
 #include <iostream>
 #include <limits>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "cli_store.hpp"
 #include "command.hpp"
 
@@ -50,8 +50,8 @@ int run_precursors(const Args& args) {
     auto store = open_existing_store(args);
     nlohmann::json out;
     try {
-        out = analysis::run_precursors(store, ids, tc, options);
-    } catch (const analysis::UnknownRun& e) {
+        out = projection::run_precursors(store, ids, tc, options);
+    } catch (const projection::UnknownRun& e) {
         throw UsageError(std::string(e.what()) + " in " + store.path().string());
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--") + e.what());   // "option: reason" from the analysis

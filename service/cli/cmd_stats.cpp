@@ -4,7 +4,7 @@
 #include <iostream>
 #include <limits>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "analysis/finite_size_scaling.hpp"
 #include "analysis/stats_table.hpp"
 #include "cli_store.hpp"
@@ -32,8 +32,8 @@ int run_scaling(const Args& args, store::Store& store, const std::vector<int64_t
     if (args.has("clamped")) throw UsageError("--clamped: the scaling cuts the bursts of every break; leave --clamped out");
     nlohmann::json out;
     try {
-        out = analysis::run_scaling(store, ids, tc, opt.rc, so);
-    } catch (const analysis::UnknownRun& e) {
+        out = projection::run_scaling(store, ids, tc, opt.rc, so);
+    } catch (const projection::UnknownRun& e) {
         throw UsageError(std::string(e.what()) + " in " + store.path().string());
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--run: ") + e.what());
@@ -63,8 +63,8 @@ int run_stats(const Args& args) {
     if (args.has("scaling")) return run_scaling(args, store, ids, tc, opt, format);
     nlohmann::json out;
     try {
-        out = analysis::run_stats(store, ids, tc, opt);
-    } catch (const analysis::UnknownRun& e) {
+        out = projection::run_stats(store, ids, tc, opt);
+    } catch (const projection::UnknownRun& e) {
         throw UsageError(std::string(e.what()) + " in " + store.path().string());
     }
     if (format == "markdown") std::cout << analysis::stats_markdown(out);

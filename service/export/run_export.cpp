@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "export/clamp_membership.hpp"
 #include "export/frame_columns.hpp"
 #include "export/vtk_writer.hpp"
@@ -201,7 +201,7 @@ ExportSummary export_run_vtk(store::Store& store, int64_t run_id, const fs::path
     if (auto h = clamp_thickness_of(run->config_json)) clamped = clamp_membership(sample, *h);
     out.clamped_known = clamped.has_value();
 
-    const auto bursts = analysis::run_bursts(store, run_id).bursts;
+    const auto bursts = projection::run_bursts(store, run_id).bursts;
 
     std::error_code ec;
     fs::create_directories(dir, ec);

@@ -11,7 +11,7 @@
 #include "jobs/problem.hpp"
 #include "jobs/text_checks.hpp"
 #include "analysis/burst_io.hpp"
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "export/run_export.hpp"
 #include "jobs/tar_archive.hpp"
 
@@ -235,7 +235,7 @@ std::shared_ptr<const analysis::RunBursts> Api::bursts_for(store::Store& reader,
     if (finished)
         if (auto hit = bursts_.find(run.id, tc, options)) return hit;
     auto computed = std::make_shared<const analysis::RunBursts>(
-        analysis::run_bursts(reader, run.id, tc, analysis::ClampedBreaks::include, options));
+        projection::run_bursts(reader, run.id, tc, analysis::ClampedBreaks::include, options));
     if (finished) bursts_.put(computed);
     return computed;
 }
@@ -501,7 +501,7 @@ Reply Api::import_run(const std::string& body, const QueryParams& query) {
     run.time_unit = "catalogue";
     int64_t run_id = writer_.create_imported_run(run, rows);
     // Its catalogue for its own tc is stored with it (a write of this POST, not of later reads).
-    analysis::run_bursts(writer_, run_id);
+    projection::run_bursts(writer_, run_id);
     auto reader = readers_.acquire();
     Reply r = json_reply(201, run_summary(*reader, *reader->get_run(run_id)));
     r.headers.emplace_back("Location", "/runs/" + std::to_string(run_id));

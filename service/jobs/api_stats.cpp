@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "jobs/api.hpp"
 #include "jobs/problem.hpp"
 
@@ -29,7 +29,7 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     options.rc = rc;
     const int64_t ids[] = {run.id};
     Reply r;
-    r.body = analysis::run_stats(*reader, ids, tc, options);  // read-only: computes, never stores
+    r.body = projection::run_stats(*reader, ids, tc, options);  // read-only: computes, never stores
     return r;
 }
 
@@ -74,9 +74,9 @@ Reply Api::scaling(const QueryParams& query) {
     auto reader = readers_.acquire();
     try {
         Reply r;
-        r.body = analysis::run_scaling(*reader, ids, tc, rc, options);  // read-only: computes, never stores
+        r.body = projection::run_scaling(*reader, ids, tc, rc, options);  // read-only: computes, never stores
         return r;
-    } catch (const analysis::UnknownRun& e) {
+    } catch (const projection::UnknownRun& e) {
         throw unprocessable(e.what(), {{"runs", e.what()}});
     } catch (const std::invalid_argument& e) {
         throw unprocessable(e.what(), {{"runs", e.what()}});
@@ -115,7 +115,7 @@ Reply Api::run_precursors(const std::string& id, const QueryParams& query) {
     const int64_t ids[] = {run.id};
     try {
         Reply r;
-        r.body = analysis::run_precursors(*reader, ids, tc_arg.value_or(run.tc), o);  // read-only: computes, never stores
+        r.body = projection::run_precursors(*reader, ids, tc_arg.value_or(run.tc), o);  // read-only: computes, never stores
         return r;
     } catch (const std::invalid_argument& e) {
         // "option: reason" from the analysis; the field is the query name of the option.

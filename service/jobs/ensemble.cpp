@@ -5,7 +5,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "jobs/problem.hpp"
 
 namespace rockdem::jobs {
@@ -291,7 +291,7 @@ nlohmann::json ensemble_stats(store::Store& store, const store::EnsembleRecord& 
         throw std::invalid_argument("ensemble " + std::to_string(e.id) + " has no finished member in this store yet" +
                                     (e.executor == store::Executor::slurm ? " (rockdem ensemble collect copies them in)" : ""));
     // The pooled answer is exactly `rockdem stats --run a,b,c` (the same function, options and tc).
-    nlohmann::json pooled = analysis::run_stats(store, runs, tc, options);
+    nlohmann::json pooled = projection::run_stats(store, runs, tc, options);
 
     // Each member alone: only the point estimates are used, so no bootstrap.
     analysis::StatsOptions single = options;
@@ -304,7 +304,7 @@ nlohmann::json ensemble_stats(store::Store& store, const store::EnsembleRecord& 
                               {"state", member_state(e, m)}, {"in_stats", false}};
         if (m.run_id && m.run_status == store::RunStatus::succeeded) {
             const int64_t id[] = {*m.run_id};
-            auto stats = analysis::run_stats(store, id, tc, single);
+            auto stats = projection::run_stats(store, id, tc, single);
             row["in_stats"] = true;
             row["bursts"] = stats["runs"][0]["bursts"];
             row["peak"] = stats["runs"][0]["peak"];

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "store/store_error.hpp"
 
 namespace rockdem::jobs {
@@ -42,7 +42,7 @@ void store_catalogue(store::Store& store, int64_t run_id) {
     try {
         auto run = store.get_run(run_id);
         if (run && run->status != store::RunStatus::running && run->status != store::RunStatus::queued)
-            analysis::run_bursts(store, run_id);
+            projection::run_bursts(store, run_id);
     } catch (const std::exception& e) {
         log_line("run " + std::to_string(run_id) + ": its burst catalogue was not stored: " + e.what());
     }

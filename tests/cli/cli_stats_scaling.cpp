@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "analysis/scaling_catalogues.hpp"
+#include "projection/stored_scaling_runs.hpp"
 #include "shell_command.hpp"
 
 namespace {

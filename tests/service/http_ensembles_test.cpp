@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "service_fixture.hpp"
 
 using namespace rockdem;
@@ -69,7 +69,7 @@ TEST_CASE("POST /ensembles runs one job per seed and answers the pooled statisti
     auto store = store::Store::open_readonly(server.db());
     analysis::StatsOptions options;
     options.phases = {"all"};
-    auto pooled = analysis::run_stats(store, runs, std::nullopt, options);
+    auto pooled = projection::run_stats(store, runs, std::nullopt, options);
     CHECK(stats["pooled"]["phases"] == pooled["phases"]);
     CHECK(stats["pooled"]["bootstrap_unit"] == "run");
     // The spread: mean and sd of each member's own exponent, as GET /runs/<id>/stats gives it.

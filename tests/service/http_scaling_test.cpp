@@ -1,7 +1,7 @@
 // GET /scaling through the real HTTP service on stored simulated runs of two particle counts.
 #include <catch2/catch.hpp>
 
-#include "analysis/scaling_catalogues.hpp"
+#include "projection/stored_scaling_runs.hpp"
 #include "service_fixture.hpp"
 
 using namespace rockdem;

@@ -1,11 +1,13 @@
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-namespace rockdem::analysis {
+namespace rockdem::projection {
+
+using namespace rockdem::analysis;
 
 UnknownRun::UnknownRun(int64_t id) : std::invalid_argument("no run with id " + std::to_string(id)), run_id(id) {}
 
@@ -291,4 +293,4 @@ nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids
     return out;
 }
 
-}  // namespace rockdem::analysis
+}  // namespace rockdem::projection

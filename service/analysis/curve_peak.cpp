@@ -1,4 +1,4 @@
-#include "analysis/peak.hpp"
+#include "analysis/curve_peak.hpp"
 
 #include <stdexcept>
 #include <string>

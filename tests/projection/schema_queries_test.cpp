@@ -11,13 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "analysis/peak.hpp"
-#include "analysis/run_projection.hpp"
+#include "analysis/curve_peak.hpp"
+#include "projection/run_projection.hpp"
 #include "store/store_fixture.hpp"
 #include "store/store_writer.hpp"
 
 using namespace rockdem;
 using namespace rockdem::analysis;
+using namespace rockdem::projection;
 using namespace rockdem::store;
 using namespace rockdem::store::test;
 
@@ -82,7 +83,7 @@ std::vector<std::pair<int64_t, int64_t>> curve_rows(const std::filesystem::path&
 }  // namespace
 
 TEST_CASE("one peak everywhere, and schema/README.md's burst and curve queries return what the text says",
-          "[analysis][peak][docs]") {
+          "[projection][peak][docs]") {
     TempDir dir;
     const auto path = dir / "s.sqlite";
     std::vector<analysis::CurveRow> curve;

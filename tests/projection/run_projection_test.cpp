@@ -2,12 +2,13 @@
 // for a tc the store does not hold, the peak from the stored curve, stats of stored runs.
 #include <catch2/catch.hpp>
 
-#include "analysis/run_projection.hpp"
+#include "projection/run_projection.hpp"
 #include "store/store_fixture.hpp"
 #include "store/store_writer.hpp"
 
 using namespace rockdem;
 using namespace rockdem::analysis;
+using namespace rockdem::projection;
 using store::test::TempDir;
 
 namespace {
@@ -31,7 +32,7 @@ int64_t import_run(store::Store& st) {
 }
 }  // namespace
 
-TEST_CASE("bursts of a stored run are cached per (run, tc) and rebuilt for a new tc", "[analysis][store]") {
+TEST_CASE("bursts of a stored run are cached per (run, tc) and rebuilt for a new tc", "[projection]") {
     TempDir dir;
     auto st = store::Store::open(dir / "r.sqlite");
     const int64_t id = import_run(st);
@@ -73,7 +74,7 @@ TEST_CASE("bursts of a stored run are cached per (run, tc) and rebuilt for a new
     CHECK_THROWS_AS(run_bursts(st, id, 0.0), std::invalid_argument);
 }
 
-TEST_CASE("a simulated run: peak from the stored curve splits pre/post and geometry comes from its sample", "[analysis][store]") {
+TEST_CASE("a simulated run: peak from the stored curve splits pre/post and geometry comes from its sample", "[projection]") {
     TempDir dir;
     auto path = dir / "s.sqlite";
     auto st = store::Store::open(path);
@@ -131,7 +132,7 @@ TEST_CASE("a simulated run: peak from the stored curve splits pre/post and geome
     CHECK(s["peak_strain"].get<double>() == rb.peak->strain);  // the stats split at the run's one peak
 }
 
-TEST_CASE("bursts linked in space are never cached, and shapes come with cached bursts too", "[analysis][store]") {
+TEST_CASE("bursts linked in space are never cached, and shapes come with cached bursts too", "[projection]") {
     TempDir dir;
     auto st = store::Store::open(dir / "r.sqlite");
     const int64_t id = import_run(st);  // x = step: the two breaks of {100, 124} are 24 apart
