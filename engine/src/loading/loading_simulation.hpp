@@ -25,7 +25,7 @@
 #include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
 #include "loading/clamp_layers.hpp"
-#include "loading/contact_stage.hpp"
+#include "contact/contact_stage.hpp"
 #include "loading/platen_schedule.hpp"
 #include "loading/spatial_order.hpp"
 #include "rockdem/events.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Dynamic sedimentation (docs/model.md §2.2): batches of spheres fall under gravity into a
-// cylinder, collide through the loading engine's Hertz–Mindlin contact stage
-// (loading/contact_stage.hpp) with friction μ_dep, touch the floor and the cylindrical wall, and
+// cylinder, collide through the Hertz–Mindlin contact stage shared with loading
+// (contact/contact_stage.hpp) with friction μ_dep, touch the floor and the cylindrical wall, and
 // settle; buried settled spheres sleep.
 //
 // It runs on the loading engine's parts: one ParticleState, the velocity-Verlet integrator of
@@ -31,7 +31,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 #include "dynamics/particle_state.hpp"
-#include "loading/contact_stage.hpp"
+#include "contact/contact_stage.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/prepare.hpp"

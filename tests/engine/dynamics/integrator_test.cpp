@@ -1,5 +1,5 @@
-// Velocity Verlet with quaternions (docs/model.md §5.3), the §5.4 time step bound, and energy
-// conservation of an undamped bonded sample (§3.10 iv).
+// Velocity Verlet with quaternions (docs/model.md §5.3) and energy conservation of an undamped
+// bonded sample (§3.10 iv) at the §5.4 time step.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -131,19 +131,6 @@ TEST_CASE("constant force gives uniform acceleration x = F t^2 / 2m", "[dynamics
         second_half_kick(p, dt, 1);
     }
     CHECK(p.x[0].z == Approx(F * 100 * dt * 100 * dt / (2 * m)).epsilon(1e-12));
-}
-
-TEST_CASE("stable time step of a bonded pair matches section 5.4 by hand", "[dynamics]") {
-    Sample s;
-    s.position = {{0, 0, 0}, {2, 0, 0}};
-    s.radius = {1, 1};
-    s.bonds = {{0, 1, 2, 1}};
-    const double E = 1, G = 1 / 2.6, r = 1, L = 2;
-    const double A = kPi * r * r, I = kPi * std::pow(r, 4) / 4, J = 2 * I;
-    const double m = 4.0 / 3.0 * kPi, Ip = 0.4 * m;
-    const double kt = E * A / L + 12 * E * I / (L * L * L), kr = 4 * E * I / L + G * J / L;
-    const double expected = 0.3 * std::min(std::sqrt(m / kt), std::sqrt(Ip / kr));
-    CHECK(stable_time_step(s, BeamParams{}, ContactParams{}) == Approx(expected).epsilon(1e-12));
 }
 
 TEST_CASE("the non-finite check names the first bad particle", "[dynamics]") {

@@ -1,4 +1,4 @@
-#include "loading/contact_stage.hpp"
+#include "contact/contact_stage.hpp"
 
 #include <algorithm>
 #include <bit>
