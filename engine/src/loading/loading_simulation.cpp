@@ -10,17 +10,12 @@
 #include <time.h>
 
 #include "dynamics/integrator.hpp"
+#include "platform/stage_timer.hpp"
 #include "rockdem/config_rules.hpp"
 
 namespace rockdem {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 /// CPU time of the calling thread (a vDSO-free syscall, ~0.3 µs: called twice per lane and step).
 double this_thread_cpu_seconds() {
     timespec ts;
@@ -156,17 +151,15 @@ void LoadingSimulation::step(EventSink& sink) {
 }
 
 void LoadingSimulation::integrate_first_half() {
-    const auto t0 = Clock::now();
+    StageTimer timer(times_.integrate);
     // F and T are cleared here, where each block's are last read, and the other lanes' buffers
     // where they are reduced: each thread clears what it already holds in its cache, and the
     // force stage finds every lane at zero.
     half_kick_and_drift(particles_, setup_.dt, setup_.lanes, /*clear_forces=*/true);
-    first_half_time_ += seconds_since(t0);
-    times_.integrate = first_half_time_ + lane_times_[0].integrate;
 }
 
 void LoadingSimulation::apply_clamp_kinematics() {
-    const auto t0 = Clock::now();
+    StageTimer timer(times_.driving, &times_.serial);
     if (top_override_) {
         impose_clamps(particles_, clamps_, top_displacement_, top_speed_);
         top_override_ = false;
@@ -177,18 +170,12 @@ void LoadingSimulation::apply_clamp_kinematics() {
         impose_clamps(particles_, clamps_, platen_.displacement(drive_step_),
                       moving ? platen_.speed(drive_step_, setup_.dt) : 0.0);
     }
-    const double dt = seconds_since(t0);
-    times_.driving += dt;
-    times_.serial += dt;
 }
 
 void LoadingSimulation::update_neighbors() {
     if (!setup_.contacts) return;
-    const auto t0 = Clock::now();
+    StageTimer timer(times_.neighbors, &times_.serial);
     contacts_.update_neighbors(particles_);
-    const double dt = seconds_since(t0);
-    times_.neighbors += dt;
-    times_.serial += dt;
 }
 
 void LoadingSimulation::forces_and_second_half(bool want_energy) {
@@ -212,18 +199,20 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
             contact_forces_lane(lane);
         }
 #pragma omp barrier
-        const auto t0 = Clock::now();
-        for (int lane = tid; lane < lanes; lane += threads) {
-            const LaneRange r = lane_range(n, lanes, lane);
-            const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
-            if (b >= 0) bad = std::min(bad, b);
+        {
+            // Thread 0's reduction and second half-kick is the figure (it holds lane 0).
+            double other_thread = 0;
+            StageTimer timer(tid == 0 ? times_.integrate : other_thread);
+            for (int lane = tid; lane < lanes; lane += threads) {
+                const LaneRange r = lane_range(n, lanes, lane);
+                const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
+                if (b >= 0) bad = std::min(bad, b);
+            }
         }
-        if (tid == 0) lane_times_[0].integrate += seconds_since(t0);
         lane_cpu_[tid] += this_thread_cpu_seconds() - cpu0;
     }
     times_.beams = lane_times_[0].beams;
     times_.contacts = lane_times_[0].contacts;
-    times_.integrate = first_half_time_ + lane_times_[0].integrate;
     if (bad < static_cast<int64_t>(n))
         throw NonFiniteError(step_, sample_id_[bad],
                              "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
@@ -232,20 +221,18 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
 }
 
 void LoadingSimulation::beam_forces_lane(int lane) {
-    const auto t0 = Clock::now();
+    StageTimer timer(lane_times_[lane].beams);
     rockdem::beam_forces_lane(beams_, particles_, buffers_, lane, beam_settings_, lane_out_[lane]);
-    lane_times_[lane].beams += seconds_since(t0);
 }
 
 void LoadingSimulation::contact_forces_lane(int lane) {
     if (!setup_.contacts) return;
-    const auto t0 = Clock::now();
+    StageTimer timer(lane_times_[lane].contacts);
     contacts_.forces_lane(particles_, buffers_, lane);
-    lane_times_[lane].contacts += seconds_since(t0);
 }
 
 void LoadingSimulation::measure_boundary() {
-    const auto t0 = Clock::now();
+    StageTimer timer(times_.boundary, &times_.serial);
     // Forces exerted by the free particles on each clamp layer (clamp–clamp beams are not
     // evaluated and intra-layer contacts cancel), σ compression-positive (§6.3).
     double f_top = 0, f_bottom = 0;
@@ -253,14 +240,10 @@ void LoadingSimulation::measure_boundary() {
     for (const int32_t q : clamps_.bottom) f_bottom += particles_.f[q].z;
     stress_top_ = f_top / area_;
     stress_bottom_ = -f_bottom / area_;
-    const double dt = seconds_since(t0);
-    times_.boundary += dt;
-    times_.serial += dt;
 }
 
 void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
-    const auto t0 = Clock::now();
-    double sink_time = 0;
+    StageTimer timer(times_.events, &times_.serial);  // the sink's calls counted apart, in sink
     step_breaks_.clear();
     removed_slots_.clear();
     double energy = 0;
@@ -291,9 +274,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             first_break_step_ = step_;
             first_break_strain_ = eps;
         }
-        const auto s0 = Clock::now();
+        StageTimer in_sink(times_.sink, timer);
         sink.on_breaks(step_breaks_);
-        sink_time += seconds_since(s0);
     }
     if (curve_step) {
         CurvePoint c;
@@ -305,9 +287,8 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         c.broken = beams_.broken_count();
         c.kinetic_energy = kinetic_energy(particles_);
         c.beam_energy = energy;
-        const auto s0 = Clock::now();
+        StageTimer in_sink(times_.sink, timer);
         sink.on_curve(c);
-        sink_time += seconds_since(s0);
     }
     if (step_ % setup_.progress_interval == 0) {
         Progress pr;
@@ -317,14 +298,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         // 1 is reported once, by the caller, when the run has really ended.
         last_fraction_ = std::max(last_fraction_, std::min(0.99, strain() / setup_.expected_end_strain));
         pr.fraction = last_fraction_;
-        const auto s0 = Clock::now();
+        StageTimer in_sink(times_.sink, timer);
         sink.on_progress(pr);
-        sink_time += seconds_since(s0);
     }
-    const double dt = seconds_since(t0);
-    times_.events += dt - sink_time;
-    times_.sink += sink_time;
-    times_.serial += dt;
 }
 
 double LoadingSimulation::beam_energy() const {

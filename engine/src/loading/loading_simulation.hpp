@@ -141,9 +141,8 @@ private:
     PlatenSchedule platen_;
     BeamStageSettings beam_settings_;
     std::vector<BeamLaneOutput> lane_out_;
-    std::vector<StageTimes> lane_times_;  ///< beams/contacts/second-kick time of each lane; lane 0 is reported
+    std::vector<StageTimes> lane_times_;  ///< beams and contacts time of each lane; lane 0 is reported
     std::vector<double> lane_cpu_;        ///< CPU seconds of each OpenMP thread inside the force region
-    double first_half_time_ = 0;          ///< wall time of stage 1
     std::vector<BreakEvent> step_breaks_;
     std::vector<int32_t> removed_slots_;
     double area_ = 1;  ///< A0 = π D0²/4

@@ -9,6 +9,7 @@
 #include "loading/experiment_bands.hpp"
 #include "loading/loading_simulation.hpp"
 #include "loading/stress_monitor.hpp"
+#include "platform/stage_timer.hpp"
 #include "rockdem/checkpoint.hpp"
 #include "rockdem/simulation.hpp"
 
@@ -74,17 +75,18 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
         }
         if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
         sim.step(sink);
-        const auto m0 = Clock::now();
-        reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
-        // Progress needs the end strain before it is known. Under the calibrated defaults the
-        // stop rule ends runs near 2 ε_c ≈ 0.02 (docs/calibration.md); the running peak
-        // follows the current strain until the peak is passed, so it may only raise the guess.
-        // (3 × the running peak made the bar jump to 50 % during the ramp and then stall.)
-        sim.set_expected_end_strain(
-            std::min(config.loading.max_strain, std::max(kExpectedEndStrain, 2 * monitor.peak_strain())));
-        monitor_seconds += seconds_since(m0);
+        {
+            StageTimer timer(monitor_seconds);
+            reason = monitor.push(sim.steps(), sim.strain(), sim.stress());
+            // Progress needs the end strain before it is known. Under the calibrated defaults the
+            // stop rule ends runs near 2 ε_c ≈ 0.02 (docs/calibration.md); the running peak
+            // follows the current strain until the peak is passed, so it may only raise the guess.
+            // (3 × the running peak made the bar jump to 50 % during the ramp and then stall.)
+            sim.set_expected_end_strain(
+                std::min(config.loading.max_strain, std::max(kExpectedEndStrain, 2 * monitor.peak_strain())));
+        }
         if (checkpoints && reason.empty()) {
-            const auto c0 = Clock::now();
+            StageTimer timer(checkpoint_seconds);
             const bool by_steps = policy->every_steps > 0 && sim.steps() % policy->every_steps == 0;
             const bool by_time =
                 policy->every_seconds > 0 &&
@@ -93,7 +95,6 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
                 sink.on_checkpoint(write_checkpoint(*policy, time_scale, sim, monitor));
                 last_checkpoint = Clock::now();
             }
-            checkpoint_seconds += seconds_since(c0);
         }
         if (bands) bands->after_step(sim, monitor_seconds, checkpoint_seconds);
     }
