@@ -18,7 +18,6 @@
 #include "http/transport.hpp"
 #include "jobs/openapi.hpp"
 #include "jobs/problem.hpp"
-#include "store/store_error_public.hpp"
 
 namespace rockdem::http {
 
@@ -245,16 +244,15 @@ struct HttpServer::Impl {
                 if (p.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"rockdem\"");
                 send_problem(res, p);
             } catch (const store::StoreError& e) {
-                if (!store::store_unavailable(e)) {
+                auto p = jobs::store_unavailable_problem(e);
+                if (!p) {
                     send_internal_error(req, res, e.what());
                     return;
                 }
                 // The machine's trouble (a full disk, a lock), not a bug: logged with the path,
                 // answered with SQLite's words only.
                 std::cerr << ("rockdem serve: " + req.method + " " + req.path + " failed: " + e.what() + "\n");
-                jobs::Problem p(503, title_of(503), "the store cannot be used just now (" + e.sqlite_message() + "); retry later");
-                p.headers.emplace_back("Retry-After", "10");
-                send_problem(res, p);
+                send_problem(res, *p);
             } catch (const std::exception& e) {
                 send_internal_error(req, res, e.what());
             }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "store/store_error_public.hpp"
+
 namespace rockdem::jobs {
 
 Problem::Problem(int status_, std::string title_, const std::string& detail, std::vector<config::FieldError> errors_)
@@ -25,6 +27,13 @@ nlohmann::json problem_json(const Problem& p) {
                           {"message", "and " + std::to_string(p.errors.size() - listed) + " more errors not listed"}});
     return {{"type", "about:blank"}, {"title", p.title}, {"status", p.status},
             {"detail", excerpt(p.what(), kMaxMessageBytes)}, {"errors", errors}};
+}
+
+std::optional<Problem> store_unavailable_problem(const store::StoreError& e) {
+    if (!store::store_unavailable(e)) return std::nullopt;
+    Problem p(503, "Service Unavailable", "the store cannot be used just now (" + e.sqlite_message() + "); retry later");
+    p.headers.emplace_back("Retry-After", "10");
+    return p;
 }
 
 Problem queue_full(const std::string& detail) {

@@ -2,6 +2,7 @@
 // An API failure as RFC 9457 problem details (application/problem+json): the HTTP status, a
 // short title, a detail sentence and, for invalid input, every offending field. The service
 // library throws it; the HTTP layer only serialises it.
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/run_config.hpp"
+#include "store/store_error.hpp"
 
 namespace rockdem::jobs {
 
@@ -41,6 +43,11 @@ std::string excerpt(const std::string& text, std::size_t max_bytes = 40);
 Problem queue_full(const std::string& detail);
 /// 503 saying that `what` is at its limit of `limit` at once; Retry-After: `retry_seconds`.
 Problem busy(const std::string& what, std::size_t limit, int retry_seconds = 1);
+
+/// A store failure that is the machine's trouble (a full disk, a lock; store_unavailable) as
+/// 503 with SQLite's words only and Retry-After: 10; nullopt for any other store failure (a
+/// bug: the caller answers 500 and logs it).
+std::optional<Problem> store_unavailable_problem(const store::StoreError& e);
 
 /// 404 naming the kind of thing and the id asked for.
 Problem not_found(const std::string& what, const std::string& id);
