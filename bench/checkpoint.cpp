@@ -43,8 +43,8 @@ struct Segment {
 };
 
 /// `steps` steps of `sim`, a checkpoint every `every` steps (0 = none).
-Segment run_segment(LoadingSimulation& sim, StressMonitor& monitor, const TimeScale& ts, const CheckpointPolicy& policy,
-                    int64_t steps, int64_t every) {
+Segment run_segment(LoadingSimulation& sim, StressMonitor& monitor, const CheckpointPolicy& policy, int64_t steps,
+                    int64_t every) {
     NullSink sink;
     Segment s;
     const auto t0 = Clock::now();
@@ -53,7 +53,7 @@ Segment run_segment(LoadingSimulation& sim, StressMonitor& monitor, const TimeSc
         sim.step(sink);
         monitor.push(sim.steps(), sim.strain(), sim.stress());
         if (every > 0 && k % every == 0) {
-            write_checkpoint(policy, ts, sim, monitor);
+            write_checkpoint(policy, sim, monitor);
             ++s.checkpoints;
         }
     }
@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
         dir = dir_arg;
         std::filesystem::create_directories(dir);
     }
-    const TimeScale ts = resolve_time_scale(sample, config);
-    const LoadingSetup setup = resolve_setup(sample, config, ts);
+    const LoadingSetup setup = resolve_setup(sample, config);
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor = make_monitor(config, setup);
     CheckpointPolicy policy;
@@ -115,14 +114,14 @@ int main(int argc, char** argv) {
     policy.path_for = [dir](int64_t step) { return dir / ("bench-step-" + std::to_string(step) + ".ckpt"); };
 
     // A loaded state: past the ramp's first steps, neighbour list with springs.
-    run_segment(sim, monitor, ts, policy, 50, 0);
+    run_segment(sim, monitor, policy, 50, 0);
 
     std::vector<double> write_wall, write_cpu, load_wall;
     uint64_t bytes = 0;
     std::string last;
     for (int w = 0; w < writes; ++w) {
         const double c0 = bench::process_cpu_seconds();
-        const CheckpointInfo info = write_checkpoint(policy, ts, sim, monitor);
+        const CheckpointInfo info = write_checkpoint(policy, sim, monitor);
         write_cpu.push_back(bench::process_cpu_seconds() - c0);
         write_wall.push_back(info.write_seconds);
         bytes = info.bytes;
@@ -136,8 +135,8 @@ int main(int argc, char** argv) {
     const int64_t every = steps / writes;
     Segment plain, with;
     for (int rep = 0; rep < 2; ++rep) {
-        Segment a = run_segment(sim, monitor, ts, policy, steps, 0);
-        Segment b = run_segment(sim, monitor, ts, policy, steps, every);
+        Segment a = run_segment(sim, monitor, policy, steps, 0);
+        Segment b = run_segment(sim, monitor, policy, steps, every);
         plain.wall += a.wall, plain.cpu += a.cpu;
         with.wall += b.wall, with.cpu += b.cpu, with.checkpoints += b.checkpoints;
     }

@@ -271,12 +271,12 @@ int main(int argc, char** argv) try {
                 2.0 * static_cast<double>(sample.bonds.size()) / static_cast<double>(sample.size()), sample.diameter,
                 sample.height, prep_wall, prep_cpu);
 
-    const TimeScale time_scale = resolve_time_scale(sample, config);
-    LoadingSetup setup = resolve_setup(sample, config, time_scale);
+    LoadingSetup setup = resolve_setup(sample, config);
     setup.contacts = o.contacts;
+    const TimeScale& time_scale = setup.time_scale;
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
-                          config.loading.max_strain, setup.ramp_steps);
+                          config.loading.max_strain, time_scale.ramp_steps);
     FailureSink sink;
     const double load0 = bench::load_average();
     const auto t0 = std::chrono::steady_clock::now();
@@ -314,7 +314,7 @@ int main(int argc, char** argv) try {
                 "E_p %.1f, mu %.2f, contacts %d, threads %d\n",
                 name_of(config.beams.network).c_str(), config.beams.radius_factor,
                 config.beams.tension_only ? 1 : 0, config.beams.theta_includes_twist ? 1 : 0, config.beams.damping,
-                setup.dt, config.loading.stop_stress_fraction, config.contacts.youngs_modulus, config.contacts.friction,
+                time_scale.dt, config.loading.stop_stress_fraction, config.contacts.youngs_modulus, config.contacts.friction,
                 o.contacts ? 1 : 0, setup.lanes);
     std::printf("  strain     sigma_avg   broken  radial_strain\n");
     for (std::size_t k = 0; k < table.strain.size(); ++k)
@@ -329,7 +329,7 @@ int main(int argc, char** argv) try {
                 tc, static_cast<long long>(bursts.bursts));
     std::printf("time: %s, dt %.4f tau0, strain per step %.3e, t_c %.0f steps, c_L %.4f (affine %.4f), D0/2 crossing "
                 "%.1f steps, Q_H %.2e\n",
-                name_of(time_scale.mode).c_str(), setup.dt, setup.strain_per_step, tc,
+                name_of(time_scale.mode).c_str(), time_scale.dt, time_scale.strain_per_step, tc,
                 time_scale.wave_speed, time_scale.wave_speed_affine, time_scale.crossing_steps, time_scale.q_h);
     std::printf("catalogue: pre-peak bursts %lld (mean size %.2f, largest %lld), gap CV %.2f, "
                 "tau (pure power law above the KS xmin, pre-peak sizes) %s, z (pre-peak waiting times) %s\n",
@@ -345,13 +345,13 @@ int main(int argc, char** argv) try {
     std::printf("break modes post-peak: stretch-compressive %lld, stretch-tensile %lld, bend %lld\n",
                 static_cast<long long>(modes[1][0]), static_cast<long long>(modes[1][1]),
                 static_cast<long long>(modes[1][2]));
-    if (setup.hold_steps > 0)
+    if (time_scale.hold_steps > 0)
         std::printf("adiabatic driving: the platen waits %lld steps after each break; held in %lld of the steps "
                     "(%.1f %%)\n",
-                    static_cast<long long>(setup.hold_steps), static_cast<long long>(sim.held_steps()),
+                    static_cast<long long>(time_scale.hold_steps), static_cast<long long>(sim.held_steps()),
                     100.0 * static_cast<double>(sim.held_steps()) / static_cast<double>(std::max<int64_t>(1, sim.steps())));
     std::printf("steps %lld (ramp %lld), wall %.1f s, CPU %.1f s, %.2f M particle-steps/s wall, load average %.2f -> %.2f\n",
-                static_cast<long long>(sim.steps()), static_cast<long long>(setup.ramp_steps), wall, cpu,
+                static_cast<long long>(sim.steps()), static_cast<long long>(time_scale.ramp_steps), wall, cpu,
                 static_cast<double>(sample.size()) * static_cast<double>(sim.steps()) / wall / 1e6, load0,
                 bench::load_average());
     std::printf("RESULT %s first_break=%.5f eps_c=%.5f sigma_c=%.4e breaks=%lld bursts=%lld post_bursts=%.1f "

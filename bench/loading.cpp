@@ -193,7 +193,7 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "\n");
     const BurstCount bursts = count_bursts(sink.break_steps, config.analysis.tc, r.peak_step);
     std::printf("run: threads %d, dt %.3f, ramp %lld steps, %lld steps, %.1f s wall (%.3f M particle-steps/s)\n",
-                r.threads, r.dt, static_cast<long long>(r.ramp_steps), static_cast<long long>(r.steps),
+                r.threads, r.time_scale.dt, static_cast<long long>(r.time_scale.ramp_steps), static_cast<long long>(r.steps),
                 r.wall_seconds, static_cast<double>(sample.size()) * r.steps / r.wall_seconds / 1e6);
     std::printf("stop: %s\n", r.stop_reason.c_str());
     std::printf("peak stress %.6g at strain %.5f (step %lld)\n", r.peak_stress, r.peak_strain,

@@ -88,8 +88,8 @@ int main(int argc, char** argv) try {
                 crossing_auto, half_d / w.c_l / 0.1);
     std::printf("Q_H: physical %.3e (strain per t_c %.1e), literal %.3e (eps_dot dt %.1e at dt 0.1)\n", q_h_physical,
                 physical.loading.strain_per_tc, q_h_literal, config.loading.strain_rate_per_step);
-    std::printf("physical mode with the affine c_L instead: t_c %.1f steps, eps_dot dt %.3e\n", p.tc_steps,
-                p.strain_per_step);
+    std::printf("physical mode with the affine c_L instead: t_c %.1f steps, eps_dot dt %.3e\n", p.time_scale.tc_steps,
+                p.time_scale.strain_per_step);
     std::printf("measurement: %lld steps, %.2f s wall, %.2f s CPU, %d thread(s), load %.2f\n",
                 static_cast<long long>(w.steps_run), w.wall_seconds, cpu, config.threads, bench::load_average());
     std::printf("RESULT c_l=%.5f affine=%.5f dt=%.5f arrival=%.3f arrival_steps=%.1f crossing_steps=%.1f q_h=%.3e "

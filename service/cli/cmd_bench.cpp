@@ -128,8 +128,8 @@ int experiment_command(const Args& args) {
         nlohmann::json out = {
             {"particles", sample.size()}, {"beams", sample.bonds.size()}, {"threads", r.threads},
             {"prepare_seconds", prepare_seconds}, {"sample_reused", reused},
-            {"time_scale_seconds", x.time_scale_seconds}, {"dt", r.dt}, {"strain_per_step", r.strain_per_step},
-            {"hold_steps", r.hold_steps}, {"steps", r.steps}, {"held_steps", r.held_steps}, {"breaks", r.breaks},
+            {"time_scale_seconds", x.time_scale_seconds}, {"dt", r.time_scale.dt}, {"strain_per_step", r.time_scale.strain_per_step},
+            {"hold_steps", r.time_scale.hold_steps}, {"steps", r.steps}, {"held_steps", r.held_steps}, {"breaks", r.breaks},
             {"stop_reason", r.stop_reason}, {"peak_stress", r.peak_stress}, {"peak_strain", r.peak_strain},
             {"seconds", r.wall_seconds}, {"cpu_seconds", x.cpu_seconds}, {"neighbor_builds", x.neighbor_builds},
             {"state_hash", hash}, {"stages", stages_json(r.stages)}, {"bands", bands}};
@@ -139,7 +139,7 @@ int experiment_command(const Args& args) {
     std::printf("particles %zu, beams %zu, threads %d\n", sample.size(), sample.bonds.size(), r.threads);
     std::printf("sample %s in %.2f s; time scale in %.2f s (dt %.4g, strain per step %.4g, hold %lld steps)\n",
                 config.sample.file.empty() ? (reused ? "reused" : "prepared") : "loaded", prepare_seconds,
-                x.time_scale_seconds, r.dt, r.strain_per_step, static_cast<long long>(r.hold_steps));
+                x.time_scale_seconds, r.time_scale.dt, r.time_scale.strain_per_step, static_cast<long long>(r.time_scale.hold_steps));
     std::printf("loading: %lld steps (%.1f %% held), %lld breaks, stop %s at strain %.5f; peak %.5g at %.5f\n",
                 static_cast<long long>(r.steps), 100 * held_share(r.held_steps, r.steps),
                 static_cast<long long>(r.breaks), r.stop_reason.c_str(), x.bands.empty() ? 0.0 : x.bands.back().strain_end, r.peak_stress,

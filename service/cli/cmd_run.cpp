@@ -84,7 +84,8 @@ int run_command(const Args& args) {
         std::cerr << "run " << out.run_id << " succeeded: " << r.steps << " steps, " << r.breaks << " breaks, peak stress "
                   << r.peak_stress << " at strain " << r.peak_strain << ", first break at strain "
                   << r.first_break_strain << ", " << r.wall_seconds << " s (" << r.stop_reason << ")\n";
-        std::cerr << "time: dt " << r.dt << " tau0, strain per step " << r.strain_per_step << ", t_c " << r.tc_steps
+        const TimeScale& t = r.time_scale;
+        std::cerr << "time: dt " << t.dt << " tau0, strain per step " << t.strain_per_step << ", t_c " << t.tc_steps
                   << " steps\n";
         std::cerr << "state hash " << std::hex << r.state_hash << std::dec << "\n";
     }

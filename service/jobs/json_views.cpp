@@ -1,6 +1,7 @@
 #include "jobs/json_views.hpp"
 
 #include "export/clamp_membership.hpp"
+#include "rockdem/enum_names.hpp"
 
 namespace rockdem::jobs {
 
@@ -55,16 +56,16 @@ nlohmann::json run_json(const store::RunRecord& run, const std::optional<store::
     }
     nlohmann::json time_json = nullptr;
     if (run.time_scale) {
-        const store::RunTimeScale& t = *run.time_scale;
-        time_json = {{"mode", t.time_mode},
+        const TimeScale& t = *run.time_scale;
+        time_json = {{"mode", name_of(t.mode)},
                      {"dt", t.dt},
                      {"strain_per_step", t.strain_per_step},
-                     {"tc", t.tc},
-                     {"wave_speed", or_null(t.wave_speed)},
-                     {"wave_speed_affine", or_null(t.wave_speed_affine)},
-                     {"crossing_steps", or_null(t.crossing_steps)},
-                     {"q_h", or_null(t.q_h)},
-                     {"driving", t.driving},
+                     {"tc", t.tc_steps},
+                     {"wave_speed", t.wave_speed},
+                     {"wave_speed_affine", t.wave_speed_affine},
+                     {"crossing_steps", t.crossing_steps},
+                     {"q_h", t.q_h},
+                     {"driving", name_of(t.driving())},
                      {"hold_steps", t.hold_steps},
                      {"held_steps", or_null(run.held_steps)}};
     }

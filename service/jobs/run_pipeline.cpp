@@ -1,4 +1,3 @@
-#include "rockdem/enum_names.hpp"
 #include "jobs/run_pipeline.hpp"
 
 #include <chrono>
@@ -100,21 +99,6 @@ std::string stored_sample_key(const RunConfig& config) {
         key += ";files=" + std::to_string(file_hash(config.sample.file)) + "," +
                std::to_string(file_hash(config.sample.beams_file));
     return key;
-}
-
-static store::RunTimeScale time_scale_record(const TimeScale& t) {
-    store::RunTimeScale r;
-    r.time_mode = name_of(t.mode);
-    r.dt = t.dt;
-    r.strain_per_step = t.strain_per_step;
-    r.tc = static_cast<double>(t.tc_steps);
-    r.wave_speed = t.wave_speed;
-    r.wave_speed_affine = t.wave_speed_affine;
-    r.crossing_steps = t.crossing_steps;
-    r.q_h = t.q_h;
-    r.driving = name_of(t.hold_steps > 0 ? Driving::adiabatic : Driving::constant);
-    r.hold_steps = t.hold_steps;
-    return r;
 }
 
 std::filesystem::path checkpoint_directory(const std::filesystem::path& db_path) {
@@ -283,7 +267,7 @@ RunOutcome execute_run(const std::filesystem::path& db_path, const RunConfig& co
     const int64_t run_id = out.run_id;
     return load_and_finish(store, db_path, out, hooks, {}, sample.prepare_seconds, t0, [&](EventSink& sink) {
         const TimeScale time_scale = resolve_time_scale(sample.sample, effective, hooks.cancel);
-        store.record_time_scale(run_id, time_scale_record(time_scale));
+        store.record_time_scale(run_id, time_scale);
         const CheckpointPolicy policy = checkpoint_policy(db_path, run_id, effective, sample.sample, hooks);
         return run_loading(sample.sample, effective, time_scale, sink, hooks.cancel, &policy);
     });

@@ -10,6 +10,7 @@
 
 #include "rockdem/events.hpp"
 #include "rockdem/sample.hpp"
+#include "rockdem/time_scale.hpp"
 
 namespace rockdem::store {
 
@@ -72,20 +73,6 @@ struct RunStart {
     std::optional<double> dt;           ///< Δt in τ0
 };
 
-/// How a simulated run keeps time, known once its loading is set up (mode, Δt, rate, t_c and
-/// the wave speed behind them). Recorded with Store::record_time_scale.
-struct RunTimeScale {
-    std::string time_mode = "literal";  ///< "literal" or "physical"
-    double dt = 0;                      ///< Δt in τ0
-    double strain_per_step = 0;         ///< ε̇Δt
-    double tc = 25;                     ///< the run's t_c in steps (becomes runs.tc)
-    std::optional<double> wave_speed, wave_speed_affine;  ///< c_L in R_min/τ0
-    std::optional<double> crossing_steps;                 ///< D0/2 over c_L, in steps
-    std::optional<double> q_h;                            ///< ε̇ H_s / c_L
-    std::string driving = "constant";   ///< "constant" or "adiabatic" (migration 006)
-    int64_t hold_steps = 0;             ///< adiabatic: the platen's wait after a break, steps
-};
-
 /// Figures of a run known only at its end. Absent peak fields are computed by finish_run
 /// from the stored curve_points; breaks is always counted from break_events.
 /// A run's last recorded checkpoint: every event and curve point up to `step` is stored.
@@ -131,7 +118,11 @@ struct RunRecord {
     std::optional<double> first_break_strain, final_strain;
     int64_t breaks = 0;                 ///< break events stored (kept current while running)
     int64_t steps = 0;                  ///< last step reported (kept current while running)
-    std::optional<RunTimeScale> time_scale;  ///< absent for imported runs and runs before migration 3
+    /// How the run kept time (Store::record_time_scale); absent for imported runs and runs before
+    /// migration 3. The store keeps mode, dt, strain_per_step, tc_steps (= tc), wave_speed,
+    /// wave_speed_affine, crossing_steps, q_h and hold_steps; ramp_steps and the measurement
+    /// (`wave`) are not stored and read back as 0.
+    std::optional<TimeScale> time_scale;
     std::optional<RunCheckpoint> checkpoint;  ///< the last checkpoint the store vouches for (migration 4)
     int64_t resumes = 0;                      ///< times the run was resumed from a checkpoint
     std::optional<std::string> state_hash;    ///< final state hash, 16 hex digits (succeeded runs)

@@ -82,9 +82,11 @@ public:
     /// threads, dt and sample_reused, and this process as its writer. Throws StoreError when
     /// the run is unknown, not simulated or not 'queued' (a run starts once).
     void start_run(int64_t run_id, const RunStart& start);
-    /// Records how a 'running' simulated run keeps time (mode, Δt, rate, wave speed, Q_H); its
-    /// tc becomes the run's tc. Throws StoreError otherwise.
-    void record_time_scale(int64_t run_id, const RunTimeScale& time_scale);
+    /// Records how a 'running' simulated run keeps time (mode, Δt, rate, wave speed, Q_H, the
+    /// adiabatic hold; RunRecord::time_scale says which fields have columns); its tc_steps
+    /// becomes the run's tc, its hold the driving. Throws StoreError when the run is not a
+    /// running simulated one or tc_steps is not > 0 or hold_steps < 0.
+    void record_time_scale(int64_t run_id, const TimeScale& time_scale);
     /// Ends a 'running' run: status, reason, timings and summary (see RunFinish). Close the
     /// run's StoreWriter first, so the counts include every event. Throws StoreError when the
     /// run is unknown or no longer running.

@@ -50,16 +50,16 @@ RunRecord read_run(const Stmt& s) {
     r.breaks = s.int64(27);
     r.steps = s.int64(28);
     if (auto mode = s.opt_text(30)) {
-        RunTimeScale t;
-        t.time_mode = *mode;
+        // The driving column (43) is the hold's: TimeScale::driving() (record_time_scale).
+        TimeScale t;
+        t.mode = enum_from_name<TimeMode>(*mode).value();  // the column's CHECK admits only the table's words
         t.dt = r.dt.value_or(0);
         t.strain_per_step = s.opt_real(31).value_or(0);
-        t.tc = r.tc;
-        t.wave_speed = s.opt_real(32);
-        t.wave_speed_affine = s.opt_real(33);
-        t.crossing_steps = s.opt_real(34);
-        t.q_h = s.opt_real(35);
-        t.driving = s.opt_text(43).value_or("constant");
+        t.tc_steps = r.tc;
+        t.wave_speed = s.opt_real(32).value_or(0);
+        t.wave_speed_affine = s.opt_real(33).value_or(0);
+        t.crossing_steps = s.opt_real(34).value_or(0);
+        t.q_h = s.opt_real(35).value_or(0);
         t.hold_steps = s.opt_int64(44).value_or(0);
         r.time_scale = t;
     }
@@ -252,14 +252,10 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
     tx.commit();
 }
 
-void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
+void Store::record_time_scale(int64_t run_id, const TimeScale& t) {
     std::lock_guard lock(impl_->mutex);
     impl_->require_writable("record_time_scale");
-    if (!enum_from_name<TimeMode>(t.time_mode))
-        throw StoreError(impl_->path, "record_time_scale: time_mode '" + t.time_mode + "' is not literal or physical");
-    if (!(t.tc > 0)) throw StoreError(impl_->path, "record_time_scale: tc must be > 0");
-    if (!enum_from_name<Driving>(t.driving))
-        throw StoreError(impl_->path, "record_time_scale: driving '" + t.driving + "' is not constant or adiabatic");
+    if (!(t.tc_steps > 0)) throw StoreError(impl_->path, "record_time_scale: tc must be > 0");
     if (t.hold_steps < 0) throw StoreError(impl_->path, "record_time_scale: hold_steps must be >= 0");
     Db& db = *impl_->db;
     Tx tx(db);
@@ -271,15 +267,15 @@ void Store::record_time_scale(int64_t run_id, const RunTimeScale& t) {
            "UPDATE runs SET time_mode = ?2, dt = ?3, strain_per_step = ?4, tc = ?5, wave_speed = ?6, "
            "wave_speed_affine = ?7, crossing_steps = ?8, q_h = ?9, driving = ?10, hold_steps = ?11 WHERE id = ?1");
     u.bind(1, run_id)
-        .bind(2, t.time_mode)
+        .bind(2, name_of(t.mode))
         .bind(3, t.dt)
         .bind(4, t.strain_per_step)
-        .bind(5, t.tc)
+        .bind(5, t.tc_steps)
         .bind(6, t.wave_speed)
         .bind(7, t.wave_speed_affine)
         .bind(8, t.crossing_steps)
         .bind(9, t.q_h)
-        .bind(10, t.driving)
+        .bind(10, name_of(t.driving()))
         .bind(11, t.hold_steps)
         .run();
     tx.commit();

@@ -52,7 +52,7 @@ TEST_CASE("rockdem run with adiabatic driving records its hold, and each stored 
     const auto run = store.get_run(1);
     REQUIRE(run);
     REQUIRE(run->time_scale);
-    CHECK(run->time_scale->driving == "adiabatic");
+    CHECK(run->time_scale->driving() == Driving::adiabatic);
     CHECK(run->time_scale->hold_steps == 80);  // ⌈2 · 40⌉
     REQUIRE(run->held_steps);
     CHECK(*run->held_steps > 0);

@@ -157,11 +157,13 @@ TEST_CASE("a run records how it kept time", "[store][runs]") {
     auto store = Store::open(path);
     auto run_id = begin_simulated_run(store);
     CHECK_FALSE(store.get_run(run_id)->time_scale);  // not yet known
-    RunTimeScale t;
-    t.time_mode = "physical";
+    TimeScale t;
+    t.mode = TimeMode::physical;
     t.dt = 0.27;
     t.strain_per_step = 3.1e-9;
-    t.tc = 1450;
+    t.tc_steps = 1450;
+    t.ramp_steps = 3300;  // no column: read back as 0
+    t.wave.c_l = 0.55;    // neither
     t.wave_speed = 0.55;
     t.wave_speed_affine = 0.71;
     t.crossing_steps = 1449.6;
@@ -172,7 +174,8 @@ TEST_CASE("a run records how it kept time", "[store][runs]") {
     store.finish_run(run_id, finish);
     const auto run = store.get_run(run_id);
     REQUIRE(run->time_scale);
-    CHECK(run->time_scale->time_mode == "physical");
+    CHECK(run->time_scale->mode == TimeMode::physical);
+    CHECK(run->time_scale->tc_steps == 1450);
     CHECK(run->tc == 1450);  // the run's bursts are cut at its own t_c
     CHECK(run->dt == 0.27);
     CHECK(run->time_scale->strain_per_step == 3.1e-9);
@@ -181,13 +184,20 @@ TEST_CASE("a run records how it kept time", "[store][runs]") {
     CHECK(run->time_scale->crossing_steps == 1449.6);
     CHECK(run->time_scale->q_h == 2.2e-5);
     CHECK(run->steps == 900000);
-    CHECK(run->time_scale->driving == "constant");
+    CHECK(run->time_scale->driving() == Driving::constant);
     CHECK(run->time_scale->hold_steps == 0);
+    CHECK(run->time_scale->ramp_steps == 0);
+    CHECK(run->time_scale->wave.c_l == 0);
     CHECK_FALSE(run->held_steps);
-    // Bad values are refused, and a finished run takes no time scale.
-    t.time_mode = "fast";
-    CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
-    t.time_mode = "literal";
+    // The columns hold the words of the name tables.
+    CHECK(RawDb(path, true).text("SELECT time_mode || ' ' || driving FROM runs WHERE id = " + std::to_string(run_id)) ==
+          "physical constant");
+    // A bad t_c is refused, and a finished run takes no time scale.
+    auto other = begin_simulated_run(store);
+    t.tc_steps = 0;
+    CHECK_THROWS_WITH(store.record_time_scale(other, t), Catch::Contains("tc"));
+    t.tc_steps = 1450;
+    t.mode = TimeMode::literal;
     CHECK_THROWS_AS(store.record_time_scale(run_id, t), StoreError);
 }
 
@@ -196,12 +206,11 @@ TEST_CASE("an adiabatically driven run records its hold and, at the end, the ste
     auto path = dir / "s.sqlite";
     auto store = Store::open(path);
     auto run_id = begin_simulated_run(store);
-    RunTimeScale t;
-    t.time_mode = "physical";
+    TimeScale t;
+    t.mode = TimeMode::physical;
     t.dt = 0.4;
     t.strain_per_step = 2e-8;
-    t.tc = 217.8;
-    t.driving = "adiabatic";
+    t.tc_steps = 217.8;
     t.hold_steps = 218;
     store.record_time_scale(run_id, t);
     RunFinish finish;
@@ -210,14 +219,12 @@ TEST_CASE("an adiabatically driven run records its hold and, at the end, the ste
     store.finish_run(run_id, finish);
     const auto run = store.get_run(run_id);
     REQUIRE(run->time_scale);
-    CHECK(run->time_scale->driving == "adiabatic");
+    CHECK(run->time_scale->driving() == Driving::adiabatic);
     CHECK(run->time_scale->hold_steps == 218);
     CHECK(run->held_steps == 182218);
-    // Bad values are refused.
+    CHECK(RawDb(path, true).text("SELECT driving FROM runs WHERE id = " + std::to_string(run_id)) == "adiabatic");
+    // A negative hold is refused.
     auto other = begin_simulated_run(store);
-    t.driving = "jerky";
-    CHECK_THROWS_WITH(store.record_time_scale(other, t), Catch::Contains("driving"));
-    t.driving = "adiabatic";
     t.hold_steps = -1;
     CHECK_THROWS_WITH(store.record_time_scale(other, t), Catch::Contains("hold_steps"));
 }

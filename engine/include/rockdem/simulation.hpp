@@ -11,6 +11,7 @@
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/sample.hpp"
+#include "rockdem/time_scale.hpp"
 
 namespace rockdem {
 
@@ -44,22 +45,6 @@ struct WavePulse {
     double amplitude = 1e-5;
 };
 
-/// The measured P-wave speed of a bonded, unloaded sample (docs/model.md §6.5, pulse method).
-struct WaveSpeed {
-    double c_l = 0;             ///< path / arrival_time, R_min/τ0
-    double arrival_time = 0;    ///< t_arrival = bottom_time − top_time, τ0
-    double arrival_steps = 0;   ///< t_arrival / dt
-    double height = 0;          ///< H_s = z_top − z_bottom of the sample
-    double path = 0;            ///< distance between the two clamp interfaces the wave crosses
-    double dt = 0;              ///< Δt of the measurement (the §5.4 bound), τ0
-    int64_t steps_run = 0;      ///< steps simulated (until the first peak at the bottom had passed)
-    double pulse_duration = 0;  ///< the pulse actually used, τ0
-    double top_time = 0;        ///< from pulse start to 10 % of the first peak of σ_top, τ0
-    double bottom_time = 0;     ///< from pulse start to 10 % of the first peak of σ_bottom, τ0
-    double top_peak = 0, bottom_peak = 0;  ///< those first peaks, E_b
-    double wall_seconds = 0;
-};
-
 /// Measures c_L by the pulse method of §6.5: breaking off, the top clamp moves by a half-sine
 /// velocity pulse, the bottom clamp records its force until its first peak has passed.
 /// Runs at the §5.4 stable Δt with config.threads lanes. Throws std::invalid_argument for a
@@ -69,16 +54,7 @@ WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, cons
 
 struct LoadingResult {
     int64_t steps = 0;              ///< loading steps taken
-    double dt = 0;                  ///< Δt in τ0
-    int64_t ramp_steps = 0;         ///< platen velocity ramp actually used (§6.2)
-    double strain_per_step = 0;     ///< ε̇Δt at full speed
-    double wave_speed = 0;          ///< c_L of the time scales (measured unless loading.wave_speed = affine)
-    double wave_speed_affine = 0;   ///< the affine upper bound, for comparison
-    double crossing_steps = 0;      ///< (D0/2) / (c_L Δt)
-    double tc_steps = 0;            ///< t_c the run's bursts are cut with, steps
-    double q_h = 0;                 ///< Q_H = ε̇ H_s / c_L: strain per P-wave transit of the height
-    WaveSpeed wave;                 ///< the measurement (c_l = 0 when not measured)
-    int64_t hold_steps = 0;         ///< adiabatic driving: the platen's wait after a break (0 = constant)
+    TimeScale time_scale;           ///< how the run kept time, as its loop used it (on a resume: the checkpoint's)
     int64_t held_steps = 0;         ///< steps during which the platen stood still (adiabatic driving)
     double peak_stress = 0;         ///< σ_c: maximum of the moving-averaged σ (§6.3), E_b units
     double peak_strain = 0;         ///< ε_c
@@ -103,24 +79,6 @@ struct NonFiniteError : std::runtime_error {
         : std::runtime_error(what), step(step_), particle(particle_) {}
     int64_t step;      ///< the loading step at which it was detected
     int64_t particle;  ///< the smallest particle id with a non-finite state
-};
-
-/// How a run keeps time (docs/model.md §6.5), resolved once from its sample and configuration:
-/// literal mode drives at the configured ε̇Δt and cuts bursts at analysis.tc; physical mode
-/// derives both from the sample's P-wave speed c_L (t_c = the crossing time of D0/2).
-struct TimeScale {
-    TimeMode mode = TimeMode::literal;
-    double dt = 0.1;                 ///< Δt in τ0
-    double strain_per_step = 0;      ///< ε̇Δt at full speed
-    double tc_steps = 25;            ///< the run's t_c in steps
-    int64_t ramp_steps = 0;          ///< platen velocity ramp (§6.2)
-    double wave_speed = 0;           ///< c_L used: measured unless loading.wave_speed = affine, R_min/τ0
-    double wave_speed_affine = 0;    ///< the affine upper bound of c_L
-    double crossing_steps = 0;       ///< (D0/2)/(c_L Δt)
-    double q_h = 0;                  ///< ε̇ H_s / c_L: strain loaded while a wave crosses the height
-    WaveSpeed wave;                  ///< the measurement (c_l = 0 when not measured)
-    /// Adiabatic driving: steps the platen waits after a break, ⌈quiet_tc · t_c⌉; 0 = constant driving.
-    int64_t hold_steps = 0;
 };
 
 /// Resolves the time scale, measuring c_L (measure_wave_speed) unless loading.wave_speed is
@@ -179,7 +137,6 @@ struct ExperimentOptions {
 
 struct ExperimentResult {
     LoadingResult run;                 ///< as run_loading reports it (stages include monitor and checkpoints)
-    TimeScale time_scale;
     double time_scale_seconds = 0;     ///< resolving the time scale (the c_L measurement), wall
     double cpu_seconds = 0;            ///< process CPU time of the loading
     int64_t neighbor_builds = 0;       ///< Verlet list rebuilds in the whole loading

@@ -99,16 +99,7 @@ LoadingSetup resolve_setup(const Sample& sample, const RunConfig& config, const 
 
 LoadingSetup resolve_setup(const Sample&, const RunConfig& config, const TimeScale& t) {
     LoadingSetup s;
-    s.dt = t.dt;
-    s.strain_per_step = t.strain_per_step;
-    s.ramp_steps = t.ramp_steps;
-    s.wave_speed = t.wave_speed;
-    s.wave_speed_affine = t.wave_speed_affine;
-    s.crossing_steps = t.crossing_steps;
-    s.tc_steps = t.tc_steps;
-    s.q_h = t.q_h;
-    s.wave = t.wave;
-    s.hold_steps = t.hold_steps;
+    s.time_scale = t;
     s.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     s.curve_interval = config.loading.curve_interval;
     s.expected_end_strain = config.loading.max_strain;
@@ -122,13 +113,13 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
       clamps_(),
       particles_(clamped_particles(sample_, config, clamps_)),
       beams_(sample_, particles_, config.beams),
-      contacts_(particles_, beams_, config.contacts, setup.dt),
+      contacts_(particles_, beams_, config.contacts, setup.time_scale.dt),
       buffers_(setup.lanes, particles_.size()),
       lane_out_(setup.lanes),
       lane_times_(setup.lanes),
       lane_cpu_(setup.lanes, 0.0) {
-    platen_.strain_per_step = setup.strain_per_step;
-    platen_.ramp_steps = setup.ramp_steps;
+    platen_.strain_per_step = setup.time_scale.strain_per_step;
+    platen_.ramp_steps = setup.time_scale.ramp_steps;
     platen_.height = clamps_.height();
     beam_settings_.rule.eps_th = config.beams.eps_th;
     beam_settings_.rule.theta_th = config.beams.theta_th_deg * kPi / 180.0;
@@ -160,7 +151,7 @@ void LoadingSimulation::integrate_first_half() {
     // F and T are cleared here, where each block's are last read, and the other lanes' buffers
     // where they are reduced: each thread clears what it already holds in its cache, and the
     // force stage finds every lane at zero.
-    half_kick_and_drift(particles_, setup_.dt, setup_.lanes, /*clear_forces=*/true);
+    half_kick_and_drift(particles_, setup_.time_scale.dt, setup_.lanes, /*clear_forces=*/true);
     first_half_time_ += seconds_since(t0);
     times_.integrate = first_half_time_ + lane_times_[0].integrate;
 }
@@ -175,7 +166,7 @@ void LoadingSimulation::apply_clamp_kinematics() {
         const bool moving = step_ > hold_until_;
         if (moving) ++drive_step_;
         impose_clamps(particles_, clamps_, platen_.displacement(drive_step_),
-                      moving ? platen_.speed(drive_step_, setup_.dt) : 0.0);
+                      moving ? platen_.speed(drive_step_, setup_.time_scale.dt) : 0.0);
     }
     const double dt = seconds_since(t0);
     times_.driving += dt;
@@ -215,7 +206,7 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
         const auto t0 = Clock::now();
         for (int lane = tid; lane < lanes; lane += threads) {
             const LaneRange r = lane_range(n, lanes, lane);
-            const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.dt, r.begin, r.end, max_step);
+            const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.time_scale.dt, r.begin, r.end, max_step);
             if (b >= 0) bad = std::min(bad, b);
         }
         if (tid == 0) lane_times_[0].integrate += seconds_since(t0);
@@ -227,7 +218,7 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
     if (bad < static_cast<int64_t>(n))
         throw NonFiniteError(step_, sample_id_[bad],
                              "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
-                                 std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.dt) +
+                                 std::to_string(sample_id_[bad]) + " (Δt = " + std::to_string(setup_.time_scale.dt) +
                                  " τ0 too large?)");
 }
 
@@ -286,7 +277,7 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         beams_.remove(removed_slots_);
         // A break in step s holds the platen in steps s+1 … s+H−1 (H ≥ t_c): every break of its
         // burst (gap < t_c) comes while the platen stands; it moves again in step s+H.
-        if (setup_.hold_steps > 0) hold_until_ = step_ + setup_.hold_steps - 1;
+        if (setup_.time_scale.hold_steps > 0) hold_until_ = step_ + setup_.time_scale.hold_steps - 1;
         if (first_break_step_ < 0) {
             first_break_step_ = step_;
             first_break_strain_ = eps;

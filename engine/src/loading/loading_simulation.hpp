@@ -35,12 +35,12 @@
 
 namespace rockdem {
 
-/// Everything the loading loop needs to know, resolved from a RunConfig once (Δt, ramp,
-/// strain per step, thread count) so tests can also set them directly.
+/// Everything the loading loop needs to know, resolved from a RunConfig once (the time scale,
+/// thread count, intervals) so tests can also set them directly.
 struct LoadingSetup {
-    double dt = 0.1;
-    double strain_per_step = 1.8e-7;
-    int64_t ramp_steps = 0;
+    /// Δt, ε̇Δt, the ramp and the adiabatic hold drive the loop; the rest (c_L, t_c, Q_H, the
+    /// measurement) is the run's record, carried so the result reports what the loop used.
+    TimeScale time_scale;
     int lanes = 1;
     int curve_interval = 20;
     int progress_interval = 1000;
@@ -50,14 +50,6 @@ struct LoadingSetup {
     /// The double batch; single precision (its error budget: tests/engine/beam/beam_batch_single_test.cpp)
     /// and the scalar reference for comparisons.
     BeamKernelPath beam_kernel = BeamKernelPath::batched;
-    // Time scales (§6.5), for the run's record; the loop itself needs only dt and the rate.
-    double wave_speed = 0;         ///< c_L used: measured, or the affine bound if so configured
-    double wave_speed_affine = 0;  ///< estimated_wave_speed (upper bound)
-    double crossing_steps = 0;     ///< (D0/2) / (c_L Δt)
-    double tc_steps = 25;          ///< the run's t_c in steps
-    double q_h = 0;                ///< ε̇ H_s / c_L
-    WaveSpeed wave;                ///< the measurement (c_l = 0 when not measured)
-    int64_t hold_steps = 0;        ///< adiabatic driving: the platen's wait after a break; 0 = constant
 };
 
 /// Resolves Δt (fixed or §5.4 auto), the ramp (§6.2), ε̇Δt (literal or physical, §6.5), the

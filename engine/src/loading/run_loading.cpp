@@ -21,11 +21,11 @@ constexpr double kExpectedEndStrain = 0.02;  ///< first guess of the end strain,
 
 }  // namespace
 
-CheckpointInfo write_checkpoint(const CheckpointPolicy& policy, const TimeScale& time_scale,
-                                const LoadingSimulation& sim, const StressMonitor& monitor) {
+CheckpointInfo write_checkpoint(const CheckpointPolicy& policy, const LoadingSimulation& sim,
+                                const StressMonitor& monitor) {
     const auto t0 = Clock::now();
     checkpoint::ByteWriter out;
-    out.value("time_scale", time_scale);
+    out.value("time_scale", sim.setup().time_scale);
     sim.save(out);
     monitor.save(out);
     CheckpointHeader h;
@@ -48,7 +48,7 @@ CheckpointInfo write_checkpoint(const CheckpointPolicy& policy, const TimeScale&
 
 StressMonitor make_monitor(const RunConfig& config, const LoadingSetup& setup) {
     return StressMonitor(kStressWindow, setup.curve_interval, config.loading.stop_stress_fraction,
-                         config.loading.max_strain, setup.ramp_steps);
+                         config.loading.max_strain, setup.time_scale.ramp_steps);
 }
 
 namespace {
@@ -57,8 +57,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 /// The loop from the simulation's current step to the stop rule. `bands`, when given, is told
 /// of every step (the whole-experiment benchmark).
-LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeScale& time_scale,
-                    LoadingSimulation& sim, StressMonitor& monitor, EventSink& sink, const CancelFlag* cancel,
+LoadingResult drive(const Sample& sample, const RunConfig& config, LoadingSimulation& sim, StressMonitor& monitor, EventSink& sink, const CancelFlag* cancel,
                     const CheckpointPolicy* policy, Clock::time_point t0, ExperimentBands* bands = nullptr) {
     const LoadingSetup& setup = sim.setup();
     const bool checkpoints = policy && policy->path_for;
@@ -68,7 +67,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
     std::string reason;
     while (reason.empty()) {
         if (checkpoints && policy->stop && policy->stop->load(std::memory_order_relaxed)) {
-            const CheckpointInfo info = write_checkpoint(*policy, time_scale, sim, monitor);
+            const CheckpointInfo info = write_checkpoint(*policy, sim, monitor);
             sink.on_checkpoint(info);
             throw Interrupted(info);
         }
@@ -90,7 +89,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
                 policy->every_seconds > 0 &&
                 std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= policy->every_seconds;
             if (by_steps || by_time) {
-                sink.on_checkpoint(write_checkpoint(*policy, time_scale, sim, monitor));
+                sink.on_checkpoint(write_checkpoint(*policy, sim, monitor));
                 last_checkpoint = Clock::now();
             }
             checkpoint_seconds += seconds_since(c0);
@@ -108,16 +107,7 @@ LoadingResult drive(const Sample& sample, const RunConfig& config, const TimeSca
 
     LoadingResult r;
     r.steps = sim.steps();
-    r.dt = setup.dt;
-    r.ramp_steps = setup.ramp_steps;
-    r.strain_per_step = setup.strain_per_step;
-    r.wave_speed = setup.wave_speed;
-    r.wave_speed_affine = setup.wave_speed_affine;
-    r.crossing_steps = setup.crossing_steps;
-    r.tc_steps = setup.tc_steps;
-    r.q_h = setup.q_h;
-    r.wave = setup.wave;
-    r.hold_steps = setup.hold_steps;
+    r.time_scale = setup.time_scale;
     r.held_steps = sim.held_steps();
     r.peak_stress = monitor.peak_stress();
     r.peak_strain = monitor.peak_strain();
@@ -139,7 +129,6 @@ struct ResumePoint::State {
     CheckpointHeader header;
     Sample sample;
     RunConfig config;
-    TimeScale time_scale;
     std::unique_ptr<LoadingSimulation> sim;
     std::unique_ptr<StressMonitor> monitor;
 };
@@ -149,7 +138,7 @@ ResumePoint::ResumePoint(ResumePoint&&) noexcept = default;
 ResumePoint& ResumePoint::operator=(ResumePoint&&) noexcept = default;
 ResumePoint::~ResumePoint() = default;
 const CheckpointHeader& ResumePoint::header() const { return state_->header; }
-const TimeScale& ResumePoint::time_scale() const { return state_->time_scale; }
+const TimeScale& ResumePoint::time_scale() const { return state_->sim->setup().time_scale; }
 
 ResumePoint load_checkpoint(const Sample& sample, const RunConfig& config, const std::filesystem::path& file,
                             const CheckpointIdentity& expected) {
@@ -159,8 +148,7 @@ ResumePoint load_checkpoint(const Sample& sample, const RunConfig& config, const
     st->sample = sample;
     st->config = config;
     checkpoint::ByteReader in(contents.payload);
-    st->time_scale = in.value<TimeScale>("time_scale");
-    const LoadingSetup setup = resolve_setup(sample, config, st->time_scale);
+    const LoadingSetup setup = resolve_setup(sample, config, in.value<TimeScale>("time_scale"));
     checkpoint::check_identity(st->header, expected, setup.lanes, file);
     st->sim = std::make_unique<LoadingSimulation>(st->sample, st->config, setup);
     st->sim->restore(in);
@@ -178,7 +166,7 @@ LoadingResult run_loading(ResumePoint&& from, EventSink& sink, const CancelFlag*
     const auto t0 = Clock::now();
     std::unique_ptr<ResumePoint::State> st = std::move(from.state_);
     if (!st) throw std::invalid_argument("run_loading: the resume point was already used");
-    return drive(st->sample, st->config, st->time_scale, *st->sim, *st->monitor, sink, cancel, policy, t0);
+    return drive(st->sample, st->config, *st->sim, *st->monitor, sink, cancel, policy, t0);
 }
 
 LoadingResult run_loading(const Sample& sample, const RunConfig& config, EventSink& sink, const CancelFlag* cancel) {
@@ -196,7 +184,7 @@ LoadingResult run_loading(const Sample& sample, const RunConfig& config, const T
     const LoadingSetup setup = resolve_setup(sample, config, time_scale);
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor = make_monitor(config, setup);
-    return drive(sample, config, time_scale, sim, monitor, sink, cancel, policy, t0);
+    return drive(sample, config, sim, monitor, sink, cancel, policy, t0);
 }
 
 BenchResult bench_loading(const Sample& sample, const RunConfig& config, int64_t steps, BenchOptions options) {
@@ -231,14 +219,14 @@ ExperimentResult bench_experiment(const Sample& sample, const RunConfig& config,
     ExperimentBands bands(options.band_strain);
     ExperimentResult out;
     const auto s0 = Clock::now();
-    out.time_scale = resolve_time_scale(sample, config);
+    const TimeScale time_scale = resolve_time_scale(sample, config);
     out.time_scale_seconds = seconds_since(s0);
-    const LoadingSetup setup = resolve_setup(sample, config, out.time_scale);
+    const LoadingSetup setup = resolve_setup(sample, config, time_scale);
     LoadingSimulation sim(sample, config, setup);
     StressMonitor monitor = make_monitor(config, setup);
     const int64_t builds0 = sim.neighbor_builds();
     const std::clock_t c0 = std::clock();
-    out.run = drive(sample, config, out.time_scale, sim, monitor, sink, nullptr, nullptr, Clock::now(), &bands);
+    out.run = drive(sample, config, sim, monitor, sink, nullptr, nullptr, Clock::now(), &bands);
     out.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     out.neighbor_builds = sim.neighbor_builds() - builds0;
     out.bands = bands.bands();

@@ -94,9 +94,9 @@ WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, cons
     LoadingSetup setup;
     // The wave speed does not depend on Δt (numerical dispersion at the pulse's frequencies is
     // O((ωΔt)²) ≈ 1e-5), so the measurement runs at the largest stable Δt whatever the run uses.
-    setup.dt = stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density);
-    setup.strain_per_step = 0;
-    setup.ramp_steps = 0;
+    setup.time_scale.dt = stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density);
+    setup.time_scale.strain_per_step = 0;
+    setup.time_scale.ramp_steps = 0;
     setup.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     setup.curve_interval = INT_MAX;
     setup.progress_interval = INT_MAX;
@@ -107,7 +107,7 @@ WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, cons
     LoadingSimulation sim(sample, elastic, setup);
 
     WaveSpeed w;
-    w.dt = setup.dt;
+    w.dt = setup.time_scale.dt;
     w.height = sim.clamps().height();
     w.path = clamp_interfaces(sim).distance();
     const double c_affine = estimated_wave_speed(sample, config.beams, config.sample.density);

@@ -79,15 +79,15 @@ TEST_CASE("adiabatic driving holds the platen through every burst and moves it o
     const Sample s = disordered();
     const RunConfig c = adiabatic_config();
     const LoadingSetup setup = resolve_setup(s, c);
-    REQUIRE(setup.tc_steps == 30);
-    REQUIRE(setup.hold_steps == 30);  // ⌈1 · 30⌉
+    REQUIRE(setup.time_scale.tc_steps == 30);
+    REQUIRE(setup.time_scale.hold_steps == 30);  // ⌈1 · 30⌉
     LoadingSimulation sim(s, c, setup);
     CountingSink sink;
     const std::vector<StepRecord> steps = record(sim, sink, 60000, 0.012);
     REQUIRE(sink.events.size() > 30);
 
     // The rule, replayed from the break steps: step k is held iff a break at s has s < k < s + H.
-    const int64_t H = setup.hold_steps;
+    const int64_t H = setup.time_scale.hold_steps;
     int64_t last_break = -1'000'000, held = 0, bursts = 1;
     double previous_strain = 0, previous_top = steps.front().top_z;
     for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -105,7 +105,7 @@ TEST_CASE("adiabatic driving holds the platen through every burst and moves it o
             }
         }
         if (r.breaks > 0) {
-            if (r.step - last_break >= setup.tc_steps && last_break >= 0) ++bursts;
+            if (r.step - last_break >= setup.time_scale.tc_steps && last_break >= 0) ++bursts;
             last_break = r.step;
         }
         previous_strain = r.strain;
@@ -116,15 +116,15 @@ TEST_CASE("adiabatic driving holds the platen through every burst and moves it o
     CHECK(bursts > 5);
     // The strain is that of the steps in which the platen moved, in closed form.
     PlatenSchedule platen;
-    platen.strain_per_step = setup.strain_per_step;
-    platen.ramp_steps = setup.ramp_steps;
+    platen.strain_per_step = setup.time_scale.strain_per_step;
+    platen.ramp_steps = setup.time_scale.ramp_steps;
     CHECK(sim.strain() == Approx(platen.strain(sim.steps() - sim.held_steps())).epsilon(1e-12));
 
     // The catalogue's view: one strain per burst, and a larger one for the next burst.
     for (std::size_t k = 1; k < sink.events.size(); ++k) {
         const BreakEvent &a = sink.events[k - 1], &b = sink.events[k];
         INFO("breaks at steps " << a.step << " and " << b.step);
-        if (static_cast<double>(b.step - a.step) < setup.tc_steps)
+        if (static_cast<double>(b.step - a.step) < setup.time_scale.tc_steps)
             CHECK(b.strain == a.strain);
         else
             CHECK(b.strain > a.strain);
@@ -133,12 +133,12 @@ TEST_CASE("adiabatic driving holds the platen through every burst and moves it o
 
 TEST_CASE("the platen waits ceil(quiet_tc t_c) steps, quiet_tc below 1 is refused", "[loading][adiabatic]") {
     const Sample s = disordered();
-    CHECK(resolve_setup(s, adiabatic_config(1)).hold_steps == 30);
-    CHECK(resolve_setup(s, adiabatic_config(2.5)).hold_steps == 75);  // ⌈2.5 · 30⌉
-    CHECK(resolve_setup(s, adiabatic_config(1.01)).hold_steps == 31);  // ⌈30.3⌉
+    CHECK(resolve_setup(s, adiabatic_config(1)).time_scale.hold_steps == 30);
+    CHECK(resolve_setup(s, adiabatic_config(2.5)).time_scale.hold_steps == 75);  // ⌈2.5 · 30⌉
+    CHECK(resolve_setup(s, adiabatic_config(1.01)).time_scale.hold_steps == 31);  // ⌈30.3⌉
     RunConfig c = adiabatic_config(2.2);
     c.analysis.tc = 25;  // 2.2 · 25 = 55.000000000000007 in binary: still 55
-    CHECK(resolve_setup(s, c).hold_steps == 55);
+    CHECK(resolve_setup(s, c).time_scale.hold_steps == 55);
     CHECK_THROWS_WITH(resolve_setup(s, adiabatic_config(0.5)), Catch::Contains("loading.quiet_tc"));
 }
 
@@ -162,15 +162,15 @@ TEST_CASE("constant driving never holds the platen", "[loading][adiabatic]") {
     RunConfig c = adiabatic_config();
     c.loading.driving = Driving::constant;  // quiet_tc is then ignored
     const LoadingSetup setup = resolve_setup(s, c);
-    CHECK(setup.hold_steps == 0);
+    CHECK(setup.time_scale.hold_steps == 0);
     LoadingSimulation sim(s, c, setup);
     CountingSink sink;
     record(sim, sink, 6000, 1);
     REQUIRE(!sink.events.empty());
     CHECK(sim.held_steps() == 0);
     PlatenSchedule platen;
-    platen.strain_per_step = setup.strain_per_step;
-    platen.ramp_steps = setup.ramp_steps;
+    platen.strain_per_step = setup.time_scale.strain_per_step;
+    platen.ramp_steps = setup.time_scale.ramp_steps;
     CHECK(sim.strain() == platen.strain(sim.steps()));
 }
 

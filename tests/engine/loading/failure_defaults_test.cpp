@@ -81,7 +81,7 @@ TEST_CASE("calibrated defaults: a core of the peer packing peaks, drops to zero 
     // Breaking starts before the peak, and the peak is a real maximum (σ_c > 0, ε_c after the ramp).
     CHECK(r.first_break_strain > 0);
     CHECK(r.first_break_strain < r.peak_strain);
-    CHECK(r.peak_step > r.ramp_steps);
+    CHECK(r.peak_step > r.time_scale.ramp_steps);
     // One peak: the engine's σ_c, ε_c and step are rockdem's definition (rockdem/peak.hpp)
     // applied to the curve points it emitted, so the store, the statistics and the page, which
     // read that curve, find the same numbers; the step is one of the curve's.

@@ -102,7 +102,7 @@ TEST_CASE("disordered bonded sample: linear start, a peak, a drop", "[loading]")
                   << " at " << r.peak_strain << ") first break " << r.first_break_strain << " breaks " << r.breaks
                   << " stop " << r.stop_reason);
     CHECK((r.stop_reason == "stress_dropped" || r.stop_reason == "three_peak_strain"));
-    CHECK(r.ramp_steps > 0);
+    CHECK(r.time_scale.ramp_steps > 0);
     CHECK(r.peak_stress > 0);
     CHECK(r.peak_stress <= peak.stress);
     CHECK(r.first_break_strain > 0);
@@ -237,10 +237,10 @@ TEST_CASE("wave-speed estimate of a simple-cubic lattice is the chain speed a sq
     config.loading.ramp_steps = -1;
     const LoadingSetup setup = resolve_setup(s, config);
     const double H = (spec.nz - 1) * a + 2;
-    CHECK(setup.ramp_steps == static_cast<int64_t>(std::ceil(2 * H / expected / config.loading.dt)));
+    CHECK(setup.time_scale.ramp_steps == static_cast<int64_t>(std::ceil(2 * H / expected / config.loading.dt)));
     // Physical time mode (§6.5) on the affine c_L: ε̇Δt = 4.5e-6 Δt c_L / (D0/2).
     config.loading.time_mode = TimeMode::physical;
     config.loading.wave_speed = WaveSpeedSource::affine;
-    CHECK(resolve_setup(s, config).strain_per_step ==
+    CHECK(resolve_setup(s, config).time_scale.strain_per_step ==
           Approx(4.5e-6 * config.loading.dt * expected / (0.5 * s.diameter)).epsilon(1e-12));
 }

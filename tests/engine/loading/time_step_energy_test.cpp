@@ -96,7 +96,7 @@ TEST_CASE("physical mode's automatic dt conserves energy to 1e-3 over 1e4 steps,
     config.loading.time_mode = TimeMode::physical;
     config.loading.dt_auto = true;
     config.loading.wave_speed = WaveSpeedSource::affine;  // Δt is what is checked here
-    const double dt = resolve_setup(s, config).dt;
+    const double dt = resolve_setup(s, config).time_scale.dt;
     CHECK(dt == Approx(stable_time_step(s, config.beams, config.contacts)).epsilon(1e-12));
     const EnergyRun at_bound = free_vibration(s, dt, 10000);
     const EnergyRun too_large = free_vibration(s, 3 * dt, 10000);

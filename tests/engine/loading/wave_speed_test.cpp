@@ -138,35 +138,34 @@ TEST_CASE("physical time mode takes dt from the stable bound and t_c and the rat
     config.loading.dt_auto = true;
     config.analysis.tc_auto = true;
     config.loading.strain_per_tc = 4.5e-6;
-    const LoadingSetup setup = resolve_setup(s, config);
+    const TimeScale t = resolve_setup(s, config).time_scale;
     const WaveSpeed w = measure_wave_speed(s, config);
     const double half_d = 0.5 * s.diameter;
-    INFO("c_L " << setup.wave_speed << " (affine " << setup.wave_speed_affine << "), dt " << setup.dt << ", t_c "
-                << setup.tc_steps << " steps, rate " << setup.strain_per_step << ", Q_H " << setup.q_h);
-    CHECK(setup.dt == Approx(stable_time_step(s, config.beams, config.contacts)).epsilon(1e-12));
-    CHECK(setup.wave_speed == Approx(w.c_l).epsilon(1e-12));
-    CHECK(setup.wave.c_l == Approx(w.c_l).epsilon(1e-12));
+    INFO("c_L " << t.wave_speed << " (affine " << t.wave_speed_affine << "), dt " << t.dt << ", t_c " << t.tc_steps
+                << " steps, rate " << t.strain_per_step << ", Q_H " << t.q_h);
+    CHECK(t.dt == Approx(stable_time_step(s, config.beams, config.contacts)).epsilon(1e-12));
+    CHECK(t.wave_speed == Approx(w.c_l).epsilon(1e-12));
+    CHECK(t.wave.c_l == Approx(w.c_l).epsilon(1e-12));
     // The measurement, not the bound (1.6 % apart on this block).
-    CHECK(std::fabs(setup.wave_speed / setup.wave_speed_affine - 1) > 5e-3);
-    CHECK(setup.tc_steps * setup.dt * setup.wave_speed == Approx(half_d).epsilon(1e-12));
-    CHECK(setup.crossing_steps == Approx(setup.tc_steps).epsilon(1e-12));
-    CHECK(setup.strain_per_step == Approx(config.loading.strain_per_tc / setup.tc_steps).epsilon(1e-12));
-    CHECK(setup.q_h == Approx(setup.strain_per_step / setup.dt * w.height / setup.wave_speed).epsilon(1e-12));
-    CHECK(setup.ramp_steps == static_cast<int64_t>(
-                                  std::ceil(2 * w.height / setup.wave_speed / setup.dt)));  // T_ramp = 2 H_s / c_L
+    CHECK(std::fabs(t.wave_speed / t.wave_speed_affine - 1) > 5e-3);
+    CHECK(t.tc_steps * t.dt * t.wave_speed == Approx(half_d).epsilon(1e-12));
+    CHECK(t.crossing_steps == Approx(t.tc_steps).epsilon(1e-12));
+    CHECK(t.strain_per_step == Approx(config.loading.strain_per_tc / t.tc_steps).epsilon(1e-12));
+    CHECK(t.q_h == Approx(t.strain_per_step / t.dt * w.height / t.wave_speed).epsilon(1e-12));
+    CHECK(t.ramp_steps == static_cast<int64_t>(std::ceil(2 * w.height / t.wave_speed / t.dt)));  // T_ramp = 2 H_s / c_L
 
     // A t_c that is given is kept; the rate still follows the crossing time.
     RunConfig fixed = config;
     fixed.analysis.tc_auto = false;
     fixed.analysis.tc = 600;
-    const LoadingSetup f = resolve_setup(s, fixed);
+    const TimeScale f = resolve_setup(s, fixed).time_scale;
     CHECK(f.tc_steps == 600);
-    CHECK(f.strain_per_step == Approx(setup.strain_per_step).epsilon(1e-12));
+    CHECK(f.strain_per_step == Approx(t.strain_per_step).epsilon(1e-12));
 
     // The affine choice skips the measurement and uses the upper bound.
     RunConfig affine = config;
     affine.loading.wave_speed = WaveSpeedSource::affine;
-    const LoadingSetup a = resolve_setup(s, affine);
+    const TimeScale a = resolve_setup(s, affine).time_scale;
     CHECK(a.wave.c_l == 0);
     CHECK(a.wave_speed == Approx(estimated_wave_speed(s, config.beams, 1.0)).epsilon(1e-12));
     CHECK(a.tc_steps * a.dt * a.wave_speed == Approx(half_d).epsilon(1e-12));
@@ -174,7 +173,7 @@ TEST_CASE("physical time mode takes dt from the stable bound and t_c and the rat
     // Literal mode: the paper's 25 steps and ε̇Δt, c_L still measured for Q_H.
     RunConfig literal = config;
     literal.loading.time_mode = TimeMode::literal;
-    const LoadingSetup l = resolve_setup(s, literal);
+    const TimeScale l = resolve_setup(s, literal).time_scale;
     CHECK(l.tc_steps == 25);
     CHECK(l.strain_per_step == Approx(1.8e-7));
     CHECK(l.wave_speed == Approx(w.c_l).epsilon(1e-12));
@@ -196,16 +195,17 @@ TEST_CASE("run_loading reports the time scales it ran with", "[loading][wave]") 
     config.loading.max_strain = 2e-4;
     NullSink sink;
     const LoadingResult r = run_loading(s, config, sink);
-    const LoadingSetup setup = resolve_setup(s, config);
-    CHECK(r.dt == setup.dt);
-    CHECK(r.wave_speed == setup.wave_speed);
-    CHECK(r.wave_speed_affine == setup.wave_speed_affine);
-    CHECK(r.tc_steps == setup.tc_steps);
-    CHECK(r.crossing_steps == setup.crossing_steps);
-    CHECK(r.q_h == setup.q_h);
-    CHECK(r.strain_per_step == setup.strain_per_step);
-    CHECK(r.wave.arrival_steps == setup.wave.arrival_steps);
-    CHECK(r.wave.c_l > 0);
+    const TimeScale t = resolve_setup(s, config).time_scale;
+    CHECK(r.time_scale.dt == t.dt);
+    CHECK(r.time_scale.wave_speed == t.wave_speed);
+    CHECK(r.time_scale.wave_speed_affine == t.wave_speed_affine);
+    CHECK(r.time_scale.tc_steps == t.tc_steps);
+    CHECK(r.time_scale.crossing_steps == t.crossing_steps);
+    CHECK(r.time_scale.q_h == t.q_h);
+    CHECK(r.time_scale.strain_per_step == t.strain_per_step);
+    CHECK(r.time_scale.ramp_steps == t.ramp_steps);
+    CHECK(r.time_scale.wave.arrival_steps == t.wave.arrival_steps);
+    CHECK(r.time_scale.wave.c_l > 0);
 }
 
 TEST_CASE("physical mode rejects a strain per t_c out of range with the field name", "[loading][wave]") {
