@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 
+#include "rockdem/enum_names.hpp"
 #include "rockdem/prepare.hpp"
 #include "neighbor/hierarchical_grid.hpp"
 #include "sample/bonding.hpp"
@@ -117,8 +118,12 @@ int main(int argc, char** argv) {
             return 0;
         }
         else if (k == "--network") {
-            const std::string n = v;
-            bp.network = n == "delaunay" ? BeamNetwork::delaunay : n == "regular" ? BeamNetwork::regular : BeamNetwork::contact;
+            const auto n = enum_from_name<BeamNetwork>(v);
+            if (!n) {
+                std::fprintf(stderr, "--network %s: not contact, delaunay or regular\n", v);
+                return 2;
+            }
+            bp.network = *n;
         } else {
             std::fprintf(stderr, "unknown option %s\n", k.c_str());
             return 2;
@@ -201,7 +206,7 @@ int main(int argc, char** argv) {
         Sample t = s;
         t.bonds = bond_particles(t.position, t.radius, b, sp.radius_mode).bonds;
         measure_sample(t, sp);
-        std::printf("  %s  beams %lld  <n_c> %.3f\n", net == BeamNetwork::delaunay ? "delaunay" : "regular ",
+        std::printf("  %-8s  beams %lld  <n_c> %.3f\n", c_name_of(net),
                     (long long)t.figures.beams, t.figures.mean_contacts);
     }
     if (!out_prefix.empty()) {

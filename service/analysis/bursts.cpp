@@ -7,9 +7,18 @@
 #include <string>
 #include <unordered_map>
 
+#include "rockdem/enum_names.hpp"
+
+namespace rockdem {
+template <>
+struct EnumNames<analysis::BurstPhase> {  // the bursts.phase column's and the answers' words
+    static constexpr std::array<std::string_view, 2> names{"pre", "post"};
+};
+}  // namespace rockdem
+
 namespace rockdem::analysis {
 
-const char* phase_name(BurstPhase p) { return p == BurstPhase::pre ? "pre" : "post"; }
+const char* phase_name(BurstPhase p) { return c_name_of(p); }
 
 namespace {
 

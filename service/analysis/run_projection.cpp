@@ -53,7 +53,7 @@ Burst from_row(const store::BurstRow& r) {
     b.wait_before = r.wait_before, b.wait_after = r.wait_after;
     b.x = r.x, b.y = r.y, b.z = r.z;
     b.strain = r.strain.value_or(std::numeric_limits<double>::quiet_NaN());
-    if (r.phase) b.phase = *r.phase == "pre" ? BurstPhase::pre : BurstPhase::post;
+    if (r.phase) b.phase = *r.phase == phase_name(BurstPhase::pre) ? BurstPhase::pre : BurstPhase::post;
     return b;
 }
 

@@ -1,5 +1,7 @@
 #include "analysis/stats.hpp"
 
+#include "rockdem/enum_names.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -126,11 +128,21 @@ void run_parallel(std::vector<std::function<void()>>& jobs, int threads) {
 
 }  // namespace
 
-const char* clamped_name(ClampedBreaks c) { return c == ClampedBreaks::exclude ? "exclude" : "include"; }
+}  // namespace rockdem::analysis
+
+namespace rockdem {
+template <>
+struct EnumNames<analysis::ClampedBreaks> {  // the `clamped` option's and the answer's words
+    static constexpr std::array<std::string_view, 2> names{"include", "exclude"};
+};
+}  // namespace rockdem
+
+namespace rockdem::analysis {
+
+const char* clamped_name(ClampedBreaks c) { return c_name_of(c); }
 
 ClampedBreaks parse_clamped(const std::string& text) {
-    if (text == "include") return ClampedBreaks::include;
-    if (text == "exclude") return ClampedBreaks::exclude;
+    if (auto c = enum_from_name<ClampedBreaks>(text)) return *c;
     throw std::invalid_argument("clamped: '" + text + "' is not include or exclude");
 }
 

@@ -162,7 +162,7 @@ int create(const Args& args) {
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--seeds: ") + e.what());
     }
-    const std::string executor_name = args.get_or("executor", "local");
+    const std::string executor_name = args.get_or("executor", store::name(store::Executor::local));
     store::Executor executor;
     try {
         executor = store::parse_executor(executor_name);

@@ -54,7 +54,7 @@ int run_stats(const Args& args) {
     const std::string format = args.get_or("format", "json");
     if (format != "json" && format != "markdown") throw UsageError("--format: '" + format + "' is not json or markdown");
     try {
-        opt.clamped = analysis::parse_clamped(args.get_or("clamped", "include"));
+        opt.clamped = analysis::parse_clamped(args.get_or("clamped", analysis::clamped_name(analysis::ClampedBreaks::include)));
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--") + e.what());
     }

@@ -63,13 +63,13 @@ Reply Api::submit_ensemble(const std::string& body, const std::optional<std::str
         if (k != "config" && k != "seeds" && k != "executor") errors.push_back({k, "unknown field"});
     const std::string executor = request.contains("executor") && request["executor"].is_string()
                                      ? request["executor"].get<std::string>()
-                                     : "local";
+                                     : store::name(store::Executor::local);
     if (request.contains("executor") && !request["executor"].is_string())
         errors.push_back({"executor", "must be \"local\""});
-    else if (executor == "slurm")
+    else if (executor == store::name(store::Executor::slurm))
         errors.push_back({"executor", "the service runs ensembles in its own job queue; submit Slurm ensembles with "
                                       "rockdem ensemble --executor slurm on the cluster"});
-    else if (executor != "local")
+    else if (executor != store::name(store::Executor::local))
         errors.push_back({"executor", "'" + executor + "' is not local"});
     std::vector<int64_t> seeds;
     if (!request.contains("seeds")) errors.push_back({"seeds", "required: a list of seeds or a text like \"1-10\""});

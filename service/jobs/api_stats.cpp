@@ -17,7 +17,9 @@ Reply Api::run_stats(const std::string& id, const QueryParams& query) {
     auto tc_arg = q.number("tc", 0, std::numeric_limits<double>::max(), true);
     auto rc = q.number("rc", 0, std::numeric_limits<double>::max(), true);
     auto phase = q.choice("phase", "all", {"pre", "post", "all"});
-    auto clamped = q.choice("clamped", "include", {"include", "exclude"});
+    using analysis::ClampedBreaks, analysis::clamped_name;
+    auto clamped = q.choice("clamped", clamped_name(ClampedBreaks::include),
+                            {clamped_name(ClampedBreaks::include), clamped_name(ClampedBreaks::exclude)});
     q.finish();
     auto permit = heavy_reads_.acquire();
     auto reader = readers_.acquire();

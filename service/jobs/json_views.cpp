@@ -118,7 +118,7 @@ nlohmann::json event_json(const store::StoredBreak& e) {
             {"axial_strain", or_null(e.axial_strain)},
             {"stretch_term", or_null(e.stretch_term)},
             {"bend_term", or_null(e.bend_term)},
-            {"mode", e.mode ? nlohmann::json(*e.mode == BreakMode::stretch ? "stretch" : "bend") : nlohmann::json(nullptr)},
+            {"mode", e.mode ? nlohmann::json(name_of(*e.mode)) : nlohmann::json(nullptr)},
             {"clamped", or_null(e.clamped)},
             {"strain", or_null(e.strain)}};
 }

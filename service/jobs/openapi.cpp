@@ -1,9 +1,12 @@
 #include "jobs/openapi.hpp"
 
+#include "analysis/bursts.hpp"
+#include "analysis/stats.hpp"
 #include "config/config_schema.hpp"
 #include "config/presets.hpp"
-
+#include "rockdem/enum_names.hpp"
 #include "rockdem/version.hpp"
+#include "store/records.hpp"
 
 namespace rockdem::jobs {
 
@@ -12,6 +15,19 @@ namespace {
 using json = nlohmann::json;
 
 json ref(const std::string& name) { return {{"$ref", "#/components/schemas/" + name}}; }
+
+/// The words of an enum from its one name table, in the enum's order (`word` is its name
+/// function), then `extra` (null for a nullable field, "all" for a filter).
+template <class E, class Word>
+json words(std::initializer_list<E> values, Word word, std::initializer_list<json> extra = {}) {
+    json out = json::array();
+    for (E v : values) out.push_back(word(v));
+    for (const json& x : extra) out.push_back(x);
+    return out;
+}
+json burst_phases(std::initializer_list<json> extra) {
+    return words({analysis::BurstPhase::pre, analysis::BurstPhase::post}, analysis::phase_name, extra);
+}
 
 json problem_response(const std::string& description) {
     return {{"description", description}, {"content", {{"application/problem+json", {{"schema", ref("Problem")}}}}}};
@@ -53,7 +69,7 @@ json rc_param() {
 }
 
 json phase_param() {
-    return query_param("phase", {{"type", "string"}, {"enum", {"pre", "post", "all"}}, {"default", "all"}},
+    return query_param("phase", {{"type", "string"}, {"enum", burst_phases({"all"})}, {"default", "all"}},
                        "bursts before or after the stress peak");
 }
 
@@ -73,12 +89,12 @@ json schemas() {
                     {"properties", {{"type", {{"type", "string"}}}, {"title", {{"type", "string"}}}, {"status", {{"type", "integer"}}},
                                     {"detail", {{"type", "string"}}}, {"errors", {{"type", "array"}, {"items", ref("FieldError")}}}}}};
     json progress = {{"type", "object"},
-                     {"properties", {{"phase", {{"type", {"string", "null"}}, {"enum", {"preparing", "bonding", "loading", "done", nullptr}}}},
+                     {"properties", {{"phase", {{"type", {"string", "null"}}, {"enum", [] { json w = enum_names<Phase>(); w.push_back(nullptr); return w; }()}}},
                                      {"step", {{"type", "integer"}}}, {"strain", {{"type", "number"}}},
                                      {"fraction", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}}}}};
     json job = {{"type", "object"}, {"required", {"id", "state", "run_id", "progress", "error"}},
                 {"properties", {{"id", {{"type", "integer"}}},
-                                {"state", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}},
+                                {"state", {{"type", "string"}, {"enum", words({store::JobState::queued, store::JobState::running, store::JobState::succeeded, store::JobState::failed, store::JobState::cancelled}, [](store::JobState s) { return store::name(s); })}}},
                                 {"run_id", {{"type", {"integer", "null"}}, {"description", "the job's run, created with the job (status queued until a worker starts it); a re-queued job whose run had started gets a new one"}}},
                                 {"progress", ref("Progress")}, {"error", {{"type", {"string", "null"}}}},
                                 {"config", ref("RunConfig")}, {"created_at", {{"type", "string"}}},
@@ -87,8 +103,8 @@ json schemas() {
     json run_config = config::run_config_schema();
     json run = {{"type", "object"},
                 {"required", {"id", "kind", "status", "reason", "config", "tc", "sample", "peak_stress", "peak_strain", "break_events", "bursts"}},
-                {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", {"simulated", "imported"}}}},
-                                {"status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled", "interrupted"}}}},
+                {"properties", {{"id", {{"type", "integer"}}}, {"kind", {{"type", "string"}, {"enum", words({store::RunKind::simulated, store::RunKind::imported}, [](store::RunKind k) { return store::name(k); })}}},
+                                {"status", {{"type", "string"}, {"enum", words({store::RunStatus::queued, store::RunStatus::running, store::RunStatus::succeeded, store::RunStatus::failed, store::RunStatus::cancelled, store::RunStatus::interrupted}, [](store::RunStatus s) { return store::name(s); })}}},
                                 {"reason", {{"type", {"string", "null"}}}}, {"config", ref("RunConfig")}, {"tc", {{"type", "number"}}},
                                 {"sample", {{"type", {"object", "null"}}, {"required", {"particles", "beams", "porosity", "mean_contacts"}},
                                             {"properties", {{"particles", {{"type", "integer"}}}, {"beams", {{"type", "integer"}}},
@@ -111,7 +127,7 @@ json schemas() {
                                   {"size", {{"type", "integer"}}}, {"energy", {{"type", "number"}}}, {"duration", {{"type", "number"}}},
                                   {"wait_before", {{"type", {"number", "null"}}}}, {"wait_after", {{"type", {"number", "null"}}}},
                                   {"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"z", {{"type", "number"}}},
-                                  {"strain", {{"type", {"number", "null"}}}}, {"phase", {{"type", {"string", "null"}}, {"enum", {"pre", "post", nullptr}}}},
+                                  {"strain", {{"type", {"number", "null"}}}}, {"phase", {{"type", {"string", "null"}}, {"enum", burst_phases({nullptr})}}},
                                   {"rg", {{"type", {"number", "null"}}, {"description", "radius of gyration of the breaks' positions"}}},
                                   {"clusters", {{"type", {"integer", "null"}}, {"description", "single-linkage clusters of the breaks at `link`; null without it"}}}}}};
     json curve_point = {{"type", "object"},
@@ -190,7 +206,7 @@ json paths() {
     json bursts_page = {{"type", "object"},
                         {"required", {"run_id", "tc", "rc", "link", "phase", "min_size", "offset", "total", "bursts"}},
                         {"properties", {{"run_id", {{"type", "integer"}}}, {"tc", {{"type", "number"}}}, {"rc", {{"type", {"number", "null"}}}},
-                                        {"link", {{"type", {"number", "null"}}}}, {"phase", {{"type", "string"}, {"enum", {"pre", "post", "all"}}}},
+                                        {"link", {{"type", {"number", "null"}}}}, {"phase", {{"type", "string"}, {"enum", burst_phases({"all"})}}},
                                         {"min_size", {{"type", "integer"}}}, {"offset", {{"type", "integer"}}},
                                         {"total", {{"type", "integer"}, {"description", "bursts of the phase and min_size, over all pages"}}},
                                         {"bursts", {{"type", "array"}, {"items", ref("Burst")}}}}}};
@@ -198,7 +214,7 @@ json paths() {
                                      {"responses", common_errors({{"200", json_response("a page of the catalogue", bursts_page)}}, true, false)}};
     p["/runs/{id}/stats"]["get"] = {{"summary", "distributions, fits and scaling relations (service/analysis/README.md)"}, {"operationId", "getRunStats"},
                                     {"parameters", json::array({id_param("run id"), tc_param(), rc_param(), phase_param(),
-                                                                query_param("clamped", {{"type", "string"}, {"enum", {"include", "exclude"}}, {"default", "include"}},
+                                                                query_param("clamped", {{"type", "string"}, {"enum", words({analysis::ClampedBreaks::include, analysis::ClampedBreaks::exclude}, analysis::clamped_name)}, {"default", analysis::clamped_name(analysis::ClampedBreaks::include)}},
                                                                             "keep or drop the breaks of beams with an end in a clamped layer")})},
                                     {"responses", common_errors({{"200", json_response("the stats answer", ref("Stats"))}}, true, false)}};
     {

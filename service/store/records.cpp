@@ -2,55 +2,47 @@
 
 #include <array>
 #include <stdexcept>
-#include <utility>
+#include <string>
+
+#include "rockdem/enum_names.hpp"
+
+// The store's words (the runs.kind, runs.status and jobs.state columns, schema/README.md), one
+// table per enum in the enum's order.
+namespace rockdem {
+template <>
+struct EnumNames<store::RunKind> {
+    static constexpr std::array<std::string_view, 2> names{"simulated", "imported"};
+};
+template <>
+struct EnumNames<store::RunStatus> {
+    static constexpr std::array<std::string_view, 6> names{"queued",    "running",   "succeeded",
+                                                           "failed",    "cancelled", "interrupted"};
+};
+template <>
+struct EnumNames<store::JobState> {
+    static constexpr std::array<std::string_view, 5> names{"queued", "running", "succeeded", "failed", "cancelled"};
+};
+}  // namespace rockdem
 
 namespace rockdem::store {
 
 namespace {
 
-template <class E, std::size_t N>
-E parse(std::string_view text, const std::array<std::pair<E, const char*>, N>& table, const char* what) {
-    for (const auto& [value, label] : table)
-        if (text == label) return value;
+template <class E>
+E parse(std::string_view text, const char* what) {
+    if (auto value = enum_from_name<E>(text)) return *value;
     std::string valid;
-    for (const auto& [value, label] : table) valid += (valid.empty() ? "" : ", ") + std::string(label);
+    for (const std::string& word : enum_names<E>()) valid += (valid.empty() ? "" : ", ") + word;
     throw std::invalid_argument(std::string(what) + " '" + std::string(text) + "' is not one of " + valid);
 }
 
-template <class E, std::size_t N>
-const char* label(E e, const std::array<std::pair<E, const char*>, N>& table) {
-    for (const auto& [value, text] : table)
-        if (value == e) return text;
-    return "unknown";
-}
-
-constexpr std::array<std::pair<RunKind, const char*>, 2> kKinds{{
-    {RunKind::simulated, "simulated"},
-    {RunKind::imported, "imported"},
-}};
-constexpr std::array<std::pair<RunStatus, const char*>, 6> kStatuses{{
-    {RunStatus::queued, "queued"},
-    {RunStatus::running, "running"},
-    {RunStatus::succeeded, "succeeded"},
-    {RunStatus::failed, "failed"},
-    {RunStatus::cancelled, "cancelled"},
-    {RunStatus::interrupted, "interrupted"},
-}};
-constexpr std::array<std::pair<JobState, const char*>, 5> kStates{{
-    {JobState::queued, "queued"},
-    {JobState::running, "running"},
-    {JobState::succeeded, "succeeded"},
-    {JobState::failed, "failed"},
-    {JobState::cancelled, "cancelled"},
-}};
-
 }  // namespace
 
-const char* name(RunKind kind) { return label(kind, kKinds); }
-const char* name(RunStatus status) { return label(status, kStatuses); }
-const char* name(JobState state) { return label(state, kStates); }
-RunKind parse_run_kind(std::string_view text) { return parse(text, kKinds, "run kind"); }
-RunStatus parse_run_status(std::string_view text) { return parse(text, kStatuses, "run status"); }
-JobState parse_job_state(std::string_view text) { return parse(text, kStates, "job state"); }
+const char* name(RunKind kind) { return c_name_of(kind); }
+const char* name(RunStatus status) { return c_name_of(status); }
+const char* name(JobState state) { return c_name_of(state); }
+RunKind parse_run_kind(std::string_view text) { return parse<RunKind>(text, "run kind"); }
+RunStatus parse_run_status(std::string_view text) { return parse<RunStatus>(text, "run status"); }
+JobState parse_job_state(std::string_view text) { return parse<JobState>(text, "job state"); }
 
 }  // namespace rockdem::store

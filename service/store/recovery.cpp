@@ -35,9 +35,9 @@ std::optional<int64_t> run_for_next_attempt(Db& db, int64_t job_id) {
            "WHERE j.id = ?1");
     s.bind(1, job_id);
     if (!s.step()) return std::nullopt;
-    if (s.text(1) == "queued") return s.int64(0);
+    if (s.text(1) == name(RunStatus::queued)) return s.int64(0);
     // A run with a checkpoint is resumed by the next attempt rather than started over.
-    if (s.text(1) == "interrupted" && s.int64(4) != 0) return s.int64(0);
+    if (s.text(1) == name(RunStatus::interrupted) && s.int64(4) != 0) return s.int64(0);
     const std::string config = s.text(2);
     const double tc = s.real(3);
     return insert_queued_run(db, config, tc);

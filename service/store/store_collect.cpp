@@ -199,7 +199,7 @@ CollectedRun Store::collect_run(const std::filesystem::path& source_path, int64_
         s.bind(1, source_run_id);
         if (!s.step())
             throw StoreError(source_path, "collect: no run " + std::to_string(source_run_id) + " in this store");
-        if (s.text(0) != "succeeded")
+        if (s.text(0) != name(RunStatus::succeeded))
             throw StoreError(source_path, "collect: run " + std::to_string(source_run_id) + " is '" + s.text(0) +
                                               "', only succeeded runs are collected");
     }

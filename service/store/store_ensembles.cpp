@@ -2,15 +2,22 @@
 // members are jobs of the queue, Slurm members have their own store files until collected.
 #include <nlohmann/json.hpp>
 
+#include "rockdem/enum_names.hpp"
 #include "store/store_impl.hpp"
+
+namespace rockdem {
+template <>
+struct EnumNames<store::Executor> {  // the ensembles.executor column's words
+    static constexpr std::array<std::string_view, 2> names{"local", "slurm"};
+};
+}  // namespace rockdem
 
 namespace rockdem::store {
 
-const char* name(Executor e) { return e == Executor::local ? "local" : "slurm"; }
+const char* name(Executor e) { return c_name_of(e); }
 
 Executor parse_executor(const std::string& text) {
-    if (text == "local") return Executor::local;
-    if (text == "slurm") return Executor::slurm;
+    if (auto e = enum_from_name<Executor>(text)) return *e;
     throw std::invalid_argument("executor '" + text + "' is not local or slurm");
 }
 

@@ -107,7 +107,7 @@ StoredBreak read_event(const Stmt& s) {
     e.psi = s.opt_real(16);
     e.stretch_term = s.opt_real(17);
     e.bend_term = s.opt_real(18);
-    if (auto m = s.opt_text(19)) e.mode = *m == "bend" ? BreakMode::bend : BreakMode::stretch;
+    if (auto m = s.opt_text(19)) e.mode = enum_from_name<BreakMode>(*m).value_or(BreakMode::stretch);
     if (auto c = s.opt_int64(20)) e.clamped = *c != 0;
     e.strain = s.opt_real(21);
     return e;
@@ -224,7 +224,7 @@ void Store::start_run(int64_t run_id, const RunStart& start) {
     Tx tx(db);
     std::string kind;
     auto status = status_of(db, impl_->path, run_id, kind);
-    if (kind != "simulated")
+    if (kind != name(RunKind::simulated))
         throw StoreError(impl_->path, "start_run: run " + std::to_string(run_id) + " is '" + kind +
                                           "', not 'simulated'");
     if (status != RunStatus::queued)
@@ -261,7 +261,7 @@ void Store::record_time_scale(int64_t run_id, const TimeScale& t) {
     Tx tx(db);
     std::string kind;
     auto status = status_of(db, impl_->path, run_id, kind);
-    if (kind != "simulated" || status != RunStatus::running)
+    if (kind != name(RunKind::simulated) || status != RunStatus::running)
         throw StoreError(impl_->path, "record_time_scale: run " + std::to_string(run_id) + " is not a running simulated run");
     Stmt u(db,
            "UPDATE runs SET time_mode = ?2, dt = ?3, strain_per_step = ?4, tc = ?5, wave_speed = ?6, "
@@ -346,7 +346,7 @@ void Store::resume_run(int64_t run_id) {
     Tx tx(db);
     std::string kind;
     auto status = status_of(db, impl_->path, run_id, kind);
-    if (kind != "simulated" || status != RunStatus::interrupted)
+    if (kind != name(RunKind::simulated) || status != RunStatus::interrupted)
         throw StoreError(impl_->path, "resume_run: run " + std::to_string(run_id) + " is '" + name(status) +
                                           "'; only an interrupted simulated run can be resumed");
     auto me = current_process();
@@ -453,7 +453,7 @@ void Store::import_events(int64_t run_id, std::span<const ImportedEvent> rows) {
     Tx tx(db);
     std::string kind;
     auto status = status_of(db, impl_->path, run_id, kind);
-    if (kind != "imported")
+    if (kind != name(RunKind::imported))
         throw StoreError(impl_->path, "import_events: run " + std::to_string(run_id) + " is '" + kind +
                                           "', not 'imported'");
     if (status != RunStatus::running)

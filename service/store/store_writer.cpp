@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "rockdem/enum_names.hpp"
 #include "store/connection.hpp"
 #include "store/db.hpp"
 
@@ -67,7 +68,7 @@ public:
                        "FROM runs WHERE id = ?1");
         check.bind(1, run_id);
         if (!check.step()) throw StoreError(db.path(), "StoreWriter: no run with id " + std::to_string(run_id));
-        if (check.text(0) != "running")
+        if (check.text(0) != name(RunStatus::running))
             throw StoreError(db.path(), "StoreWriter: run " + std::to_string(run_id) + " is '" + check.text(0) +
                                             "', not 'running'");
         last_seq_ = check.int64(1);
@@ -223,7 +224,7 @@ private:
         sqlite3_bind_double(s, 17, e.psi);
         sqlite3_bind_double(s, 18, e.stretch_term);
         sqlite3_bind_double(s, 19, e.bend_term);
-        sqlite3_bind_text(s, 20, e.mode == BreakMode::bend ? "bend" : "stretch", -1, SQLITE_STATIC);
+        sqlite3_bind_text(s, 20, c_name_of(e.mode), -1, SQLITE_STATIC);
         sqlite3_bind_int(s, 21, e.clamped ? 1 : 0);
         sqlite3_bind_double(s, 22, e.strain);
         step_and_reset(event_, "inserting a break event");
