@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "beam/beam_set.hpp"
+#include "beam/beam_kernel_names.hpp"
 #include "beam/beam_stage.hpp"
 #include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) try {
     std::string file, beams_file;
     int reps = 0;
     double broken = 0;
-    std::string kernel = "batched";
+    std::string kernel = name_of(BeamKernelPath::batched);
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         if (k + 1 >= argc) throw std::invalid_argument("missing value for " + a);
@@ -43,7 +44,7 @@ int main(int argc, char** argv) try {
         if (a == "--particles") particles = v;
         else if (a == "--reps") reps = std::stoi(v);
         else if (a == "--peer-dir") peer_dir = v;
-        else if (a == "--reference") kernel = v == "1" ? "reference" : kernel;
+        else if (a == "--reference") kernel = v == "1" ? name_of(BeamKernelPath::reference) : kernel;
         else if (a == "--kernel") kernel = v;
         else if (a == "--file") file = v;
         else if (a == "--beams-file") beams_file = v;
@@ -86,9 +87,7 @@ int main(int argc, char** argv) try {
     std::vector<BeamLaneOutput> out(1);
     BeamStageSettings settings;
     settings.beta = 0.1;
-    if (kernel == "reference") settings.path = BeamKernelPath::reference;
-    else if (kernel == "batched") settings.path = BeamKernelPath::batched;
-    else if (kernel == "single") settings.path = BeamKernelPath::single;
+    if (auto path = enum_from_name<BeamKernelPath>(kernel)) settings.path = *path;
     else throw std::invalid_argument("--kernel must be batched, single or reference");
     int64_t breaks = 0, fallback = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -104,7 +103,7 @@ int main(int argc, char** argv) try {
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::printf("sample %s: %zu particles, %zu beams (%lld removed first); %s kernel (%s x%zu), %d repetitions\n", file.c_str(),
                 p.size(), beams.size(), static_cast<long long>(beams.broken_count()), kernel.c_str(), beam_batch_arch(),
-                kernel == "single" ? beam_single_width() : beam_batch_width(),
+                settings.path == BeamKernelPath::single ? beam_single_width() : beam_batch_width(),
                 reps);
     std::printf("%.2f ns per beam (%.2f ns CPU), %.1f us per stage; breaks %lld, beams sent to the scalar kernel %lld\n",
                 seconds / reps / static_cast<double>(beams.size()) * 1e9,

@@ -165,7 +165,7 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     const TailCells cells = make_tail_cells(sample, pl.xmin, opt.max_cells);
 
     CutoffModel start{pl.alpha, std::log(cells.max_x), 1.0};
-    CutoffFit seed_form = fit_cutoff_power_law(cells, {.free_shape = true, .start = start});
+    CutoffFit paper_form = fit_cutoff_power_law(cells, {.free_shape = true, .start = start});
     CutoffFit truncated = fit_cutoff_power_law(cells, {.free_shape = false, .start = start});
     const LogNormalFit lognormal = fit_log_normal(cells);
 
@@ -182,7 +182,7 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
             b_alpha.push_back(power_law_alpha(n, log_sum, rep.xmin, rep.discrete));
             // A replicate's optimum lies within its error of the point estimate: a small
             // simplex, a tolerance ≪ the bootstrap spread and no restart suffice.
-            auto s = fit_cutoff_power_law(rep, {.free_shape = true, .start = seed_form.model, .x_tolerance = 2e-4,
+            auto s = fit_cutoff_power_law(rep, {.free_shape = true, .start = paper_form.model, .x_tolerance = 2e-4,
                                                 .initial_step = 0.05, .restart = false});
             b_a.push_back(s.model.exponent);
             b_cut.push_back(std::exp(s.model.log_cutoff));
@@ -196,31 +196,31 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
     const Spread e_alpha = spread(b_alpha), e_a = spread(b_a), e_cut = spread(b_cut), e_shape = spread(b_shape),
                  e_ta = spread(b_ta), e_tl = spread(b_tlambda);
     // The profile-likelihood 95 % interval of the exponent (first probe at the bootstrap error).
-    const ProfileInterval profile = profile_exponent_interval(cells, seed_form, kProfileDrop95, e_a.sd);
+    const ProfileInterval profile = profile_exponent_interval(cells, paper_form, kProfileDrop95, e_a.sd);
 
     out["fit"] = {{"form", "x^-exponent exp(-(x/cutoff)^shape)"},
-                  {"exponent", seed_form.model.exponent},
+                  {"exponent", paper_form.model.exponent},
                   {"exponent_err", finite_or_null(e_a.sd)},
                   {"exponent_ci68", {finite_or_null(e_a.lo), finite_or_null(e_a.hi)}},
                   {"exponent_profile_ci95", {finite_or_null(profile.lo), finite_or_null(profile.hi)}},
                   {"profile_drop", profile.drop},
-                  {"cutoff", std::exp(seed_form.model.log_cutoff)},
+                  {"cutoff", std::exp(paper_form.model.log_cutoff)},
                   {"cutoff_err", finite_or_null(e_cut.sd)},
                   {"cutoff_ci68", {finite_or_null(e_cut.lo), finite_or_null(e_cut.hi)}},
-                  {"cutoff_at_bound", seed_form.cutoff_at_bound},
-                  {"shape_at_bound", hits_parameter(seed_form.at_bound, "shape")},
-                  {"at_bound", bound_hits_json(seed_form.at_bound)},
-                  {"shape", seed_form.model.shape},
+                  {"cutoff_at_bound", paper_form.cutoff_at_bound},
+                  {"shape_at_bound", hits_parameter(paper_form.at_bound, "shape")},
+                  {"at_bound", bound_hits_json(paper_form.at_bound)},
+                  {"shape", paper_form.model.shape},
                   {"shape_err", finite_or_null(e_shape.sd)},
                   {"shape_ci68", {finite_or_null(e_shape.lo), finite_or_null(e_shape.hi)}},
                   {"xmin", pl.xmin},
                   {"n", pl.n},
                   {"discrete", opt.discrete},
-                  {"log_likelihood", seed_form.log_likelihood},
-                  {"converged", seed_form.converged},
+                  {"log_likelihood", paper_form.log_likelihood},
+                  {"converged", paper_form.converged},
                   {"bootstrap", static_cast<int>(b_a.size())},
                   {"bootstrap_unit", groups >= 2 && !group.empty() ? "run" : "burst"}};
-    const auto reasons = unreliable_reasons(pl, cells, seed_form);
+    const auto reasons = unreliable_reasons(pl, cells, paper_form);
     out["fit"]["reliable"] = reasons.empty();
     out["fit"]["unreliable"] = reasons;
     out["power_law"] = {{"alpha", pl.alpha},
@@ -249,7 +249,7 @@ json analyse_distribution(std::span<const double> values, std::span<const int> g
 
     const auto lp = pure_log_pdf(cells, pl.alpha);
     const auto lt = cutoff_log_pdfs(cells, truncated.model);
-    const auto ls = cutoff_log_pdfs(cells, seed_form.model);
+    const auto ls = cutoff_log_pdfs(cells, paper_form.model);
     out["comparisons"].push_back(ratio_json("power_law", "truncated_power_law", likelihood_ratio(lp, lt, cells.weight, true, 1)));
     out["comparisons"].push_back(ratio_json("power_law", "stretched_cutoff", likelihood_ratio(lp, ls, cells.weight, true, 2)));
     out["comparisons"].push_back(

@@ -52,7 +52,7 @@ std::string percent(std::optional<double> part, std::optional<double> whole) {
 }
 
 struct Row {
-    std::string observable, ours, err = kNone, xmin = kNone, n = kNone, seed;
+    std::string observable, ours, err = kNone, xmin = kNone, n = kNone, paper;
 };
 
 bool at_bound(const json& fit, const char* parameter) {
@@ -66,7 +66,7 @@ bool at_bound(const json& fit, const char* parameter) {
 struct QuantityRows {
     const char* quantity;
     const char* exponent, *shape, *cutoff;
-    const char* seed_exponent, *seed_shape, *seed_cutoff;
+    const char* paper_exponent, *paper_shape, *paper_cutoff;
     bool in_tc;
 };
 
@@ -94,9 +94,9 @@ void distribution_rows(std::vector<Row>& rows, std::vector<std::string>& notes, 
     const json& fit = at(phase, {q.quantity, "fit"});
     if (unreliable(fit)) {
         const std::string n = fmt(number(at(fit, {"n"})), "%.0f");
-        for (auto [label, seed] : {std::pair{q.exponent, q.seed_exponent}, std::pair{q.shape, q.seed_shape},
-                                   std::pair{q.cutoff, q.seed_cutoff}})
-            rows.push_back({label, "— (unreliable fit)", kNone, fmt(number(at(fit, {"xmin"}))), n, seed});
+        for (auto [label, paper] : {std::pair{q.exponent, q.paper_exponent}, std::pair{q.shape, q.paper_shape},
+                                   std::pair{q.cutoff, q.paper_cutoff}})
+            rows.push_back({label, "— (unreliable fit)", kNone, fmt(number(at(fit, {"xmin"}))), n, paper});
         notes.push_back(std::string(phase_name) + " " + q.quantity + ": " + q.exponent + " = " +
                         fmt(number(at(fit, {"exponent"}))) + " ± " + fmt_err(number(at(fit, {"exponent_err"}))) +
                         ", cutoff " + fmt(number(at(fit, {"cutoff"}))) + ", shape " + fmt(number(at(fit, {"shape"}))) +
@@ -109,33 +109,33 @@ void distribution_rows(std::vector<Row>& rows, std::vector<std::string>& notes, 
         return at_bound(fit, parameter) && s != kNone ? s + " (at bound)" : s;
     };
     rows.push_back({q.exponent, fmt(number(at(fit, {"exponent"}))),
-                    fmt_err(number(at(fit, {"exponent_err"}))) + profile_interval(fit), xmin, n, q.seed_exponent});
+                    fmt_err(number(at(fit, {"exponent_err"}))) + profile_interval(fit), xmin, n, q.paper_exponent});
     rows.push_back({q.shape, mark(fmt(number(at(fit, {"shape"}))), "shape"), fmt_err(number(at(fit, {"shape_err"}))), xmin,
-                    n, q.seed_shape});
+                    n, q.paper_shape});
     const auto cutoff = number(at(fit, {"cutoff"})), cutoff_err = number(at(fit, {"cutoff_err"}));
     std::string c = q.in_tc ? ratio(cutoff, tc) : fmt(cutoff);
     std::string ce = q.in_tc ? (cutoff_err && tc ? fmt_err(*cutoff_err / *tc) : kNone) : fmt_err(cutoff_err);
     // A shape at its bound makes the cutoff a hard edge (c = 5) or a pure exponential limit
     // (c = 0.1), not the paper's stretched form: the cutoff row says so too.
     if (!at_bound(fit, "cutoff") && at_bound(fit, "shape") && c != kNone) c += " (shape at bound)";
-    rows.push_back({q.cutoff, mark(c, "cutoff"), ce, xmin, n, q.seed_cutoff});
+    rows.push_back({q.cutoff, mark(c, "cutoff"), ce, xmin, n, q.paper_cutoff});
 }
 
-void scaling_row(std::vector<Row>& rows, const json& phase, const char* relation, const char* label, const char* seed) {
+void scaling_row(std::vector<Row>& rows, const json& phase, const char* relation, const char* label, const char* paper) {
     const json& r = at(phase, {relation});
     std::string range = kNone;
     if (at(r, {"range"}).is_array() && r["range"].size() == 2 && r["range"][0].is_number())
         range = "Δ " + fmt(number(r["range"][0])) + "–" + fmt(number(r["range"][1]));
     // n: the bursts in the fitted bins.
     rows.push_back({label, fmt(number(at(r, {"exponent"}))), fmt_err(number(at(r, {"exponent_err"}))), range,
-                    fmt(number(at(r, {"n_fitted"})), "%.0f"), seed});
+                    fmt(number(at(r, {"n_fitted"})), "%.0f"), paper});
 }
 
 // The onset strains of the answer's runs (docs/model.md §8.1): one run's value, or the mean
 // over an ensemble's runs with their range.
 void onset_rows(std::vector<Row>& rows, const json& runs) {
     struct Item {
-        const char* label, *key, *seed;
+        const char* label, *key, *paper;
     };
     const Item items[] = {{"first break ε", "first_break_strain", "≈ 0.0015"},
                           {"ε at the 5th break", "fifth_break_strain", kNone},
@@ -150,7 +150,7 @@ void onset_rows(std::vector<Row>& rows, const json& runs) {
                     breaks += number(at(r, {"onset", "pre_peak_breaks"})).value_or(0);
                     rank = number(at(r, {"onset", "fraction_break"})).value_or(0);
                 }
-        Row row{item.label, kNone, kNone, kNone, kNone, item.seed};
+        Row row{item.label, kNone, kNone, kNone, kNone, item.paper};
         if (v.size() == 1) {
             row.ours = fmt(v[0]);
             if (std::string(item.key) == "fraction_break_strain") row.xmin = "break " + fmt(rank, "%.0f");
@@ -215,17 +215,17 @@ std::string stats_markdown(const json& s) {
     if (post.is_object() && !only_post) scaling_row(rows, post, "energy_vs_size", "ν_E post-peak", "1.0");
     scaling_row(rows, P, "duration_vs_size", "ν_T, ⟨T⟩ ∝ Δ^ν_T", "0.8");
     scaling_row(rows, P, "wait_after_vs_size", "ν_w, ⟨t_w^a⟩ ∝ Δ^ν_w", "1.37 (large Δ)");
-    for (auto [key, label, seed] : {std::tuple{"alpha", "α predicted (τ + ν_E − 1)/ν_E", "2.06"},
+    for (auto [key, label, paper] : {std::tuple{"alpha", "α predicted (τ + ν_E − 1)/ν_E", "2.06"},
                                     std::tuple{"beta", "β predicted (τ + ν_T − 1)/ν_T", "2.53"}}) {
         const json& c = at(P, {"scaling_checks", key});
         // The prediction rests on τ: an unreliable size fit keeps it out too.
         if (unreliable(at(P, {"size", "fit"}))) {
-            rows.push_back({label, "— (τ unreliable)", kNone, kNone, kNone, seed});
+            rows.push_back({label, "— (τ unreliable)", kNone, kNone, kNone, paper});
             continue;
         }
         std::string z = number(at(c, {"z"})) ? " (z = " + fmt(number(c["z"]), "%.2g") + ")" : "";
         rows.push_back({label, fmt(number(at(c, {"predicted"}))) + z, fmt_err(number(at(c, {"predicted_err"}))), kNone,
-                        kNone, seed});
+                        kNone, paper});
     }
     rows.push_back({"D2 of the last 4 C(r) windows (all phases)", d2_of(all), kNone, kNone, kNone, "2.55"});
 
@@ -242,7 +242,7 @@ std::string stats_markdown(const json& s) {
     out << "| --- | --- | --- | --- | --- | --- |\n";
     for (const auto& r : rows)
         out << "| " << r.observable << " | " << r.ours << " | " << r.err << " | " << r.xmin << " | " << r.n << " | "
-            << r.seed << " |\n";
+            << r.paper << " |\n";
     // Durations are T = t_Δ − t_1 (0 for a single break): say how many bursts the fit leaves out.
     if (const auto excluded = number(at(P, {"duration", "excluded"}))) {
         out << "\nDurations T = t_last − t_first, fitted over T > 0: " << fmt(excluded, "%.0f") << " of the "

@@ -16,7 +16,7 @@ namespace rockdem {
 /// `bonding`. Called from the preparing thread, at most every few hundred steps.
 using ProgressFn = std::function<void(const Progress&)>;
 
-/// Draws n radii from the seed's truncated form (§1.1), in R_min, deterministic for a seed.
+/// Draws n radii from the paper's truncated form (§1.1), in R_min, deterministic for a seed.
 /// Throws std::invalid_argument naming the field for radius_ratio ≤ 1, radius_mode ≤ 0, σ_R ≤ 0.
 std::vector<double> sample_radii(const SampleParams& p, uint64_t seed, std::size_t n);
 

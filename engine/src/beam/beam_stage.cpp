@@ -1,4 +1,5 @@
 #include "beam/beam_stage.hpp"
+#include "beam/beam_kernel_names.hpp"
 
 #include "beam/beam_batch_single.hpp"
 
@@ -31,9 +32,9 @@ std::size_t beam_batch_width() { return simd::kWidth; }
 std::size_t beam_single_width() { return simd::kFloatWidth; }
 std::string beam_kernel_name(BeamKernelPath path) {
     switch (path) {
-        case BeamKernelPath::reference: return "reference";
-        case BeamKernelPath::batched: return "batched " + std::string(simd::arch_name()) + " x" + std::to_string(simd::kWidth);
-        case BeamKernelPath::single: return "single " + std::string(simd::arch_name()) + " x" + std::to_string(simd::kFloatWidth);
+        case BeamKernelPath::reference: return name_of(path);
+        case BeamKernelPath::batched: return name_of(path) + " " + simd::arch_name() + " x" + std::to_string(simd::kWidth);
+        case BeamKernelPath::single: return name_of(path) + " " + simd::arch_name() + " x" + std::to_string(simd::kFloatWidth);
     }
     return "unknown";
 }
