@@ -155,7 +155,6 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
 
     store::RunFinish finish;
     std::exception_ptr failure;
-    const auto t_load = Clock::now();
     try {
         out.loading = load(sink);
         writer.close();
@@ -201,7 +200,7 @@ RunOutcome load_and_finish(store::Store& store, const std::filesystem::path& db_
         }
     }
     finish.prepare_seconds = prepare_seconds;
-    finish.load_seconds = seconds_since(t_load);
+    finish.load_seconds = writer.loading_seconds();  // every sitting's, up to the checkpoint it continued from
     finish.wall_seconds = seconds_since(t0);
     store.finish_run(out.run_id, finish);
     // A finished run needs no checkpoint; an interrupted one keeps the one the store records.
@@ -318,6 +317,9 @@ RunOutcome resume_run(const std::filesystem::path& db_path, int64_t run_id, cons
     out.sample_reused = true;
     store::WriterOptions options;
     options.resume = store::WriterOptions::Resume{run->checkpoint->step, run->checkpoint->breaks};
+    // The loading time up to the checkpoint; a checkpoint older than its column has only the
+    // sittings that ended with a stop request (their load_seconds).
+    options.load_seconds_before = run->checkpoint->load_seconds.value_or(run->load_seconds.value_or(0));
     const double prepare_seconds = seconds_since(t0);
     return load_and_finish(store, db_path, out, hooks, options, prepare_seconds, t0, [&](EventSink& sink) {
         const CheckpointPolicy policy = checkpoint_policy(db_path, run_id, effective, sample, hooks);

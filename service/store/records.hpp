@@ -82,6 +82,8 @@ struct RunCheckpoint {
     std::optional<std::string> path;    ///< its file; absent once the run ended otherwise than interrupted
     int64_t bytes = 0;
     std::string at;                     ///< when it was recorded, UTC
+    /// Loading time of every sitting up to it, s (null for checkpoints before migration 7).
+    std::optional<double> load_seconds;
 };
 
 struct RunFinish {
@@ -91,6 +93,8 @@ struct RunFinish {
     std::optional<double> peak_stress, peak_strain;
     std::optional<int64_t> peak_step;
     std::optional<double> final_strain;
+    /// This sitting's preparation and wall time (a resumed run's add up over its sittings) and the
+    /// whole run's loading time (StoreWriter::loading_seconds: it continues from the checkpoint).
     std::optional<double> prepare_seconds, load_seconds, wall_seconds;
     std::optional<uint64_t> state_hash;  ///< the engine's final state hash (succeeded runs)
     std::optional<int64_t> held_steps;   ///< steps the platen stood still (adiabatic driving)

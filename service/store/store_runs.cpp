@@ -19,7 +19,7 @@ constexpr const char* kRunColumns =
     "source, version, git_commit, host, pid, process_token, threads, dt, prepare_seconds, load_seconds, "
     "wall_seconds, peak_stress, peak_strain, peak_step, first_break_strain, final_strain, breaks, steps, build_flags, "
     "time_mode, strain_per_step, wave_speed, wave_speed_affine, crossing_steps, q_h, checkpoint_step, checkpoint_breaks, "
-    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes, state_hash, driving, hold_steps, held_steps";
+    "checkpoint_path, checkpoint_bytes, checkpoint_at, resumes, state_hash, driving, hold_steps, held_steps, checkpoint_load_seconds";
 
 RunRecord read_run(const Stmt& s) {
     RunRecord r;
@@ -70,6 +70,7 @@ RunRecord read_run(const Stmt& s) {
         c.path = s.opt_text(38);
         c.bytes = s.opt_int64(39).value_or(0);
         c.at = s.opt_text(40).value_or("");
+        c.load_seconds = s.opt_real(46);
         r.checkpoint = c;
     }
     r.resumes = s.int64(41);
@@ -315,7 +316,9 @@ void Store::finish_run(int64_t run_id, const RunFinish& f) {
            "final_strain = coalesce(?8, (SELECT strain FROM curve_points WHERE run_id = ?1 ORDER BY step DESC LIMIT 1)), "
            // A resumed run's times add up over its segments.
            "prepare_seconds = CASE WHEN resumes > 0 THEN coalesce(prepare_seconds, 0) + ?9 ELSE ?9 END, "
-           "load_seconds = CASE WHEN resumes > 0 THEN coalesce(load_seconds, 0) + ?10 ELSE ?10 END, "
+           // load_seconds is the whole run's already (RunFinish): the sittings up to the checkpoint
+           // the last one continued from, plus the last.
+           "load_seconds = ?10, "
            "wall_seconds = CASE WHEN resumes > 0 THEN coalesce(wall_seconds, 0) + ?11 ELSE ?11 END, "
            "checkpoint_path = CASE WHEN ?2 = 'interrupted' THEN checkpoint_path ELSE NULL END, state_hash = ?12, "
            "held_steps = coalesce(?13, held_steps), "

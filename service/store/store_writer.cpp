@@ -25,6 +25,7 @@ struct Batch {
     std::vector<CurvePoint> curve;
     std::optional<Progress> progress;
     std::optional<CheckpointInfo> checkpoint;  ///< the latest one handed over, after the rows above
+    double checkpoint_load_seconds = 0;         ///< the run's loading time when it was handed over
     std::vector<std::string> overtaken;         ///< files of checkpoints a later one replaced in this batch
     bool empty() const { return events.empty() && curve.empty() && !progress && !checkpoint; }
     void clear() {
@@ -60,7 +61,8 @@ public:
                "progress_fraction = ?5 WHERE id = ?1"),
           checkpoint_(db,
                       "UPDATE runs SET checkpoint_step = ?2, checkpoint_breaks = ?3, checkpoint_path = ?4, "
-                      "checkpoint_bytes = ?5, checkpoint_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+                      "checkpoint_bytes = ?5, checkpoint_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
+                      "checkpoint_load_seconds = ?6 "
                       "WHERE id = ?1 AND status = 'running'"),
           stored_event_(db, "SELECT t, beam_id, strain FROM break_events WHERE run_id = ?1 AND seq = ?2"),
           stored_curve_(db, "SELECT stress FROM curve_points WHERE run_id = ?1 AND step = ?2") {
@@ -103,7 +105,7 @@ public:
             auto n = std::min(chunk, events.size());
             bool last = n == events.size();
             commit_one(events.first(n), last ? std::span<const CurvePoint>(b.curve) : std::span<const CurvePoint>(),
-                       last ? b.progress : none, last ? b.checkpoint : std::nullopt);
+                       last ? b.progress : none, last ? b.checkpoint : std::nullopt, b.checkpoint_load_seconds);
             events = events.subspan(n);
             ++transactions_;
         } while (!events.empty());
@@ -116,7 +118,8 @@ public:
 private:
     /// One transaction; on failure it rolls back and the store keeps the previous prefix.
     void commit_one(std::span<const BreakEvent> events, std::span<const CurvePoint> curve,
-                    const std::optional<Progress>& progress, const std::optional<CheckpointInfo>& checkpoint) {
+                    const std::optional<Progress>& progress, const std::optional<CheckpointInfo>& checkpoint,
+                    double checkpoint_load_seconds) {
         Tx tx(db_);
         int64_t seq = last_seq_, step = last_step_;
         for (const auto& e : events) {
@@ -154,6 +157,7 @@ private:
                 .bind(3, checkpoint->breaks)
                 .bind(4, checkpoint->path)
                 .bind(5, static_cast<int64_t>(checkpoint->bytes))
+                .bind(6, checkpoint_load_seconds)
                 .run();
         }
         tx.commit();
@@ -285,6 +289,7 @@ struct StoreWriter::Impl {
     std::atomic<int64_t> events_committed{0};
     std::atomic<int64_t> batches_committed{0};
     std::atomic<double> writer_cpu{0};
+    std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
     std::thread thread;
 
     [[noreturn]] void throw_error() const {
@@ -420,7 +425,13 @@ void StoreWriter::on_checkpoint(const CheckpointInfo& checkpoint) {
     if (impl_->pending.checkpoint && impl_->pending.checkpoint->path != checkpoint.path)
         impl_->pending.overtaken.push_back(impl_->pending.checkpoint->path);
     impl_->pending.checkpoint = checkpoint;
+    impl_->pending.checkpoint_load_seconds = loading_seconds();
     impl_->handed_over(lock, was_empty, before);
+}
+
+double StoreWriter::loading_seconds() const {
+    const std::chrono::duration<double> since = std::chrono::steady_clock::now() - impl_->opened;
+    return impl_->options.load_seconds_before + since.count();
 }
 
 void StoreWriter::flush() {

@@ -41,6 +41,9 @@ struct WriterOptions {
         int64_t breaks = 0;
     };
     std::optional<Resume> resume;
+    /// Loading time of the sittings before this one, s (a resumed run: the value its checkpoint
+    /// recorded), so that loading_seconds() is the whole run's.
+    double load_seconds_before = 0;
 };
 
 class StoreWriter final : public EventSink {
@@ -76,6 +79,10 @@ public:
     /// CPU seconds the writer thread has used (updated after each batch): its load per event,
     /// independent of other work sharing the machine.
     double writer_cpu_seconds() const;
+    /// The run's loading time so far: WriterOptions::load_seconds_before plus the wall time since
+    /// this writer opened. Each checkpoint records it (runs.checkpoint_load_seconds), and it is
+    /// the run's load_seconds when the sitting ends.
+    double loading_seconds() const;
 
 private:
     struct Impl;

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -218,13 +219,28 @@ TEST_CASE("rockdem run killed with SIGKILL at random steps and resumed equals th
     INFO("random seed " << s);
     const int64_t end = std::get<0>(p.reference.curve.back());
 
-    // Run 2: killed three times, twice while it was already resumed.
+    // Run 2: killed three times, twice while it was already resumed. Each sitting's loading time
+    // up to its last checkpoint carries over into the next: the checkpoints' loading time grows
+    // from sitting to sitting by at most the sitting's own wall time.
+    auto checkpoint_seconds = [&] { return run_record(p.db, 2)->checkpoint->load_seconds.value_or(-1); };
+    auto t = std::chrono::steady_clock::now();
+    auto sitting = [&] {
+        const auto now = std::chrono::steady_clock::now();
+        return std::chrono::duration<double>(now - std::exchange(t, now)).count();
+    };
     int64_t killed_at = kill_during(p, 2, false, 1500, rng);
+    double before = checkpoint_seconds();
+    CHECK(before > 0);
+    CHECK(before <= sitting());
     for (int64_t after : {int64_t{9000}, int64_t{16000}}) {
         INFO("killed at step " << killed_at);
         killed_at = kill_during(p, 2, true, after, rng);
+        const double now = checkpoint_seconds();
+        CHECK(now > before);
+        CHECK(now - before <= sitting());
+        before = now;
     }
-    INFO("last kill at step " << killed_at);
+    INFO("last kill at step " << killed_at << ", loading time to its checkpoint " << before << " s");
     Result r = run_rockdem({"run", "--resume", "2", "--db", p.db.string()}, p.dir.path / "resume2.log");
     INFO(r.out);
     REQUIRE(r.code == 0);
@@ -234,6 +250,10 @@ TEST_CASE("rockdem run killed with SIGKILL at random steps and resumed equals th
     CHECK(run2.status == store::RunStatus::succeeded);
     CHECK(run2.resumes == 3);
     CHECK(run2.breaks == static_cast<int64_t>(p.reference.events.size()));
+    // The whole run's loading time: the killed sittings' up to the last checkpoint, plus the last.
+    REQUIRE(run2.load_seconds);
+    CHECK(*run2.load_seconds > before);
+    CHECK(*run2.load_seconds - before <= sitting());
     REQUIRE(run2.checkpoint);
     CHECK(!run2.checkpoint->path);  // a finished run keeps no checkpoint file
     for (const auto& f : std::filesystem::directory_iterator(p.db.string() + ".checkpoints"))
