@@ -114,12 +114,14 @@ Reply Api::run_precursors(const std::string& id, const QueryParams& query) {
     if (query.count("axis")) o.axis = q.choice("axis", "strain", {"strain", "time"});
     o.failure = q.number("failure", -kBig, kBig);
     q.finish();
+    auto permit = heavy_reads_.acquire();  // a statistics answer: one of the heavy reads at once
     auto reader = readers_.acquire();
     auto run = find_run(*reader, id);
     const int64_t ids[] = {run.id};
     try {
         Reply r;
         r.body = projection::run_precursors(*reader, ids, tc_arg.value_or(run.tc), o);  // read-only: computes, never stores
+        r.hold = std::move(permit);
         return r;
     } catch (const std::invalid_argument& e) {
         // "option: reason" from the analysis; the field is the query name of the option.

@@ -283,6 +283,10 @@ TEST_CASE("exports and heavy reads past their slots get 503 with Retry-After whi
         REQUIRE(refused);
         CHECK(refused->status == 503);
         CHECK(refused->get_header_value("Retry-After") == "1");
+        // The precursors answer is a statistics answer too: it waits for a heavy-read slot.
+        auto precursors = c.Get(("/runs/" + std::to_string(catalogue) + "/precursors").c_str());
+        REQUIRE(precursors);
+        CHECK(precursors->status == 503);
         auto health = c.Get("/healthz");
         REQUIRE(health);
         CHECK(health->status == 200);
