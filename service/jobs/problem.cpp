@@ -12,7 +12,7 @@ Problem::Problem(int status_, std::string title_, const std::string& detail, std
 std::string excerpt(const std::string& text, std::size_t max_bytes) {
     if (text.size() <= max_bytes) return text;
     std::size_t cut = max_bytes;
-    // Back to the start of a UTF-8 character (continuation bytes are 10xxxxxx).
+    // Back to the start of a UTF-8 character: a continuation byte has 10 in its top two bits.
     while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
     return text.substr(0, cut) + "\u2026";
 }

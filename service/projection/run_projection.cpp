@@ -29,6 +29,23 @@ int64_t pre_peak_breaks(std::span<const Burst> bursts) {
 EventPoint event_point(const store::StoredBreak& e) {
     return {e.t, e.x, e.y, e.z, e.energy, e.strain.value_or(std::numeric_limits<double>::quiet_NaN())};
 }
+
+/// Each run's correlation time: `tc` where given, else the run's own (every id must be a run).
+std::vector<double> tc_of_runs(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc) {
+    std::vector<double> out;
+    for (int64_t id : run_ids) {
+        const auto run = require_run(store, id);
+        out.push_back(tc.value_or(run.tc));
+    }
+    return out;
+}
+
+/// The t_c all runs share, or null where they differ (or there is none).
+nlohmann::json common_tc(const std::vector<double>& tcs) {
+    if (tcs.empty() || std::any_of(tcs.begin(), tcs.end(), [&](double t) { return t != tcs.front(); })) return nullptr;
+    return tcs.front();
+}
+
 }  // namespace
 
 store::BurstRow to_row(const Burst& b) {
@@ -198,18 +215,12 @@ RunBursts run_bursts(store::Store& store, int64_t run_id, std::optional<double> 
 nlohmann::json run_stats(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
                          const StatsOptions& options) {
     if (run_ids.empty()) throw std::invalid_argument("stats: no run given");
+    const auto tcs = tc_of_runs(store, run_ids, tc);
     std::vector<RunBursts> runs;
-    std::optional<double> common_tc;
-    bool same_tc = true;
-    for (int64_t id : run_ids) {
-        const auto run = require_run(store, id);
-        const double t = tc.value_or(run.tc);
-        if (common_tc && *common_tc != t) same_tc = false;
-        common_tc = t;
-        runs.push_back(run_bursts(store, id, t, options.clamped, linked_by(options.rc)));
-    }
-    auto out = compute_stats(runs, *common_tc, options);
-    if (!same_tc) out["tc"] = nullptr;
+    for (std::size_t k = 0; k < run_ids.size(); ++k)
+        runs.push_back(run_bursts(store, run_ids[k], tcs[k], options.clamped, linked_by(options.rc)));
+    auto out = compute_stats(runs, tcs.back(), options);
+    out["tc"] = common_tc(tcs);
     out["rc"] = options.rc ? nlohmann::json(*options.rc) : nlohmann::json(nullptr);
     return out;
 }
@@ -219,15 +230,8 @@ nlohmann::json run_precursors(store::Store& store, std::span<const int64_t> run_
     if (run_ids.empty()) throw std::invalid_argument("run: no run given");
     std::vector<RunBursts> bursts;
     bursts.reserve(run_ids.size());
-    std::optional<double> common_tc;
-    bool same_tc = true;
-    for (int64_t id : run_ids) {
-        const auto run = require_run(store, id);
-        const double t = tc.value_or(run.tc);
-        if (common_tc && *common_tc != t) same_tc = false;
-        common_tc = t;
-        bursts.push_back(run_bursts(store, id, t));
-    }
+    const auto tcs = tc_of_runs(store, run_ids, tc);
+    for (std::size_t k = 0; k < run_ids.size(); ++k) bursts.push_back(run_bursts(store, run_ids[k], tcs[k]));
     std::vector<PrecursorRun> runs;
     for (const auto& b : bursts) {
         PrecursorRun r;
@@ -236,7 +240,7 @@ nlohmann::json run_precursors(store::Store& store, std::span<const int64_t> run_
         runs.push_back(std::move(r));
     }
     auto out = compute_precursors(runs, options);
-    out["tc"] = same_tc ? nlohmann::json(*common_tc) : nlohmann::json(nullptr);
+    out["tc"] = common_tc(tcs);
     return out;
 }
 
@@ -277,18 +281,11 @@ ScalingRun scaling_run(store::Store& store, int64_t run_id, std::optional<double
 
 nlohmann::json run_scaling(store::Store& store, std::span<const int64_t> run_ids, std::optional<double> tc,
                            std::optional<double> rc, const CollapseOptions& options) {
+    const auto tcs = tc_of_runs(store, run_ids, tc);
     std::vector<ScalingRun> runs;
-    std::optional<double> common_tc;
-    bool same_tc = true;
-    for (int64_t id : run_ids) {
-        const auto run = require_run(store, id);
-        const double t = tc.value_or(run.tc);
-        if (common_tc && *common_tc != t) same_tc = false;
-        common_tc = t;
-        runs.push_back(scaling_run(store, id, t, rc));
-    }
+    for (std::size_t k = 0; k < run_ids.size(); ++k) runs.push_back(scaling_run(store, run_ids[k], tcs[k], rc));
     auto out = finite_size_scaling(runs, options);
-    out["tc"] = same_tc && common_tc ? nlohmann::json(*common_tc) : nlohmann::json(nullptr);
+    out["tc"] = common_tc(tcs);
     out["rc"] = rc ? nlohmann::json(*rc) : nlohmann::json(nullptr);
     return out;
 }
