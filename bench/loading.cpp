@@ -169,8 +169,8 @@ int main(int argc, char** argv) try {
     const Sample sample = read_peer_sample(file, beams_file);
     std::printf("sample %s: %zu particles, %zu beams, D %.2f, H %.2f\n", file.c_str(), sample.size(),
                 sample.bonds.size(), sample.diameter, sample.height);
-    std::printf("stable dt bound (C = 0.3): %.4f tau0; affine c_L estimate %.3f\n",
-                stable_time_step(sample, config.beams, config.contacts),
+    std::printf("automatic dt (factor %.2f): %.4f tau0; affine c_L estimate %.3f\n", config.loading.dt_factor,
+                stable_time_step(sample, config.beams, config.contacts, config.loading.dt_factor),
                 estimated_wave_speed(sample, config.beams, config.sample.density));
     if (!run) {
         const BenchResult b = bench_loading(sample, config, steps, options);

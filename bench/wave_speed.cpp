@@ -58,7 +58,7 @@ int main(int argc, char** argv) try {
     const RunConfig& config = o.config;
     const Sample sample = o.file.empty() ? prepare_sample(config.sample, config.beams, config.seed)
                                          : load_sample(o.file, o.beams_file, config.beams);
-    const double dt = stable_time_step(sample, config.beams, config.contacts);
+    const double dt = stable_time_step(sample, config.beams, config.contacts, config.loading.dt_factor);
     const double affine = estimated_wave_speed(sample, config.beams, config.sample.density);
     const double cpu0 = bench::process_cpu_seconds();
     const WaveSpeed w = measure_wave_speed(sample, config, o.pulse);

@@ -201,6 +201,7 @@ void read_loading(ObjectReader r, LoadingParams& l) {
         l.dt_auto = true;
     else
         r.number("dt", l.dt);
+    r.number("dt_factor", l.dt_factor);
     r.number("strain_rate_per_step", l.strain_rate_per_step);
     r.number("clamp_thickness", l.clamp_thickness);
     if (r.take_auto("ramp_steps"))
@@ -333,6 +334,7 @@ nlohmann::json to_json(const RunConfig& c) {
         {"contacts", {{"youngs_modulus", k.youngs_modulus}, {"poisson", k.poisson},
                       {"damping", k.damping}, {"friction", k.friction}}},
         {"loading", {{"dt", l.dt_auto ? json("auto") : json(l.dt)},
+                     {"dt_factor", l.dt_factor},
                      {"strain_rate_per_step", l.strain_rate_per_step},
                      {"clamp_thickness", l.clamp_thickness},
                      {"ramp_steps", l.ramp_steps < 0 ? json("auto") : json(l.ramp_steps)},

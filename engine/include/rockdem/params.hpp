@@ -83,6 +83,9 @@ enum class Driving { constant, adiabatic };
 struct LoadingParams {
     double dt = 0.1;                    ///< Δt in τ0
     bool dt_auto = false;               ///< pick the largest safe Δt (§5.4)
+    /// "auto" Δt as this fraction of the stiffness bound min √(m/K) (§5.4); docs/performance.md
+    /// measures the catalogue at this value against half of it.
+    double dt_factor = 0.6;
     double strain_rate_per_step = 1.8e-7;  ///< ε̇Δt
     double clamp_thickness = 15;        ///< h_cl in R_min
     int64_t ramp_steps = -1;            ///< platen ramp; -1 = measured 2H_s/c_L, 0 = none

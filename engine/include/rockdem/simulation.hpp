@@ -149,8 +149,9 @@ struct ExperimentResult {
 ExperimentResult bench_experiment(const Sample& sample, const RunConfig& config, EventSink& sink,
                                   ExperimentOptions options = {});
 
-/// The stable Δt bound of §5.4 for this sample (C = 0.3), for density ρ = 1 (it scales with √ρ).
-double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts);
+/// The automatic Δt of §5.4 for this sample: `factor` · min √(m/K) over the particles
+/// (`loading.dt_factor`), for density ρ = 1 (it scales with √ρ).
+double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts, double factor);
 
 /// Upper-bound (affine) estimate of the P-wave speed c_L of the bonded sample in R_min/τ0,
 /// used for the platen ramp T_ramp = 2 H_s / c_L (§6.2) and the physical time mode (§6.5).

@@ -21,13 +21,13 @@ ExcludedPairs bonded_pairs(const BeamSet& beams) {
 
 ContactStage::ContactStage(const ParticleState& particles, const BeamSet& beams, const ContactParams& params,
                            double dt, double skin)
-    : beams_(&beams), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {
+    : beams_(&beams), params_(params), dt_(dt), damping_limited_(true), list_(std::make_unique<HierarchicalGrid>(), skin) {
     list_.set_excluded(bonded_pairs(beams));
     update_neighbors(particles);
 }
 
 ContactStage::ContactStage(const ContactParams& params, double dt, double skin)
-    : beams_(nullptr), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {}
+    : beams_(nullptr), params_(params), dt_(dt), damping_limited_(false), list_(std::make_unique<HierarchicalGrid>(), skin) {}
 
 void ContactStage::update_neighbors(const ParticleState& p) {
     if (list_.update(p.x, p.radius)) refresh_pair_data(p);
@@ -54,6 +54,14 @@ void ContactStage::refresh_distance_test() {
     distance_test_stale_ = false;
 }
 
+contact::PairCoefficients ContactStage::pair_coefficients(const ParticleState& p, int32_t i, int32_t j) const {
+    contact::PairCoefficients c = contact::sphere_pair_coefficients(params_.youngs_modulus, params_.poisson,
+                                                                    params_.damping, params_.friction, p.radius[i],
+                                                                    p.radius[j]);
+    if (damping_limited_) c.damping_cap = p.mass[i] * p.mass[j] / ((p.mass[i] + p.mass[j]) * dt_);
+    return c;
+}
+
 void ContactStage::refresh_pair_data(const ParticleState& p) {
     list_.carry(data_);
     distance_test_stale_ = true;
@@ -62,8 +70,7 @@ void ContactStage::refresh_pair_data(const ParticleState& p) {
         PairData& d = data_[k];
         if (d.c.k_n != 0) continue;  // carried over
         const int32_t i = pairs[k].i, j = pairs[k].j;
-        d.c = contact::sphere_pair_coefficients(params_.youngs_modulus, params_.poisson, params_.damping,
-                                                params_.friction, p.radius[i], p.radius[j]);
+        d.c = pair_coefficients(p, i, j);
         int32_t bond = -1;
         d.xi0 = beams_ && beams_->status(i, j, &bond) == BondStatus::broken ? beams_->initial_overlap(bond) : 0.0;
     }
@@ -107,8 +114,7 @@ void ContactStage::restore(checkpoint::ByteReader& in, const ParticleState& p) {
     std::vector<PairData> data(pairs.size());
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const int32_t i = pairs[k].i, j = pairs[k].j;
-        data[k].c = contact::sphere_pair_coefficients(params_.youngs_modulus, params_.poisson, params_.damping,
-                                                      params_.friction, p.radius[i], p.radius[j]);
+        data[k].c = pair_coefficients(p, i, j);
         data[k].xi0 = xi0[k];
         data[k].spring = spring[k];
     }
@@ -193,23 +199,23 @@ void ContactStage::collect_touching(const ParticleState& p, std::span<const uint
 void ContactStage::batch_kernel(const ParticleState& p, const int32_t* hits, std::size_t lanes,
                                 double (&o)[13][simd::kWidth]) const {
     using simd::kWidth;
-    static_assert(sizeof(PairData) == 10 * sizeof(double), "pair data are gathered as 10 doubles");
-    static_assert(offsetof(PairData, spring) == 7 * sizeof(double));
+    static_assert(sizeof(PairData) == 11 * sizeof(double), "pair data are gathered as 11 doubles");
+    static_assert(offsetof(PairData, spring) == 8 * sizeof(double));
     const auto pairs = list_.pairs();
     const double* pd = &data_.data()->c.k_n;
     // A short batch repeats its last pair in the spare lanes (computed, not used).
-    alignas(64) int32_t ki[kWidth], ii[kWidth], jj[kWidth], k10[kWidth];
+    alignas(64) int32_t ki[kWidth], ii[kWidth], jj[kWidth], k11[kWidth];
     for (std::size_t l = 0; l < kWidth; ++l) {
         const int32_t k = hits[std::min(l, lanes - 1)];
         ki[l] = k;
-        k10[l] = 10 * k;
+        k11[l] = 11 * k;
         ii[l] = pairs[k].i;
         jj[l] = pairs[k].j;
     }
-    // The first 8 doubles of a pair's data (coefficients, ξ0, s_x) and the particles' x, v, ω
-    // by transposing loads; s_y, s_z by gathers.
+    // The first 8 doubles of a pair's data (coefficients, ξ0) and the particles' x, v, ω by
+    // transposing loads; the spring by gathers.
     simd::Batch c[8];
-    simd::load_columns<8>(pd, 10, ki, c);
+    simd::load_columns<8>(pd, 11, ki, c);
     contact::PairLanes in;
     in.k_n = c[0];
     in.damping = c[1];
@@ -217,11 +223,12 @@ void ContactStage::batch_kernel(const ParticleState& p, const int32_t* hits, std
     in.friction = c[3];
     in.r_i = c[4];
     in.r_j = c[5];
-    in.reach = in.r_i + in.r_j - c[6];
-    const simd::Offsets ok = simd::load_offsets(k10);
-    in.spring[0] = c[7];
-    in.spring[1] = simd::gather(pd + 8, ok);
-    in.spring[2] = simd::gather(pd + 9, ok);
+    in.damping_cap = c[6];
+    in.reach = in.r_i + in.r_j - c[7];
+    const simd::Offsets ok = simd::load_offsets(k11);
+    in.spring[0] = simd::gather(pd + 8, ok);
+    in.spring[1] = simd::gather(pd + 9, ok);
+    in.spring[2] = simd::gather(pd + 10, ok);
     simd::Batch x_i[3], x_j[3], v_i[3], v_j[3];
     simd::load_columns<3>(&p.x.data()->x, 3, ii, x_i);
     simd::load_columns<3>(&p.x.data()->x, 3, jj, x_j);

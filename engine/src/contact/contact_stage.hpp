@@ -76,6 +76,8 @@ private:
         double xi0 = 0;               ///< initial overlap of a formerly bonded pair
         Vec3 spring;                  ///< tangential spring s (§4.3)
     };
+    /// The coefficients of pair (i, j), its damping limited to what Δt resolves (§4.2).
+    contact::PairCoefficients pair_coefficients(const ParticleState& particles, int32_t i, int32_t j) const;
     /// After the list changed: carries the pair data and computes it for new pairs.
     void refresh_pair_data(const ParticleState& particles);
     /// The batched kernel on the `lanes` ≤ W touching pairs `hits`: o[0..2] force on j, o[3..5]
@@ -96,6 +98,9 @@ private:
     const BeamSet* beams_;  ///< null during deposition
     ContactParams params_;
     double dt_;
+    /// Loading: the damping cap of §4.2. The deposition keeps the plain law: it is stable at its
+    /// Δt, and the cap would change every prepared packing.
+    bool damping_limited_;
     VerletList list_;
     std::vector<PairData> data_;
     std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)

@@ -30,6 +30,9 @@ struct PairCoefficients {
     double k_t = 0;       ///< 8 G* √R_eff; the tangential stiffness is k_t √ξ  (§4.3)
     double friction = 0;  ///< μ, Coulomb limit |F_t| ≤ μ F_n
     double r_i = 0, r_j = 0;  ///< lever arms R_i, R_j for the contact-point velocity and torques
+    /// Largest normal damping coefficient k_n √ξ A the step resolves, m_red/Δt (§4.2): a
+    /// stronger damper would reverse the pair's normal velocity within one step.
+    double damping_cap = INFINITY;
 };
 
 /// What one contact produces. For sphere–sphere, force_on_j acts on j and −force_on_j on i.
@@ -77,11 +80,15 @@ inline PairCoefficients wall_coefficients(double youngs_modulus, double poisson,
 }
 
 /// Viscoelastic Hertz normal force (§4.2); max{0,…} forbids attraction at the end of a collision.
-inline double hertz_normal_force(double k_n, double damping, double xi, double sqrt_xi, double xi_dot) {
-    return std::max(0.0, k_n * sqrt_xi * (xi + damping * xi_dot));
+/// The damping coefficient k_n √ξ A is limited to `damping_cap` (§4.2).
+inline double hertz_normal_force(double k_n, double damping, double damping_cap, double xi, double sqrt_xi,
+                                 double xi_dot) {
+    const double stiffness = k_n * sqrt_xi;
+    if (stiffness * damping <= damping_cap) return std::max(0.0, stiffness * (xi + damping * xi_dot));
+    return std::max(0.0, stiffness * xi + damping_cap * xi_dot);
 }
 inline double hertz_normal_force(double k_n, double damping, double xi, double xi_dot) {
-    return hertz_normal_force(k_n, damping, xi, std::sqrt(xi), xi_dot);
+    return hertz_normal_force(k_n, damping, INFINITY, xi, std::sqrt(xi), xi_dot);
 }
 
 /// Mindlin spring with Luding rotation and Coulomb limit (§4.3). `v_c` is the relative velocity
@@ -129,7 +136,7 @@ inline bool sphere_sphere_contact(const PairCoefficients& c, const Vec3& x_i, co
     const Vec3 dv = v_j - v_i;
     const double xi_dot = -dot(n, dv);
     const double sqrt_xi = std::sqrt(xi);
-    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, sqrt_xi, xi_dot);
+    const double f_n = hertz_normal_force(c.k_n, c.damping, c.damping_cap, xi, sqrt_xi, xi_dot);
     const Vec3 v_c = dv - cross(c.r_i * w_i + c.r_j * w_j, n);
     bool sliding = false;
     const Vec3 f_t = mindlin_tangential_force(c, sqrt_xi, f_n, n, v_c, dt, spring, sliding);
@@ -154,7 +161,7 @@ inline bool sphere_wall_contact(const PairCoefficients& c, double xi, const Vec3
     // Treat the wall as body j with v_j = ω_j = 0.
     const double xi_dot = dot(n, v_i);
     const double sqrt_xi = std::sqrt(xi);
-    const double f_n = hertz_normal_force(c.k_n, c.damping, xi, sqrt_xi, xi_dot);
+    const double f_n = hertz_normal_force(c.k_n, c.damping, c.damping_cap, xi, sqrt_xi, xi_dot);
     const Vec3 v_c = -v_i - cross(c.r_i * w_i, n);
     bool sliding = false;
     const Vec3 f_t = mindlin_tangential_force(c, sqrt_xi, f_n, n, v_c, dt, spring, sliding);  // on the wall

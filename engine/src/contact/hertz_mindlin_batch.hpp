@@ -4,7 +4,7 @@
 // sphere_sphere_contact up to the rounding of fused multiply-adds (tests/engine/contact).
 //
 // API
-//   PairLanes in;   in.k_n … in.r_j, in.reach (R_i + R_j − ξ0), in.d = x_j − x_i, in.dv = v_j − v_i,
+//   PairLanes in;   in.k_n … in.damping_cap, in.reach (R_i + R_j − ξ0), in.d = x_j − x_i, in.dv = v_j − v_i,
 //                   in.w_i, in.w_j, in.spring (the stored tangential springs)
 //   ContactLanes out = sphere_sphere_contact_batch(in, Δt);   out.spring is the advanced spring
 // Precondition: every lane touches (0 < |d|² < reach²); the caller sorts out the others with
@@ -14,7 +14,7 @@
 namespace rockdem::contact {
 
 struct PairLanes {
-    simd::Batch k_n, damping, k_t, friction, r_i, r_j, reach;
+    simd::Batch k_n, damping, k_t, friction, r_i, r_j, damping_cap, reach;
     simd::Batch d[3], dv[3], w_i[3], w_j[3], spring[3];
 };
 
@@ -32,7 +32,10 @@ inline ContactLanes sphere_sphere_contact_batch(const PairLanes& in, double dt) 
     const Batch xi = in.reach - dist;
     const Batch xi_dot = -dot(n, in.dv);
     const Batch sqrt_xi = xsimd::sqrt(xi);
-    const Batch f_n = xsimd::max(zero, in.k_n * sqrt_xi * (xi + in.damping * xi_dot));
+    const Batch stiffness = in.k_n * sqrt_xi;
+    const Batch resolved = xsimd::max(zero, stiffness * (xi + in.damping * xi_dot));
+    const Batch capped = xsimd::max(zero, stiffness * xi + in.damping_cap * xi_dot);
+    const Batch f_n = xsimd::select(stiffness * in.damping <= in.damping_cap, resolved, capped);
     // v_c = dv − (R_i ω_i + R_j ω_j) × n
     const Batch a[3] = {in.r_i * in.w_i[0] + in.r_j * in.w_j[0], in.r_i * in.w_i[1] + in.r_j * in.w_j[1],
                         in.r_i * in.w_i[2] + in.r_j * in.w_j[2]};

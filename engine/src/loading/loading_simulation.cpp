@@ -53,7 +53,7 @@ TimeScale resolve_time_scale(const Sample& sample, const RunConfig& config, cons
     TimeScale t;
     t.mode = l.time_mode;
     // The §5.4 bound is computed for ρ = 1; it scales with √ρ.
-    t.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density) : l.dt;
+    t.dt = l.dt_auto ? stable_time_step(sample, config.beams, config.contacts, l.dt_factor) * std::sqrt(config.sample.density) : l.dt;
     require(t.dt > 0 && std::isfinite(t.dt), l.dt_auto ? "loading.dt (auto)" : "loading.dt", t.dt, "> 0");
     const double c_affine = estimated_wave_speed(sample, config.beams, config.sample.density);
     double z_lo = 1e300, z_hi = -1e300;

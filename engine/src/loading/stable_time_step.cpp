@@ -32,7 +32,7 @@ void check_bonds(const Sample& s) {
 }
 }  // namespace
 
-double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts) {
+double stable_time_step(const Sample& sample, const BeamParams& beams, const ContactParams& contacts, double factor) {
     check_bonds(sample);
     const std::size_t n = sample.size();
     if (n == 0) throw std::invalid_argument("stable_time_step: empty sample");
@@ -75,7 +75,7 @@ double stable_time_step(const Sample& sample, const BeamParams& beams, const Con
         if (k_r[p] > 0) bound = std::min(bound, std::sqrt(I / k_r[p]));
     }
     if (bound >= 1e300) throw std::invalid_argument("stable_time_step: sample has neither beams nor contacts");
-    return 0.3 * bound;
+    return factor * bound;
 }
 
 double estimated_wave_speed(const Sample& sample, const BeamParams& beams, double density) {

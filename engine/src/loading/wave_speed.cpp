@@ -93,8 +93,8 @@ WaveSpeed measure_wave_speed(const Sample& sample, const RunConfig& config, cons
 
     LoadingSetup setup;
     // The wave speed does not depend on Δt (numerical dispersion at the pulse's frequencies is
-    // O((ωΔt)²) ≈ 1e-5), so the measurement runs at the largest stable Δt whatever the run uses.
-    setup.time_scale.dt = stable_time_step(sample, config.beams, config.contacts) * std::sqrt(config.sample.density);
+    // O((ωΔt)²) ≈ 1e-5), so the measurement runs at the automatic Δt whatever the run uses.
+    setup.time_scale.dt = stable_time_step(sample, config.beams, config.contacts, config.loading.dt_factor) * std::sqrt(config.sample.density);
     setup.time_scale.strain_per_step = 0;
     setup.time_scale.ramp_steps = 0;
     setup.lanes = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -13,6 +13,7 @@ constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every seed a JSON numb
 constexpr double kMaxCheckpointSteps = 1099511627776.0;  // 2^40
 
 bool dt_applies(const RunConfig& c) { return !c.loading.dt_auto; }
+bool dt_auto_applies(const RunConfig& c) { return c.loading.dt_auto; }
 bool ramp_applies(const RunConfig& c) { return c.loading.ramp_steps != -1; }  // -1 = measured
 bool tc_applies(const RunConfig& c) { return !c.analysis.tc_auto; }
 
@@ -57,6 +58,8 @@ const FieldRange kRanges[] = {
     ROCKDEM_FIELD("contacts.damping", contacts.damping, 0, false, 1e4, false, false, "A in τ0"),
     ROCKDEM_FIELD("contacts.friction", contacts.friction, 0, false, 10, false, false, "μ"),
     ROCKDEM_FIELD_IF("loading.dt", loading.dt, 0, true, 10, false, false, "Δt in τ0 (unless \"auto\")", dt_applies),
+    ROCKDEM_FIELD_IF("loading.dt_factor", loading.dt_factor, 0, true, 1, false, false,
+                     "\"auto\" Δt as a fraction of min √(m/K); the loading runs away near 0.9", dt_auto_applies),
     ROCKDEM_FIELD("loading.strain_rate_per_step", loading.strain_rate_per_step, 0, true, 1e-2, true, false,
                   "ε̇Δt; the platen must move less than 1 % per step"),
     ROCKDEM_FIELD("loading.clamp_thickness", loading.clamp_thickness, 0, true, 1000, false, false, "h_cl in R_min"),

@@ -1,6 +1,7 @@
 // The batched sphere–sphere kernel (the deposition's contact stage) against the scalar kernel
 // of hertz_mindlin.hpp, lane by lane, on random touching pairs: sticking and sliding contacts,
-// fresh and loaded springs, springs out of the tangent plane (Luding rotation). Tolerance 1e-9:
+// fresh and loaded springs, springs out of the tangent plane (Luding rotation), damping below and
+// above the cap. Tolerance 1e-9:
 // the overlap is R_i + R_j − |d| with |d| ≈ 40 and ξ ≈ 1e-3, so one ulp of |d| (fused or not)
 // moves it by ~1e-12 relative; a wrong term or factor is off by far more.
 #include <catch2/catch.hpp>
@@ -29,7 +30,7 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
     const double dt = 1.05;
-    int sliding = 0, sticking = 0, rotated = 0, pressed = 0;
+    int sliding = 0, sticking = 0, rotated = 0, pressed = 0, capped = 0;
     for (int round = 0; round < static_cast<int>(1600 / kWidth); ++round) {  // 1600 pairs at any width
         alignas(64) double lane[27][kWidth];
         std::vector<PairCoefficients> c(kWidth);
@@ -40,6 +41,8 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
             Vec3 dir{u(rng), u(rng), u(rng)};
             dir *= 1.0 / norm(dir);
             const double overlap = 1e-3 * std::min(ri, rj) * (0.01 + pos(rng));
+            // Every other lane limits its damping to a random fraction of k_n √ξ A (§4.2).
+            if (l % 2 == 1) c[l].damping_cap = 1.5 * pos(rng) * c[l].k_n * std::sqrt(overlap) * c[l].damping;
             xi[l] = Vec3{u(rng), u(rng), u(rng)} * 50.0;
             xj[l] = xi[l] + (ri + rj - overlap) * dir;
             vi[l] = Vec3{u(rng), u(rng), u(rng)} * 1e-5;
@@ -52,6 +55,7 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
             const Vec3 d = xj[l] - xi[l];
             lane[0][l] = c[l].k_n, lane[1][l] = c[l].damping, lane[2][l] = c[l].k_t, lane[3][l] = c[l].friction;
             lane[4][l] = c[l].r_i, lane[5][l] = c[l].r_j, lane[6][l] = c[l].r_i + c[l].r_j;
+            lane[22][l] = c[l].damping_cap;
             const Vec3 dv = vj[l] - vi[l];
             for (int k = 0; k < 3; ++k) {
                 lane[7 + k][l] = (&d.x)[k];
@@ -64,6 +68,7 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
         PairLanes in;
         Batch* fields[] = {&in.k_n, &in.damping, &in.k_t, &in.friction, &in.r_i, &in.r_j, &in.reach};
         for (int k = 0; k < 7; ++k) *fields[k] = Batch::load_aligned(lane[k]);
+        in.damping_cap = Batch::load_aligned(lane[22]);
         for (int k = 0; k < 3; ++k) {
             in.d[k] = Batch::load_aligned(lane[7 + k]);
             in.dv[k] = Batch::load_aligned(lane[10 + k]);
@@ -86,6 +91,7 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
             REQUIRE(sphere_sphere_contact(c[l], xi[l], xj[l], vi[l], vj[l], wi[l], wj[l], dt, spring, ref));
             (ref.sliding ? sliding : sticking)++;
             if (ref.normal_force > 0) ++pressed;
+            if (c[l].k_n * std::sqrt(ref.overlap) * c[l].damping > c[l].damping_cap) ++capped;
             if (norm2(s[l]) > 0 && std::abs(dot(s[l], ref.normal)) > 1e-3 * norm(s[l])) ++rotated;
             // Scales of the terms summed (the elastic and the viscous force cancel near release).
             const double f_scale = c[l].k_n * std::sqrt(ref.overlap) *
@@ -105,4 +111,5 @@ TEST_CASE("Batched Hertz-Mindlin kernel gives the scalar kernel's forces, torque
     CHECK(sticking > 100);
     CHECK(rotated > 100);
     CHECK(pressed > 1000);
+    CHECK(capped > 200);
 }

@@ -177,3 +177,51 @@ TEST_CASE("Mindlin spring obeys the Coulomb limit and stores a sliding spring", 
     CHECK(tilted.x == Approx(0).margin(1e-15));
     CHECK(norm(tilted) == Approx(std::sqrt(2.0) * 0.001));
 }
+
+namespace {
+
+/// A grain of R = 1 pushed from rest into a fixed grain of R = 15 by a constant force F0 that
+/// balances the Hertz force at ξ_eq = 0.045 (≈ ε_th L0: a beam broken in compression), with
+/// the loading's contact law (E_p = 20, A = 10) at Δt = 0.69, where c Δt/m ≈ 5 at ξ_eq.
+/// Returns the grain's largest speed over the last 500 of `steps` steps (∞ if it ran away).
+double pressed_grain_speed(bool capped, int steps) {
+    const double mass = 4.0 / 3.0 * M_PI, dt = 0.69, xi_eq = 0.045;
+    PairCoefficients c = sphere_pair_coefficients(20.0, 0.3, 10.0, 0.5, 15.0, 1.0);
+    if (capped) c.damping_cap = mass / dt;  // m_red = m of the small grain: the large one is held
+    const double f0 = c.k_n * std::pow(xi_eq, 1.5);
+    const Vec3 zero{}, x_i{};
+    Vec3 x_j{16, 0, 0}, v_j{}, spring{}, f{-f0, 0, 0};
+    double late = 0;
+    for (int step = 0; step < steps; ++step) {
+        v_j += (0.5 * dt / mass) * f;
+        x_j += dt * v_j;
+        ContactForce cf;
+        f = Vec3{-f0, 0, 0};
+        if (sphere_sphere_contact(c, x_i, x_j, zero, v_j, zero, zero, dt, spring, cf)) f += cf.force_on_j;
+        v_j += (0.5 * dt / mass) * f;
+        if (!std::isfinite(norm(v_j)) || norm(v_j) > 1e3) return INFINITY;
+        if (step >= steps - 500) late = std::max(late, norm(v_j));
+    }
+    return late;
+}
+
+}  // namespace
+
+TEST_CASE("damping cap lets a stiffly damped contact settle at a step where the plain law runs away",
+          "[engine][contact]") {
+    // The speed scale of the push: √(2 F0 ξ_eq / m) ≈ 0.05.
+    const double capped = pressed_grain_speed(true, 5000), plain = pressed_grain_speed(false, 5000);
+    INFO("late speed with the cap " << capped << ", without " << plain);
+    CHECK(capped < 1e-9);
+    CHECK(plain > 1.0);
+}
+
+TEST_CASE("damping cap leaves a contact the step resolves as it was and limits the others", "[engine][contact]") {
+    const double k_n = 14.2, damping = 10, xi = 0.01, sqrt_xi = 0.1, xi_dot = 1e-3;
+    const double c = k_n * sqrt_xi * damping;  // 14.2
+    CHECK(hertz_normal_force(k_n, damping, c, xi, sqrt_xi, xi_dot) ==
+          hertz_normal_force(k_n, damping, INFINITY, xi, sqrt_xi, xi_dot));
+    CHECK(hertz_normal_force(k_n, damping, 0.5 * c, xi, sqrt_xi, xi_dot) ==
+          Approx(k_n * sqrt_xi * xi + 0.5 * c * xi_dot).epsilon(1e-14));
+    CHECK(hertz_normal_force(k_n, damping, 0.5 * c, xi, sqrt_xi, -1.0) == 0.0);  // still no attraction
+}

@@ -88,10 +88,10 @@ TEST_CASE("undamped bonded sample keeps its energy to 1e-3 over 1e4 steps at the
 }
 
 TEST_CASE("Verlet energy error is bounded and of second order in dt (no drift)", "[dynamics][energy]") {
-    // At the §5.4 bound (C = 0.3) the excursion is a bounded O(Δt²) oscillation, not a drift:
-    // 10× more steps do not grow it, and halving Δt divides it by 4.
+    // At f_Δt = 0.3 of the §5.4 bound, where Δt² dominates the error, the excursion is a bounded
+    // O(Δt²) oscillation, not a drift: 10× more steps do not grow it, and halving Δt divides it by 4.
     const Sample s = bonded_lattice(4, 4, 4, 3);
-    const double dt = stable_time_step(s, BeamParams{}, ContactParams{});
+    const double dt = stable_time_step(s, BeamParams{}, ContactParams{}, 0.3);
     const double short_run = energy_excursion(dt, 1000, 1);
     const double long_run = energy_excursion(dt, 10000, 1);
     const double half_dt = energy_excursion(dt / 2, 2000, 1);

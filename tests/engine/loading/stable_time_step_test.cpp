@@ -21,6 +21,8 @@ TEST_CASE("stable time step of a bonded pair matches section 5.4 by hand", "[loa
     const double A = kPi * r * r, I = kPi * std::pow(r, 4) / 4, J = 2 * I;
     const double m = 4.0 / 3.0 * kPi, Ip = 0.4 * m;
     const double kt = E * A / L + 12 * E * I / (L * L * L), kr = 4 * E * I / L + G * J / L;
-    const double expected = 0.3 * std::min(std::sqrt(m / kt), std::sqrt(Ip / kr));
-    CHECK(stable_time_step(s, BeamParams{}, ContactParams{}) == Approx(expected).epsilon(1e-12));
+    const double bound = std::min(std::sqrt(m / kt), std::sqrt(Ip / kr));
+    CHECK(stable_time_step(s, BeamParams{}, ContactParams{}, 0.3) == Approx(0.3 * bound).epsilon(1e-12));
+    CHECK(stable_time_step(s, BeamParams{}, ContactParams{}, LoadingParams{}.dt_factor) ==
+          Approx(0.6 * bound).epsilon(1e-12));
 }

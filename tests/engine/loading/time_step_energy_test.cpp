@@ -1,8 +1,9 @@
 // The time step of physical mode (docs/model.md §5.4, §6.5): Δt is purely numerical there, so the
-// run takes the largest stable one, the §5.4 bound. Checked the way §5.4 asks: the bonded,
-// unloaded sample (no damping, no breaking) with small random velocities keeps kinetic + beam
-// elastic energy to 1e-3 over 1e4 steps at that Δt — and a Δt three times the bound does not,
-// so the check can fail.
+// run takes the automatic one, f_Δt = 0.6 of the stiffness bound. Checked the way §5.4 asks: the
+// bonded, unloaded sample (no damping, no breaking) with small random velocities keeps kinetic +
+// beam elastic energy to 5e-3 over 1e4 steps at that Δt, the excursion does not grow from the
+// first 2e3 steps to 1e4 (no drift), and a Δt three times larger breaks the 5e-3, so the check
+// can fail. (The excursion is a bounded O(Δt²) oscillation: ≈ 2e-3 at 0.6, ≈ 1.4e-2 at 1.8.)
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -87,7 +88,7 @@ EnergyRun free_vibration(const Sample& s, double dt, int steps) {
 
 }  // namespace
 
-TEST_CASE("physical mode's automatic dt conserves energy to 1e-3 over 1e4 steps, three times that dt does not",
+TEST_CASE("physical mode's automatic dt conserves energy to 5e-3 over 1e4 steps without drift, three times that dt does not",
           "[loading][energy]") {
     const Sample& s = prepared_sample();
     REQUIRE(s.size() > 300);
@@ -97,12 +98,15 @@ TEST_CASE("physical mode's automatic dt conserves energy to 1e-3 over 1e4 steps,
     config.loading.dt_auto = true;
     config.loading.wave_speed = WaveSpeedSource::affine;  // Δt is what is checked here
     const double dt = resolve_setup(s, config).time_scale.dt;
-    CHECK(dt == Approx(stable_time_step(s, config.beams, config.contacts)).epsilon(1e-12));
+    CHECK(dt == Approx(stable_time_step(s, config.beams, config.contacts, config.loading.dt_factor)).epsilon(1e-12));
+    const EnergyRun early = free_vibration(s, dt, 2000);
     const EnergyRun at_bound = free_vibration(s, dt, 10000);
     const EnergyRun too_large = free_vibration(s, 3 * dt, 10000);
-    INFO("auto dt " << dt << " tau0: max relative energy change " << at_bound.max_change << "; at 3 dt "
-                    << too_large.max_change << (too_large.blew_up ? " (blew up)" : ""));
+    INFO("auto dt " << dt << " tau0: max relative energy change " << at_bound.max_change << " (first 2e3 steps "
+                    << early.max_change << "); at 3 dt " << too_large.max_change
+                    << (too_large.blew_up ? " (blew up)" : ""));
     CHECK_FALSE(at_bound.blew_up);
-    CHECK(at_bound.max_change < 1e-3);
-    CHECK(too_large.max_change > 1e-3);
+    CHECK(at_bound.max_change < 5e-3);
+    CHECK(at_bound.max_change < 1.2 * early.max_change);
+    CHECK(too_large.max_change > 5e-3);
 }

@@ -83,7 +83,7 @@ TEST_CASE("measured wave speed of a simple-cubic column matches the closed form 
     CHECK(w.path == Approx((spec.nz - 1.5) * spec.spacing).epsilon(1e-9));
     CHECK(w.height == Approx((spec.nz - 1) * spec.spacing + 2).epsilon(1e-9));
     CHECK(w.pulse_duration == 200);
-    CHECK(w.dt == Approx(stable_time_step(s, BeamParams{}, ContactParams{})));
+    CHECK(w.dt == Approx(stable_time_step(s, BeamParams{}, ContactParams{}, LoadingParams{}.dt_factor)));
     // A rigid bottom doubles the incident pulse: the bottom's first peak is about twice the top's.
     CHECK(w.bottom_peak == Approx(2 * w.top_peak).epsilon(0.1));
     // Stopped soon after the first peak at the bottom (arrival + T/2), not at the step cap.
@@ -143,7 +143,7 @@ TEST_CASE("physical time mode takes dt from the stable bound and t_c and the rat
     const double half_d = 0.5 * s.diameter;
     INFO("c_L " << t.wave_speed << " (affine " << t.wave_speed_affine << "), dt " << t.dt << ", t_c " << t.tc_steps
                 << " steps, rate " << t.strain_per_step << ", Q_H " << t.q_h);
-    CHECK(t.dt == Approx(stable_time_step(s, config.beams, config.contacts)).epsilon(1e-12));
+    CHECK(t.dt == Approx(stable_time_step(s, config.beams, config.contacts, config.loading.dt_factor)).epsilon(1e-12));
     CHECK(t.wave_speed == Approx(w.c_l).epsilon(1e-12));
     CHECK(t.wave.c_l == Approx(w.c_l).epsilon(1e-12));
     // The measurement, not the bound (1.6 % apart on this block).
