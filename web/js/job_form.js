@@ -19,6 +19,7 @@ const FIELDS = [
   { group: 'Loading', name: 'loading.strain_per_tc', label: 'strain per t_c', hint: 'physical time', placeholder: '4.5e-6', type: 'number' },
   { group: 'Loading', name: 'loading.strain_rate_per_step', label: 'ε̇Δt', hint: 'strain per step (literal time)', placeholder: '1.8e-7', type: 'number' },
   { group: 'Loading', name: 'loading.dt', label: 'Δt [τ₀]', hint: 'number or "auto"', placeholder: 'auto', type: 'number-or-word' },
+  { group: 'Loading', name: 'loading.dt_factor', label: 'Δt factor', hint: '"auto" Δt as a fraction of min √(m/K)', placeholder: '0.6', type: 'number' },
   { group: 'Loading', name: 'loading.max_strain', label: 'max strain', hint: 'safety cap', placeholder: '0.02', type: 'number' },
   { group: 'Loading', name: 'loading.stop_stress_fraction', label: 'stop at σ/σ_c', hint: 'after the peak', placeholder: '0.3', type: 'number' },
 ];
