@@ -85,6 +85,7 @@ TEST_CASE("each boundary the table accepts passes and each value just outside is
                 c.analysis.tc_auto = false;
                 if (c.loading.ramp_steps == -1) c.loading.ramp_steps = 0;
             }
+            if (std::string(r.field) == "loading.dt_factor") c.loading.dt_auto = true;  // only "auto" reads it
             if (std::string(r.field) == "sample.radius_mode") c.sample.radius_ratio = 100;
             if (std::string(r.field) == "sample.radius_ratio") c.sample.radius_mode = 1;
             r.set(c, p.value);
@@ -136,6 +137,7 @@ TEST_CASE("the loading's accepted boundaries run steps and the refused ones stop
             // Clamps thicker than this lattice leave no free particle: the row's range is about
             // the configuration, the lattice's own limit is tested elsewhere.
             if (std::string(r.field) == "loading.clamp_thickness" && p.value > 1.5) continue;
+            if (std::string(r.field) == "loading.dt_factor") c.loading.dt_auto = true;  // only "auto" reads it
             r.set(c, p.value);
             if (!p.accepted && r.applies && !r.applies(c)) r.set(c, p.value - 1);
             INFO(r.field << " = " << r.get(c));
