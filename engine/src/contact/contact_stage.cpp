@@ -19,20 +19,19 @@ ExcludedPairs bonded_pairs(const BeamSet& beams) {
 }
 }  // namespace
 
-ContactStage::ContactStage(const ParticleState& particles, const BeamSet& beams, const ContactParams& params,
-                           double dt, double skin)
-    : beams_(&beams), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {
-    list_.set_excluded(bonded_pairs(beams));
-    update_neighbors(particles);
+ContactStage::ContactStage(const ContactParams& params, double dt, const ContactStageOptions& options)
+    : beams_(options.beams),
+      params_(params),
+      dt_(dt),
+      lanes_(std::max(1, options.lanes)),
+      rolling_friction_(options.rolling_friction),
+      list_(std::make_unique<HierarchicalGrid>(), options.skin),
+      hits_(static_cast<std::size_t>(lanes_)) {
+    if (beams_) list_.set_excluded(bonded_pairs(*beams_));
 }
-
-ContactStage::ContactStage(const ContactParams& params, double dt, double skin)
-    : beams_(nullptr), params_(params), dt_(dt), list_(std::make_unique<HierarchicalGrid>(), skin) {}
 
 void ContactStage::update_neighbors(const ParticleState& p) {
     if (list_.update(p.x, p.radius)) refresh_pair_data(p);
-    // Here, outside the force region, so that the lanes find the distance test current.
-    if (distance_test_stale_) refresh_distance_test();
 }
 
 void ContactStage::rebuild(const ParticleState& p, std::span<const int32_t> window, std::span<const uint8_t> awake) {
@@ -51,12 +50,14 @@ void ContactStage::refresh_distance_test() {
         const auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
         spring_set_[k] = (bits(d.spring.x) | bits(d.spring.y) | bits(d.spring.z)) != 0;
     }
-    distance_test_stale_ = false;
+    for (int lane = 0; lane < lanes_; ++lane) {
+        const LaneRange r = lane_range(data_.size(), lanes_, lane);
+        hits_[static_cast<std::size_t>(lane)].resize(r.end - r.begin);
+    }
 }
 
 void ContactStage::refresh_pair_data(const ParticleState& p) {
     list_.carry(data_);
-    distance_test_stale_ = true;
     const auto pairs = list_.pairs();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         PairData& d = data_[k];
@@ -67,6 +68,7 @@ void ContactStage::refresh_pair_data(const ParticleState& p) {
         int32_t bond = -1;
         d.xi0 = beams_ && beams_->status(i, j, &bond) == BondStatus::broken ? beams_->initial_overlap(bond) : 0.0;
     }
+    refresh_distance_test();
 }
 
 void ContactStage::save(checkpoint::ByteWriter& out) const {
@@ -114,41 +116,29 @@ void ContactStage::restore(checkpoint::ByteReader& in, const ParticleState& p) {
     }
     list_.restore(std::move(pairs), std::move(pending), std::move(reference), ExcludedPairs(excluded), valid, builds);
     data_.swap(data);
-    distance_test_stale_ = true;
+    refresh_distance_test();
 }
 
-void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane) {
-    // As the deposition: the distance test on the compact reach² sorts out the pairs that do not
-    // touch, the touching ones go through the batched kernel W at a time, their forces added to
-    // the lane's buffer in pair order.
+void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane, const ContactScope& scope) {
+    // Chunk by chunk of the lane's pairs, so that a batch finds its pairs' data still in L1
+    // where the distance test left them; fewer than W touching pairs left at the end of a chunk
+    // wait for the next one (each lane of a batch is computed on its own, so the grouping does
+    // not change a bit). The test reads the compact reach² and spring flags only: the 80-byte
+    // pair data of a pair that does not touch stay out of the caches.
     using simd::kWidth;
     constexpr std::size_t kChunk = 256;
-    const LaneRange range = lane_range(list_.pairs().size(), buffers.lanes(), lane);
+    const LaneRange range = lane_range(list_.pairs().size(), lanes_, lane);
     Vec3* f = buffers.force(p, lane);
     Vec3* t = buffers.torque(p, lane);
     const auto pairs = list_.pairs();
-    thread_local std::vector<int32_t> hits;
-    hits.clear();
-    alignas(64) double o[13][kWidth];
-    auto add = [&](const int32_t* batch, std::size_t count) {
-        batch_kernel(p, batch, count, o);
-        for (std::size_t l = 0; l < count; ++l) {
-            const int32_t k = batch[l];
-            const int32_t i = pairs[k].i, j = pairs[k].j;
-            data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
-            spring_set_[k] = 1;
-            const Vec3 fl{o[0][l], o[1][l], o[2][l]};
-            f[i] -= fl;
-            f[j] += fl;
-            t[i] += Vec3{o[3][l], o[4][l], o[5][l]};
-            t[j] += Vec3{o[6][l], o[7][l], o[8][l]};
-        }
-    };
-    std::size_t done = 0;
+    const std::span<const uint8_t> awake = scope.awake;
+    int32_t* hits = hits_[static_cast<std::size_t>(lane)].data();
+    std::size_t count = 0, done = 0;
     for (std::size_t begin = range.begin; begin < range.end; begin += kChunk) {
         const std::size_t end = std::min(range.end, begin + kChunk);
         for (std::size_t k = begin; k < end; ++k) {
             const int32_t i = pairs[k].i, j = pairs[k].j;
+            if (!awake.empty() && !awake[i] && !awake[j]) continue;  // two frozen sleepers
             const double dist2 = norm2(p.x[j] - p.x[i]);
             if (dist2 >= reach2_[k] || dist2 == 0.0) {
                 if (spring_set_[k]) {  // the contact opened: erase its history
@@ -157,36 +147,41 @@ void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane
                 }
                 continue;
             }
-            hits.push_back(static_cast<int32_t>(k));
+            hits[count++] = static_cast<int32_t>(k);
         }
-        for (; hits.size() - done >= kWidth; done += kWidth) add(hits.data() + done, kWidth);
+        for (; count - done >= kWidth; done += kWidth) add_batch(p, f, t, scope.touching, hits + done, kWidth);
     }
-    if (done < hits.size()) add(hits.data() + done, hits.size() - done);
+    if (done < count) add_batch(p, f, t, scope.touching, hits + done, count - done);
 }
 
-void ContactStage::forces(ParticleState& p, ForceBuffers& buffers) {
-    const int lanes = buffers.lanes();
-#pragma omp parallel for num_threads(lanes) schedule(static, 1)
-    for (int lane = 0; lane < lanes; ++lane) forces_lane(p, buffers, lane);
-}
-
-void ContactStage::collect_touching(const ParticleState& p, std::span<const uint8_t> awake, std::size_t begin,
-                                    std::size_t end) {
-    // Reads the compact reach² and spring flags only: the 80-byte pair data of a pair that
-    // does not touch stay out of the caches.
+void ContactStage::add_batch(ParticleState& p, Vec3* f, Vec3* t, std::span<uint8_t> touching, const int32_t* hits,
+                             std::size_t count) {
+    using simd::kWidth;
     const auto pairs = list_.pairs();
-    for (std::size_t k = begin; k < end; ++k) {
+    alignas(64) double o[13][kWidth];
+    batch_kernel(p, hits, count, o);
+    for (std::size_t l = 0; l < count; ++l) {
+        const int32_t k = hits[l];
         const int32_t i = pairs[k].i, j = pairs[k].j;
-        if (!awake[i] && !awake[j]) continue;
-        const double dist2 = norm2(p.x[j] - p.x[i]);
-        if (dist2 >= reach2_[k] || dist2 == 0.0) {
-            if (spring_set_[k]) {  // the contact opened: erase its history
-                data_[k].spring = Vec3{};
-                spring_set_[k] = 0;
-            }
-            continue;
+        data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
+        spring_set_[k] = 1;
+        const Vec3 fl{o[0][l], o[1][l], o[2][l]};
+        Vec3 t_i{o[3][l], o[4][l], o[5][l]}, t_j{o[6][l], o[7][l], o[8][l]};
+        if (rolling_friction_ > 0) {
+            const double f_n = o[12][l];
+            const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+            // Below ω_reg the torque could flip ω_rel within one step (hertz_mindlin.hpp).
+            const double w_reg = std::max(
+                rolling_friction_ * r_eff * f_n * dt_ * std::max(p.inv_inertia[i], p.inv_inertia[j]), 1e-300);
+            const Vec3 roll = contact::rolling_resistance_torque(rolling_friction_, r_eff, f_n, p.w[j] - p.w[i], w_reg);
+            t_j += roll;
+            t_i -= roll;
         }
-        hits_.push_back(static_cast<int32_t>(k));
+        f[i] -= fl;
+        f[j] += fl;
+        t[i] += t_i;
+        t[j] += t_j;
+        if (!touching.empty()) touching[i] = touching[j] = 1;
     }
 }
 
@@ -241,60 +236,6 @@ void ContactStage::batch_kernel(const ParticleState& p, const int32_t* hits, std
         out.spring[c].store_aligned(o[9 + c]);
     }
     out.normal_force.store_aligned(o[12]);
-}
-
-void ContactStage::touching_batch(ParticleState& p, std::span<uint8_t> touching, const int32_t* hits,
-                                  std::size_t lanes, double rolling_friction) {
-    using simd::kWidth;
-    const auto pairs = list_.pairs();
-    alignas(64) double o[13][kWidth];
-    batch_kernel(p, hits, lanes, o);
-    for (std::size_t l = 0; l < lanes; ++l) {
-        const int32_t k = hits[l];
-        const int32_t i = pairs[k].i, j = pairs[k].j;
-        data_[k].spring = Vec3{o[9][l], o[10][l], o[11][l]};
-        spring_set_[k] = 1;
-        const Vec3 f{o[0][l], o[1][l], o[2][l]};
-        Vec3 t_i{o[3][l], o[4][l], o[5][l]}, t_j{o[6][l], o[7][l], o[8][l]};
-        if (rolling_friction > 0) {
-            const double f_n = o[12][l];
-            const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-            // Below ω_reg the torque could flip ω_rel within one step (hertz_mindlin.hpp).
-            const double w_reg = std::max(
-                rolling_friction * r_eff * f_n * dt_ * std::max(p.inv_inertia[i], p.inv_inertia[j]), 1e-300);
-            const Vec3 roll = contact::rolling_resistance_torque(rolling_friction, r_eff, f_n, p.w[j] - p.w[i], w_reg);
-            t_j += roll;
-            t_i -= roll;
-        }
-        p.f[i] -= f;
-        p.f[j] += f;
-        p.t[i] += t_i;
-        p.t[j] += t_j;
-        touching[i] = 1;
-        touching[j] = 1;
-    }
-}
-
-void ContactStage::deposition_forces(ParticleState& p, std::span<const uint8_t> awake, std::span<uint8_t> touching,
-                                     double rolling_friction) {
-    // The scalar distance test sorts out the listed pairs that do not touch (more than half of
-    // them at the deposition's skin); the touching ones go through the batched kernel W at a
-    // time and their forces are added in pair order. Chunk by chunk of the list, so that a
-    // batch finds its pairs' data still in L1 where the test left them; fewer than W touching
-    // pairs left at the end of a chunk wait for the next one (each lane is computed on its own,
-    // so the grouping does not change a bit).
-    using simd::kWidth;
-    constexpr std::size_t kChunk = 256;
-    const std::size_t n_pairs = list_.pairs().size();
-    if (distance_test_stale_) refresh_distance_test();  // the list was rebuilt since
-    hits_.clear();
-    std::size_t done = 0;
-    for (std::size_t begin = 0; begin < n_pairs; begin += kChunk) {
-        collect_touching(p, awake, begin, std::min(n_pairs, begin + kChunk));
-        for (; hits_.size() - done >= kWidth; done += kWidth)
-            touching_batch(p, touching, hits_.data() + done, kWidth, rolling_friction);
-    }
-    if (done < hits_.size()) touching_batch(p, touching, hits_.data() + done, hits_.size() - done, rolling_friction);
 }
 
 }  // namespace rockdem

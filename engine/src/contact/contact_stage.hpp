@@ -4,15 +4,18 @@
 // per-pair data (coefficients, ξ0 of formerly bonded pairs, tangential spring) is kept parallel
 // to the list and carried over rebuilds.
 //
-// Loading (§6): never-bonded neighbours and pairs whose beam broke; bonded pairs are excluded
-// and a breaking beam's pair is allowed into the list in the step it breaks. Forces go into the
-// lanes' force buffers: fixed chunks of the sorted pair list, so the sum depends on the thread
-// count only.
+// One force path for both phases: a scalar distance test over the listed pairs sorts out those
+// that do not touch, the touching ones go through the batched kernel W at a time, and their forces
+// are added in pair order into a lane's force buffer (fixed chunks of the sorted pair list, so the
+// sum depends on the lane count only). What differs between the phases is set once, in
+// ContactStageOptions, or per step, in ContactScope:
 //
-// Deposition (§2.2): no beams, friction μ_dep; the list is built over a window of the spheres
-// (the awake ones and the sleepers they can reach) and pairs of two sleepers are skipped.
-// `deposition_forces` adds the same forces into the particle arrays, marks the spheres in
-// contact (the drag acts on them only) and adds the optional rolling resistance.
+// Loading (§6): never-bonded neighbours and pairs whose beam broke; bonded pairs (`beams`) are
+// excluded and a breaking beam's pair is allowed into the list in the step it breaks.
+//
+// Deposition (§2.2): no beams, friction μ_dep, optional rolling resistance; one lane. The list is
+// built over a window of the spheres (the awake ones and the sleepers they can reach); the scope
+// skips pairs of two sleepers and marks the spheres in contact (the drag acts on them only).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -28,22 +31,35 @@
 
 namespace rockdem {
 
+/// What distinguishes the phases' contact stages, fixed at construction.
+struct ContactStageOptions {
+    double skin = 0.5;               ///< Verlet skin in R_min (§4.5: 0.5 in the loading)
+    int lanes = 1;                   ///< force lanes the pairs are split into (ForceBuffers::lanes)
+    /// Loading: bonded pairs (all intact at construction) are excluded, a broken beam's pair
+    /// starts from its initial overlap ξ0 (§4.1). Null: no beams (deposition).
+    const BeamSet* beams = nullptr;
+    double rolling_friction = 0;     ///< μ_r ≥ 0 of the rolling resistance (deposition), 0 = none
+};
+
+/// The step's active set as the contact stage sees it. Empty spans: every particle is active
+/// and nobody asks who touches (the loading).
+struct ContactScope {
+    std::span<const uint8_t> awake;  ///< per particle; pairs of two sleepers (0) are skipped
+    std::span<uint8_t> touching;     ///< per particle; set to 1 for every sphere in a contact
+};
+
 class ContactStage {
 public:
-    /// Loading: skin 0.5 R_min (§4.5). Bonded pairs of `beams` (all intact at construction) are excluded.
-    ContactStage(const ParticleState& particles, const BeamSet& beams, const ContactParams& params,
-                 double dt, double skin = 0.5);
-    /// Deposition: no beams; the list starts empty (rebuild() fills it).
-    ContactStage(const ContactParams& params, double dt, double skin);
+    /// The list starts empty: update_neighbors() or rebuild() fills it.
+    ContactStage(const ContactParams& params, double dt, const ContactStageOptions& options);
 
     /// Neighbour stage: rebuilds the list when the skin is used up or pairs were allowed.
     void update_neighbors(const ParticleState& particles);
     /// The beam of (i, j) broke: the pair may touch from now on, with offset ξ0 (§4.1).
     void allow(int32_t i, int32_t j) { list_.allow(i, j); }
-    /// Contact forces of lane `lane` into its force buffer.
-    void forces_lane(ParticleState& particles, ForceBuffers& buffers, int lane);
-    /// All lanes in parallel.
-    void forces(ParticleState& particles, ForceBuffers& buffers);
+    /// Contact forces of the pairs of lane `lane` into its force buffer, for the active set
+    /// `scope`. Lanes may run in parallel: a lane writes its own buffer and its own pairs' data.
+    void forces_lane(ParticleState& particles, ForceBuffers& buffers, int lane, const ContactScope& scope = {});
 
     /// Deposition neighbour stage (VerletList window form): true when the two largest
     /// displacements (of `movers` and retired spheres) sum to more than the skin, or the list
@@ -55,10 +71,6 @@ public:
     void retire(const ParticleState& particles, int32_t i) { list_.retire(particles.x, i); }
     void rebuild(const ParticleState& particles, std::span<const int32_t> window, std::span<const uint8_t> awake);
     void invalidate() { list_.invalidate(); }
-    /// Deposition forces into particles.f/t (one thread); touching[p] = 1 for every sphere in a
-    /// contact. Pairs of two sleepers (awake == 0) are skipped. `rolling_friction` μ_r ≥ 0.
-    void deposition_forces(ParticleState& particles, std::span<const uint8_t> awake, std::span<uint8_t> touching,
-                           double rolling_friction);
 
     std::size_t candidate_pairs() const { return list_.pairs().size(); }
     int64_t builds() const { return list_.builds(); }
@@ -76,34 +88,34 @@ private:
         double xi0 = 0;               ///< initial overlap of a formerly bonded pair
         Vec3 spring;                  ///< tangential spring s (§4.3)
     };
-    /// After the list changed: carries the pair data and computes it for new pairs.
+    /// After the list changed: carries the pair data, computes it for new pairs and refreshes
+    /// the distance test, so that the force lanes always find it current.
     void refresh_pair_data(const ParticleState& particles);
+    /// reach2_, spring_set_ and the lanes' hit buffers from the pair data.
+    void refresh_distance_test();
     /// The batched kernel on the `lanes` ≤ W touching pairs `hits`: o[0..2] force on j, o[3..5]
     /// torque on i, o[6..8] torque on j, o[9..11] the new spring, o[12] the normal force.
     void batch_kernel(const ParticleState& particles, const int32_t* hits, std::size_t lanes,
                       double (&o)[13][simd::kWidth]) const;
-    /// After the pair data changed: reach2_ and spring_set_ from them.
-    void refresh_distance_test();
-    /// Deposition: appends to hits_ the pairs of [begin, end) that touch (a member awake) and
-    /// erases the springs of those that do not.
-    void collect_touching(const ParticleState& particles, std::span<const uint8_t> awake, std::size_t begin,
-                          std::size_t end);
-    /// Deposition: the batched kernel for the `lanes` ≤ W touching pairs `hits`, their forces
-    /// added in order.
-    void touching_batch(ParticleState& particles, std::span<uint8_t> touching, const int32_t* hits,
-                        std::size_t lanes, double rolling_friction);
+    /// The batched kernel on `count` ≤ W touching pairs `hits`, their forces (and the rolling
+    /// resistance) added in order into f, t; their members marked in `touching` if given.
+    void add_batch(ParticleState& particles, Vec3* f, Vec3* t, std::span<uint8_t> touching, const int32_t* hits,
+                   std::size_t count);
 
-    const BeamSet* beams_;  ///< null during deposition
+    const BeamSet* beams_;  ///< see ContactStageOptions::beams
     ContactParams params_;
     double dt_;
+    int lanes_;
+    double rolling_friction_;
     VerletList list_;
     std::vector<PairData> data_;
-    std::vector<int32_t> hits_;  ///< deposition: listed pairs that touch this step (reused)
-    /// Parallel to the pairs (both phases): (R_i + R_j − ξ0)², the distance test's bound, and
-    /// whether the spring may be non-zero (clear: it is +0, nothing to erase).
+    /// Parallel to the pairs: (R_i + R_j − ξ0)², the distance test's bound, and whether the
+    /// spring may be non-zero (clear: it is +0, nothing to erase).
     std::vector<double> reach2_;
     std::vector<uint8_t> spring_set_;
-    bool distance_test_stale_ = true;  ///< pair data changed since refresh_distance_test
+    /// Per lane, room for all of its pairs: the touching ones of this step. Written through a
+    /// local count, so that the lanes never write a shared cache line (no vector end pointer).
+    std::vector<std::vector<int32_t>> hits_;
 };
 
 }  // namespace rockdem

@@ -108,7 +108,8 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
       clamps_(),
       particles_(clamped_particles(sample_, config, clamps_)),
       beams_(sample_, particles_, config.beams),
-      contacts_(particles_, beams_, config.contacts, setup.time_scale.dt),
+      contacts_(config.contacts, setup.time_scale.dt,
+                ContactStageOptions{.skin = 0.5, .lanes = setup.lanes, .beams = &beams_}),
       buffers_(setup.lanes, particles_.size()),
       lane_out_(setup.lanes),
       lane_times_(setup.lanes),
@@ -125,6 +126,7 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
     beam_settings_.path = setup.beam_kernel;
     const double d0 = sample_diameter(sample);
     area_ = kPi * d0 * d0 / 4;
+    contacts_.update_neighbors(particles_);
     for (auto& o : lane_out_) o.breaks.reserve(256);
     step_breaks_.reserve(1024);
     removed_slots_.reserve(1024);

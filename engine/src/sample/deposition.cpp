@@ -72,7 +72,8 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
         dt_ = kHertzTimeFactor * xi_max / v / 12.0;
     }
     require(dt_ > 0 && std::isfinite(dt_), "deposition dt", dt_, "> 0");
-    contacts_stage_ = std::make_unique<ContactStage>(contacts_, dt_, ctl_.skin);
+    contacts_stage_ = std::make_unique<ContactStage>(
+        contacts_, dt_, ContactStageOptions{.skin = ctl_.skin, .rolling_friction = sample.deposition.rolling_friction});
 }
 
 double Deposition::pile_top() const {
@@ -231,7 +232,9 @@ int32_t Deposition::place_sphere(const Vec3& x, double radius) {
     return static_cast<int32_t>(particles_.size() - 1);
 }
 
-void Deposition::integrate_first_half() { half_kick_and_drift(particles_, dt_, active_, Orientations::ignore); }
+void Deposition::integrate_first_half() {
+    half_kick_and_drift(particles_, dt_, active_, Orientations::ignore);
+}
 
 void Deposition::update_neighbors() {
     if (contacts_stage_->needs_rebuild(particles_, active_)) rebuild_neighbors();
@@ -317,7 +320,7 @@ void Deposition::wall_forces() {
 }
 
 void Deposition::contact_forces() {
-    contacts_stage_->deposition_forces(particles_, awake_, touching_, sample_.deposition.rolling_friction);
+    contacts_stage_->forces_lane(particles_, buffers_, 0, ContactScope{awake_, touching_});
 }
 
 void Deposition::add_drag() {

@@ -30,8 +30,9 @@
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
-#include "dynamics/particle_state.hpp"
 #include "contact/contact_stage.hpp"
+#include "dynamics/force_buffers.hpp"
+#include "dynamics/particle_state.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/prepare.hpp"
@@ -179,8 +180,9 @@ private:
     bool sleeping_enabled_ = true;
     bool gravity_on_ = true;
 
-    // The contact stage of the loading phase, over the active window (ascending global ids).
+    // The contact stage of both phases, over the active window (ascending global ids).
     std::unique_ptr<ContactStage> contacts_stage_;
+    ForceBuffers buffers_{1, 0};  ///< one lane: the forces go straight into the particle arrays
     std::vector<int32_t> window_;
     std::vector<uint8_t> near_awake_;  ///< per cell of edge 2 R_max + skin: next to an awake sphere
     int64_t steps_ = 0;
