@@ -19,12 +19,6 @@ inline void kick_and_drift(ParticleState& s, std::size_t p, double h, double dt)
 
 inline void turn(ParticleState& s, std::size_t p, double dt) { s.q[p] = normalized(exp_map(s.w[p] * dt) * s.q[p]); }
 
-inline void kick_drift_one(ParticleState& s, std::size_t p, double h, double dt) {
-    if (s.kind[p] != ParticleKind::free) return;
-    kick_and_drift(s, p, h, dt);
-    turn(s, p, dt);
-}
-
 using simd::Batch;
 using simd::kWidth;
 static_assert(sizeof(Quat) == 4 * sizeof(double), "quaternions are gathered as plain doubles");
@@ -110,9 +104,9 @@ bool turn_batch(ParticleState& s, std::size_t p, double dt) {
         if (s.kind[p + l] == ParticleKind::free) s.q[p + l] = {out[0][l], out[1][l], out[2][l], out[3][l]};
     return true;
 }
-}  // namespace
 
-void half_kick_and_drift(ParticleState& s, double dt, int lanes, bool clear_forces) {
+/// half_kick_and_drift over all particles.
+void half_kick_and_drift_all(ParticleState& s, double dt, int lanes, bool turn_too, bool clear_forces) {
     const std::size_t n = s.size();
     const double h = 0.5 * dt;
     // Blocks of kBlock particles (a fixed partition, so each particle's path and result do not
@@ -129,6 +123,7 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes, bool clear_forc
         drift_range(s, b, e, dt, factors);
         if (clear_forces)
             for (std::size_t p = b; p < e; ++p) s.f[p] = s.t[p] = Vec3{};
+        if (!turn_too) continue;
         std::size_t p = b;
         for (; p + kWidth <= e; p += kWidth)
             if (!turn_batch(s, p, dt))
@@ -139,14 +134,27 @@ void half_kick_and_drift(ParticleState& s, double dt, int lanes, bool clear_forc
     }
 }
 
-void half_kick_and_drift(ParticleState& s, double dt, std::span<const int32_t> ids, Orientations orientations) {
+/// half_kick_and_drift over the listed ids, particle by particle (the same formulas).
+void half_kick_and_drift_listed(ParticleState& s, double dt, std::span<const int32_t> ids, bool turn_too,
+                                bool clear_forces) {
     const double h = 0.5 * dt;
-    if (orientations == Orientations::track) {
-        for (const int32_t p : ids) kick_drift_one(s, p, h, dt);
-    } else {
-        for (const int32_t p : ids)
-            if (s.kind[p] == ParticleKind::free) kick_and_drift(s, p, h, dt);
+    for (const int32_t p : ids) {
+        if (s.kind[p] == ParticleKind::free) {
+            kick_and_drift(s, p, h, dt);
+            if (turn_too) turn(s, p, dt);
+        }
+        if (clear_forces) s.f[p] = s.t[p] = Vec3{};
     }
+}
+}  // namespace
+
+void half_kick_and_drift(ParticleState& s, double dt, const ActiveSet& set, Orientations orientations,
+                         bool clear_forces) {
+    const bool turn_too = orientations == Orientations::track;
+    if (set.is_all())
+        half_kick_and_drift_all(s, dt, set.lanes(), turn_too, clear_forces);
+    else
+        half_kick_and_drift_listed(s, dt, set.ids(), turn_too, clear_forces);
 }
 
 namespace {
@@ -162,24 +170,21 @@ inline bool kick_and_probe(ParticleState& s, std::size_t p, double h, double v_m
 }
 }  // namespace
 
-int64_t second_half_kick(ParticleState& s, double dt, int lanes, double max_step) {
-    const int64_t n = static_cast<int64_t>(s.size());
+int64_t second_half_kick(ParticleState& s, double dt, const ActiveSet& set, double max_step) {
     const double h = 0.5 * dt;
     const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
+    if (!set.is_all()) {
+        int64_t bad = -1;
+        for (const int32_t p : set.ids())
+            if (kick_and_probe(s, p, h, v_max2, w_max2) && bad < 0) bad = p;
+        return bad;
+    }
+    const int64_t n = static_cast<int64_t>(s.size());
     int64_t bad = n;
-#pragma omp parallel for num_threads(lanes) schedule(static) reduction(min : bad)
+#pragma omp parallel for num_threads(set.lanes()) schedule(static) reduction(min : bad)
     for (int64_t p = 0; p < n; ++p)
         if (kick_and_probe(s, p, h, v_max2, w_max2)) bad = std::min(bad, p);
     return bad == n ? -1 : bad;
-}
-
-int64_t second_half_kick(ParticleState& s, double dt, std::span<const int32_t> ids, double max_step) {
-    const double h = 0.5 * dt;
-    const double v_max2 = (max_step / dt) * (max_step / dt), w_max2 = 1 / (dt * dt);
-    int64_t bad = -1;
-    for (const int32_t p : ids)
-        if (kick_and_probe(s, p, h, v_max2, w_max2) && bad < 0) bad = p;
-    return bad;
 }
 
 int64_t reduce_and_second_half_kick(ParticleState& s, ForceBuffers& buffers, double dt, std::size_t begin,

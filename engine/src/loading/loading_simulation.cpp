@@ -148,7 +148,8 @@ void LoadingSimulation::integrate_first_half() {
     // F and T are cleared here, where each block's are last read, and the other lanes' buffers
     // where they are reduced: each thread clears what it already holds in its cache, and the
     // force stage finds every lane at zero.
-    half_kick_and_drift(particles_, setup_.time_scale.dt, setup_.lanes, /*clear_forces=*/true);
+    half_kick_and_drift(particles_, setup_.time_scale.dt, ActiveSet::all(setup_.lanes), Orientations::track,
+                        /*clear_forces=*/true);
 }
 
 void LoadingSimulation::apply_clamp_kinematics() {

@@ -233,7 +233,7 @@ int32_t Deposition::place_sphere(const Vec3& x, double radius) {
 }
 
 void Deposition::integrate_first_half() {
-    half_kick_and_drift(particles_, dt_, active_, Orientations::ignore);
+    half_kick_and_drift(particles_, dt_, ActiveSet::listed(active_), Orientations::ignore);
 }
 
 void Deposition::update_neighbors() {
@@ -339,7 +339,7 @@ void Deposition::add_drag() {
 
 void Deposition::integrate_second_half() {
     // A sphere crossing R_max in one step has blown up (the fastest impact moves ~1e-2 R_min).
-    const int64_t bad = second_half_kick(particles_, dt_, active_, r_max_);
+    const int64_t bad = second_half_kick(particles_, dt_, ActiveSet::listed(active_), r_max_);
     if (bad >= 0)
         throw std::runtime_error("deposition: non-finite or runaway state at step " + std::to_string(steps_) +
                                  ", sphere " + std::to_string(bad) + " (dt " + std::to_string(dt_) + " tau0)");

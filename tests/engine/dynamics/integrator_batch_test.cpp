@@ -40,7 +40,7 @@ TEST_CASE("batched kick and drift matches the scalar formulas of 5.3", "[dynamic
     for (std::size_t p = 20; p < n; p += 256) s.w[p] = {3, -2, 1};  // |ω|Δt ≈ 0.37: the general exp_map
     const double dt = 0.1, h = 0.05;
     const ParticleState before = s;
-    half_kick_and_drift(s, dt, 2);
+    half_kick_and_drift(s, dt, ActiveSet::all(2));
     for (std::size_t p = 0; p < n; ++p) {
         INFO("particle " << p);
         if (before.kind[p] != ParticleKind::free) {

@@ -74,9 +74,9 @@ double energy_excursion(double dt, int steps, int lanes) {
     const double e0 = kinetic_energy(p) + total_beam_energy(beams, p);
     double worst = 0;
     for (int k = 0; k < steps; ++k) {
-        half_kick_and_drift(p, dt, lanes);
+        half_kick_and_drift(p, dt, ActiveSet::all(lanes));
         forces();
-        REQUIRE(second_half_kick(p, dt, lanes) == -1);
+        REQUIRE(second_half_kick(p, dt, ActiveSet::all(lanes)) == -1);
         if (k % 10 == 9) worst = std::max(worst, std::fabs(kinetic_energy(p) + total_beam_energy(beams, p) - e0) / e0);
     }
     return worst;
@@ -110,8 +110,8 @@ TEST_CASE("a free spinning sphere's orientation follows exp(omega t) exactly", "
     p.w[0] = w;
     const double dt = 0.1;
     for (int k = 0; k < 1000; ++k) {
-        half_kick_and_drift(p, dt, 1);
-        second_half_kick(p, dt, 1);
+        half_kick_and_drift(p, dt, ActiveSet::all(1));
+        second_half_kick(p, dt, ActiveSet::all(1));
     }
     const Mat3 expected = rotation_matrix(exp_map(w * (1000 * dt)));
     const Mat3 got = rotation_matrix(p.q[0]);
@@ -126,9 +126,9 @@ TEST_CASE("constant force gives uniform acceleration x = F t^2 / 2m", "[dynamics
     const double m = 4.0 / 3.0 * kPi, F = 1e-3, dt = 0.1;
     for (int k = 0; k < 100; ++k) {
         p.f[0] = {0, 0, F};
-        half_kick_and_drift(p, dt, 1);
+        half_kick_and_drift(p, dt, ActiveSet::all(1));
         p.f[0] = {0, 0, F};
-        second_half_kick(p, dt, 1);
+        second_half_kick(p, dt, ActiveSet::all(1));
     }
     CHECK(p.x[0].z == Approx(F * 100 * dt * 100 * dt / (2 * m)).epsilon(1e-12));
 }
@@ -138,8 +138,56 @@ TEST_CASE("the non-finite check names the first bad particle", "[dynamics]") {
     s.position = {{0, 0, 0}, {5, 0, 0}, {10, 0, 0}};
     s.radius = {1, 1, 1};
     ParticleState p = make_particle_state(s, 1);
-    CHECK(second_half_kick(p, 0.1, 1) == -1);
+    CHECK(second_half_kick(p, 0.1, ActiveSet::all(1)) == -1);
     p.f[2] = {std::nan(""), 0, 0};
     p.f[1] = {0, INFINITY, 0};
-    CHECK(second_half_kick(p, 0.1, 2) == 1);
+    CHECK(second_half_kick(p, 0.1, ActiveSet::all(2)) == 1);
+}
+
+TEST_CASE("a listed active set integrates its particles as the full set does and leaves the others alone",
+          "[dynamics]") {
+    Sample s;
+    s.position = {{0, 0, 0}, {5, 0, 0}, {10, 0, 0}};
+    s.radius = {1, 2, 1.5};
+    ParticleState all = make_particle_state(s, 1);
+    for (std::size_t p = 0; p < all.size(); ++p) {
+        all.v[p] = {0.01 * double(p + 1), -0.02, 0.005};
+        all.w[p] = {0.003, 0.001 * double(p), -0.002};
+        all.f[p] = {1e-3, 2e-3 * double(p), -1e-3};
+        all.t[p] = {-1e-4, 3e-4, 1e-4 * double(p)};
+    }
+    ParticleState listed = all;
+    const double dt = 0.1;
+    const std::vector<int32_t> ids = {2, 0};
+    half_kick_and_drift(all, dt, ActiveSet::all(1));
+    half_kick_and_drift(listed, dt, ActiveSet::listed(ids), Orientations::track, /*clear_forces=*/true);
+    for (const int32_t p : ids) {
+        for (int c = 0; c < 3; ++c) {
+            CHECK(listed.x[p][c] == Approx(all.x[p][c]).epsilon(1e-14));
+            CHECK(listed.v[p][c] == Approx(all.v[p][c]).epsilon(1e-14));
+            CHECK(listed.w[p][c] == Approx(all.w[p][c]).epsilon(1e-14));
+        }
+        CHECK(listed.q[p].w == Approx(all.q[p].w).epsilon(1e-14));
+        CHECK(listed.q[p].z == Approx(all.q[p].z).epsilon(1e-14));
+        CHECK(norm2(listed.f[p]) == 0);  // cleared once used
+        CHECK(norm2(listed.t[p]) == 0);
+    }
+    // Particle 1 is not in the set: not moved, forces kept.
+    CHECK(listed.x[1].x == 5);
+    CHECK(listed.v[1].x == Approx(0.02).epsilon(0));
+    CHECK(listed.f[1].y == Approx(2e-3).epsilon(0));
+
+    // Orientations::ignore drifts but does not turn.
+    ParticleState still = make_particle_state(s, 1);
+    still.w[0] = {0.1, 0, 0};
+    half_kick_and_drift(still, dt, ActiveSet::listed(ids), Orientations::ignore);
+    CHECK(still.q[0].w == 1);
+    CHECK(still.q[0].x == 0);
+
+    // The probe of the second half reports the first bad particle in list order.
+    listed.f[0] = {std::nan(""), 0, 0};
+    listed.f[2] = {0, INFINITY, 0};
+    CHECK(second_half_kick(listed, dt, ActiveSet::listed(ids)) == 2);
+    CHECK(second_half_kick(listed, dt, ActiveSet::listed(std::span<const int32_t>(ids).subspan(1))) == 0);
+    CHECK(second_half_kick(listed, dt, ActiveSet::listed({})) == -1);
 }

@@ -69,9 +69,9 @@ EnergyRun free_vibration(const Sample& s, double dt, int steps) {
     const double e0 = kinetic_energy(p) + beam_energy_of(beams, p);
     EnergyRun r;
     for (int k = 0; k < steps; ++k) {
-        half_kick_and_drift(p, dt, 1);
+        half_kick_and_drift(p, dt, ActiveSet::all(1));
         forces();
-        if (second_half_kick(p, dt, 1) != -1) {
+        if (second_half_kick(p, dt, ActiveSet::all(1)) != -1) {
             r.blew_up = true;
             r.max_change = INFINITY;
             return r;
