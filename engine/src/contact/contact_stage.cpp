@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cstddef>
 #include <memory>
 
@@ -127,6 +128,7 @@ void ContactStage::forces_lane(ParticleState& p, ForceBuffers& buffers, int lane
     // pair data of a pair that does not touch stay out of the caches.
     using simd::kWidth;
     constexpr std::size_t kChunk = 256;
+    assert(buffers.lanes() == lanes_ && lane >= 0 && lane < lanes_);  // the hit buffers are per lane
     const LaneRange range = lane_range(list_.pairs().size(), lanes_, lane);
     Vec3* f = buffers.force(p, lane);
     Vec3* t = buffers.torque(p, lane);
