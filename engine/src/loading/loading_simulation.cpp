@@ -106,11 +106,11 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
       sample_id_(morton_order(sample, 8.0)),  // cell ≈ one mean particle diameter
       sample_(reordered(sample, sample_id_)),
       clamps_(),
-      particles_(clamped_particles(sample_, config, clamps_)),
-      beams_(sample_, particles_, config.beams),
-      contacts_(config.contacts, setup.time_scale.dt,
-                ContactStageOptions{.skin = 0.5, .lanes = setup.lanes, .beams = &beams_}),
-      buffers_(setup.lanes, particles_.size()),
+      // The same particles twice (a pure function of the sample): the beams are made from them
+      // before the world that holds them, whose contact stage excludes the beams' pairs.
+      beams_(sample_, clamped_particles(sample_, config, clamps_), config.beams),
+      world_(clamped_particles(sample_, config, clamps_), config.contacts, setup.time_scale.dt,
+             ContactStageOptions{.skin = 0.5, .lanes = setup.lanes, .beams = &beams_}),
       lane_out_(setup.lanes),
       lane_times_(setup.lanes),
       lane_cpu_(setup.lanes, 0.0) {
@@ -126,56 +126,59 @@ LoadingSimulation::LoadingSimulation(const Sample& sample, const RunConfig& conf
     beam_settings_.path = setup.beam_kernel;
     const double d0 = sample_diameter(sample);
     area_ = kPi * d0 * d0 / 4;
-    contacts_.update_neighbors(particles_);
+    world_.contacts.update_neighbors(world_.particles);
     for (auto& o : lane_out_) o.breaks.reserve(256);
     step_breaks_.reserve(1024);
     removed_slots_.reserve(1024);
 }
 
+struct LoadingSimulation::Stages {
+    LoadingSimulation& sim;
+    EventSink& sink;
+    bool curve_step;
+    void first_half() { sim.integrate_first_half(); }
+    void kinematics() { sim.apply_clamp_kinematics(); }
+    void neighbors() { sim.update_neighbors(); }
+    void forces_and_second_half() { sim.forces_and_second_half(curve_step); }
+    void boundary() { sim.measure_boundary(); }
+    void events(StageTimer& timer) { sim.emit_events(sink, curve_step, timer); }
+};
+
 void LoadingSimulation::step(EventSink& sink) {
     ++step_;
-    const bool curve_step = step_ % setup_.curve_interval == 0;
-    integrate_first_half();
-    apply_clamp_kinematics();
-    update_neighbors();
-    forces_and_second_half(curve_step);
-    measure_boundary();
-    emit_events(sink, curve_step);
+    Stages stages{*this, sink, step_ % setup_.curve_interval == 0};
+    step_world(world_, stages);
 }
 
 void LoadingSimulation::integrate_first_half() {
-    StageTimer timer(times_.integrate);
     // F and T are cleared here, where each block's are last read, and the other lanes' buffers
     // where they are reduced: each thread clears what it already holds in its cache, and the
     // force stage finds every lane at zero.
-    half_kick_and_drift(particles_, setup_.time_scale.dt, ActiveSet::all(setup_.lanes), Orientations::track,
+    half_kick_and_drift(world_.particles, setup_.time_scale.dt, ActiveSet::all(setup_.lanes), Orientations::track,
                         /*clear_forces=*/true);
 }
 
 void LoadingSimulation::apply_clamp_kinematics() {
-    StageTimer timer(times_.driving, &times_.serial);
     if (top_override_) {
-        impose_clamps(particles_, clamps_, top_displacement_, top_speed_);
+        impose_clamps(world_.particles, clamps_, top_displacement_, top_speed_);
         top_override_ = false;
     } else {
         // Adiabatic driving holds the platen until hold_steps have passed without a break.
         const bool moving = step_ > hold_until_;
         if (moving) ++drive_step_;
-        impose_clamps(particles_, clamps_, platen_.displacement(drive_step_),
+        impose_clamps(world_.particles, clamps_, platen_.displacement(drive_step_),
                       moving ? platen_.speed(drive_step_, setup_.time_scale.dt) : 0.0);
     }
 }
 
 void LoadingSimulation::update_neighbors() {
-    if (!setup_.contacts) return;
-    StageTimer timer(times_.neighbors, &times_.serial);
-    contacts_.update_neighbors(particles_);
+    if (setup_.contacts) world_.contacts.update_neighbors(world_.particles);
 }
 
 void LoadingSimulation::forces_and_second_half(bool want_energy) {
     beam_settings_.want_energy = want_energy;
     const int lanes = setup_.lanes;
-    const std::size_t n = particles_.size();
+    const std::size_t n = world_.particles.size();
     // A particle crossing a tenth of the sample in one step is already a blow-up; catching it
     // here keeps absurd (finite) coordinates away from the neighbour grid.
     const double max_step = 0.1 * clamps_.height();
@@ -196,17 +199,18 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
         {
             // Thread 0's reduction and second half-kick is the figure (it holds lane 0).
             double other_thread = 0;
-            StageTimer timer(tid == 0 ? times_.integrate : other_thread);
+            StageTimer timer(tid == 0 ? world_.times.integrate : other_thread);
             for (int lane = tid; lane < lanes; lane += threads) {
                 const LaneRange r = lane_range(n, lanes, lane);
-                const int64_t b = reduce_and_second_half_kick(particles_, buffers_, setup_.time_scale.dt, r.begin, r.end, max_step);
+                const int64_t b = reduce_and_second_half_kick(world_.particles, world_.buffers, setup_.time_scale.dt,
+                                                              r.begin, r.end, max_step);
                 if (b >= 0) bad = std::min(bad, b);
             }
         }
         lane_cpu_[tid] += this_thread_cpu_seconds() - cpu0;
     }
-    times_.beams = lane_times_[0].beams;
-    times_.contacts = lane_times_[0].contacts;
+    world_.times.beams = lane_times_[0].beams;
+    world_.times.contacts = lane_times_[0].contacts;
     if (bad < static_cast<int64_t>(n))
         throw NonFiniteError(step_, sample_id_[bad],
                              "non-finite or runaway state at loading step " + std::to_string(step_) + ", particle " +
@@ -216,28 +220,27 @@ void LoadingSimulation::forces_and_second_half(bool want_energy) {
 
 void LoadingSimulation::beam_forces_lane(int lane) {
     StageTimer timer(lane_times_[lane].beams);
-    rockdem::beam_forces_lane(beams_, particles_, buffers_, lane, beam_settings_, lane_out_[lane]);
+    rockdem::beam_forces_lane(beams_, world_.particles, world_.buffers, lane, beam_settings_, lane_out_[lane]);
 }
 
 void LoadingSimulation::contact_forces_lane(int lane) {
     if (!setup_.contacts) return;
     StageTimer timer(lane_times_[lane].contacts);
-    contacts_.forces_lane(particles_, buffers_, lane);
+    world_.contacts.forces_lane(world_.particles, world_.buffers, lane);
 }
 
 void LoadingSimulation::measure_boundary() {
-    StageTimer timer(times_.boundary, &times_.serial);
     // Forces exerted by the free particles on each clamp layer (clamp–clamp beams are not
     // evaluated and intra-layer contacts cancel), σ compression-positive (§6.3).
     double f_top = 0, f_bottom = 0;
-    for (const int32_t q : clamps_.top) f_top += particles_.f[q].z;
-    for (const int32_t q : clamps_.bottom) f_bottom += particles_.f[q].z;
+    for (const int32_t q : clamps_.top) f_top += world_.particles.f[q].z;
+    for (const int32_t q : clamps_.bottom) f_bottom += world_.particles.f[q].z;
     stress_top_ = f_top / area_;
     stress_bottom_ = -f_bottom / area_;
 }
 
-void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
-    StageTimer timer(times_.events, &times_.serial);  // the sink's calls counted apart, in sink
+void LoadingSimulation::emit_events(EventSink& sink, bool curve_step, StageTimer& timer) {
+    // The sink's calls are counted apart, in sink, and left out of the events stage's `timer`.
     step_breaks_.clear();
     removed_slots_.clear();
     double energy = 0;
@@ -255,7 +258,7 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         for (auto& e : step_breaks_) {
             e.step = step_;
             e.strain = eps;
-            if (setup_.contacts) contacts_.allow(e.i, e.j);
+            if (setup_.contacts) world_.contacts.allow(e.i, e.j);
             e.i = sample_id_[e.i];
             e.j = sample_id_[e.j];
             if (e.i > e.j) std::swap(e.i, e.j);
@@ -268,7 +271,7 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
             first_break_step_ = step_;
             first_break_strain_ = eps;
         }
-        StageTimer in_sink(times_.sink, timer);
+        StageTimer in_sink(world_.times.sink, timer);
         sink.on_breaks(step_breaks_);
     }
     if (curve_step) {
@@ -279,9 +282,9 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         c.stress_top = stress_top_;
         c.stress_bottom = stress_bottom_;
         c.broken = beams_.broken_count();
-        c.kinetic_energy = kinetic_energy(particles_);
+        c.kinetic_energy = kinetic_energy(world_.particles);
         c.beam_energy = energy;
-        StageTimer in_sink(times_.sink, timer);
+        StageTimer in_sink(world_.times.sink, timer);
         sink.on_curve(c);
     }
     if (step_ % setup_.progress_interval == 0) {
@@ -292,16 +295,17 @@ void LoadingSimulation::emit_events(EventSink& sink, bool curve_step) {
         // 1 is reported once, by the caller, when the run has really ended.
         last_fraction_ = std::max(last_fraction_, std::min(0.99, strain() / setup_.expected_end_strain));
         pr.fraction = last_fraction_;
-        StageTimer in_sink(times_.sink, timer);
+        StageTimer in_sink(world_.times.sink, timer);
         sink.on_progress(pr);
     }
 }
 
 double LoadingSimulation::beam_energy() const {
+    const ParticleState& p = world_.particles;
     double e = 0;
     for (const BeamRecord& r : beams_.active()) {
-        const BeamDeformation d = beam_deformation(particles_.x[r.i], particles_.x[r.j], rotation_matrix(particles_.q[r.i]),
-                                                   rotation_matrix(particles_.q[r.j]), r.frame, r.L0);
+        const BeamDeformation d = beam_deformation(p.x[r.i], p.x[r.j], rotation_matrix(p.q[r.i]),
+                                                   rotation_matrix(p.q[r.j]), r.frame, r.L0);
         e += rockdem::beam_energy(r.k, d, r.L0).total();
     }
     return e;
@@ -311,14 +315,14 @@ void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
     out.value("step", step_);
     out.value("platen.drive_step", drive_step_);
     out.value("platen.hold_until", hold_until_);
-    out.array("particles.x", particles_.x);
-    out.array("particles.v", particles_.v);
-    out.array("particles.w", particles_.w);
-    out.array("particles.f", particles_.f);
-    out.array("particles.t", particles_.t);
-    out.array("particles.q", particles_.q);
+    out.array("particles.x", world_.particles.x);
+    out.array("particles.v", world_.particles.v);
+    out.array("particles.w", world_.particles.w);
+    out.array("particles.f", world_.particles.f);
+    out.array("particles.t", world_.particles.t);
+    out.array("particles.q", world_.particles.q);
     out.array("beams.active", beams_.active_bonds());
-    contacts_.save(out);
+    world_.contacts.save(out);
     out.value("stress_top", stress_top_);
     out.value("stress_bottom", stress_bottom_);
     out.value("first_break_step", first_break_step_);
@@ -328,7 +332,7 @@ void LoadingSimulation::save(checkpoint::ByteWriter& out) const {
 }
 
 void LoadingSimulation::restore(checkpoint::ByteReader& in) {
-    const std::size_t n = particles_.size();
+    const std::size_t n = world_.particles.size();
     const auto step = in.value<int64_t>("step");
     const auto drive_step = in.value<int64_t>("platen.drive_step");
     const auto hold_until = in.value<int64_t>("platen.hold_until");
@@ -348,19 +352,19 @@ void LoadingSimulation::restore(checkpoint::ByteReader& in) {
     } catch (const std::invalid_argument& e) {
         throw CheckpointError(std::string("checkpoint's beams do not fit the sample: ") + e.what());
     }
-    contacts_.restore(in, particles_);
+    world_.contacts.restore(in, world_.particles);
     stress_top_ = in.value<double>("stress_top");
     stress_bottom_ = in.value<double>("stress_bottom");
     first_break_step_ = in.value<int64_t>("first_break_step");
     first_break_strain_ = in.value<double>("first_break_strain");
     last_fraction_ = in.value<double>("progress.fraction");
     setup_.expected_end_strain = in.value<double>("progress.expected_end_strain");
-    particles_.x.swap(x);
-    particles_.v.swap(v);
-    particles_.w.swap(w);
-    particles_.f.swap(f);
-    particles_.t.swap(t);
-    particles_.q.swap(q);
+    world_.particles.x.swap(x);
+    world_.particles.v.swap(v);
+    world_.particles.w.swap(w);
+    world_.particles.f.swap(f);
+    world_.particles.t.swap(t);
+    world_.particles.q.swap(q);
     step_ = step;
     drive_step_ = drive_step;
     hold_until_ = hold_until;
@@ -375,10 +379,10 @@ uint64_t LoadingSimulation::state_hash() const {
             h *= 1099511628211ull;
         }
     };
-    mix(particles_.x.data(), particles_.x.size() * sizeof(Vec3));
-    mix(particles_.v.data(), particles_.v.size() * sizeof(Vec3));
-    mix(particles_.w.data(), particles_.w.size() * sizeof(Vec3));
-    mix(particles_.q.data(), particles_.q.size() * sizeof(Quat));
+    mix(world_.particles.x.data(), world_.particles.x.size() * sizeof(Vec3));
+    mix(world_.particles.v.data(), world_.particles.v.size() * sizeof(Vec3));
+    mix(world_.particles.w.data(), world_.particles.w.size() * sizeof(Vec3));
+    mix(world_.particles.q.data(), world_.particles.q.size() * sizeof(Quat));
     std::vector<int32_t> ids;
     for (const BeamRecord& r : beams_.active()) ids.push_back(r.bond);
     std::sort(ids.begin(), ids.end());

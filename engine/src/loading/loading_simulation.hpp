@@ -1,6 +1,6 @@
 #pragma once
 // One strain-controlled compression (docs/model.md §5.3, §6) as an object that advances one time
-// step at a time. `step()` reads as the stages of the step, in order:
+// step at a time. `step()` runs the world's stages (world/world.hpp) with the loading's parts:
 //   1 half-kick + drift        (§5.3 steps 1–2)
 //   2 clamp kinematics         (§6.1/§6.2: top layer displaced, bottom fixed)
 //   3 neighbour update         (§4.5, only when the skin is used up)
@@ -22,16 +22,15 @@
 #include "beam/beam_set.hpp"
 #include "beam/beam_stage.hpp"
 #include "checkpoint/checkpoint_file.hpp"
-#include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
 #include "loading/clamp_layers.hpp"
-#include "contact/contact_stage.hpp"
 #include "loading/platen_schedule.hpp"
 #include "loading/spatial_order.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
 #include "rockdem/sample.hpp"
 #include "rockdem/simulation.hpp"
+#include "world/world.hpp"
 
 namespace rockdem {
 
@@ -77,14 +76,14 @@ public:
     int64_t broken() const { return beams_.broken_count(); }
     int64_t first_break_step() const { return first_break_step_; }
     double first_break_strain() const { return first_break_strain_; }
-    const StageTimes& stage_times() const { return times_; }
+    const StageTimes& stage_times() const { return world_.times; }
     /// Candidate pairs of the Verlet list (contacts are tested on these) and its rebuilds so far.
-    int64_t contact_pairs() const { return static_cast<int64_t>(contacts_.candidate_pairs()); }
-    int64_t neighbor_builds() const { return contacts_.builds(); }
+    int64_t contact_pairs() const { return static_cast<int64_t>(world_.contacts.candidate_pairs()); }
+    int64_t neighbor_builds() const { return world_.contacts.builds(); }
     /// CPU seconds spent by OpenMP thread k inside the force + second-kick region (k < lanes).
     const std::vector<double>& thread_cpu_seconds() const { return lane_cpu_; }
     /// Particle state in storage order; sample_id(k) is the sample id of storage index k.
-    const ParticleState& particles() const { return particles_; }
+    const ParticleState& particles() const { return world_.particles; }
     int32_t sample_id(std::size_t k) const { return sample_id_[k]; }
     const BeamSet& beams() const { return beams_; }
     const ClampLayers& clamps() const { return clamps_; }
@@ -113,6 +112,7 @@ public:
     void restore(checkpoint::ByteReader& in);
 
 private:
+    struct Stages;  ///< the loading's parts in the world's stages
     void integrate_first_half();
     void apply_clamp_kinematics();
     void update_neighbors();
@@ -120,16 +120,14 @@ private:
     void beam_forces_lane(int lane);
     void contact_forces_lane(int lane);
     void measure_boundary();
-    void emit_events(EventSink& sink, bool curve_step);
+    void emit_events(EventSink& sink, bool curve_step, StageTimer& timer);
 
     LoadingSetup setup_;
     std::vector<int32_t> sample_id_;  ///< storage index → sample id (spatial order)
     Sample sample_;                   ///< the sample in storage order
-    ClampLayers clamps_;         // before particles_: filled while particles_ is constructed
-    ParticleState particles_;
-    BeamSet beams_;
-    ContactStage contacts_;
-    ForceBuffers buffers_;
+    ClampLayers clamps_;  // before beams_ and world_: filled while their particles are made
+    BeamSet beams_;       // before world_: its contact stage excludes the bonded pairs
+    World world_;
     PlatenSchedule platen_;
     BeamStageSettings beam_settings_;
     std::vector<BeamLaneOutput> lane_out_;
@@ -145,7 +143,6 @@ private:
     int64_t first_break_step_ = -1;
     double first_break_strain_ = 0;
     double last_fraction_ = 0;
-    StageTimes times_;
     bool top_override_ = false;  ///< prescribe_top_clamp() was called for the coming step
     double top_displacement_ = 0, top_speed_ = 0;
 };

@@ -72,14 +72,15 @@ Deposition::Deposition(const SampleParams& sample, const ContactParams& contacts
         dt_ = kHertzTimeFactor * xi_max / v / 12.0;
     }
     require(dt_ > 0 && std::isfinite(dt_), "deposition dt", dt_, "> 0");
-    contacts_stage_ = std::make_unique<ContactStage>(
-        contacts_, dt_, ContactStageOptions{.skin = ctl_.skin, .rolling_friction = sample.deposition.rolling_friction});
+    world_.emplace(
+        ParticleState{}, contacts_, dt_,
+        ContactStageOptions{.skin = ctl_.skin, .rolling_friction = sample.deposition.rolling_friction});
 }
 
 double Deposition::pile_top() const {
-    if (particles_.x.empty()) return 0.0;
-    std::vector<double> top(particles_.size());
-    for (std::size_t i = 0; i < particles_.size(); ++i) top[i] = particles_.x[i].z + particles_.radius[i];
+    if (spheres().x.empty()) return 0.0;
+    std::vector<double> top(spheres().size());
+    for (std::size_t i = 0; i < spheres().size(); ++i) top[i] = spheres().x[i].z + spheres().radius[i];
     const std::size_t k = static_cast<std::size_t>(0.95 * double(top.size() - 1));
     std::nth_element(top.begin(), top.begin() + k, top.end());
     return top[k];
@@ -97,13 +98,13 @@ void Deposition::insert_batch() {
     while (radii.size() < batch) radii.push_back(radii_.draw(rng_));
     // Largest first: random sequential insertion jams late for big spheres, not for small ones.
     std::sort(radii.begin(), radii.end(), std::greater<>());
-    batch_begin_ = particles_.size();
+    batch_begin_ = spheres().size();
     if (ctl_.insertion == DepositionControls::Insertion::surface)
         insert_on_surface(radii);
     else
         insert_in_slab(radii);
     // New spheres start with zero force: gravity enters at the first force evaluation.
-    contacts_stage_->invalidate();
+    world_->contacts.invalidate();
 }
 
 void Deposition::insert_on_surface(const std::vector<double>& radii) {
@@ -114,11 +115,11 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
     auto column = [&](double c) { return std::clamp(static_cast<int>((c + wall_radius_) / cell), 0, nc - 1); };
     std::vector<std::vector<int32_t>> pile(static_cast<std::size_t>(nc) * nc), fresh(pile.size());
     auto add = [&](std::vector<std::vector<int32_t>>& cols, std::size_t i) {
-        cols[column(particles_.x[i].x) * nc + column(particles_.x[i].y)].push_back(static_cast<int32_t>(i));
+        cols[column(spheres().x[i].x) * nc + column(spheres().x[i].y)].push_back(static_cast<int32_t>(i));
     };
-    for (std::size_t i = 0; i < particles_.size(); ++i) add(pile, i);
+    for (std::size_t i = 0; i < spheres().size(); ++i) add(pile, i);
     // Highest top first, so that hit_height stops at the first sphere too low to matter.
-    auto top = [&](int32_t j) { return particles_.x[j].z + particles_.radius[j]; };
+    auto top = [&](int32_t j) { return spheres().x[j].z + spheres().radius[j]; };
     for (auto& col : pile) std::sort(col.begin(), col.end(), [&](int32_t a, int32_t b) { return top(a) > top(b); });
     // Height at which a sphere of radius r at (x, y) first touches a sphere of `cols` falling
     // straight down (the floor: z = r).
@@ -129,9 +130,9 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
                 // z_j + √h2 ≤ z_j + R_j + r: this and every lower top stay below z_hit (the
                 // margin covers the rounding of the two sums).
                 if (top(j) + r < z_hit - 1e-9) break;
-                const double dx = particles_.x[j].x - p.x, dy = particles_.x[j].y - p.y, s = r + particles_.radius[j];
+                const double dx = spheres().x[j].x - p.x, dy = spheres().x[j].y - p.y, s = r + spheres().radius[j];
                 const double h2 = s * s - dx * dx - dy * dy;
-                if (h2 > 0) z_hit = std::max(z_hit, particles_.x[j].z + std::sqrt(h2));
+                if (h2 > 0) z_hit = std::max(z_hit, spheres().x[j].z + std::sqrt(h2));
             }
         };
         // The sphere's own column first: it nearly always holds the sphere it lands on, and the
@@ -149,8 +150,8 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
         for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nc - 1); ++a)
             for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, nc - 1); ++b)
                 for (int32_t j : fresh[a * nc + b]) {
-                    const double s = r + particles_.radius[j];
-                    if (norm2(particles_.x[j] - p) < s * s) return true;
+                    const double s = r + spheres().radius[j];
+                    if (norm2(spheres().x[j] - p) < s * s) return true;
                 }
         return false;
     };
@@ -177,7 +178,7 @@ void Deposition::insert_on_surface(const std::vector<double>& radii) {
             continue;
         }
         append_sphere(p, r);
-        add(fresh, particles_.size() - 1);
+        add(fresh, spheres().size() - 1);
     }
 }
 
@@ -185,9 +186,9 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
     double z_lo = z_top_ + r_max_, z_hi = z_top_ + 3.0 * r_max_;
     // Spheres already reaching into the slab (a few tall ones of the pile) must be avoided too.
     std::vector<std::size_t> obstacles;
-    for (std::size_t i = 0; i < particles_.size(); ++i)
-        if (particles_.x[i].z + particles_.radius[i] > z_lo) obstacles.push_back(i);
-    const std::size_t first_new = particles_.size();
+    for (std::size_t i = 0; i < spheres().size(); ++i)
+        if (spheres().x[i].z + spheres().radius[i] > z_lo) obstacles.push_back(i);
+    const std::size_t first_new = spheres().size();
     for (double r : radii) {
         Vec3 p;
         for (int attempt = 0;; ++attempt) {
@@ -198,14 +199,14 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
             if (p.x * p.x + p.y * p.y > reach * reach) continue;
             p.z = (z_hi - z_lo > 2 * r) ? rng_.uniform(z_lo + r, z_hi - r) : 0.5 * (z_lo + z_hi);
             bool free = true;
-            for (std::size_t j = first_new; j < particles_.size() && free; ++j) {
-                const double s = r + particles_.radius[j];
-                free = norm2(particles_.x[j] - p) >= s * s;
+            for (std::size_t j = first_new; j < spheres().size() && free; ++j) {
+                const double s = r + spheres().radius[j];
+                free = norm2(spheres().x[j] - p) >= s * s;
             }
             for (std::size_t k = 0; k < obstacles.size() && free; ++k) {
                 const std::size_t j = obstacles[k];
-                const double s = r + particles_.radius[j];
-                free = norm2(particles_.x[j] - p) >= s * s;
+                const double s = r + spheres().radius[j];
+                free = norm2(spheres().x[j] - p) >= s * s;
             }
             if (free) break;
         }
@@ -214,7 +215,7 @@ void Deposition::insert_in_slab(const std::vector<double>& radii) {
 }
 
 void Deposition::append_sphere(const Vec3& p, double r) {
-    const int32_t id = append_particle(particles_, p, r, sample_.density);
+    const int32_t id = append_particle(spheres(), p, r, sample_.density);
     awake_.push_back(1);
     slow_steps_.push_back(0);
     touching_.push_back(0);
@@ -228,20 +229,20 @@ void Deposition::append_sphere(const Vec3& p, double r) {
 
 int32_t Deposition::place_sphere(const Vec3& x, double radius) {
     append_sphere(x, radius);
-    contacts_stage_->invalidate();
-    return static_cast<int32_t>(particles_.size() - 1);
+    world_->contacts.invalidate();
+    return static_cast<int32_t>(spheres().size() - 1);
 }
 
 void Deposition::integrate_first_half() {
-    half_kick_and_drift(particles_, dt_, ActiveSet::listed(active_), Orientations::ignore);
+    half_kick_and_drift(spheres(), dt_, ActiveSet::listed(active_), Orientations::ignore);
 }
 
 void Deposition::update_neighbors() {
-    if (contacts_stage_->needs_rebuild(particles_, active_)) rebuild_neighbors();
+    if (world_->contacts.needs_rebuild(spheres(), active_)) rebuild_neighbors();
 }
 
 void Deposition::rebuild_neighbors() {
-    const ParticleState& p = particles_;
+    const ParticleState& p = spheres();
     const std::size_t n = p.size();
     // The active window: awake spheres and the sleepers they can reach before the next rebuild.
     // Two spheres within R_i + R_j + skin ≤ 2 R_max + skin of each other lie in the same or
@@ -274,12 +275,12 @@ void Deposition::rebuild_neighbors() {
     window_.clear();
     for (std::size_t i = 0; i < n; ++i)
         if (awake_[i] || near_awake_[cell_of(p.x[i])]) window_.push_back(static_cast<int32_t>(i));
-    contacts_stage_->rebuild(p, window_, awake_);
+    world_->contacts.rebuild(p, window_, awake_);
 }
 
 void Deposition::clear_forces() {
     const double g = gravity_on_ ? sample_.deposition.gravity : 0.0;
-    ParticleState& p = particles_;
+    ParticleState& p = spheres();
     for (const int32_t i : active_) {
         p.f[i] = Vec3{0, 0, -p.mass[i] * g};
         p.t[i] = Vec3{};
@@ -289,7 +290,7 @@ void Deposition::clear_forces() {
 
 void Deposition::wall_forces() {
     const double mu_r = sample_.deposition.rolling_friction;
-    ParticleState& p = particles_;
+    ParticleState& p = spheres();
     for (const int32_t i : active_) {
         const double r = p.radius[i];
         const Vec3& x = p.x[i];
@@ -320,7 +321,7 @@ void Deposition::wall_forces() {
 }
 
 void Deposition::contact_forces() {
-    contacts_stage_->forces_lane(particles_, buffers_, 0, ContactScope{awake_, touching_});
+    world_->contacts.forces_lane(spheres(), world_->buffers, 0, ContactScope{awake_, touching_});
 }
 
 void Deposition::add_drag() {
@@ -328,7 +329,7 @@ void Deposition::add_drag() {
     // would cap the fall speed at g/γ_g = 1e-3 and stretch a 40 R_min fall from 9e3 to 4e4 τ0,
     // while the paper's grains lose their energy in collisions (§2.1).
     const double drag = sample_.deposition.drag;
-    ParticleState& p = particles_;
+    ParticleState& p = spheres();
     for (const int32_t i : active_) {
         if (!touching_[i]) continue;
         p.f[i] -= (drag * p.mass[i]) * p.v[i];
@@ -339,7 +340,7 @@ void Deposition::add_drag() {
 
 void Deposition::integrate_second_half() {
     // A sphere crossing R_max in one step has blown up (the fastest impact moves ~1e-2 R_min).
-    const int64_t bad = second_half_kick(particles_, dt_, ActiveSet::listed(active_), r_max_);
+    const int64_t bad = second_half_kick(spheres(), dt_, ActiveSet::listed(active_), r_max_);
     if (bad >= 0)
         throw std::runtime_error("deposition: non-finite or runaway state at step " + std::to_string(steps_) +
                                  ", sphere " + std::to_string(bad) + " (dt " + std::to_string(dt_) + " tau0)");
@@ -349,12 +350,12 @@ void Deposition::update_sleep() {
     if (!sleeping_enabled_) return;
     const double depth = z_top_ - ctl_.sleep_depth_in_rmax * r_max_;
     const double v2 = ctl_.sleep_speed * ctl_.sleep_speed;
-    ParticleState& p = particles_;
+    ParticleState& p = spheres();
     bool changed = false;
     for (int32_t i : active_) {
         if (p.x[i].z < depth && norm2(p.v[i]) < v2) {
             if (++slow_steps_[i] >= ctl_.sleep_steps) {
-                contacts_stage_->retire(p, i);
+                world_->contacts.retire(p, i);
                 awake_[i] = 0;
                 p.v[i] = Vec3{};
                 p.w[i] = Vec3{};
@@ -369,30 +370,51 @@ void Deposition::update_sleep() {
                       active_.end());
 }
 
+struct Deposition::Stages {
+    Deposition& dep;
+    void first_half() { dep.integrate_first_half(); }
+    void kinematics() {}
+    void neighbors() { dep.update_neighbors(); }
+    void forces_and_second_half() {
+        StageTimes& t = dep.world_->times;
+        {
+            StageTimer timer(t.boundary, &t.serial);
+            dep.clear_forces();  // gravity
+            dep.wall_forces();
+        }
+        {
+            StageTimer timer(t.contacts, &t.serial);
+            dep.contact_forces();
+        }
+        {
+            StageTimer timer(t.boundary, &t.serial);
+            dep.add_drag();
+        }
+        StageTimer timer(t.integrate, &t.serial);
+        dep.integrate_second_half();
+    }
+    void boundary() {}
+    void events(StageTimer&) { dep.update_sleep(); }
+};
+
 void Deposition::step() {
-    integrate_first_half();
-    update_neighbors();
-    clear_forces();
-    wall_forces();
-    contact_forces();
-    add_drag();
-    integrate_second_half();
-    update_sleep();
+    Stages stages{*this};
+    step_world(*world_, stages);
     stats_.active_steps += double(active_.size());
-    stats_.pair_steps += double(contacts_stage_->candidate_pairs());
+    stats_.pair_steps += double(world_->contacts.candidate_pairs());
     ++steps_;
 }
 
 double Deposition::max_speed(std::size_t from) const {
     double v2 = 0;
-    for (std::size_t i = from; i < particles_.size(); ++i) v2 = std::max(v2, norm2(particles_.v[i]));
+    for (std::size_t i = from; i < spheres().size(); ++i) v2 = std::max(v2, norm2(spheres().v[i]));
     return std::sqrt(v2);
 }
 
 double Deposition::quantile_speed(std::size_t from, double q) const {
-    if (from >= particles_.size()) return 0.0;
-    std::vector<double> v2(particles_.size() - from);
-    for (std::size_t i = from; i < particles_.size(); ++i) v2[i - from] = norm2(particles_.v[i]);
+    if (from >= spheres().size()) return 0.0;
+    std::vector<double> v2(spheres().size() - from);
+    for (std::size_t i = from; i < spheres().size(); ++i) v2[i - from] = norm2(spheres().v[i]);
     const std::size_t k = static_cast<std::size_t>(q * double(v2.size() - 1));
     std::nth_element(v2.begin(), v2.begin() + k, v2.end());
     return std::sqrt(v2[k]);
@@ -403,11 +425,11 @@ double Deposition::max_contact_speed() const {
     double v2 = 0;
     // touching_ is fresh for the awake spheres; sleepers are at rest.
     for (const int32_t i : active_)
-        if (touching_[i]) v2 = std::max(v2, norm2(particles_.v[i]));
+        if (touching_[i]) v2 = std::max(v2, norm2(spheres().v[i]));
     return std::sqrt(v2);
 }
 
-double Deposition::kinetic_energy() const { return rockdem::kinetic_energy(particles_); }
+double Deposition::kinetic_energy() const { return rockdem::kinetic_energy(spheres()); }
 
 void Deposition::check_cancel(const CancelFlag* cancel) const {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
@@ -464,16 +486,16 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
         // §2.2 item 7 literally: everybody awake.
         sleeping_enabled_ = false;
         active_.clear();
-        for (std::size_t i = 0; i < particles_.size(); ++i) {
+        for (std::size_t i = 0; i < spheres().size(); ++i) {
             // A sleeper's force arrays were not cleared while it slept.
-            if (!awake_[i]) particles_.f[i] = particles_.t[i] = Vec3{};
+            if (!awake_[i]) spheres().f[i] = spheres().t[i] = Vec3{};
             awake_[i] = 1;
             active_.push_back(static_cast<int32_t>(i));
         }
-        contacts_stage_->invalidate();
+        world_->contacts.invalidate();
     }
     double weight_scale = 0;
-    for (std::size_t i = 0; i < particles_.size(); ++i) weight_scale += particles_.mass[i] * g * particles_.radius[i];
+    for (std::size_t i = 0; i < spheres().size(); ++i) weight_scale += spheres().mass[i] * g * spheres().radius[i];
     Packing out;
     for (int64_t s = 1;; ++s) {
         step();
@@ -491,11 +513,11 @@ Packing Deposition::run(const std::function<void(int64_t, double)>& progress, co
     stats_.relax_cpu = double(std::clock() - cpu1) / CLOCKS_PER_SEC;
 
     // Trim at H.
-    out.inserted = static_cast<int64_t>(particles_.size());
-    for (std::size_t i = 0; i < particles_.size(); ++i)
-        if (particles_.x[i].z + particles_.radius[i] <= height_) {
-            out.position.push_back(particles_.x[i]);
-            out.radius.push_back(particles_.radius[i]);
+    out.inserted = static_cast<int64_t>(spheres().size());
+    for (std::size_t i = 0; i < spheres().size(); ++i)
+        if (spheres().x[i].z + spheres().radius[i] <= height_) {
+            out.position.push_back(spheres().x[i]);
+            out.radius.push_back(spheres().radius[i]);
         }
     out.steps = steps_;
     out.stats = stats_;

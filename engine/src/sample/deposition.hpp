@@ -4,15 +4,16 @@
 // (contact/contact_stage.hpp) with friction μ_dep, touch the floor and the cylindrical wall, and
 // settle; buried settled spheres sleep.
 //
-// It runs on the loading engine's parts: one ParticleState, the velocity-Verlet integrator of
-// dynamics/integrator.hpp (over the awake spheres, orientations not tracked because bonding
-// resets them to identity), the Verlet list and the contact stage. Deposition adds only
-// gravity, the walls, insertion, drag and sleeping.
+// It steps the loading's World (world/world.hpp: the particles, the contact stage and the force
+// lanes, and the named stages of a step) with the velocity-Verlet integrator of
+// dynamics/integrator.hpp over the awake spheres (orientations not tracked because bonding
+// resets them to identity). Deposition plugs in only gravity, the walls, insertion, drag and
+// sleeping.
 //
 // Drag γ_g acts on spheres in contact only (see add_drag()). Batches are inserted just above the
 // local pile surface by default (DepositionControls::insertion), not in the §2.2 slab.
 //
-// Stages of one step:
+// Stages of one step (the world's, world/world.hpp):
 //   half-kick + drift (awake spheres) → neighbours → gravity → walls → contacts → drag →
 //   half-kick (+ finiteness check) → sleep
 // One thread: the contact forces are added in pair order straight into the particle arrays,
@@ -27,11 +28,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
-#include "contact/contact_stage.hpp"
-#include "dynamics/force_buffers.hpp"
 #include "dynamics/particle_state.hpp"
 #include "rockdem/events.hpp"
 #include "rockdem/params.hpp"
@@ -39,6 +39,7 @@
 #include "rockdem/vec3.hpp"
 #include "sample/radius_distribution.hpp"
 #include "sample/random.hpp"
+#include "world/world.hpp"
 
 namespace rockdem {
 
@@ -127,11 +128,13 @@ public:
     double dt() const { return dt_; }
     /// Inserts the next batch without stepping (run() calls it; public for tests).
     void insert_batch();
-    const std::vector<Vec3>& positions() const { return particles_.x; }
-    const std::vector<double>& radii() const { return particles_.radius; }
+    const std::vector<Vec3>& positions() const { return spheres().x; }
+    const std::vector<double>& radii() const { return spheres().radius; }
     /// The spheres as the integrator sees them (for tests of the shared stages).
-    ParticleState& particles() { return particles_; }
-    int64_t neighbor_builds() const { return contacts_stage_->builds(); }
+    ParticleState& particles() { return spheres(); }
+    int64_t neighbor_builds() const { return world_->contacts.builds(); }
+    /// Wall time per stage so far (gravity, walls and drag under boundary, sleeping under events).
+    const StageTimes& stage_times() const { return world_->times; }
     /// Advances one step of the §2.2 dynamics without inserting (run() calls it; public for tests).
     void step();
     /// Places one awake sphere at rest at `x` (tests of the shared stages); returns its id.
@@ -144,6 +147,9 @@ private:
     void insert_in_slab(const std::vector<double>& radii);     ///< §2.2 item 3
     void append_sphere(const Vec3& p, double r);
     double pile_top() const;  ///< 95th percentile of z + R, 0 for an empty container
+    struct Stages;  ///< the deposition's parts in the world's stages
+    ParticleState& spheres() { return world_->particles; }
+    const ParticleState& spheres() const { return world_->particles; }
     void integrate_first_half();
     void update_neighbors();
     void rebuild_neighbors();
@@ -166,8 +172,9 @@ private:
     Random rng_;
     double dt_ = 0, wall_radius_ = 0, height_ = 0, r_max_ = 0, z_top_ = 0;
 
-    // Particle state (dense ids in insertion order).
-    ParticleState particles_;
+    // The particles (dense ids in insertion order), the contact stage over the active window
+    // (ascending global ids) and one force lane, which writes straight into the particle arrays.
+    std::optional<World> world_;  ///< made once Δt_dep is known; held inline, no pointer to follow
     std::vector<uint8_t> awake_;
     std::vector<int32_t> active_;  ///< ids of awake spheres, ascending
     std::vector<int32_t> slow_steps_;
@@ -180,9 +187,6 @@ private:
     bool sleeping_enabled_ = true;
     bool gravity_on_ = true;
 
-    // The contact stage of both phases, over the active window (ascending global ids).
-    std::unique_ptr<ContactStage> contacts_stage_;
-    ForceBuffers buffers_{1, 0};  ///< one lane: the forces go straight into the particle arrays
     std::vector<int32_t> window_;
     std::vector<uint8_t> near_awake_;  ///< per cell of edge 2 R_max + skin: next to an awake sphere
     int64_t steps_ = 0;
