@@ -59,7 +59,7 @@ const FieldRange kRanges[] = {
     ROCKDEM_FIELD("contacts.friction", contacts.friction, 0, false, 10, false, false, "μ"),
     ROCKDEM_FIELD_IF("loading.dt", loading.dt, 0, true, 10, false, false, "Δt in τ0 (unless \"auto\")", dt_applies),
     ROCKDEM_FIELD_IF("loading.dt_factor", loading.dt_factor, 0, true, 1, false, false,
-                     "\"auto\" Δt as a fraction of min √(m/K); the loading runs away near 0.9", dt_auto_applies),
+                     "\"auto\" Δt as a fraction of min √(m/K) (§5.4)", dt_auto_applies),
     ROCKDEM_FIELD("loading.strain_rate_per_step", loading.strain_rate_per_step, 0, true, 1e-2, true, false,
                   "ε̇Δt; the platen must move less than 1 % per step"),
     ROCKDEM_FIELD("loading.clamp_thickness", loading.clamp_thickness, 0, true, 1000, false, false, "h_cl in R_min"),
